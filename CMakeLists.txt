@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(bubbles VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(BUBBLES_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BUBBLES_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+# Dependencies, all from Debian packages (see docs/dependencies.md).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(OpenSubdiv REQUIRED) # cmake/FindOpenSubdiv.cmake: Debian's config names a missing .a
+find_package(Threads REQUIRED)
+
+# Warnings for the project's own code only (third-party headers are SYSTEM).
+add_library(bubbles_warnings INTERFACE)
+target_compile_options(bubbles_warnings INTERFACE -Wall -Wextra
+  # GCC 12 reports false maybe-uninitialized warnings inside OpenMesh property containers.
+  -Wno-maybe-uninitialized)
+
+add_subdirectory(geometry)
+add_subdirectory(io)
+add_subdirectory(apps)
+
+if(BUBBLES_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BUBBLES_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,50 @@
+// bubbles: command-line front end. Subcommands: surface, verify, fairing-study.
+// Exit codes: 0 success, 1 bad input (message names the argument or file), 2 the result failed
+// verification or the run failed.
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "apps/commands.h"
+#include "geometry/exceptions.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: bubbles <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  surface        build a bubble surface of one cell, print metrics and verdict, export it\n"
+    "  verify         exact containment / self-intersection report of a mesh against a cell\n"
+    "  fairing-study  compare fairing operators over many random cells (CSV + Markdown)\n"
+    "\n"
+    "`bubbles <command> --help` describes each command's options.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 1 : 0;
+  }
+  const std::string cmd = argv[1];
+  bubbles::apps::Args args;
+  try {
+    args = bubbles::apps::Args::parse(argc - 2, argv + 2);
+    if (cmd == "surface") return bubbles::apps::run_surface(args);
+    if (cmd == "verify") return bubbles::apps::run_verify(args);
+    if (cmd == "fairing-study") return bubbles::apps::run_fairing_study(args);
+    std::cerr << "bubbles: unknown command '" << cmd << "'\n\n" << kUsage;
+    return 1;
+  } catch (const bubbles::InvalidInput& e) {
+    std::cerr << "bubbles " << cmd << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (const bubbles::IoError& e) {
+    std::cerr << "bubbles " << cmd << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "bubbles " << cmd << ": failure: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,192 @@
+// Loop subdivision of a bubble's control mesh, per bubble, against named baselines:
+//   BM_Loop_OpenSubdiv_FromScratch  OpenSubdiv refiner built per bubble + PrimvarRefiner
+//   BM_Loop_OpenSubdiv_CachedStencil  OpenSubdiv StencilTable built once, UpdateValues per bubble
+//   BM_Loop_OpenMesh_LoopT          OpenMesh mesh filled per bubble + Uniform::LoopT
+//   BM_Loop_Project                 the project's composed stencils (loop_positions)
+//   BM_Loop_Project_Limit           the same for the limit positions (loop_limit_positions)
+//   BM_Surface_Faired               the faired bubble (make_surface, reused workspace)
+// The argument is the depth. Each iteration is one bubble of a jittered cube (64 cells in turn).
+#include <benchmark/benchmark.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/stencilTable.h>
+#include <opensubdiv/far/stencilTableFactory.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
+#include <memory>
+#include <vector>
+
+#include "geometry/hex_cell.h"
+#include "geometry/loop_reference.h"
+#include "geometry/surface.h"
+#include "geometry/topology.h"
+
+namespace {
+
+using namespace bubbles::geometry;
+namespace Far = OpenSubdiv::Far;
+namespace Sdc = OpenSubdiv::Sdc;
+
+const std::vector<HexCell>& jittered_cubes() {
+  static const std::vector<HexCell> cells = [] {
+    std::vector<HexCell> c;
+    for (std::uint64_t seed = 1; seed <= 64; ++seed)
+      c.push_back(random_cell(CellKind::convex, seed));
+    return c;
+  }();
+  return cells;
+}
+
+struct OsdPoint {
+  double p[3];
+  void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0.0; }
+  void AddWithWeight(const OsdPoint& src, double weight) {
+    p[0] += weight * src.p[0];
+    p[1] += weight * src.p[1];
+    p[2] += weight * src.p[2];
+  }
+};
+
+void control_points(const HexCell& cell, OsdPoint* out) {
+  std::array<Vec3, kControlVertices> control;
+  control_positions(cell.corners, control.data());
+  for (int i = 0; i < kControlVertices; ++i) {
+    for (int k = 0; k < 3; ++k) out[i].p[k] = control[i][k];
+  }
+}
+
+std::unique_ptr<Far::TopologyRefiner> refined_control_mesh(int depth) {
+  const std::vector<Tri>& triangles = surface_topology(0).levels[0].triangles;
+  std::vector<int> verts_per_face(triangles.size(), 3);
+  std::vector<Far::Index> indices;
+  for (const Tri& t : triangles) indices.insert(indices.end(), t.begin(), t.end());
+  Far::TopologyDescriptor desc;
+  desc.numVertices = kControlVertices;
+  desc.numFaces = static_cast<int>(triangles.size());
+  desc.numVertsPerFace = verts_per_face.data();
+  desc.vertIndicesPerFace = indices.data();
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::unique_ptr<Far::TopologyRefiner> refiner(
+      Factory::Create(desc, Factory::Options(Sdc::SCHEME_LOOP, Sdc::Options())));
+  refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(depth));
+  return refiner;
+}
+
+void BM_Loop_OpenSubdiv_FromScratch(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const auto& cells = jittered_cubes();
+  std::size_t i = 0;
+  std::vector<OsdPoint> src, dst;
+  for (auto _ : state) {
+    const auto refiner = refined_control_mesh(depth);
+    const Far::PrimvarRefinerReal<double> primvar(*refiner);
+    src.resize(kControlVertices);
+    control_points(cells[i++ % cells.size()], src.data());
+    for (int level = 1; level <= depth; ++level) {
+      dst.resize(refiner->GetLevel(level).GetNumVertices());
+      const OsdPoint* from = src.data();
+      OsdPoint* to = dst.data();
+      primvar.Interpolate(level, from, to);
+      src.swap(dst);
+    }
+    benchmark::DoNotOptimize(src.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Loop_OpenSubdiv_CachedStencil(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const auto refiner = refined_control_mesh(depth);
+  Far::StencilTableFactoryReal<double>::Options options;
+  options.generateIntermediateLevels = false;  // the finest level only, from the control points
+  options.generateOffsets = true;
+  const std::unique_ptr<const Far::StencilTableReal<double>> stencils(
+      Far::StencilTableFactoryReal<double>::Create(*refiner, options));
+  const auto& cells = jittered_cubes();
+  std::vector<OsdPoint> control(kControlVertices), fine(stencils->GetNumStencils());
+  std::size_t i = 0;
+  for (auto _ : state) {
+    control_points(cells[i++ % cells.size()], control.data());
+    stencils->UpdateValues(control.data(), fine.data());
+    benchmark::DoNotOptimize(fine.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["stencils"] = stencils->GetNumStencils();
+}
+
+struct PlainTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+};
+using PlainMesh = OpenMesh::TriMesh_ArrayKernelT<PlainTraits>;
+
+void BM_Loop_OpenMesh_LoopT(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const std::vector<Tri>& triangles = surface_topology(0).levels[0].triangles;
+  const auto& cells = jittered_cubes();
+  OpenMesh::Subdivider::Uniform::LoopT<PlainMesh, double> loop;
+  std::array<Vec3, kControlVertices> control;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    control_positions(cells[i++ % cells.size()].corners, control.data());
+    PlainMesh mesh;
+    std::array<PlainMesh::VertexHandle, kControlVertices> vh;
+    for (int v = 0; v < kControlVertices; ++v) {
+      vh[v] = mesh.add_vertex(PlainMesh::Point(control[v].x(), control[v].y(), control[v].z()));
+    }
+    for (const Tri& t : triangles) mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
+    loop.attach(mesh);
+    loop(depth);
+    loop.detach();
+    benchmark::DoNotOptimize(mesh.points());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Loop_Project(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const auto& cells = jittered_cubes();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    std::vector<Vec3> p = loop_positions(cells[i++ % cells.size()], depth);
+    benchmark::DoNotOptimize(p.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Loop_Project_Limit(benchmark::State& state) {
+  const int depth = static_cast<int>(state.range(0));
+  const auto& cells = jittered_cubes();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    std::vector<Vec3> p = loop_limit_positions(cells[i++ % cells.size()], depth);
+    benchmark::DoNotOptimize(p.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Surface_Faired(benchmark::State& state) {
+  SurfaceOptions options;
+  options.depth = static_cast<int>(state.range(0));
+  const auto& cells = jittered_cubes();
+  SurfaceWorkspace work;
+  Surface out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    make_surface(cells[i++ % cells.size()], options, work, out);
+    benchmark::DoNotOptimize(out.positions.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+BENCHMARK(BM_Loop_OpenSubdiv_FromScratch)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Loop_OpenSubdiv_CachedStencil)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Loop_OpenMesh_LoopT)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Loop_Project)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Loop_Project_Limit)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Surface_Faired)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

@@ -1,0 +1,102 @@
+#pragma once
+// The bubble surface of a cell (paper section 2): control mesh, 1-to-4 split to a depth and
+// fairing, with containment in the cell's bounding volume and no self-penetration enforced
+// during fairing. See docs/fairing.md for how each ambiguous point of the paper was read.
+#include <cstdint>
+#include <functional>
+#include <string_view>
+#include <vector>
+
+#include "geometry/hex_cell.h"
+#include "geometry/topology.h"
+
+namespace bubbles::geometry {
+
+enum class FairingOperator : std::uint8_t {
+  none,                ///< split only: the refined control mesh (the bounding volume's boundary)
+  umbrella,            ///< eqs. 1-2: p += lambda * U(p)
+  curvature_weighted,  ///< eqs. 3-7: p += alpha * beta * gamma * C(p)  (the paper's operator)
+};
+std::string_view to_string(FairingOperator op);
+/// Parses "none", "umbrella" or "curvature-weighted"; throws InvalidInput otherwise.
+FairingOperator parse_fairing_operator(std::string_view name);
+
+/// Which skeleton vertices are hard (never move).
+enum class HardRule : std::uint8_t {
+  reflex_hex_edges,  ///< skeleton vertices on a hex edge whose control dihedral is reflex
+  concave_skeleton,  ///< the literal reading: skeleton vertices on any reflex control edge
+  none,              ///< no hard vertices (containment is still enforced)
+};
+
+struct SurfaceOptions {
+  /// Refinement depth d: 48 * 4^d triangles. 0..kMaxDepth.
+  int depth = 2;
+  FairingOperator fairing = FairingOperator::curvature_weighted;
+  /// Jacobi fairing passes after each split (multilevel: levels 1..depth are faired).
+  int iterations_per_level = 2;
+  /// Extra passes at the finest level, where the paper's gamma = k-bar moves little.
+  int final_iterations = 0;
+  /// Damping lambda of the umbrella operator (eq. 2), 0 < lambda < 1.
+  double lambda = 0.5;
+  /// Face centres (hibernate vertices) join only the passes of the finest level.
+  bool hibernate_face_centres = true;
+  HardRule hard_rule = HardRule::reflex_hex_edges;
+  /// Relative margin kept from the bounding volume's boundary: every vertex ends strictly
+  /// inside, by at least this fraction of its distance to the kernel point.
+  double containment_margin = 1e-9;
+  /// Called after every fairing pass with the level, the pass index and the positions (the
+  /// first levels[level].n_vertices are live). For studies and tests; empty by default.
+  std::function<void(int level, int pass, const std::vector<Vec3>& positions)> observer;
+};
+
+/// Outcome of building one bubble surface.
+enum class SurfaceStatus : std::uint8_t {
+  ok,           ///< faired; contained and non-self-intersecting by construction
+  must_break,   ///< no kernel point: the bounding volume is not star-shaped; the surface is
+                ///< the (shrunken) unfaired control surface and the cell should be broken down
+};
+
+struct SurfaceStats {
+  int moves = 0;            ///< vertex moves attempted
+  int moves_shortened = 0;  ///< moves shortened to stay in the vertex's cone
+  int moves_reverted = 0;   ///< moves undone to keep every triangle facing away from the kernel
+};
+
+/// A bubble surface: positions indexed like `surface_topology(depth).finest()`.
+struct Surface {
+  int depth = 0;
+  std::vector<Vec3> positions;
+  Vec3 kernel_point = Vec3::Zero();  ///< point the surface is star-shaped around
+  SurfaceStatus status = SurfaceStatus::ok;
+  SurfaceStats stats;
+};
+
+/// Scratch memory reused across bubbles so that the per-bubble path does not allocate once warm.
+struct SurfaceWorkspace {
+  std::vector<Vec3> proposed, candidate, normals, face_normals;
+  std::vector<double> scale;
+  std::vector<std::uint8_t> fixed, bad;
+  std::vector<int> todo;
+};
+
+/// Builds the faired surface of `cell` into `out` (reusing its memory).
+/// Promises: out.positions has vertex_count(depth) entries; if status == ok, every vertex lies
+/// strictly inside the cell's bounding volume, every triangle lies inside it and the surface
+/// does not intersect itself. Throws InvalidCell for degenerate / inverted cells and
+/// InvalidInput for bad options. Does not run the (exact, slower) twisted-cell test; call
+/// check_cell first for untrusted cells.
+void make_surface(const HexCell& cell, const SurfaceOptions& options, SurfaceWorkspace& work,
+                  Surface& out);
+Surface make_surface(const HexCell& cell, const SurfaceOptions& options = {});
+
+/// The refined control mesh (fairing none, no margin): every vertex on the bounding volume.
+std::vector<Vec3> refined_control_positions(const HexCell& cell, int depth);
+
+/// Per vertex of the finest level: hard (1) / hibernate (2) / soft (0), as the fairing used it.
+std::vector<std::uint8_t> vertex_roles(const HexCell& cell, const SurfaceOptions& options);
+
+/// A point from which every control triangle faces outward (a kernel point of the bounding
+/// volume), or false when there is none. Tries centroids first, then a small LP.
+bool find_kernel_point(const std::array<Vec3, kControlVertices>& control, Vec3& kernel);
+
+}  // namespace bubbles::geometry

@@ -1,0 +1,5 @@
+# bubbles::io: mesh export (OFF/PLY through OpenMesh IO), atomic file writes.
+file(GLOB BUBBLES_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(bubbles_io ${BUBBLES_IO_SOURCES})
+add_library(bubbles::io ALIAS bubbles_io)
+target_link_libraries(bubbles_io PUBLIC bubbles::geometry OpenMeshCore PRIVATE bubbles_warnings)

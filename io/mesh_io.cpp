@@ -1,0 +1,481 @@
+// Mesh export and import through OpenMesh IO.
+//
+// GCC 12 at -O2/-O3 reports -Wmaybe-uninitialized inside OpenMesh's property containers
+// (OpenMesh::VectorT's default constructor leaves its components uninitialised on purpose);
+// the warning is a false positive for this code and is silenced for this file only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// clang-format off
+// MeshIO.hh must come before the other OpenMesh headers so that OpenMesh's reader and writer
+// modules register in this translation unit.
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+// clang-format on
+
+#include "io/mesh_io.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include "geometry/exceptions.h"
+
+// What the files hold (OpenMesh 9.0 writers; see also docs):
+//  - Positions and normals are written as 32-bit floats by both the OFF and the PLY writer,
+//    ASCII and binary alike (OpenMesh 9.0 has no double output), so a round trip is exact to
+//    float precision only. ASCII uses 9 significant digits, which round-trips every float.
+//  - Colours: uchar RGB per vertex ("red green blue" in PLY, three integers in OFF).
+//  - Texture coordinates: neither writer supports per-corner (per-halfedge / PLY face
+//    "texcoord" list) coordinates, only per-vertex ones (PLY "s t", the names MeshLab reads;
+//    OFF "ST" prefix). The bubble atlas has one chart per hex face, so vertices on the hex
+//    skeleton carry several coordinates. With tex_coords on, such vertices are therefore
+//    written once per distinct coordinate ("split along the chart seams"): the file has more
+//    vertices than the topology and is open along the seams (positions, normals and colours of
+//    the copies are identical). With tex_coords off the file is watertight and indexed
+//    exactly like the topology.
+
+namespace bubbles::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// OpenMesh's reader and writer singletons keep per-call state in mutable members, so calls into
+// OpenMesh IO are serialised.
+std::mutex& openmesh_io_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// Points and normals in double like geometry::TriMesh; no halfedge attributes needed here.
+struct WriteTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  using TexCoord2D = OpenMesh::Vec2d;
+  VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Color |
+                   OpenMesh::Attributes::TexCoord2D);
+  FaceAttributes(OpenMesh::Attributes::Normal);
+};
+using WriteMesh = OpenMesh::TriMesh_ArrayKernelT<WriteTraits>;
+
+// Reading uses a polygon mesh so that non-triangle faces can be reported instead of being
+// silently triangulated.
+struct ReadTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+  VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Color);
+  FaceAttributes(OpenMesh::Attributes::Normal);
+};
+using ReadMesh = OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>;
+
+std::string quoted(const std::string& path) {
+  return "'" + path + "'";
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// Extension of a file to write: "off" or "ply", else IoError.
+std::string write_format(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != "off" && ext != "ply") {
+    throw IoError("cannot write " + quoted(path) + ": unknown extension '" +
+                  fs::path(path).extension().string() + "' (expected .off or .ply)");
+  }
+  return ext;
+}
+
+OpenMesh::Vec3uc to_uchar(const Vec3& c) {
+  auto q = [](double x) {
+    return static_cast<unsigned char>(std::lround(std::clamp(x, 0.0, 1.0) * 255.0));
+  };
+  return OpenMesh::Vec3uc(q(c.x()), q(c.y()), q(c.z()));
+}
+
+void check_inputs(const char* fn, const std::vector<Vec3>& positions,
+                  const std::vector<Tri>& triangles, const ExportOptions& options) {
+  const int n = static_cast<int>(positions.size());
+  for (int v = 0; v < n; ++v) {
+    if (!positions[v].allFinite()) {
+      throw InvalidInput(std::string(fn) + ": position " + std::to_string(v) + " is not finite");
+    }
+  }
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const Tri& tri = triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      if (tri[k] < 0 || tri[k] >= n) {
+        throw InvalidInput(std::string(fn) + ": triangle " + std::to_string(t) +
+                           " refers to vertex " + std::to_string(tri[k]) + " of " +
+                           std::to_string(n));
+      }
+    }
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0]) {
+      throw InvalidInput(std::string(fn) + ": triangle " + std::to_string(t) + " repeats a vertex");
+    }
+  }
+  if (!options.scalar.empty()) {
+    if (options.scalar.size() != positions.size()) {
+      throw InvalidInput(std::string(fn) + ": " + std::to_string(options.scalar.size()) +
+                         " scalars given for " + std::to_string(n) + " vertices");
+    }
+    if (!(options.scalar_max > options.scalar_min)) {
+      throw InvalidInput(std::string(fn) + ": scalar_max (" + std::to_string(options.scalar_max) +
+                         ") must exceed scalar_min (" + std::to_string(options.scalar_min) + ")");
+    }
+    for (std::size_t v = 0; v < options.scalar.size(); ++v) {
+      if (std::isnan(options.scalar[v])) {
+        throw InvalidInput(std::string(fn) + ": scalar " + std::to_string(v) + " is NaN");
+      }
+    }
+    colour_map(0.0, options.colour_map);  // rejects an unknown map name up front
+  }
+}
+
+// Builds the mesh to write: positions, triangles, vertex normals, colours from the scalar and,
+// if `corner_uv` is given, per-vertex texture coordinates (vertices split along uv seams).
+// Triangles that OpenMesh rejects as non-manifold get their own copies of their vertices
+// (appended after the given ones), as OpenMesh's readers do.
+WriteMesh build_mesh(const std::vector<Vec3>& positions, const std::vector<Tri>& triangles,
+                     const std::vector<std::array<Vec2, 3>>* corner_uv,
+                     const ExportOptions& options) {
+  WriteMesh welded;
+  welded.reserve(positions.size(), 3 * triangles.size() / 2, triangles.size());
+  for (const Vec3& p : positions) welded.add_vertex(WriteMesh::Point(p.x(), p.y(), p.z()));
+  // Corner c of welded triangle t is vertex corner_vertex[3t+c] (differs from the input only
+  // for the duplicated non-manifold triangles).
+  std::vector<int> corner_vertex;
+  corner_vertex.reserve(3 * triangles.size());
+  for (const Tri& t : triangles) {
+    std::array<WriteMesh::VertexHandle, 3> vh;
+    for (int k = 0; k < 3; ++k) vh[k] = welded.vertex_handle(t[k]);
+    if (!welded.add_face(vh[0], vh[1], vh[2]).is_valid()) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& p = positions[t[k]];
+        vh[k] = welded.add_vertex(WriteMesh::Point(p.x(), p.y(), p.z()));
+      }
+      welded.add_face(vh[0], vh[1], vh[2]);
+    }
+    for (int k = 0; k < 3; ++k) corner_vertex.push_back(vh[k].idx());
+  }
+  welded.update_normals();
+  // Colours per welded vertex (duplicates take the colour of their original).
+  std::vector<int> origin(welded.n_vertices());
+  for (int v = 0; v < static_cast<int>(positions.size()); ++v) origin[v] = v;
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) origin[corner_vertex[3 * t + k]] = triangles[t][k];
+  }
+  if (!options.scalar.empty()) {
+    const double range = options.scalar_max - options.scalar_min;
+    for (auto v : welded.vertices()) {
+      const double s = options.scalar[origin[v.idx()]];
+      welded.set_color(v,
+                       to_uchar(colour_map((s - options.scalar_min) / range, options.colour_map)));
+    }
+  }
+  if (corner_uv == nullptr) return welded;
+
+  // Per-vertex texture coordinates: one output vertex per distinct (vertex, uv).
+  const int nv = static_cast<int>(welded.n_vertices());
+  std::vector<int> first_uv(nv, -1);  // corner index whose uv the vertex took first
+  bool unique = true;
+  for (std::size_t c = 0; c < corner_vertex.size(); ++c) {
+    int& f = first_uv[corner_vertex[c]];
+    const Vec2& uv = (*corner_uv)[c / 3][c % 3];
+    if (f < 0) {
+      f = static_cast<int>(c);
+    } else if ((*corner_uv)[f / 3][f % 3] != uv) {
+      unique = false;
+    }
+  }
+  if (unique) {
+    for (int v = 0; v < nv; ++v) {
+      const int c = first_uv[v];
+      const Vec2 uv = c < 0 ? Vec2(0, 0) : (*corner_uv)[c / 3][c % 3];
+      welded.set_texcoord2D(welded.vertex_handle(v), WriteMesh::TexCoord2D(uv.x(), uv.y()));
+    }
+    return welded;
+  }
+  WriteMesh split;
+  split.reserve(nv + nv / 4, 3 * triangles.size() / 2, triangles.size());
+  std::map<std::tuple<int, double, double>, int> index;
+  const auto copy_vertex = [&](int v, const Vec2& uv) {
+    const auto src = welded.vertex_handle(v);
+    const auto dst = split.add_vertex(welded.point(src));
+    split.set_normal(dst, welded.normal(src));
+    split.set_color(dst, welded.color(src));
+    split.set_texcoord2D(dst, WriteMesh::TexCoord2D(uv.x(), uv.y()));
+    return dst;
+  };
+  // Keep the vertex order of the welded mesh for the first copy of each vertex (so the first
+  // V vertices of the file are, in order, the topology's vertices); seam copies are appended.
+  for (int v = 0; v < nv; ++v) {
+    const int c = first_uv[v];
+    const Vec2 uv = c < 0 ? Vec2(0, 0) : (*corner_uv)[c / 3][c % 3];
+    const auto dst = copy_vertex(v, uv);
+    index.emplace(std::make_tuple(v, uv.x(), uv.y()), dst.idx());
+  }
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    std::array<WriteMesh::VertexHandle, 3> vh;
+    for (int k = 0; k < 3; ++k) {
+      const int v = corner_vertex[3 * t + k];
+      const Vec2& uv = (*corner_uv)[t][k];
+      const auto key = std::make_tuple(v, uv.x(), uv.y());
+      auto it = index.find(key);
+      if (it == index.end()) it = index.emplace(key, copy_vertex(v, uv).idx()).first;
+      vh[k] = split.vertex_handle(it->second);
+    }
+    if (!split.add_face(vh[0], vh[1], vh[2]).is_valid()) {
+      for (int k = 0; k < 3; ++k) {
+        const auto src = vh[k];
+        vh[k] = split.add_vertex(split.point(src));
+        split.set_normal(vh[k], split.normal(src));
+        split.set_color(vh[k], split.color(src));
+        split.set_texcoord2D(vh[k], split.texcoord2D(src));
+      }
+      split.add_face(vh[0], vh[1], vh[2]);
+    }
+  }
+  return split;
+}
+
+// Removes the temporary file unless released.
+class TempFile {
+ public:
+  explicit TempFile(std::string path) : path_(std::move(path)) {}
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() {
+    if (!path_.empty()) std::remove(path_.c_str());
+  }
+  const std::string& path() const { return path_; }
+  void release() { path_.clear(); }
+
+ private:
+  std::string path_;
+};
+
+std::string temp_name(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  return path + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
+         std::to_string(counter.fetch_add(1));
+}
+
+// Writes `mesh` to `path` atomically in the format of its extension.
+void write_atomic(const std::string& path, const std::string& format, const WriteMesh& mesh,
+                  bool normals, bool colours, bool tex_coords, bool binary) {
+  const fs::path parent = fs::path(path).parent_path();
+  const fs::path dir = parent.empty() ? fs::path(".") : parent;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw IoError("cannot write " + quoted(path) + ": directory " + quoted(dir.string()) +
+                  " does not exist");
+  }
+  if (fs::is_directory(path, ec)) {
+    throw IoError("cannot write " + quoted(path) + ": it is a directory");
+  }
+
+  OpenMesh::IO::Options opt;
+  if (normals) opt += OpenMesh::IO::Options::VertexNormal;
+  if (colours) opt += OpenMesh::IO::Options::VertexColor;
+  if (tex_coords) {
+    opt += OpenMesh::IO::Options::VertexTexCoord;
+    if (format == "ply") opt += OpenMesh::IO::Options::TexCoordST;  // MeshLab reads s/t
+  }
+  if (binary && format == "ply") opt += OpenMesh::IO::Options::Binary;
+
+  TempFile temp(temp_name(path));
+  {
+    std::ofstream out(temp.path(), std::ios::out | std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw IoError("cannot write " + quoted(path) + ": cannot create temporary file " +
+                    quoted(temp.path()) + ": " + std::strerror(errno));
+    }
+    // 9 significant digits reproduce every float (the writers output floats).
+    bool written = false;
+    {
+      const std::lock_guard<std::mutex> lock(openmesh_io_mutex());
+      written = OpenMesh::IO::write_mesh(mesh, out, format, opt, 9);
+    }
+    if (!written) {
+      throw IoError("cannot write " + quoted(path) + ": the OpenMesh " + format + " writer failed");
+    }
+    out.flush();
+    if (!out) {
+      throw IoError("cannot write " + quoted(path) + ": write error on " + quoted(temp.path()) +
+                    ": " + std::strerror(errno));
+    }
+    out.close();
+    if (out.fail()) {
+      throw IoError("cannot write " + quoted(path) + ": closing " + quoted(temp.path()) +
+                    " failed: " + std::strerror(errno));
+    }
+  }
+  if (std::rename(temp.path().c_str(), path.c_str()) != 0) {
+    throw IoError("cannot write " + quoted(path) + ": renaming " + quoted(temp.path()) +
+                  " failed: " + std::strerror(errno));
+  }
+  temp.release();
+}
+
+// Piecewise-linear colour tables: stops (t, r, g, b) with increasing t from 0 to 1.
+using Stop = std::array<double, 4>;
+// viridis (matplotlib / R) at t = 0, 1/8, ..., 1 plus t = 240/255 for the dip of blue.
+constexpr std::array<Stop, 10> kViridis = {{{0.0, 0.267004, 0.004874, 0.329415},
+                                            {0.125, 0.278431, 0.176471, 0.482353},
+                                            {0.25, 0.229739, 0.322361, 0.545706},
+                                            {0.375, 0.172719, 0.448791, 0.557885},
+                                            {0.5, 0.127568, 0.566949, 0.550556},
+                                            {0.625, 0.157851, 0.683765, 0.501686},
+                                            {0.75, 0.369214, 0.788888, 0.382914},
+                                            {0.875, 0.678489, 0.863742, 0.189503},
+                                            {240.0 / 255.0, 0.845561, 0.887322, 0.099702},
+                                            {1.0, 0.993248, 0.906157, 0.143936}}};
+// Moreland's diverging cool-warm map (matplotlib's coolwarm) at t = 0, 1/8, ..., 1.
+constexpr std::array<Stop, 9> kCoolwarm = {{{0.0, 0.229806, 0.298718, 0.753683},
+                                            {0.125, 0.383013, 0.509419, 0.917388},
+                                            {0.25, 0.552953, 0.688929, 0.995376},
+                                            {0.375, 0.722193, 0.813953, 0.976575},
+                                            {0.5, 0.865395, 0.865410, 0.865396},
+                                            {0.625, 0.958853, 0.769768, 0.678008},
+                                            {0.75, 0.958003, 0.602842, 0.481776},
+                                            {0.875, 0.869187, 0.378313, 0.300267},
+                                            {1.0, 0.705673, 0.015556, 0.150233}}};
+
+template <std::size_t N>
+Vec3 lookup(const std::array<Stop, N>& table, double t) {
+  std::size_t i = 0;
+  while (i + 2 < N && t > table[i + 1][0]) ++i;
+  const Stop& a = table[i];
+  const Stop& b = table[i + 1];
+  const double w = (t - a[0]) / (b[0] - a[0]);
+  return Vec3((1 - w) * a[1] + w * b[1], (1 - w) * a[2] + w * b[2], (1 - w) * a[3] + w * b[3]);
+}
+
+}  // namespace
+
+Vec3 colour_map(double t, const std::string& name) {
+  if (std::isnan(t)) throw InvalidInput("colour_map: t is NaN");
+  t = std::clamp(t, 0.0, 1.0);
+  if (name == "viridis") return lookup(kViridis, t);
+  if (name == "coolwarm") return lookup(kCoolwarm, t);
+  if (name == "grey" || name == "gray") return Vec3(t, t, t);
+  throw InvalidInput("colour_map: unknown colour map '" + name +
+                     "' (expected viridis, coolwarm or grey)");
+}
+
+void write_surface(const std::string& path, const geometry::SurfaceTopology& topology,
+                   const std::vector<Vec3>& positions, const ExportOptions& options) {
+  const std::string format = write_format(path);
+  const geometry::TopologyLevel* level = nullptr;
+  for (const auto& l : topology.levels) {
+    if (l.n_vertices == static_cast<int>(positions.size())) level = &l;
+  }
+  if (level == nullptr) {
+    std::string counts;
+    for (const auto& l : topology.levels) {
+      counts += (counts.empty() ? "" : ", ") + std::to_string(l.n_vertices);
+    }
+    throw InvalidInput("write_surface " + quoted(path) + ": " + std::to_string(positions.size()) +
+                       " positions match no level of the depth-" + std::to_string(topology.depth) +
+                       " topology (" + counts + " vertices)");
+  }
+  check_inputs("write_surface", positions, level->triangles, options);
+  const WriteMesh mesh = build_mesh(positions, level->triangles,
+                                    options.tex_coords ? &level->tex_coords : nullptr, options);
+  write_atomic(path, format, mesh, options.normals, !options.scalar.empty(), options.tex_coords,
+               options.binary);
+}
+
+void write_mesh(const std::string& path, const std::vector<Vec3>& positions,
+                const std::vector<Tri>& triangles, const ExportOptions& options) {
+  const std::string format = write_format(path);
+  check_inputs("write_mesh", positions, triangles, options);
+  const WriteMesh mesh = build_mesh(positions, triangles, nullptr, options);
+  write_atomic(path, format, mesh, options.normals, !options.scalar.empty(), false, options.binary);
+}
+
+MeshData read_mesh(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  if (ext != "off" && ext != "ply" && ext != "obj" && ext != "stl") {
+    throw IoError("cannot read " + quoted(path) + ": unknown extension '" +
+                  fs::path(path).extension().string() + "' (expected .off, .ply, .obj or .stl)");
+  }
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError("cannot read " + quoted(path) + ": no such file");
+  if (fs::is_directory(path, ec)) {
+    throw IoError("cannot read " + quoted(path) + ": it is a directory");
+  }
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) {
+      throw IoError("cannot read " + quoted(path) + ": " + std::strerror(errno));
+    }
+  }
+
+  ReadMesh mesh;
+  OpenMesh::IO::Options opt =
+      OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexColor;
+  bool read = false;
+  {
+    const std::lock_guard<std::mutex> lock(openmesh_io_mutex());
+    read = OpenMesh::IO::read_mesh(mesh, path, opt);
+  }
+  if (!read) {
+    throw IoError("cannot read " + quoted(path) + ": not a readable ." + ext + " mesh");
+  }
+  if (mesh.n_faces() == 0) {
+    throw IoError("cannot read " + quoted(path) + ": the mesh has no faces");
+  }
+  MeshData data;
+  data.triangles.reserve(mesh.n_faces());
+  for (auto f : mesh.faces()) {
+    const int valence = static_cast<int>(mesh.valence(f));
+    if (valence != 3) {
+      throw IoError("cannot read " + quoted(path) + ": face " + std::to_string(f.idx()) + " has " +
+                    std::to_string(valence) + " vertices; only triangle meshes are supported");
+    }
+    Tri t;
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
+    data.triangles.push_back(t);
+  }
+  data.positions.reserve(mesh.n_vertices());
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    data.positions.emplace_back(p[0], p[1], p[2]);
+  }
+  if (opt.check(OpenMesh::IO::Options::VertexColor)) {
+    for (auto v : mesh.vertices()) {
+      const auto& c = mesh.color(v);
+      data.colours.emplace_back(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+    }
+  }
+  if (opt.check(OpenMesh::IO::Options::VertexNormal)) {
+    for (auto v : mesh.vertices()) {
+      const auto& n = mesh.normal(v);
+      data.normals.emplace_back(n[0], n[1], n[2]);
+    }
+  }
+  return data;
+}
+
+}  // namespace bubbles::io

@@ -1,0 +1,54 @@
+#pragma once
+// Mesh export and import through OpenMesh IO: OFF and PLY (ASCII or binary), OBJ and STL read.
+// Writes are atomic: the file is written under a temporary name in the same folder and renamed.
+#include <string>
+#include <vector>
+
+#include "geometry/topology.h"
+#include "geometry/types.h"
+
+namespace bubbles::io {
+
+using geometry::Tri;
+using geometry::Vec2;
+using geometry::Vec3;
+
+/// A colour map for scalars: "viridis" (default), "coolwarm" or "grey".
+Vec3 colour_map(double t, const std::string& name = "viridis");  // t in [0,1], RGB in [0,1]
+
+struct ExportOptions {
+  bool binary = true;   ///< PLY only; OFF is always ASCII
+  bool normals = true;  ///< per-vertex normals
+  /// Texture coordinates of the atlas (write_surface only). OpenMesh writes them per vertex
+  /// (PLY "s t", OFF "ST"), so vertices on chart seams are written once per chart: the file
+  /// then has more vertices than the topology and is open along the seams. Off: watertight
+  /// and indexed exactly like the topology.
+  bool tex_coords = true;
+  std::vector<double> scalar;  ///< optional per-vertex scalar, written as colour through the map
+  double scalar_min = 0, scalar_max = 1;
+  std::string colour_map = "viridis";
+};
+
+/// Writes the level of the bubble topology whose vertex count equals positions.size() (the
+/// finest for a Surface) to `path` (.off or .ply). Positions and normals are stored as floats.
+/// Throws IoError naming the file on failure (never leaving a partial or temporary file) and
+/// InvalidInput for bad arguments (no matching level, non-finite positions, bad scalar).
+void write_surface(const std::string& path, const geometry::SurfaceTopology& topology,
+                   const std::vector<Vec3>& positions, const ExportOptions& options = {});
+
+/// Writes an arbitrary triangle mesh (no texture coordinates). Triangles OpenMesh cannot attach
+/// (non-manifold) get their own copies of their vertices, appended after the given ones.
+void write_mesh(const std::string& path, const std::vector<Vec3>& positions,
+                const std::vector<Tri>& triangles, const ExportOptions& options = {});
+
+struct MeshData {
+  std::vector<Vec3> positions;
+  std::vector<Tri> triangles;
+  std::vector<Vec3> colours;  ///< empty if the file had none, else RGB in [0,1]
+  std::vector<Vec3> normals;  ///< empty if the file had none
+};
+/// Reads OFF, PLY, OBJ or STL. Throws IoError naming the file when it cannot be read, is not a
+/// mesh, is empty or has non-triangle faces.
+MeshData read_mesh(const std::string& path);
+
+}  // namespace bubbles::io

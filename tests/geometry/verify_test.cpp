@@ -1,0 +1,443 @@
+// Exact verification (verify_surface, control_mesh_self_intersects) and the Hausdorff distance,
+// on procedural fixtures with planted defects and against CGAL's generic calls.
+#include "geometry/verify.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/intersections.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "geometry/exceptions.h"
+#include "geometry/hex_cell.h"
+#include "geometry/metrics.h"
+#include "geometry/topology.h"
+
+namespace bubbles::geometry {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using CPoint = K::Point_3;
+using CMesh = CGAL::Surface_mesh<CPoint>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+struct Soup {
+  std::vector<Vec3> positions;
+  std::vector<Tri> triangles;
+};
+
+HexCell cube() {
+  HexCell c;
+  const double uvw[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                            {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  for (int i = 0; i < 8; ++i) c.corners[i] = Vec3(uvw[i][0], uvw[i][1], uvw[i][2]);
+  return c;
+}
+
+/// Unit cube with corners moved by up to `jitter` in each coordinate.
+HexCell jittered_cube(std::mt19937_64& rng, double jitter) {
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  HexCell c = cube();
+  for (Vec3& p : c.corners) p += Vec3(u(rng), u(rng), u(rng));
+  return c;
+}
+
+/// The cube with its top face (corners 4-7) rotated by `degrees` about the vertical axis.
+HexCell twisted_cube(double degrees) {
+  HexCell c = cube();
+  const double a = degrees * M_PI / 180, ca = std::cos(a), sa = std::sin(a);
+  for (int i = 4; i < 8; ++i) {
+    const Vec3 d = c.corners[i] - Vec3(0.5, 0.5, 1);
+    c.corners[i] = Vec3(0.5 + ca * d.x() - sa * d.y(), 0.5 + sa * d.x() + ca * d.y(), 1);
+  }
+  return c;
+}
+
+Vec3 centre(const HexCell& cell) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : cell.corners) c += p;
+  return c / 8;
+}
+
+/// The refined control mesh of the cell at `depth` (every vertex on the bounding volume's
+/// boundary): new vertices are midpoints of their parent edges.
+Soup refined_control(const HexCell& cell, int depth) {
+  const SurfaceTopology& topo = surface_topology(depth);
+  Soup s;
+  s.positions.resize(topo.finest().n_vertices);
+  control_positions(cell.corners, s.positions.data());
+  for (int v = kControlVertices; v < topo.finest().n_vertices; ++v) {
+    const VertexInfo& info = topo.vertices[v];
+    s.positions[v] = 0.5 * (s.positions[info.parent[0]] + s.positions[info.parent[1]]);
+  }
+  s.triangles = topo.finest().triangles;
+  return s;
+}
+
+void shrink(Soup& s, const Vec3& c, double factor) {
+  for (Vec3& p : s.positions) p = c + factor * (p - c);
+}
+
+CMesh to_cgal(const Soup& s) {
+  CMesh m;
+  std::vector<CMesh::Vertex_index> v;
+  for (const Vec3& p : s.positions) v.push_back(m.add_vertex(CPoint(p.x(), p.y(), p.z())));
+  for (const Tri& t : s.triangles) {
+    const auto f = m.add_face(v[t[0]], v[t[1]], v[t[2]]);
+    EXPECT_NE(f, CMesh::null_face());
+  }
+  return m;
+}
+
+CPoint cp(const Vec3& p) {
+  return CPoint(p.x(), p.y(), p.z());
+}
+
+// (a) ---------------------------------------------------------------------------------------
+
+TEST(VerifySurface, ShrunkCubeControlMeshIsValid) {
+  for (int depth : {0, 1, 2}) {
+    Soup s = refined_control(cube(), depth);
+    shrink(s, Vec3(0.5, 0.5, 0.5), 0.9);
+    const VerifyReport r = verify_surface(s.positions, s.triangles, cube());
+    EXPECT_EQ(r.vertices, static_cast<int>(s.positions.size()));
+    EXPECT_EQ(r.triangles, static_cast<int>(s.triangles.size()));
+    EXPECT_EQ(r.vertices_outside, 0) << "depth " << depth;
+    EXPECT_EQ(r.vertices_on_boundary, 0);
+    EXPECT_EQ(r.triangles_crossing, 0);
+    EXPECT_EQ(r.self_intersecting_pairs, 0);
+    EXPECT_TRUE(r.contained());
+    EXPECT_TRUE(r.valid());
+    EXPECT_EQ(r.verdict(), "valid: contained, no self-intersection");
+  }
+}
+
+TEST(VerifySurface, UnshrunkControlMeshLiesOnTheBoundary) {
+  // Every vertex on the boundary, every triangle touching it; coplanar neighbours on the flat
+  // faces are not self-intersections.
+  for (int depth : {0, 2}) {
+    const Soup s = refined_control(cube(), depth);
+    const VerifyReport r = verify_surface(s.positions, s.triangles, cube());
+    EXPECT_EQ(r.vertices_on_boundary, r.vertices);
+    EXPECT_EQ(r.vertices_outside, 0);
+    EXPECT_EQ(r.triangles_crossing, r.triangles);
+    EXPECT_EQ(r.self_intersecting_pairs, 0);
+    EXPECT_FALSE(r.contained());
+  }
+}
+
+// (b) ---------------------------------------------------------------------------------------
+
+TEST(VerifySurface, VertexPushedOutsideIsReported) {
+  Soup s = refined_control(cube(), 1);
+  shrink(s, Vec3(0.5, 0.5, 0.5), 0.9);
+  // Vertex 20 is the centre of face 0 (x = 0): push it through that face.
+  ASSERT_NEAR(s.positions[20].x(), 0.05, 1e-15);
+  s.positions[20] = Vec3(-0.2, 0.5, 0.5);
+  const VerifyReport r = verify_surface(s.positions, s.triangles, cube());
+  EXPECT_EQ(r.vertices_outside, 1);
+  ASSERT_EQ(r.outside_vertices.size(), 1u);
+  EXPECT_EQ(r.outside_vertices[0], 20);
+  EXPECT_EQ(r.vertices_on_boundary, 0);
+  EXPECT_GE(r.triangles_crossing, 1);
+  EXPECT_EQ(r.triangles_crossing, 8);  // the 8 triangles around the moved vertex
+  EXPECT_FALSE(r.contained());
+  EXPECT_FALSE(r.valid());
+  EXPECT_NE(r.verdict().find("not contained"), std::string::npos) << r.verdict();
+}
+
+TEST(VerifySurface, WholeComponentOutside) {
+  // A second, disjoint copy far away: all of its vertices outside, no triangle crossing.
+  Soup s = refined_control(cube(), 1);
+  shrink(s, Vec3(0.5, 0.5, 0.5), 0.9);
+  const int n = static_cast<int>(s.positions.size());
+  Soup t = s;
+  for (Vec3& p : t.positions) p += Vec3(3, 0, 0);
+  s.positions.insert(s.positions.end(), t.positions.begin(), t.positions.end());
+  for (Tri tri : t.triangles) s.triangles.push_back({tri[0] + n, tri[1] + n, tri[2] + n});
+  VerifyOptions opt;
+  opt.max_listed = 5;
+  const VerifyReport r = verify_surface(s.positions, s.triangles, cube(), opt);
+  EXPECT_EQ(r.vertices_outside, n);
+  EXPECT_EQ(r.outside_vertices.size(), 5u);
+  EXPECT_EQ(r.outside_vertices[0], n);
+  EXPECT_EQ(r.triangles_crossing, 0);
+  EXPECT_FALSE(r.contained());
+  EXPECT_EQ(r.self_intersecting_pairs, 0);
+}
+
+// (c) ---------------------------------------------------------------------------------------
+
+TEST(VerifySurface, VertexThroughOppositeSideSelfIntersects) {
+  Soup s = refined_control(cube(), 1);
+  shrink(s, Vec3(0.5, 0.5, 0.5), 0.9);
+  // Vertex 25 is the centre of the top face (z = 0.95): move it below the bottom face
+  // (z = 0.05), still inside the cell. Its fan now pierces the bottom of the surface.
+  ASSERT_NEAR(s.positions[25].z(), 0.95, 1e-15);
+  s.positions[25] = Vec3(0.5, 0.5, 0.02);
+  const VerifyReport r = verify_surface(s.positions, s.triangles, cube());
+  EXPECT_TRUE(r.contained()) << r.verdict();
+  EXPECT_GE(r.self_intersecting_pairs, 1);
+  EXPECT_FALSE(r.valid());
+  EXPECT_FALSE(r.intersecting_pairs.empty());
+  for (const auto& p : r.intersecting_pairs) EXPECT_LT(p[0], p[1]);
+  EXPECT_NE(r.verdict().find("self-intersecting"), std::string::npos) << r.verdict();
+
+  VerifyOptions no_si;
+  no_si.check_self_intersection = false;
+  const VerifyReport r2 = verify_surface(s.positions, s.triangles, cube(), no_si);
+  EXPECT_EQ(r2.self_intersecting_pairs, 0);
+  EXPECT_TRUE(r2.valid());
+}
+
+TEST(VerifySurface, CoplanarFoldOverOfEdgeNeighbours) {
+  // Two triangles sharing an edge, the second folded flat onto the first.
+  const std::vector<Vec3> pos = {Vec3(0.2, 0.2, 0.5), Vec3(0.8, 0.2, 0.5), Vec3(0.5, 0.8, 0.5),
+                                 Vec3(0.5, 0.6, 0.5)};
+  const std::vector<Tri> folded = {{0, 1, 2}, {1, 0, 3}};
+  EXPECT_EQ(verify_surface(pos, folded, cube()).self_intersecting_pairs, 1);
+  // Unfolded (the fourth vertex on the other side of the shared edge): fine.
+  std::vector<Vec3> flat = pos;
+  flat[3] = Vec3(0.5, 0.1, 0.5);
+  EXPECT_EQ(verify_surface(flat, folded, cube()).self_intersecting_pairs, 0);
+}
+
+TEST(VerifySurface, DegenerateTriangleCountsLikeCgal) {
+  Soup s = refined_control(cube(), 1);
+  shrink(s, Vec3(0.5, 0.5, 0.5), 0.9);
+  // Collapse triangle 0 onto a line: move its first vertex to the midpoint of the other two.
+  const Tri t = s.triangles[0];
+  s.positions[t[0]] = 0.5 * (s.positions[t[1]] + s.positions[t[2]]);
+  const VerifyReport r = verify_surface(s.positions, s.triangles, cube());
+  std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
+  const CMesh m = to_cgal(s);
+  PMP::self_intersections(m, std::back_inserter(pairs));
+  EXPECT_EQ(r.self_intersecting_pairs, static_cast<int>(pairs.size()));
+  EXPECT_GE(r.self_intersecting_pairs, 1);
+}
+
+// (d) ---------------------------------------------------------------------------------------
+
+TEST(VerifySurface, VertexExactlyOnTheBoundary) {
+  const Vec3 on_boundary[] = {
+      Vec3(0.5, 0.5, 1.0),    // the top face centre (a control vertex)
+      Vec3(0.3, 0.625, 1.0),  // inside a control triangle of the top face
+      Vec3(0.5, 0.75, 1.0),   // on a control edge (face centre to edge midpoint)
+      Vec3(1.0, 1.0, 1.0),    // a corner
+  };
+  for (const Vec3& q : on_boundary) {
+    Soup s = refined_control(cube(), 1);
+    shrink(s, Vec3(0.5, 0.5, 0.5), 0.9);
+    s.positions[25] = q;
+    const VerifyReport r = verify_surface(s.positions, s.triangles, cube());
+    EXPECT_EQ(r.vertices_on_boundary, 1) << q.transpose();
+    EXPECT_EQ(r.vertices_outside, 0) << q.transpose();
+    EXPECT_GE(r.triangles_crossing, 1);
+    EXPECT_FALSE(r.contained());
+  }
+  // A jittered (non-planar) cell: a vertex exactly at a control vertex is on the boundary;
+  // the corner pushed out along the diagonal is outside, pulled in is inside.
+  std::mt19937_64 rng(7);
+  const HexCell cell = jittered_cube(rng, 0.15);
+  Soup s = refined_control(cell, 1);
+  shrink(s, centre(cell), 0.9);
+  for (int v : {0, 9, 22}) {
+    Soup t = s;
+    Vec3 control[kControlVertices];
+    control_positions(cell.corners, control);
+    t.positions[v] = control[v];
+    const VerifyReport r = verify_surface(t.positions, t.triangles, cell);
+    EXPECT_EQ(r.vertices_on_boundary, 1) << "vertex " << v;
+    EXPECT_EQ(r.vertices_outside, 0);
+    t.positions[v] = centre(cell) + 1.01 * (control[v] - centre(cell));
+    const VerifyReport r2 = verify_surface(t.positions, t.triangles, cell);
+    EXPECT_EQ(r2.vertices_on_boundary, 0) << "vertex " << v;
+    EXPECT_EQ(r2.vertices_outside, 1);
+  }
+}
+
+// (e) ---------------------------------------------------------------------------------------
+
+TEST(VerifySurface, AgreesWithCgalGenericCalls) {
+  std::mt19937_64 rng(20240611);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int valid = 0, outside = 0, boundary = 0, self = 0;
+  const int cases = 300;
+  for (int i = 0; i < cases; ++i) {
+    const HexCell cell = jittered_cube(rng, 0.15);
+    const int depth = i % 5 == 0 ? 2 : (i % 5 == 1 ? 0 : 1);
+    Soup s = refined_control(cell, depth);
+    shrink(s, centre(cell), 0.8 + 0.22 * unit(rng));
+    const double noise[] = {0, 0.004, 0.02, 0.12};
+    const double amp = noise[i % 4];
+    for (Vec3& p : s.positions) {
+      p += amp * Vec3(2 * unit(rng) - 1, 2 * unit(rng) - 1, 2 * unit(rng) - 1);
+    }
+    if (i % 7 == 3) {
+      // Snap a few vertices exactly onto control vertices (exactly on the boundary).
+      Vec3 control[kControlVertices];
+      control_positions(cell.corners, control);
+      for (int k = 0; k < 3; ++k) {
+        const int v = static_cast<int>(unit(rng) * kControlVertices) % kControlVertices;
+        s.positions[v] = control[v];
+      }
+    }
+    const VerifyReport r = verify_surface(s.positions, s.triangles, cell);
+
+    // Self-intersections: PMP::self_intersections pair count and does_self_intersect.
+    const CMesh mesh = to_cgal(s);
+    std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
+    PMP::self_intersections(mesh, std::back_inserter(pairs));
+    ASSERT_EQ(r.self_intersecting_pairs, static_cast<int>(pairs.size())) << "case " << i;
+    ASSERT_EQ(r.self_intersecting_pairs > 0, PMP::does_self_intersect(mesh)) << "case " << i;
+
+    // Containment: Side_of_triangle_mesh of the control polyhedron, every vertex.
+    const Soup ctl = refined_control(cell, 0);
+    const CMesh ctl_mesh = to_cgal(ctl);
+    CGAL::Side_of_triangle_mesh<CMesh, K> side(ctl_mesh);
+    int n_out = 0, n_on = 0;
+    for (const Vec3& p : s.positions) {
+      const CGAL::Bounded_side b = side(cp(p));
+      n_out += b == CGAL::ON_UNBOUNDED_SIDE;
+      n_on += b == CGAL::ON_BOUNDARY;
+    }
+    ASSERT_EQ(r.vertices_outside, n_out) << "case " << i;
+    ASSERT_EQ(r.vertices_on_boundary, n_on) << "case " << i;
+
+    // Triangles meeting the boundary: brute force do_intersect.
+    int n_cross = 0;
+    for (const Tri& t : s.triangles) {
+      const K::Triangle_3 a(cp(s.positions[t[0]]), cp(s.positions[t[1]]), cp(s.positions[t[2]]));
+      bool meets = false;
+      for (const Tri& c : ctl.triangles) {
+        const K::Triangle_3 b(cp(ctl.positions[c[0]]), cp(ctl.positions[c[1]]),
+                              cp(ctl.positions[c[2]]));
+        if (CGAL::do_intersect(a, b)) {
+          meets = true;
+          break;
+        }
+      }
+      n_cross += meets;
+    }
+    ASSERT_EQ(r.triangles_crossing, n_cross) << "case " << i;
+
+    valid += r.valid();
+    outside += r.vertices_outside > 0;
+    boundary += r.vertices_on_boundary > 0;
+    self += r.self_intersecting_pairs > 0;
+  }
+  // The fixture must exercise every outcome.
+  std::printf(
+      "[ info ] %d cases: %d valid, %d with vertices outside, %d on the boundary, %d "
+      "self-intersecting\n",
+      cases, valid, outside, boundary, self);
+  EXPECT_GE(valid, 30);
+  EXPECT_GE(outside, 30);
+  EXPECT_GE(boundary, 10);
+  EXPECT_GE(self, 30);
+  EXPECT_LE(valid, cases - 30);
+}
+
+TEST(VerifySurface, RejectsBadInput) {
+  Soup s = refined_control(cube(), 0);
+  s.triangles[3][1] = 99;
+  EXPECT_THROW(verify_surface(s.positions, s.triangles, cube()), InvalidInput);
+  s = refined_control(cube(), 0);
+  s.positions[4].y() = std::nan("");
+  EXPECT_THROW(verify_surface(s.positions, s.triangles, cube()), InvalidInput);
+}
+
+// (f) ---------------------------------------------------------------------------------------
+
+TEST(ControlMesh, CubeAndMildTwistsDoNotSelfIntersect) {
+  EXPECT_FALSE(control_mesh_self_intersects(cube()));
+  for (double deg : {5.0, 10.0, 30.0, 45.0}) {
+    EXPECT_FALSE(control_mesh_self_intersects(twisted_cube(deg))) << deg;
+    EXPECT_FALSE(control_mesh_self_intersects(twisted_cube(-deg))) << deg;
+  }
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 50; ++i) {
+    EXPECT_FALSE(control_mesh_self_intersects(jittered_cube(rng, 0.15))) << i;
+  }
+}
+
+TEST(ControlMesh, HalfTurnAndFoldedCellsSelfIntersect) {
+  // A twisted square prism stays an embedded polyhedron for every twist below a half turn
+  // (CGAL agrees, see below): only the half turn, where the four side-face centres meet on the
+  // axis, intersects.
+  EXPECT_FALSE(control_mesh_self_intersects(twisted_cube(170)));
+  EXPECT_TRUE(control_mesh_self_intersects(twisted_cube(180)));
+  EXPECT_TRUE(control_mesh_self_intersects(twisted_cube(-180)));
+  HexCell swapped = cube();  // corners 5 and 6 exchanged: faces 1, 2 and 5 become bow ties
+  std::swap(swapped.corners[5], swapped.corners[6]);
+  EXPECT_TRUE(control_mesh_self_intersects(swapped));
+  HexCell pushed = cube();  // corner 6 pushed through the bottom face
+  pushed.corners[6] = Vec3(0.2, 0.3, -0.2);
+  EXPECT_TRUE(control_mesh_self_intersects(pushed));
+}
+
+TEST(ControlMesh, AgreesWithCgalDoesSelfIntersect) {
+  std::vector<HexCell> cells;
+  for (int deg = -180; deg <= 180; deg += 5) cells.push_back(twisted_cube(deg));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int i = 0; i < 60; ++i) {
+    HexCell c = jittered_cube(rng, 0.15);
+    // Pull one corner toward the opposite corner, part of the way or through the cell.
+    const int opposite[8] = {6, 7, 4, 5, 2, 3, 0, 1};
+    const int k = i % 8;
+    const double t = 0.3 + 1.5 * unit(rng);
+    c.corners[k] += t * (c.corners[opposite[k]] - c.corners[k]);
+    cells.push_back(c);
+  }
+  HexCell swapped = cube();
+  std::swap(swapped.corners[5], swapped.corners[6]);
+  cells.push_back(swapped);
+  int intersecting = 0, clean = 0;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const bool cgal = PMP::does_self_intersect(to_cgal(refined_control(cells[i], 0)));
+    EXPECT_EQ(control_mesh_self_intersects(cells[i]), cgal) << "cell " << i;
+    intersecting += cgal;
+    clean += !cgal;
+  }
+  EXPECT_GE(intersecting, 10);
+  EXPECT_GE(clean, 10);
+}
+
+// (g) ---------------------------------------------------------------------------------------
+
+TEST(Hausdorff, ShrunkCubeMatchesCornerDistance) {
+  const Soup a = refined_control(cube(), 0);
+  for (double s : {0.9, 0.8, 0.5}) {
+    Soup b = a;
+    shrink(b, Vec3(0.5, 0.5, 0.5), s);
+    const double expected = std::sqrt(3.0) * (1 - s) / 2;  // corner to corner
+    const double ab = hausdorff_distance(a.positions, a.triangles, b.positions, b.triangles);
+    const double ba = hausdorff_distance(b.positions, b.triangles, a.positions, a.triangles);
+    EXPECT_NEAR(ab, expected, 1e-12) << s;
+    EXPECT_EQ(ab, ba);
+  }
+  EXPECT_EQ(hausdorff_distance(a.positions, a.triangles, a.positions, a.triangles), 0);
+}
+
+TEST(Hausdorff, RefinedAndCoarseFlatSurfacesCoincide) {
+  // The refined control mesh lies on the control mesh: distance zero up to rounding.
+  const Soup a = refined_control(cube(), 0);
+  const Soup b = refined_control(cube(), 2);
+  EXPECT_NEAR(hausdorff_distance(a.positions, a.triangles, b.positions, b.triangles), 0, 1e-15);
+}
+
+TEST(Hausdorff, RejectsEmptySurface) {
+  const Soup a = refined_control(cube(), 0);
+  EXPECT_THROW(hausdorff_distance(a.positions, a.triangles, a.positions, {}), InvalidInput);
+}
+
+}  // namespace
+}  // namespace bubbles::geometry

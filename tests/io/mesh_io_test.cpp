@@ -1,0 +1,493 @@
+// Tests of io/mesh_io: OFF / PLY round trips of a bubble topology, atomic writes, error paths.
+#include "io/mesh_io.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "geometry/exceptions.h"
+#include "geometry/topology.h"
+
+namespace bubbles::io {
+namespace {
+
+namespace fs = std::filesystem;
+using geometry::SurfaceTopology;
+
+// A unique, empty directory per test, removed afterwards.
+class MeshIoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = fs::path(::testing::TempDir()) /
+           ("bubbles_io_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  // Names of the entries of the test directory (to detect stray temporary files).
+  std::set<std::string> entries() const {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_)) names.insert(e.path().filename().string());
+    return names;
+  }
+  fs::path dir_;
+};
+
+// Positions of a depth-`depth` bubble topology: the control mesh of the unit cube refined by
+// edge midpoints (VertexInfo::parent), then pushed onto a sphere so that the coordinates are
+// not dyadic (a float round trip is then not trivially exact).
+std::vector<Vec3> bubble_positions(const SurfaceTopology& topo) {
+  std::array<Vec3, 8> corners;
+  const double uvw[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                            {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  for (int i = 0; i < 8; ++i) corners[i] = Vec3(uvw[i][0], uvw[i][1], uvw[i][2]);
+  std::vector<Vec3> p(topo.finest().n_vertices);
+  geometry::control_positions(corners, p.data());
+  for (int v = geometry::kControlVertices; v < static_cast<int>(p.size()); ++v) {
+    const auto& parent = topo.vertices[v].parent;
+    p[v] = 0.5 * (p[parent[0]] + p[parent[1]]);
+  }
+  const Vec3 centre(0.5, 0.5, 0.5);
+  for (Vec3& x : p) {
+    const Vec3 d = x - centre;
+    x = centre + Vec3(0.1, -0.2, 0.3) + (0.7 + 0.05 * d.x()) * d.normalized();
+  }
+  return p;
+}
+
+// Number of distinct (vertex, texture coordinate) pairs of a level: the vertex count of a file
+// written with texture coordinates.
+std::size_t distinct_corners(const geometry::TopologyLevel& level) {
+  std::set<std::tuple<int, double, double>> corners;
+  for (std::size_t t = 0; t < level.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      corners.emplace(level.triangles[t][k], level.tex_coords[t][k].x(),
+                      level.tex_coords[t][k].y());
+    }
+  }
+  return corners.size();
+}
+
+std::vector<double> test_scalar(int n) {
+  std::vector<double> s(n);
+  for (int v = 0; v < n; ++v) s[v] = -0.2 + 1.4 * v / (n - 1);  // exercises the clamping
+  return s;
+}
+
+// The 8-bit colour the writer should store for scalar s.
+std::array<int, 3> expected_colour(double s, const ExportOptions& o) {
+  const Vec3 c = colour_map((s - o.scalar_min) / (o.scalar_max - o.scalar_min), o.colour_map);
+  return {static_cast<int>(std::lround(c.x() * 255)), static_cast<int>(std::lround(c.y() * 255)),
+          static_cast<int>(std::lround(c.z() * 255))};
+}
+
+std::array<int, 3> to_bytes(const Vec3& c) {
+  return {static_cast<int>(std::lround(c.x() * 255)), static_cast<int>(std::lround(c.y() * 255)),
+          static_cast<int>(std::lround(c.z() * 255))};
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string header_of(const std::string& path) {
+  const std::string text = slurp(path);
+  const auto end = text.find("end_header");
+  return end == std::string::npos ? text.substr(0, text.find('\n')) : text.substr(0, end);
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// Float precision: |a - b| <= 1e-6 * max(1, |b|) per component.
+void expect_close(const Vec3& a, const Vec3& b, const std::string& what) {
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(a[k], b[k], 1e-6 * std::max(1.0, std::abs(b[k]))) << what << " component " << k;
+  }
+}
+
+struct Format {
+  const char* name;
+  const char* extension;
+  bool binary;
+};
+
+class RoundTrip : public MeshIoTest, public ::testing::WithParamInterface<Format> {};
+
+TEST_P(RoundTrip, DepthTwoBubbleKeepsPositionsConnectivityColoursAndNormals) {
+  const SurfaceTopology& topo = geometry::surface_topology(2);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  ExportOptions o;
+  o.binary = GetParam().binary;
+  o.tex_coords = false;  // watertight, indexed like the topology
+  o.scalar = test_scalar(static_cast<int>(pos.size()));
+  o.colour_map = "coolwarm";
+  const std::string path = file(std::string("bubble.") + GetParam().extension);
+  write_surface(path, topo, pos, o);
+  EXPECT_EQ(entries(), std::set<std::string>{fs::path(path).filename().string()});
+
+  const MeshData m = read_mesh(path);
+  ASSERT_EQ(m.positions.size(), pos.size());
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    expect_close(m.positions[v], pos[v], "vertex " + std::to_string(v));
+  }
+  ASSERT_EQ(m.triangles.size(), topo.finest().triangles.size());
+  EXPECT_EQ(m.triangles, topo.finest().triangles);
+
+  ASSERT_EQ(m.colours.size(), pos.size());
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    EXPECT_EQ(to_bytes(m.colours[v]), expected_colour(o.scalar[v], o)) << "vertex " << v;
+  }
+  ASSERT_EQ(m.normals.size(), pos.size());
+  const Vec3 centre = Vec3(0.5, 0.5, 0.5) + Vec3(0.1, -0.2, 0.3);
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    EXPECT_NEAR(m.normals[v].norm(), 1.0, 1e-5) << "vertex " << v;
+    EXPECT_GT(m.normals[v].dot((pos[v] - centre).normalized()), 0.9) << "vertex " << v;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip,
+                         ::testing::Values(Format{"off", "off", false},
+                                           Format{"ply_ascii", "ply", false},
+                                           Format{"ply_binary", "ply", true}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST_F(MeshIoTest, BinaryPlyStoresFloatsExactly) {
+  // OpenMesh 9 writes 32-bit floats: the read-back value is the double rounded to float.
+  const SurfaceTopology& topo = geometry::surface_topology(1);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  ExportOptions o;
+  o.tex_coords = false;
+  const std::string path = file("b.ply");
+  write_surface(path, topo, pos, o);
+  EXPECT_NE(header_of(path).find("format binary_little_endian 1.0"), std::string::npos);
+  const MeshData m = read_mesh(path);
+  ASSERT_EQ(m.positions.size(), pos.size());
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(m.positions[v][k], static_cast<double>(static_cast<float>(pos[v][k])));
+    }
+  }
+}
+
+TEST_F(MeshIoTest, AsciiFilesRoundTripFloatsExactly) {
+  const SurfaceTopology& topo = geometry::surface_topology(1);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  ExportOptions o;
+  o.tex_coords = false;
+  o.binary = false;
+  for (const char* name : {"a.ply", "a.off"}) {
+    write_surface(file(name), topo, pos, o);
+    const MeshData m = read_mesh(file(name));
+    ASSERT_EQ(m.positions.size(), pos.size());
+    for (std::size_t v = 0; v < pos.size(); ++v) {
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(static_cast<float>(m.positions[v][k]), static_cast<float>(pos[v][k])) << name;
+      }
+    }
+  }
+}
+
+// Texture coordinates are per vertex in both formats, so vertices on the chart seams (the hex
+// skeleton) are written once per chart they belong to.
+TEST_F(MeshIoTest, TextureCoordinatesSplitVerticesAlongChartSeams) {
+  const SurfaceTopology& topo = geometry::surface_topology(2);
+  const auto& level = topo.finest();
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  const std::size_t corners = distinct_corners(level);
+  ASSERT_GT(corners, pos.size());  // the atlas does have seams
+
+  for (const auto& [name, binary] :
+       {std::pair<const char*, bool>{"t.ply", true}, std::pair<const char*, bool>{"ta.ply", false},
+        std::pair<const char*, bool>{"t.off", false}}) {
+    SCOPED_TRACE(name);
+    ExportOptions o;
+    o.binary = binary;
+    o.scalar = test_scalar(static_cast<int>(pos.size()));
+    write_surface(file(name), topo, pos, o);
+    const std::string header = header_of(file(name));
+    if (std::string(name).find(".ply") != std::string::npos) {
+      EXPECT_NE(header.find("property float s\nproperty float t\n"), std::string::npos) << header;
+    } else {
+      EXPECT_EQ(header.rfind("STCNOFF", 0), 0u) << header;
+    }
+    const MeshData m = read_mesh(file(name));
+    ASSERT_EQ(m.positions.size(), corners);
+    ASSERT_EQ(m.triangles.size(), level.triangles.size());
+    // The first V vertices are the topology's, in order; copies repeat their data.
+    for (std::size_t v = 0; v < pos.size(); ++v) expect_close(m.positions[v], pos[v], "vertex");
+    ASSERT_EQ(m.colours.size(), m.positions.size());
+    ASSERT_EQ(m.normals.size(), m.positions.size());
+    for (std::size_t t = 0; t < level.triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const int original = level.triangles[t][k];
+        const int written = m.triangles[t][k];
+        expect_close(m.positions[written], pos[original],
+                     "corner of triangle " + std::to_string(t));
+        EXPECT_EQ(to_bytes(m.colours[written]), expected_colour(o.scalar[original], o));
+        expect_close(m.normals[written], m.normals[original], "normal");
+      }
+    }
+  }
+}
+
+TEST_F(MeshIoTest, WithoutScalarOrNormalsNoColoursOrNormalsAreWritten) {
+  const std::vector<Vec3> pos = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const std::vector<Tri> tris = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  ExportOptions o;
+  o.normals = false;
+  for (const char* name : {"tet.off", "tet.ply"}) {
+    write_mesh(file(name), pos, tris, o);
+    const MeshData m = read_mesh(file(name));
+    EXPECT_EQ(m.positions, pos);
+    EXPECT_EQ(m.triangles, tris);
+    EXPECT_TRUE(m.colours.empty()) << name;
+    EXPECT_TRUE(m.normals.empty()) << name;
+  }
+}
+
+TEST_F(MeshIoTest, WriteMeshKeepsNonManifoldInputByDuplicatingVertices) {
+  // Three triangles on one edge: OpenMesh cannot hold the third one on shared vertices.
+  const std::vector<Vec3> pos = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  const std::vector<Tri> tris = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  write_mesh(file("nm.ply"), pos, tris);
+  const MeshData m = read_mesh(file("nm.ply"));
+  ASSERT_EQ(m.triangles.size(), 3u);
+  ASSERT_EQ(m.positions.size(), 8u);
+  for (int t = 0; t < 3; ++t) {
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(m.positions[m.triangles[t][k]], pos[tris[t][k]]);
+  }
+}
+
+TEST_F(MeshIoTest, ReplacesAnExistingFileAndLeavesNoTemporary) {
+  const SurfaceTopology& topo = geometry::surface_topology(0);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  const std::string path = file("x.ply");
+  write_text(path, "old content");
+  write_surface(path, topo, pos);
+  EXPECT_EQ(read_mesh(path).positions.size(), distinct_corners(topo.finest()));
+  EXPECT_EQ(entries(), std::set<std::string>{"x.ply"});
+}
+
+TEST_F(MeshIoTest, GarbageFileIsAnIoErrorNamingThePath) {
+  for (const char* name : {"garbage.off", "garbage.ply", "garbage.stl"}) {
+    const std::string path = file(name);
+    write_text(path, "this is not a mesh\n\x01\x02 at all\n");
+    try {
+      read_mesh(path);
+      ADD_FAILURE() << "no exception for " << name;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(MeshIoTest, MissingFileIsAnIoErrorNamingThePath) {
+  const std::string path = file("missing.ply");
+  try {
+    read_mesh(path);
+    FAIL() << "no exception";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(MeshIoTest, NonTriangleFaceIsAnIoErrorNamingTheFace) {
+  const std::string path = file("quad.off");
+  write_text(path, "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n3 0 1 4\n4 0 3 2 1\n");
+  try {
+    read_mesh(path);
+    FAIL() << "no exception";
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("face 1 has 4 vertices"), std::string::npos) << what;
+  }
+}
+
+TEST_F(MeshIoTest, MeshWithoutFacesIsAnIoError) {
+  const std::string path = file("points.off");
+  write_text(path, "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
+  try {
+    read_mesh(path);
+    FAIL() << "no exception";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("no faces"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(MeshIoTest, ReadsObjAndStl) {
+  write_text(file("t.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\n");
+  const MeshData obj = read_mesh(file("t.obj"));
+  EXPECT_EQ(obj.positions.size(), 4u);
+  EXPECT_EQ(obj.triangles, (std::vector<Tri>{{0, 2, 1}, {0, 1, 3}}));
+  write_text(file("t.stl"),
+             "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+             "endloop\nendfacet\nendsolid t\n");
+  const MeshData stl = read_mesh(file("t.stl"));
+  EXPECT_EQ(stl.positions.size(), 3u);
+  EXPECT_EQ(stl.triangles.size(), 1u);
+}
+
+TEST_F(MeshIoTest, UnknownExtensionIsAnIoError) {
+  const SurfaceTopology& topo = geometry::surface_topology(0);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  for (const char* name : {"x.vtk", "x", "x.ply.bak"}) {
+    const std::string path = file(name);
+    try {
+      write_surface(path, topo, pos);
+      ADD_FAILURE() << "no exception for " << name;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("extension"), std::string::npos) << e.what();
+    }
+  }
+  write_text(file("y.vtk"), "# vtk DataFile Version 2.0\n");
+  EXPECT_THROW(read_mesh(file("y.vtk")), IoError);
+  EXPECT_TRUE(entries() == std::set<std::string>{"y.vtk"});
+}
+
+TEST_F(MeshIoTest, WritingIntoAMissingDirectoryIsAnIoErrorAndLeavesNothing) {
+  const SurfaceTopology& topo = geometry::surface_topology(0);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  const std::string path = file("no/such/dir/x.off");
+  try {
+    write_surface(path, topo, pos);
+    FAIL() << "no exception";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(MeshIoTest, FailedRenameRemovesTheTemporaryFile) {
+  // The target is a non-empty directory: the temporary file is written, the rename fails.
+  const SurfaceTopology& topo = geometry::surface_topology(0);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  const std::string path = file("target.ply");
+  fs::create_directories(path);
+  write_text(path + "/keep", "x");
+  try {
+    write_surface(path, topo, pos);
+    FAIL() << "no exception";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(entries(), std::set<std::string>{"target.ply"});
+  EXPECT_TRUE(fs::is_directory(path));
+}
+
+TEST_F(MeshIoTest, BadArgumentsAreInvalidInputAndWriteNothing) {
+  const SurfaceTopology& topo = geometry::surface_topology(1);
+  std::vector<Vec3> pos = bubble_positions(topo);
+  EXPECT_THROW(write_surface(file("a.ply"), topo, std::vector<Vec3>(pos.begin(), pos.end() - 1)),
+               InvalidInput);
+  ExportOptions o;
+  o.scalar = {1.0, 2.0};
+  EXPECT_THROW(write_surface(file("a.ply"), topo, pos, o), InvalidInput);
+  o.scalar = test_scalar(static_cast<int>(pos.size()));
+  o.colour_map = "jet";
+  EXPECT_THROW(write_surface(file("a.ply"), topo, pos, o), InvalidInput);
+  o.colour_map = "grey";
+  o.scalar_max = o.scalar_min;
+  EXPECT_THROW(write_surface(file("a.ply"), topo, pos, o), InvalidInput);
+  pos[3].x() = std::nan("");
+  EXPECT_THROW(write_surface(file("a.ply"), topo, pos), InvalidInput);
+  EXPECT_THROW(write_mesh(file("b.ply"), {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 3}}),
+               InvalidInput);
+  EXPECT_TRUE(entries().empty());
+}
+
+TEST_F(MeshIoTest, LevelIsChosenByThePositionCount) {
+  const SurfaceTopology& topo = geometry::surface_topology(2);
+  const std::vector<Vec3> fine = bubble_positions(topo);
+  const std::vector<Vec3> coarse(fine.begin(), fine.begin() + topo.levels[1].n_vertices);
+  ExportOptions o;
+  o.tex_coords = false;
+  write_surface(file("l1.off"), topo, coarse, o);
+  const MeshData m = read_mesh(file("l1.off"));
+  EXPECT_EQ(m.triangles, topo.levels[1].triangles);
+}
+
+TEST_F(MeshIoTest, ConcurrentWritesAndReads) {
+  const SurfaceTopology& topo = geometry::surface_topology(2);
+  const std::vector<Vec3> pos = bubble_positions(topo);
+  std::vector<std::thread> threads;
+  std::vector<int> ok(8, 0);
+  for (int i = 0; i < 8; ++i) {
+    threads.emplace_back([&, i] {
+      ExportOptions o;
+      o.binary = i % 2 == 0;
+      const std::string path = file("c" + std::to_string(i) + (i % 3 == 0 ? ".off" : ".ply"));
+      for (int r = 0; r < 5; ++r) {
+        write_surface(path, topo, pos, o);
+        ok[i] += read_mesh(path).triangles.size() == topo.finest().triangles.size();
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok, std::vector<int>(8, 5));
+  EXPECT_EQ(entries().size(), 8u);
+}
+
+TEST(ColourMap, EndpointsClampingAndNames) {
+  EXPECT_TRUE(colour_map(0.0, "grey").isApprox(Vec3(0, 0, 0)));
+  EXPECT_TRUE(colour_map(0.25, "grey").isApprox(Vec3(0.25, 0.25, 0.25)));
+  EXPECT_TRUE(colour_map(2.0, "grey").isApprox(Vec3(1, 1, 1)));
+  EXPECT_TRUE(colour_map(-1.0).isApprox(colour_map(0.0)));
+  EXPECT_NEAR(colour_map(0.0).x(), 0.267, 1e-3);              // viridis: dark purple ...
+  EXPECT_NEAR(colour_map(1.0).y(), 0.906, 1e-3);              // ... to yellow
+  EXPECT_NEAR(colour_map(0.5, "coolwarm").x(), 0.865, 1e-3);  // grey middle
+  EXPECT_GT(colour_map(0.0, "coolwarm").z(), 0.7);            // blue
+  EXPECT_GT(colour_map(1.0, "coolwarm").x(), 0.7);            // red
+  EXPECT_THROW(colour_map(0.5, "jet"), InvalidInput);
+  EXPECT_THROW(colour_map(std::nan(""), "grey"), InvalidInput);
+}
+
+TEST(ColourMap, ViridisTableAgreesWithAPolynomialFit) {
+  // An independent 6th-order polynomial fit of viridis (a few hundredths from the true map).
+  const double c[7][3] = {{0.2777273272234177, 0.005407344544966578, 0.3340998053353061},
+                          {0.1050930431085774, 1.404613529898575, 1.384590162594685},
+                          {-0.3308618287255563, 0.214847559468213, 0.09509516302823659},
+                          {-4.634230498983486, -5.799100973351585, -19.33244095627987},
+                          {6.228269936347081, 14.17993336680509, 56.69055260068105},
+                          {4.776384997670288, -13.74514537774601, -65.35303263337234},
+                          {-5.435455855934631, 4.645852612178535, 26.3124352495832}};
+  for (int i = 0; i <= 32; ++i) {
+    const double t = i / 32.0;
+    const Vec3 v = colour_map(t);
+    for (int k = 0; k < 3; ++k) {
+      double p = 0;
+      for (int j = 6; j >= 0; --j) p = p * t + c[j][k];
+      EXPECT_NEAR(v[k], p, 0.03) << "t = " << t << " channel " << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bubbles::io
