@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -118,6 +119,27 @@ std::string metrics_json(const g::SurfaceMetrics& m, const g::VerifyReport& r,
     << ",\n  \"moves_reverted\": " << s.stats.moves_reverted << ",\n  \"verdict\": \""
     << r.verdict() << "\",\n  \"valid\": " << (r.valid() ? "true" : "false") << "\n}\n";
   return j.str();
+}
+
+// Merges vertices with bit-identical positions (a PLY written with texture seams repeats them)
+// so the verifier sees one closed surface. Returns how many were merged.
+int weld_identical_vertices(io::MeshData& mesh) {
+  std::map<std::array<double, 3>, int> index;
+  std::vector<int> remap(mesh.positions.size());
+  std::vector<g::Vec3> kept;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const g::Vec3& p = mesh.positions[v];
+    const auto [it, inserted] = index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()},
+                                              static_cast<int>(kept.size()));
+    if (inserted) kept.push_back(p);
+    remap[v] = it->second;
+  }
+  const int merged = static_cast<int>(mesh.positions.size() - kept.size());
+  for (g::Tri& t : mesh.triangles) {
+    for (int& i : t) i = remap[i];
+  }
+  mesh.positions = std::move(kept);
+  return merged;
 }
 
 }  // namespace
@@ -272,10 +294,28 @@ int run_verify(Args& a) {
   if (a.positional.size() != 1) throw InvalidInput("verify needs exactly one mesh file");
   const g::HexCell cell = cell_from(a);
   a.reject_unknown("verify");
-  const io::MeshData mesh = io::read_mesh(a.positional[0]);
+  io::MeshData mesh = io::read_mesh(a.positional[0]);
+  const int welded = weld_identical_vertices(mesh);
   const g::VerifyReport r = g::verify_surface(mesh.positions, mesh.triangles, cell);
   std::cout << a.positional[0] << ": " << mesh.positions.size() << " vertices, "
-            << mesh.triangles.size() << " triangles\n";
+            << mesh.triangles.size() << " triangles";
+  if (welded > 0) std::cout << " (" << welded << " duplicate seam vertices merged)";
+  std::cout << "\n";
+  {
+    // Every edge of a closed surface has two triangles; say so when the mesh is open.
+    std::map<std::pair<int, int>, int> edges;
+    for (const g::Tri& t : mesh.triangles) {
+      for (int k = 0; k < 3; ++k) {
+        ++edges[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+      }
+    }
+    int open = 0;
+    for (const auto& [e, n] : edges) open += n != 2;
+    if (open > 0) {
+      std::cout << "warning: the mesh is not closed (" << open
+                << " edges without exactly two triangles)\n";
+    }
+  }
   print_report(std::cout, r);
   for (int v : r.outside_vertices) std::cout << "  outside: vertex " << v << "\n";
   for (const auto& p : r.intersecting_pairs) {

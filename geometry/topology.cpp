@@ -198,8 +198,8 @@ std::unique_ptr<SurfaceTopology> build_topology(int depth) {
       next.tex_coords.push_back({uab, uv[1], ubc});
       next.triangles.push_back({ca, bc, tri[2]});
       next.tex_coords.push_back({uca, ubc, uv[2]});
-      next.triangles.push_back({ab, bc, ca});
-      next.tex_coords.push_back({uab, ubc, uca});
+      next.triangles.push_back({bc, ca, ab});
+      next.tex_coords.push_back({ubc, uca, uab});
       for (int k = 0; k < 4; ++k) next.control_triangle.push_back(level.control_triangle[t]);
     }
     TriMesh next_mesh = mesh_of(base + static_cast<int>(mesh.n_edges()), next.triangles);

@@ -13,7 +13,7 @@
 //
 // Refinement: level l+1 keeps the vertices of level l at the same indices and appends one
 // vertex per edge of level l (index V_l + edge index). Triangle t = (a, b, c) of level l with
-// edge vertices ab, bc, ca has children 4t..4t+3 = (a,ab,ca), (ab,b,bc), (ca,bc,c), (ab,bc,ca),
+// edge vertices ab, bc, ca has children 4t..4t+3 = (a,ab,ca), (ab,b,bc), (ca,bc,c), (bc,ca,ab),
 // the same child order as OpenSubdiv's Far::TopologyRefiner for triangles.
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <cstdint>

@@ -1,0 +1,170 @@
+// The `bubbles` command line, run as a user would: exit codes, messages, files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "geometry/surface.h"
+#include "geometry/verify.h"
+#include "io/mesh_io.h"
+
+namespace fs = std::filesystem;
+using namespace bubbles;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(BUBBLES_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("bubbles_cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+const std::string kCube = "\"0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\"";
+
+}  // namespace
+
+TEST(Cli, HelpForEveryCommand) {
+  for (const char* c : {"surface", "verify", "fairing-study"}) {
+    const Result r = run(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_TRUE(contains(r.out, "usage: bubbles")) << r.out;
+  }
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_EQ(run("").code, 1);
+  const Result u = run("frobnicate");
+  EXPECT_EQ(u.code, 1);
+  EXPECT_TRUE(contains(u.out, "unknown command 'frobnicate'"));
+}
+
+TEST(Cli, SurfaceOfTheBundledConcaveCellVerifiesAndRoundTrips) {
+  const fs::path d = temp_dir("surface");
+  const std::string cell = std::string(BUBBLES_SOURCE_DIR) + "/data/cells/concave.txt";
+  const Result r = run("surface --cell-file " + cell + " --out " + (d / "b.ply").string() +
+                       " --metrics " + (d / "b.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(contains(r.out, "valid: contained, no self-intersection")) << r.out;
+  EXPECT_TRUE(contains(r.out, "ratio")) << r.out;
+  std::ifstream json(d / "b.json");
+  std::stringstream js;
+  js << json.rdbuf();
+  EXPECT_TRUE(contains(js.str(), "\"valid\": true")) << js.str();
+  // The exported file verifies too (float32 positions, seams merged back).
+  const Result v = run("verify " + (d / "b.ply").string() + " --cell-file " + cell);
+  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_TRUE(contains(v.out, "386 vertices, 768 triangles")) << v.out;
+  // Nothing but the two outputs is left in the folder (no temporaries).
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(d)) files += e.is_regular_file();
+  EXPECT_EQ(files, 2);
+}
+
+TEST(Cli, SurfaceOptionsAndFormats) {
+  const fs::path d = temp_dir("formats");
+  for (const char* op : {"none", "umbrella", "curvature-weighted"}) {
+    const std::string out = (d / (std::string(op) + ".off")).string();
+    const Result r = run(std::string("surface --preset twisted --depth 1 --fairing ") + op +
+                         " --out " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const io::MeshData m = io::read_mesh(out);
+    EXPECT_EQ(m.triangles.size(), 192u);
+  }
+  const Result r = run("surface --preset random --seed 9 --depth 3 --final-iterations 3");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(contains(r.out, "3072 triangles")) << r.out;
+}
+
+TEST(Cli, VerifyCatchesAPlantedViolation) {
+  // A depth-1 bubble of the cube with one vertex pushed far out of the cell.
+  const fs::path d = temp_dir("planted");
+  geometry::SurfaceOptions o;
+  o.depth = 1;
+  geometry::Surface s = geometry::make_surface(geometry::unit_cube(), o);
+  s.positions[0] = geometry::Vec3(-1, -1, -1);
+  io::ExportOptions eo;
+  eo.tex_coords = false;
+  io::write_surface((d / "bad.off").string(), geometry::surface_topology(1), s.positions, eo);
+  const Result r = run("verify " + (d / "bad.off").string() + " --cell " + kCube);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "vertices outside 1")) << r.out;
+  EXPECT_TRUE(contains(r.out, "outside: vertex 0")) << r.out;
+}
+
+TEST(Cli, BadInputGivesAClearErrorAndExitCode1) {
+  const fs::path d = temp_dir("bad");
+  struct Case {
+    std::string args, message;
+  };
+  std::ofstream(d / "garbage.ply") << "this is not a mesh\n";
+  std::ofstream(d / "short.txt") << "0 0 0 1 0 0\n";
+  const std::vector<Case> cases = {
+      {"surface --cell \"0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 zero 1 1\"",
+       "--cell: number 22 ('zero') is not a number"},
+      {"surface --cell \"1 2 3\"", "expected 24 numbers"},
+      {"surface --cell-file " + (d / "short.txt").string(), "short.txt: expected 24 numbers"},
+      {"surface --cell-file " + (d / "missing.txt").string(), "missing.txt"},
+      {"surface --cell \"0 0 0 0 1 0 1 1 0 1 0 0 0 0 1 0 1 1 1 1 1 1 0 1\"", "inverted cell"},
+      {"surface --preset cube --depth 9", "--depth 9 is out of range"},
+      {"surface --preset cube --fairing loop", "unknown fairing operator 'loop'"},
+      {"surface --preset cube --colour red", "unknown option --colour"},
+      {"surface --preset cube --out " + (d / "x.stl").string(), "x.stl"},
+      {"verify " + (d / "garbage.ply").string() + " --preset cube", "garbage.ply"},
+      {"verify --preset cube", "exactly one mesh file"},
+      {"fairing-study --cells 0 --out x.csv", "--cells 0 is out of range"},
+      {"fairing-study --cells 2", "needs --out"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 1) << c.args << "\n" << r.out;
+    EXPECT_TRUE(contains(r.out, c.message)) << c.args << "\n" << r.out;
+  }
+  // No output was left behind by the failed export.
+  EXPECT_FALSE(fs::exists(d / "x.stl"));
+}
+
+TEST(Cli, FairingStudyWritesATableForEveryOperatorDepthAndKind) {
+  const fs::path d = temp_dir("study");
+  const Result r =
+      run("fairing-study --cells 3 --seed 4 --depths 1,2 --out " + (d / "t.csv").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(d / "t.csv");
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_TRUE(contains(header, "containment_rate"));
+  EXPECT_TRUE(contains(header, "hausdorff_to_loop_limit"));
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    // Our operators are contained in every cell: the fifth column is 1.
+    std::stringstream ss(line);
+    std::string cell;
+    for (int i = 0; i < 5; ++i) std::getline(ss, cell, ',');
+    EXPECT_EQ(cell, "1") << line;
+  }
+  EXPECT_EQ(rows, 2 * 2 * 4);
+  EXPECT_TRUE(fs::exists(d / "t.md"));
+}
