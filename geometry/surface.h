@@ -42,8 +42,10 @@ struct SurfaceOptions {
   bool hibernate_face_centres = true;
   HardRule hard_rule = HardRule::reflex_hex_edges;
   /// Relative margin kept from the bounding volume's boundary: every vertex ends strictly
-  /// inside, by at least this fraction of its distance to the kernel point.
-  double containment_margin = 1e-9;
+  /// inside, by at least this fraction of its distance to the kernel point. 1e-6 is above the
+  /// rounding of float32 file formats (OpenMesh writes OFF/PLY positions as floats), so exported
+  /// bubbles still verify as contained.
+  double containment_margin = 1e-6;
   /// Called after every fairing pass with the level, the pass index and the positions (the
   /// first levels[level].n_vertices are live). For studies and tests; empty by default.
   std::function<void(int level, int pass, const std::vector<Vec3>& positions)> observer;
@@ -73,10 +75,11 @@ struct Surface {
 
 /// Scratch memory reused across bubbles so that the per-bubble path does not allocate once warm.
 struct SurfaceWorkspace {
-  std::vector<Vec3> proposed, candidate, normals, face_normals;
-  std::vector<double> scale;
+  std::vector<Vec3> proposed, candidate, relative, normals, face_normals;
+  std::vector<double> scale, ksum, kedge;
+  std::vector<Vec3> kp;
   std::vector<std::uint8_t> fixed, bad;
-  std::vector<int> todo;
+  std::vector<int> todo, changed;
 };
 
 /// Builds the faired surface of `cell` into `out` (reusing its memory).

@@ -24,6 +24,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@
 #include "geometry/exceptions.h"
 #include "geometry/topology.h"
 #include "geometry/verify.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace bubbles::geometry {
 namespace {
@@ -91,6 +96,75 @@ struct Box {
 inline bool overlap(const Box& a, const Box& b) {
   return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] &&
          a.lo[2] <= b.hi[2] && b.lo[2] <= a.hi[2];
+}
+
+/// Single-precision boxes, rounded outward, for the 4-wide box tests of the hierarchy.
+struct FBox {
+  float lo[3], hi[3];
+};
+
+/// The boxes of a node's (up to) 4 children, structure of arrays; absent children are empty.
+struct QNode {
+  alignas(16) float lo[3][4];
+  alignas(16) float hi[3][4];
+  FBox child(int c) const {
+    return {{lo[0][c], lo[1][c], lo[2][c]}, {hi[0][c], hi[1][c], hi[2][c]}};
+  }
+};
+
+// Outward rounding without nextafter: (float)x is within 2^-24 |x| of x; widening by
+// 2^-22 |f| + FLT_MIN more than covers that and the rounding of the widening itself, so
+// round_down(x) <= x <= round_up(x), each within 2^-21.5 |x| + 2 FLT_MIN of x.
+inline float round_down(double x) {
+  constexpr double fmax = 0.5 * std::numeric_limits<float>::max();
+  if (x > fmax) return static_cast<float>(fmax);
+  if (x < -fmax) return -std::numeric_limits<float>::infinity();
+  const float f = static_cast<float>(x);
+  return f - (std::abs(f) * 0x1p-22f + std::numeric_limits<float>::min());
+}
+
+inline float round_up(double x) {
+  constexpr double fmax = 0.5 * std::numeric_limits<float>::max();
+  if (x > fmax) return std::numeric_limits<float>::infinity();
+  if (x < -fmax) return static_cast<float>(-fmax);
+  const float f = static_cast<float>(x);
+  return f + (std::abs(f) * 0x1p-22f + std::numeric_limits<float>::min());
+}
+
+inline FBox to_fbox(const Box& b) {
+  FBox f;
+  for (int k = 0; k < 3; ++k) {
+    f.lo[k] = round_down(b.lo[k]);
+    f.hi[k] = round_up(b.hi[k]);
+  }
+  return f;
+}
+
+/// Bit c set when box q overlaps child c of n.
+inline int overlap4(const FBox& q, const QNode& n) {
+#if defined(__SSE2__)
+  __m128 m = _mm_and_ps(_mm_cmple_ps(_mm_set1_ps(q.lo[0]), _mm_load_ps(n.hi[0])),
+                        _mm_cmple_ps(_mm_load_ps(n.lo[0]), _mm_set1_ps(q.hi[0])));
+  m = _mm_and_ps(m, _mm_cmple_ps(_mm_set1_ps(q.lo[1]), _mm_load_ps(n.hi[1])));
+  m = _mm_and_ps(m, _mm_cmple_ps(_mm_load_ps(n.lo[1]), _mm_set1_ps(q.hi[1])));
+  m = _mm_and_ps(m, _mm_cmple_ps(_mm_set1_ps(q.lo[2]), _mm_load_ps(n.hi[2])));
+  m = _mm_and_ps(m, _mm_cmple_ps(_mm_load_ps(n.lo[2]), _mm_set1_ps(q.hi[2])));
+  return _mm_movemask_ps(m);
+#else
+  int mask = 0;
+  for (int c = 0; c < 4; ++c) {
+    bool o = true;
+    for (int k = 0; k < 3; ++k) o = o && q.lo[k] <= n.hi[k][c] && n.lo[k][c] <= q.hi[k];
+    mask |= o << c;
+  }
+  return mask;
+#endif
+}
+
+inline int lowest_bit(int mask) {
+  int c = 0;
+  while (!(mask & (1 << c))) ++c;
+  return c;
 }
 
 /// Plane of triangle (a, b, c): a and n = (b - a) x (c - a), so that n . (s - a) is the
@@ -170,7 +244,9 @@ struct TriSet {
   std::vector<std::uint8_t> degenerate;
   std::vector<Box> nodes;        // all levels; level 0 = the triangles
   std::vector<int> level_begin;  // level k: nodes[level_begin[k] .. level_begin[k + 1])
+  std::vector<QNode> qnodes;     // indexed like nodes; the children of node (k >= 1, i)
   double max_extent[3] = {0, 0, 0};
+  double max_abs[3] = {0, 0, 0};  // largest |coordinate| of a vertex of a triangle
 
   const double* p(int v) const { return pos + 3 * static_cast<std::size_t>(v); }
   Point point(int v) const { return Point(p(v)[0], p(v)[1], p(v)[2]); }
@@ -180,6 +256,16 @@ struct TriSet {
   int top() const { return static_cast<int>(level_begin.size()) - 2; }  // top level index
   int level_size(int k) const { return level_begin[k + 1] - level_begin[k]; }
   const Box& node(int k, int i) const { return nodes[level_begin[k] + i]; }
+  const QNode& qnode(int k, int i) const { return qnodes[level_begin[k] + i]; }
+  /// Bound on |s - a| per axis for a vertex s and a triangle corner a of two triangles whose
+  /// single-precision boxes overlap (plus `other`'s extents when the triangles come from two
+  /// sets): both extents plus the outward rounding of the float boxes.
+  void difference_bound(const TriSet& other, double m[3]) const {
+    for (int k = 0; k < 3; ++k) {
+      m[k] =
+          max_extent[k] + other.max_extent[k] + 0x1p-20 * (max_abs[k] + other.max_abs[k]) + 1e-36;
+    }
+  }
 
   void build(const double* positions, const Tri* triangles, int count, bool hierarchy) {
     pos = positions;
@@ -188,7 +274,7 @@ struct TriSet {
     planes.resize(n);
     degenerate.resize(n);
     nodes.resize(n);
-    max_extent[0] = max_extent[1] = max_extent[2] = 0;
+    for (int k = 0; k < 3; ++k) max_extent[k] = max_abs[k] = 0;
     for (int t = 0; t < n; ++t) {
       const double* a = p(tris[t][0]);
       const double* b = p(tris[t][1]);
@@ -199,6 +285,7 @@ struct TriSet {
         box.lo[k] = std::min({a[k], b[k], c[k]});
         box.hi[k] = std::max({a[k], b[k], c[k]});
         max_extent[k] = std::max(max_extent[k], box.hi[k] - box.lo[k]);
+        max_abs[k] = std::max({max_abs[k], std::abs(box.lo[k]), std::abs(box.hi[k])});
       }
       const double pqx = b[0] - a[0], pqy = b[1] - a[1], pqz = b[2] - a[2];
       const double prx = c[0] - a[0], pry = c[1] - a[1], prz = c[2] - a[2];
@@ -227,13 +314,25 @@ struct TriSet {
       const int next = (count_k + 3) / 4;
       const int begin_next = static_cast<int>(nodes.size());
       nodes.resize(nodes.size() + next);
+      qnodes.resize(nodes.size());
       for (int i = 0; i < next; ++i) {
         Box box = nodes[begin_k + 4 * i];
-        for (int j = 4 * i + 1; j < std::min(4 * i + 4, count_k); ++j) {
+        QNode& q = qnodes[begin_next + i];
+        for (int j = 4 * i; j < 4 * i + 4; ++j) {
+          if (j >= count_k) {
+            for (int k = 0; k < 3; ++k) {
+              q.lo[k][j - 4 * i] = std::numeric_limits<float>::infinity();
+              q.hi[k][j - 4 * i] = -std::numeric_limits<float>::infinity();
+            }
+            continue;
+          }
           const Box& c = nodes[begin_k + j];
+          const FBox fc = to_fbox(c);
           for (int k = 0; k < 3; ++k) {
             box.lo[k] = std::min(box.lo[k], c.lo[k]);
             box.hi[k] = std::max(box.hi[k], c.hi[k]);
+            q.lo[k][j - 4 * i] = fc.lo[k];
+            q.hi[k][j - 4 * i] = fc.hi[k];
           }
         }
         nodes[begin_next + i] = box;
@@ -260,54 +359,154 @@ inline bool separated_by_plane(const TriSet& set, int a, const TriSet& other, in
 // triangles are reported as the pair (t, t) and not tested further; triangles sharing an edge
 // intersect iff they are coplanar and fold over; triangles sharing a vertex intersect iff the
 // edge opposite the shared vertex of one meets the other; others iff they intersect at all).
+//
+// Adjacent pairs (sharing a vertex index) always have overlapping boxes, so CGAL tests all of
+// them; they are enumerated from the vertex stars, each once (at its smallest shared vertex).
+// The box hierarchy only has to find the non-adjacent pairs and skips the adjacent ones.
 
-/// Exact test of two non-degenerate triangles of `s`.
-bool pair_intersects(const TriSet& s, int i, int j, double eps) {
-  const Tri& A = s.tris[i];
-  const Tri& B = s.tris[j];
-  int shared = 0, ai = -1, bj = -1, ai2 = -1, bj2 = -1;
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      if (A[a] == B[b]) {
-        if (shared == 0) {
-          ai = a;
-          bj = b;
-        } else {
-          ai2 = a;
-          bj2 = b;
-        }
-        ++shared;
-      }
-    }
-  }
-  if (shared >= 3) return true;  // the same triangle twice
-  if (shared == 2) {
-    // Shared edge (A[ai], A[ai2]); r, t the opposite vertices.
-    const int r = A[3 - ai - ai2];
-    const int t = B[3 - bj - bj2];
-    if (filtered_side(s.planes[i], s.p(t), eps) != 0) return false;
-    const Point pu = s.point(A[ai]), pv = s.point(A[ai2]), pr = s.point(r), pt = s.point(t);
-    if (!CGAL::coplanar(pu, pv, pr, pt)) return false;
-    return CGAL::coplanar_orientation(pu, pv, pr, pt) == CGAL::POSITIVE;
-  }
-  if (shared == 1) {
-    // B's edge opposite the shared vertex strictly on one side of A's plane (or vice versa):
-    // B meets A's plane only in the shared vertex, which is not on A's opposite edge.
-    const int s1 = B[(bj + 1) % 3], s2 = B[(bj + 2) % 3];
-    const int fs = filtered_side(s.planes[i], s.p(s1), eps);
-    if (fs != 0 && filtered_side(s.planes[i], s.p(s2), eps) == fs) return false;
-    const int q1 = A[(ai + 1) % 3], q2 = A[(ai + 2) % 3];
-    const int fq = filtered_side(s.planes[j], s.p(q1), eps);
-    if (fq != 0 && filtered_side(s.planes[j], s.p(q2), eps) == fq) return false;
-    const Triangle ta(s.point(A[0]), s.point(A[1]), s.point(A[2]));
-    const Triangle tb(s.point(B[0]), s.point(B[1]), s.point(B[2]));
-    return CGAL::do_intersect(ta, Segment(s.point(s1), s.point(s2))) ||
-           CGAL::do_intersect(tb, Segment(s.point(q1), s.point(q2)));
-  }
-  if (separated_by_plane(s, i, s, j, eps) || separated_by_plane(s, j, s, i, eps)) return false;
-  return CGAL::do_intersect(Triangle(s.point(A[0]), s.point(A[1]), s.point(A[2])),
-                            Triangle(s.point(B[0]), s.point(B[1]), s.point(B[2])));
+/// Sign of m . (x - v) for a double vector m when the double evaluation is certain, else 0.
+/// Each of the three products carries at most 4 roundings (difference, product, two sums), so
+/// the error is below 4.5e-16 (sum |m_k| |x_k - v_k|); 1e-15 of the computed sum covers that
+/// and the rounding of the sum itself. Tiny sums (possible underflow) and inf/NaN give 0.
+inline int side_of_normal(const double m[3], const double* v, const double* x) {
+  const double t0 = m[0] * (x[0] - v[0]), t1 = m[1] * (x[1] - v[1]), t2 = m[2] * (x[2] - v[2]);
+  const double det = (t0 + t1) + t2;
+  const double bound = (std::abs(t0) + std::abs(t1)) + std::abs(t2);
+  if (!(bound >= 1e-280 && bound <= 1e300)) return 0;
+  const double eps = 1e-15 * bound;
+  return (det > eps) - (det < -eps);
 }
+
+/// The plane through three double points p, q, r (any, not necessarily input points) with
+/// CGAL's static filter for orientation(p, q, r, s) evaluated per query point s.
+struct PointPlane {
+  Plane pl;
+  double m[3];  // max |q - p|, |r - p| per axis
+  PointPlane(const double* p, const double* q, const double* r) {
+    const double pqx = q[0] - p[0], pqy = q[1] - p[1], pqz = q[2] - p[2];
+    const double prx = r[0] - p[0], pry = r[1] - p[1], prz = r[2] - p[2];
+    m[0] = std::max(std::abs(pqx), std::abs(prx));
+    m[1] = std::max(std::abs(pqy), std::abs(pry));
+    m[2] = std::max(std::abs(pqz), std::abs(prz));
+    pl.a[0] = p[0];
+    pl.a[1] = p[1];
+    pl.a[2] = p[2];
+    pl.n[0] = pqy * prz - pqz * pry;
+    pl.n[1] = pqz * prx - pqx * prz;
+    pl.n[2] = pqx * pry - pqy * prx;
+  }
+  /// Sign of orientation(p, q, r, s) when certain, else 0.
+  int side(const double* s) const {
+    const double mm[3] = {std::max(m[0], std::abs(s[0] - pl.a[0])),
+                          std::max(m[1], std::abs(s[1] - pl.a[1])),
+                          std::max(m[2], std::abs(s[2] - pl.a[2]))};
+    return filtered_side(pl, s, orientation_eps(mm));
+  }
+};
+
+/// A triangle of the star of a vertex v: triangle t = (v, o1, o2) in its cyclic order.
+struct StarEntry {
+  int t, o1, o2;
+};
+
+inline void unit_dir(const double* v, const double* x, double out[3]) {
+  const double d[3] = {x[0] - v[0], x[1] - v[1], x[2] - v[2]};
+  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  const double inv = len > 0 ? 1 / len : 0;
+  for (int k = 0; k < 3; ++k) out[k] = d[k] * inv;
+}
+
+/// Triangles A = (v, a1, a2) and B = (v, b1, b2) sharing only v: a plane through v with A \ {v}
+/// strictly on one side and B \ {v} strictly on the other, found heuristically (normals from
+/// the directions of the four edges at v) and certified by side_of_normal. Then A and B meet
+/// only in v.
+bool separated_at_vertex(const double* v, const double* a1, const double* a2, const double* b1,
+                         const double* b2) {
+  double ua1[3], ua2[3], ub1[3], ub2[3];
+  unit_dir(v, a1, ua1);
+  unit_dir(v, a2, ua2);
+  unit_dir(v, b1, ub1);
+  unit_dir(v, b2, ub2);
+  // w points from B's bisector toward A's.
+  double w[3];
+  for (int k = 0; k < 3; ++k) w[k] = (ua1[k] + ua2[k]) - (ub1[k] + ub2[k]);
+  auto try_normal = [&](const double m[3]) {
+    return side_of_normal(m, v, a1) > 0 && side_of_normal(m, v, a2) > 0 &&
+           side_of_normal(m, v, b1) < 0 && side_of_normal(m, v, b2) < 0;
+  };
+  if (try_normal(w)) return true;
+  // w made orthogonal to the bisector of one of the gaps between the wedges (a2 to b1, b2 to
+  // a1 for consistently oriented fans; the other two for the rest).
+  const double* gaps[4][2] = {{ua2, ub1}, {ub2, ua1}, {ua1, ub1}, {ua2, ub2}};
+  for (const auto& g : gaps) {
+    double l[3];
+    for (int k = 0; k < 3; ++k) l[k] = g[0][k] + g[1][k];
+    const double ll = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+    if (!(ll > 0)) continue;
+    const double f = (w[0] * l[0] + w[1] * l[1] + w[2] * l[2]) / ll;
+    const double m[3] = {w[0] - f * l[0], w[1] - f * l[1], w[2] - f * l[2]};
+    if (try_normal(m)) return true;
+  }
+  return false;
+}
+
+/// Non-degenerate triangles i = (v, a1, a2) and j = (v, b1, b2) sharing exactly vertex v.
+bool vertex_pair_intersects(const TriSet& s, int i, int j, int v, int a1, int a2, int b1, int b2,
+                            double eps) {
+  // B's edge opposite v strictly on one side of A's plane (or vice versa): B meets A's plane
+  // only in v, which is not on A's opposite edge.
+  const int fs = filtered_side(s.planes[i], s.p(b1), eps);
+  if (fs != 0 && filtered_side(s.planes[i], s.p(b2), eps) == fs) return false;
+  const int fq = filtered_side(s.planes[j], s.p(a1), eps);
+  if (fq != 0 && filtered_side(s.planes[j], s.p(a2), eps) == fq) return false;
+  if (separated_at_vertex(s.p(v), s.p(a1), s.p(a2), s.p(b1), s.p(b2))) return false;
+  const Triangle ta(s.point(v), s.point(a1), s.point(a2));
+  const Triangle tb(s.point(v), s.point(b1), s.point(b2));
+  return CGAL::do_intersect(ta, Segment(s.point(b1), s.point(b2))) ||
+         CGAL::do_intersect(tb, Segment(s.point(a1), s.point(a2)));
+}
+
+/// Non-degenerate triangles i = (u, v, r) and j, sharing the edge (u, v), t the vertex of j
+/// opposite it: they intersect iff coplanar with r and t on the same side of the edge.
+bool edge_pair_intersects(const TriSet& s, int i, int u, int v, int r, int t, double eps) {
+  if (filtered_side(s.planes[i], s.p(t), eps) != 0) return false;
+  // The plane through the edge perpendicular to i (w = u + i's normal): r and t strictly on
+  // opposite sides means no fold-over.
+  const double* pu = s.p(u);
+  const Plane& pl = s.planes[i];
+  const double w[3] = {pu[0] + pl.n[0], pu[1] + pl.n[1], pu[2] + pl.n[2]};
+  const PointPlane perp(pu, s.p(v), w);
+  const int sr = perp.side(s.p(r));
+  if (sr != 0 && perp.side(s.p(t)) == -sr) return false;
+  const Point pu3 = s.point(u), pv3 = s.point(v), pr = s.point(r), pt = s.point(t);
+  if (!CGAL::coplanar(pu3, pv3, pr, pt)) return false;
+  return CGAL::coplanar_orientation(pu3, pv3, pr, pt) == CGAL::POSITIVE;
+}
+
+/// Vertex stars of the non-degenerate triangles of a set over `nv` vertices.
+struct Stars {
+  std::vector<int> offsets;
+  std::vector<StarEntry> entries;
+  void build(const TriSet& s, int nv) {
+    offsets.assign(nv + 1, 0);
+    for (int t = 0; t < s.n; ++t) {
+      if (s.degenerate[t]) continue;
+      for (int k = 0; k < 3; ++k) ++offsets[s.tris[t][k] + 1];
+    }
+    for (int v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
+    entries.resize(offsets[nv]);
+    for (int t = 0; t < s.n; ++t) {
+      if (s.degenerate[t]) continue;
+      const Tri& T = s.tris[t];
+      // Degenerate includes repeated indices, so the three vertices are distinct here.
+      entries[offsets[T[0]]++] = {t, T[1], T[2]};
+      entries[offsets[T[1]]++] = {t, T[2], T[0]};
+      entries[offsets[T[2]]++] = {t, T[0], T[1]};
+    }
+    for (int v = nv; v > 0; --v) offsets[v] = offsets[v - 1];
+    offsets[0] = 0;
+  }
+};
 
 struct SelfCollider {
   const TriSet& s;
@@ -326,43 +525,118 @@ struct SelfCollider {
     }
   }
 
-  void leaf(int i, int j) {
-    if (s.degenerate[i] || s.degenerate[j]) return;
-    if (pair_intersects(s, i, j, eps)) report(i, j);
+  /// All pairs of non-degenerate triangles sharing at least one vertex index, each once.
+  void adjacent(const Stars& stars, int nv) {
+    for (int v = 0; v < nv && !done(); ++v) {
+      const StarEntry* b = stars.entries.data() + stars.offsets[v];
+      const StarEntry* e = stars.entries.data() + stars.offsets[v + 1];
+      for (const StarEntry* x = b; x < e; ++x) {
+        for (const StarEntry* y = x + 1; y < e; ++y) {
+          const bool a1b1 = x->o1 == y->o1, a1b2 = x->o1 == y->o2;
+          const bool a2b1 = x->o2 == y->o1, a2b2 = x->o2 == y->o2;
+          const int n1 = a1b1 + a1b2, n2 = a2b1 + a2b2;
+          if (n1 + n2 == 0) {
+            if (vertex_pair_intersects(s, x->t, y->t, v, x->o1, x->o2, y->o1, y->o2, eps)) {
+              report(x->t, y->t);
+            }
+            continue;
+          }
+          // Counted at the smallest shared vertex only.
+          if ((n1 && x->o1 < v) || (n2 && x->o2 < v)) continue;
+          if (n1 && n2) {  // the same three vertices twice
+            report(x->t, y->t);
+            continue;
+          }
+          const int shared = n1 ? x->o1 : x->o2, r = n1 ? x->o2 : x->o1;
+          const int t = (y->o1 == shared) ? y->o2 : y->o1;
+          if (edge_pair_intersects(s, x->t, v, shared, r, t, eps)) report(x->t, y->t);
+        }
+      }
+    }
   }
 
-  void cross(int la, int a, int lb, int b) {
-    if (done() || !overlap(s.node(la, a), s.node(lb, b))) return;
+  /// Triangles i and j, boxes overlapping: only the non-adjacent pairs are tested here.
+  void leaf(int i, int j) {
+    if (s.degenerate[i] || s.degenerate[j]) return;
+    const Tri& A = s.tris[i];
+    const Tri& B = s.tris[j];
+    for (int k = 0; k < 3; ++k) {
+      if (B[k] == A[0] || B[k] == A[1] || B[k] == A[2]) return;
+    }
+    if (separated_by_plane(s, i, s, j, eps) || separated_by_plane(s, j, s, i, eps)) return;
+    if (CGAL::do_intersect(Triangle(s.point(A[0]), s.point(A[1]), s.point(A[2])),
+                           Triangle(s.point(B[0]), s.point(B[1]), s.point(B[2])))) {
+      report(i, j);
+    }
+  }
+
+  /// Nodes (la, a) and (lb, b), whose boxes ba and bb overlap.
+  void cross(int la, int a, const FBox& ba, int lb, int b, const FBox& bb) {
+    if (done()) return;
     if (la == 0 && lb == 0) {
       leaf(a, b);
+    } else if (la == 1 && lb == 1) {
+      // Both children are triangles: loop instead of recursing.
+      const QNode& qa = s.qnode(1, a);
+      const QNode& qb = s.qnode(1, b);
+      const int mask_b = overlap4(ba, qb);
+      if (mask_b == 0) return;
+      for (int mask = overlap4(bb, qa); mask; mask &= mask - 1) {
+        const int c = lowest_bit(mask);
+        for (int m2 = overlap4(qa.child(c), qb) & mask_b; m2; m2 &= m2 - 1) {
+          leaf(4 * a + c, 4 * b + lowest_bit(m2));
+        }
+      }
     } else if (la >= lb) {
-      const int end = std::min(4 * a + 4, s.level_size(la - 1));
-      for (int c = 4 * a; c < end; ++c) cross(la - 1, c, lb, b);
+      const QNode& q = s.qnode(la, a);
+      for (int mask = overlap4(bb, q); mask; mask &= mask - 1) {
+        const int c = lowest_bit(mask);
+        cross(la - 1, 4 * a + c, q.child(c), lb, b, bb);
+      }
     } else {
-      const int end = std::min(4 * b + 4, s.level_size(lb - 1));
-      for (int c = 4 * b; c < end; ++c) cross(la, a, lb - 1, c);
+      const QNode& q = s.qnode(lb, b);
+      for (int mask = overlap4(ba, q); mask; mask &= mask - 1) {
+        const int c = lowest_bit(mask);
+        cross(la, a, ba, lb - 1, 4 * b + c, q.child(c));
+      }
     }
   }
 
   void self(int level, int idx) {
     if (level == 0 || done()) return;
-    const int begin = 4 * idx, end = std::min(4 * idx + 4, s.level_size(level - 1));
-    for (int i = begin; i < end; ++i) {
-      for (int j = i + 1; j < end; ++j) cross(level - 1, i, level - 1, j);
+    const QNode& q = s.qnode(level, idx);
+    const int n = std::min(4, s.level_size(level - 1) - 4 * idx);
+    for (int i = 0; i < n; ++i) {
+      const FBox bi = q.child(i);
+      for (int mask = overlap4(bi, q) & (0xF << (i + 1)) & 0xF; mask; mask &= mask - 1) {
+        const int j = lowest_bit(mask);
+        if (level == 1) {
+          leaf(4 * idx + i, 4 * idx + j);
+        } else {
+          cross(level - 1, 4 * idx + i, bi, level - 1, 4 * idx + j, q.child(j));
+        }
+      }
     }
-    for (int i = begin; i < end; ++i) self(level - 1, i);
+    if (level == 1) return;
+    for (int i = 0; i < n; ++i) self(level - 1, 4 * idx + i);
   }
 
-  void run() {
+  /// `nv`: number of vertices (every index of s is below it).
+  void run(int nv) {
     for (int t = 0; t < s.n && !done(); ++t) {
       if (s.degenerate[t]) report(t, t);
     }
-    if (s.n > 1) self(s.top(), 0);
+    if (s.n < 2 || done()) return;
+    thread_local Stars stars;
+    stars.build(s, nv);
+    adjacent(stars, nv);
+    if (!done()) self(s.top(), 0);
   }
 };
 
 double self_eps(const TriSet& s) {
-  const double m[3] = {2 * s.max_extent[0], 2 * s.max_extent[1], 2 * s.max_extent[2]};
+  double m[3];
+  s.difference_bound(s, m);
   return orientation_eps(m);
 }
 
@@ -399,6 +673,27 @@ Vec3 ray_direction(int attempt) {
   return Vec3(r * std::cos(phi) + 1e-3, r * std::sin(phi) + 2e-3, z + 3e-3);
 }
 
+/// Exact orientation(p, q, r, s): CGAL's static filter for Orientation_3 inline, CGAL itself
+/// (interval arithmetic, then exact) when the filter cannot decide.
+CGAL::Orientation exact_orientation(const Point& p, const Point& q, const Point& r,
+                                    const Point& s) {
+  const double pqx = q.x() - p.x(), pqy = q.y() - p.y(), pqz = q.z() - p.z();
+  const double prx = r.x() - p.x(), pry = r.y() - p.y(), prz = r.z() - p.z();
+  const double psx = s.x() - p.x(), psy = s.y() - p.y(), psz = s.z() - p.z();
+  const double mx = std::max({std::abs(pqx), std::abs(prx), std::abs(psx)});
+  const double my = std::max({std::abs(pqy), std::abs(pry), std::abs(psy)});
+  const double mz = std::max({std::abs(pqz), std::abs(prz), std::abs(psz)});
+  const double lo = std::min({mx, my, mz}), hi = std::max({mx, my, mz});
+  if (lo >= 1e-90 && hi <= 1e100) {
+    const double nx = pqy * prz - pqz * pry, ny = pqz * prx - pqx * prz, nz = pqx * pry - pqy * prx;
+    const double det = (nz * psz + ny * psy) + nx * psx;
+    const double eps = kOrientationEps * mx * my * mz;
+    if (det > eps) return CGAL::POSITIVE;
+    if (det < -eps) return CGAL::NEGATIVE;
+  }
+  return CGAL::orientation(p, q, r, s);
+}
+
 Side classify_point(const Control& ctl, const double* pd) {
   const TriSet& s = ctl.set;
   const Point p(pd[0], pd[1], pd[2]);
@@ -414,7 +709,7 @@ Side classify_point(const Control& ctl, const double* pd) {
       continue;
     }
     const Point a = s.point(s.tris[t][0]), b2 = s.point(s.tris[t][1]), c = s.point(s.tris[t][2]);
-    if (CGAL::orientation(a, b2, c, p) == CGAL::COPLANAR && Triangle(a, b2, c).has_on(p)) {
+    if (exact_orientation(a, b2, c, p) == CGAL::COPLANAR && Triangle(a, b2, c).has_on(p)) {
       return Side::boundary;
     }
   }
@@ -443,17 +738,17 @@ Side classify_point(const Control& ctl, const double* pd) {
     for (int t = 0; t < s.n && !degenerate; ++t) {
       if (s.degenerate[t]) continue;  // no area; rays through it hit its neighbours' edges
       const Point a = s.point(s.tris[t][0]), b = s.point(s.tris[t][1]), c = s.point(s.tris[t][2]);
-      const CGAL::Orientation oq = CGAL::orientation(a, b, c, q);
+      const CGAL::Orientation oq = exact_orientation(a, b, c, q);
       if (oq == CGAL::COPLANAR) {
         degenerate = true;
         break;
       }
-      const CGAL::Orientation op = CGAL::orientation(a, b, c, p);
+      const CGAL::Orientation op = exact_orientation(a, b, c, p);
       // op == COPLANAR: the segment meets the plane only at p, which is not on the triangle.
       if (op == CGAL::COPLANAR || op == oq) continue;
-      const CGAL::Orientation o1 = CGAL::orientation(p, q, a, b);
-      const CGAL::Orientation o2 = CGAL::orientation(p, q, b, c);
-      const CGAL::Orientation o3 = CGAL::orientation(p, q, c, a);
+      const CGAL::Orientation o1 = exact_orientation(p, q, a, b);
+      const CGAL::Orientation o2 = exact_orientation(p, q, b, c);
+      const CGAL::Orientation o3 = exact_orientation(p, q, c, a);
       const bool pos = o1 == CGAL::POSITIVE || o2 == CGAL::POSITIVE || o3 == CGAL::POSITIVE;
       const bool neg = o1 == CGAL::NEGATIVE || o2 == CGAL::NEGATIVE || o3 == CGAL::NEGATIVE;
       if (pos && neg) continue;  // passes beside the triangle
@@ -499,15 +794,18 @@ bool meets_control(const TriSet& s, int t, const TriSet& ctl, int c, double eps)
   return shapes_intersect(s.shape(t), ctl.shape(c));
 }
 
-void mark_crossing(const TriSet& s, int level, int idx, const TriSet& ctl, int c, double eps,
-                   std::vector<std::uint8_t>& crossing) {
-  if (!overlap(s.node(level, idx), ctl.nodes[c])) return;
+/// Marks the surface triangles under node (level, idx) that meet control triangle c, whose
+/// float box is cb.
+void mark_crossing(const TriSet& s, int level, int idx, const TriSet& ctl, int c, const FBox& cb,
+                   double eps, std::vector<std::uint8_t>& crossing) {
   if (level == 0) {
     if (!crossing[idx] && meets_control(s, idx, ctl, c, eps)) crossing[idx] = 1;
     return;
   }
-  const int end = std::min(4 * idx + 4, s.level_size(level - 1));
-  for (int i = 4 * idx; i < end; ++i) mark_crossing(s, level - 1, i, ctl, c, eps, crossing);
+  const QNode& q = s.qnode(level, idx);
+  for (int mask = overlap4(cb, q); mask; mask &= mask - 1) {
+    mark_crossing(s, level - 1, 4 * idx + lowest_bit(mask), ctl, c, cb, eps, crossing);
+  }
 }
 
 }  // namespace
@@ -553,10 +851,14 @@ VerifyReport verify_surface(const std::vector<Vec3>& positions, const std::vecto
   crossing.assign(nt, 0);
   if (nt > 0) {
     double m[3];
-    for (int k = 0; k < 3; ++k) m[k] = s.max_extent[k] + ctl.set.max_extent[k];
+    s.difference_bound(ctl.set, m);
     const double eps = orientation_eps(m);
+    const FBox root = to_fbox(s.node(s.top(), 0));
     for (int c = 0; c < kControlTriangles; ++c) {
-      mark_crossing(s, s.top(), 0, ctl.set, c, eps, crossing);
+      const FBox cb = to_fbox(ctl.set.nodes[c]);
+      bool hit = true;
+      for (int k = 0; k < 3; ++k) hit = hit && cb.lo[k] <= root.hi[k] && root.lo[k] <= cb.hi[k];
+      if (hit) mark_crossing(s, s.top(), 0, ctl.set, c, cb, eps, crossing);
     }
   }
   for (int t = 0; t < nt; ++t) report.triangles_crossing += crossing[t];
@@ -589,7 +891,7 @@ VerifyReport verify_surface(const std::vector<Vec3>& positions, const std::vecto
   if (options.check_self_intersection && nt > 0) {
     SelfCollider collider{s, self_eps(s), options.max_listed};
     collider.listed = &report.intersecting_pairs;
-    collider.run();
+    collider.run(nv);
     report.self_intersecting_pairs = collider.count;
   }
   return report;
@@ -631,7 +933,7 @@ bool control_mesh_self_intersects(const HexCell& cell) {
   set.build(pos[0].data(), control_triangles().data(), kControlTriangles, true);
   SelfCollider collider{set, self_eps(set), 0};
   collider.stop_at_first = true;
-  collider.run();
+  collider.run(kControlVertices);
   return collider.count > 0;
 }
 

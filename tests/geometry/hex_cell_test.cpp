@@ -34,13 +34,10 @@ TEST(HexCell, DefectsAreDetectedAndNamed) {
   EXPECT_EQ(ci.defect, CellDefect::inverted);
   EXPECT_NE(ci.message.find("inverted"), std::string::npos);
 
-  // A top face turned by 170 degrees: the side faces pass through each other.
+  // Corner 6 pushed through the bottom face: the side faces pass through each other while the
+  // signed volume stays positive. (A twisted prism stays a valid polyhedron up to a half turn.)
   HexCell twisted = unit_cube();
-  for (int i = 4; i < 8; ++i) {
-    Vec3& p = twisted.corners[i];
-    const double a = 170 * M_PI / 180, x = p.x() - 0.5, y = p.y() - 0.5;
-    p = Vec3(0.5 + std::cos(a) * x - std::sin(a) * y, 0.5 + std::sin(a) * x + std::cos(a) * y, 1);
-  }
+  twisted.corners[6] = Vec3(1, 1, -0.5);
   const CellCheck ct = check_cell(twisted);
   EXPECT_EQ(ct.defect, CellDefect::twisted) << ct.message;
   EXPECT_THROW(require_valid_cell(twisted), bubbles::InvalidCell);

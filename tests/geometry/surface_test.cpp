@@ -166,8 +166,8 @@ TEST(Fairing, HardVerticesNeverMove) {
   };
   const Surface s = make_surface(cell, o);
   EXPECT_GT(observed, 9);
-  // Only the final containment margin (1e-9 relative) may touch them.
-  for (int v : hard) EXPECT_LT((s.positions[v] - before[v]).norm(), 1e-8);
+  // Only the final containment margin (1e-6 of the distance to the kernel point) touches them.
+  for (int v : hard) EXPECT_LT((s.positions[v] - before[v]).norm(), 2e-6);
   // With the rule off they move.
   o.hard_rule = HardRule::none;
   o.observer = nullptr;
