@@ -93,14 +93,15 @@ const char* kSurfaceOptionsHelp =
     "  --iterations N         fairing passes after each split (default 2)\n"
     "  --final-iterations N   extra passes at the finest level (default 0)\n"
     "  --lambda L             umbrella damping, 0 < L < 1 (default 0.5)\n"
-    "  --hard-rule R          reflex-hex-edges | concave-skeleton | none (default reflex-hex-edges)\n"
+    "  --hard-rule R          reflex-hex-edges | concave-skeleton | none (default "
+    "reflex-hex-edges)\n"
     "  --no-hibernate         let face centres move at every level\n";
 
 void print_report(std::ostream& os, const g::VerifyReport& r) {
   os << "verification: " << r.verdict() << "\n"
      << "  vertices outside " << r.vertices_outside << ", on boundary " << r.vertices_on_boundary
-     << ", triangles crossing the boundary " << r.triangles_crossing
-     << ", self-intersecting pairs " << r.self_intersecting_pairs << "\n";
+     << ", triangles crossing the boundary " << r.triangles_crossing << ", self-intersecting pairs "
+     << r.self_intersecting_pairs << "\n";
 }
 
 std::string metrics_json(const g::SurfaceMetrics& m, const g::VerifyReport& r,
@@ -108,14 +109,16 @@ std::string metrics_json(const g::SurfaceMetrics& m, const g::VerifyReport& r,
   std::ostringstream j;
   j << std::setprecision(10);
   j << "{\n  \"volume\": " << m.volume << ",\n  \"bounding_volume\": " << m.bounding_volume
-    << ",\n  \"volume_ratio\": " << m.volume_ratio << ",\n  \"aspect_ratio\": "
-    << m.axes.aspect_ratio << ",\n  \"extents\": [" << m.axes.extents[0] << ", "
-    << m.axes.extents[1] << ", " << m.axes.extents[2] << "],\n  \"mean_dihedral_deg\": "
-    << m.smooth.mean_dihedral_deg << ",\n  \"p95_dihedral_deg\": " << m.smooth.p95_dihedral_deg
-    << ",\n  \"max_dihedral_deg\": " << m.smooth.max_dihedral_deg << ",\n  \"willmore\": "
-    << m.smooth.willmore << ",\n  \"status\": \""
-    << (s.status == g::SurfaceStatus::ok ? "ok" : "must_break") << "\",\n  \"moves\": "
-    << s.stats.moves << ",\n  \"moves_shortened\": " << s.stats.moves_shortened
+    << ",\n  \"volume_ratio\": " << m.volume_ratio
+    << ",\n  \"aspect_ratio\": " << m.axes.aspect_ratio << ",\n  \"extents\": ["
+    << m.axes.extents[0] << ", " << m.axes.extents[1] << ", " << m.axes.extents[2]
+    << "],\n  \"mean_dihedral_deg\": " << m.smooth.mean_dihedral_deg
+    << ",\n  \"p95_dihedral_deg\": " << m.smooth.p95_dihedral_deg
+    << ",\n  \"max_dihedral_deg\": " << m.smooth.max_dihedral_deg
+    << ",\n  \"willmore\": " << m.smooth.willmore << ",\n  \"status\": \""
+    << (s.status == g::SurfaceStatus::ok ? "ok" : "must_break")
+    << "\",\n  \"moves\": " << s.stats.moves
+    << ",\n  \"moves_shortened\": " << s.stats.moves_shortened
     << ",\n  \"moves_reverted\": " << s.stats.moves_reverted << ",\n  \"verdict\": \""
     << r.verdict() << "\",\n  \"valid\": " << (r.valid() ? "true" : "false") << "\n}\n";
   return j.str();
@@ -129,8 +132,8 @@ int weld_identical_vertices(io::MeshData& mesh) {
   std::vector<g::Vec3> kept;
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     const g::Vec3& p = mesh.positions[v];
-    const auto [it, inserted] = index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()},
-                                              static_cast<int>(kept.size()));
+    const auto [it, inserted] =
+        index.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(kept.size()));
     if (inserted) kept.push_back(p);
     remap[v] = it->second;
   }
@@ -248,12 +251,14 @@ int run_surface(Args& a) {
   std::cout << std::setprecision(6) << "bubble: depth " << o.depth << ", "
             << topo.finest().n_vertices << " vertices, " << tris.size() << " triangles, fairing "
             << g::to_string(o.fairing) << "\n"
-            << "  status " << (s.status == g::SurfaceStatus::ok ? "ok" : "must_break (the cell "
-                                                                          "is not star-shaped: "
-                                                                          "break it down)")
+            << "  status "
+            << (s.status == g::SurfaceStatus::ok ? "ok"
+                                                 : "must_break (the cell "
+                                                   "is not star-shaped: "
+                                                   "break it down)")
             << "\n  volume " << m.volume << " of bounding volume " << m.bounding_volume
-            << " (ratio " << m.volume_ratio << ")\n  principal extents " << m.axes.extents[0]
-            << " " << m.axes.extents[1] << " " << m.axes.extents[2] << ", aspect ratio "
+            << " (ratio " << m.volume_ratio << ")\n  principal extents " << m.axes.extents[0] << " "
+            << m.axes.extents[1] << " " << m.axes.extents[2] << ", aspect ratio "
             << m.axes.aspect_ratio << "\n  dihedral angles mean " << m.smooth.mean_dihedral_deg
             << " deg, 95% " << m.smooth.p95_dihedral_deg << " deg, max "
             << m.smooth.max_dihedral_deg << " deg; Willmore energy " << m.smooth.willmore
@@ -355,7 +360,8 @@ int run_fairing_study(Args& a) {
       char* end = nullptr;
       const long d = std::strtol(t.c_str(), &end, 10);
       if (end == t.c_str() || *end || d < 0 || d > 4) {
-        throw InvalidInput("--depths '" + depths_text + "': expected depths 0..4 separated by commas");
+        throw InvalidInput("--depths '" + depths_text +
+                           "': expected depths 0..4 separated by commas");
       }
       depths.push_back(static_cast<int>(d));
     }
@@ -384,7 +390,8 @@ int run_fairing_study(Args& a) {
       g::SurfaceWorkspace w;
       g::Surface s;
       for (int i = 0; i < n; ++i) {
-        const g::HexCell cell = g::random_cell(kind, static_cast<std::uint64_t>(seed) * 1000003u + i);
+        const g::HexCell cell =
+            g::random_cell(kind, static_cast<std::uint64_t>(seed) * 1000003u + i);
         g::Vec3 lo = cell.corners[0], hi = cell.corners[0];
         for (const auto& p : cell.corners) {
           lo = lo.cwiseMin(p);
@@ -446,8 +453,8 @@ int run_fairing_study(Args& a) {
        << 100.0 * (r.cells - r.self_free) / c << "% | " << std::setprecision(3)
        << r.volume_ratio / c << " | " << std::setprecision(1) << r.mean_dihedral / c << " | "
        << r.max_dihedral << " | " << r.willmore / c << " | " << std::setprecision(4)
-       << r.loop_dist / c << " | " << std::setprecision(1) << 100.0 * r.loop_leaves / c
-       << "% | " << r.micros / c << " |\n";
+       << r.loop_dist / c << " | " << std::setprecision(1) << 100.0 * r.loop_leaves / c << "% | "
+       << r.micros / c << " |\n";
   }
   io::write_file_atomically(out, csv.str());
   io::write_file_atomically(summary, md.str());

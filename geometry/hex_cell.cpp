@@ -39,7 +39,8 @@ const Vec3 kUnitCorners[8] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
 
 HexCell centred_box(const Vec3& size) {
   HexCell c;
-  for (int i = 0; i < 8; ++i) c.corners[i] = (kUnitCorners[i] - Vec3(0.5, 0.5, 0.5)).cwiseProduct(size);
+  for (int i = 0; i < 8; ++i)
+    c.corners[i] = (kUnitCorners[i] - Vec3(0.5, 0.5, 0.5)).cwiseProduct(size);
   return c;
 }
 
@@ -81,10 +82,14 @@ Vec3 trilinear(const HexCell& c, double u, double v, double w) {
 
 std::string_view to_string(CellKind kind) {
   switch (kind) {
-    case CellKind::convex: return "convex";
-    case CellKind::concave: return "concave";
-    case CellKind::thin: return "thin";
-    case CellKind::twisted: return "twisted";
+    case CellKind::convex:
+      return "convex";
+    case CellKind::concave:
+      return "concave";
+    case CellKind::thin:
+      return "thin";
+    case CellKind::twisted:
+      return "twisted";
   }
   return "?";
 }
@@ -183,12 +188,12 @@ HexCell parse_cell(std::string_view text, std::string_view source) {
     char* end = nullptr;
     const double v = std::strtod(token.c_str(), &end);
     if (end == token.c_str() || *end != '\0') {
-      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) + " ('" +
-                         token + "') is not a number");
+      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) + " ('" + token +
+                         "') is not a number");
     }
     if (!std::isfinite(v)) {
-      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) + " ('" +
-                         token + "') is not finite");
+      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) + " ('" + token +
+                         "') is not finite");
     }
     values.push_back(v);
     token.clear();
@@ -206,7 +211,8 @@ HexCell parse_cell(std::string_view text, std::string_view source) {
                        "hexahedron order), found " + std::to_string(values.size()));
   }
   HexCell c;
-  for (int i = 0; i < 8; ++i) c.corners[i] = Vec3(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
+  for (int i = 0; i < 8; ++i)
+    c.corners[i] = Vec3(values[3 * i], values[3 * i + 1], values[3 * i + 2]);
   return c;
 }
 

@@ -47,8 +47,8 @@ enum class CellDefect : std::uint8_t {
 
 struct CellCheck {
   CellDefect defect = CellDefect::none;
-  double volume = 0;   ///< signed volume of the bounding volume (control polyhedron)
-  std::string message; ///< empty when defect == none
+  double volume = 0;    ///< signed volume of the bounding volume (control polyhedron)
+  std::string message;  ///< empty when defect == none
   bool ok() const { return defect == CellDefect::none; }
 };
 

@@ -39,7 +39,8 @@ ShapeAxes principal_axes(const std::vector<Vec3>& p, const std::vector<Tri>& tri
     const Vec3 sum = a + b + c;  // the fourth vertex is the origin
     vol += v;
     first += v * sum / 4.0;
-    second += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+    second += v / 20.0 *
+              (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
   }
   if (!(std::abs(vol) > 0)) return s;
   const Vec3 c = first / vol;

@@ -15,9 +15,9 @@ double bounding_volume(const HexCell& cell);
 
 struct ShapeAxes {
   Vec3 centroid = Vec3::Zero();
-  std::array<Vec3, 3> axes;          ///< unit principal axes, longest first
-  std::array<double, 3> extents{};   ///< standard deviation of the solid along each axis
-  double aspect_ratio = 1;           ///< extents[0] / extents[2]
+  std::array<Vec3, 3> axes;         ///< unit principal axes, longest first
+  std::array<double, 3> extents{};  ///< standard deviation of the solid along each axis
+  double aspect_ratio = 1;          ///< extents[0] / extents[2]
 };
 /// Principal axes of the solid enclosed by the surface (second moments of volume).
 ShapeAxes principal_axes(const std::vector<Vec3>& positions, const std::vector<Tri>& triangles);

@@ -77,8 +77,8 @@ TriMesh mesh_of(int n_vertices, const std::vector<Tri>& triangles) {
   TriMesh mesh;
   for (int v = 0; v < n_vertices; ++v) mesh.add_vertex(TriMesh::Point(0, 0, 0));
   for (const Tri& t : triangles) {
-    const auto fh = mesh.add_face(mesh.vertex_handle(t[0]), mesh.vertex_handle(t[1]),
-                                  mesh.vertex_handle(t[2]));
+    const auto fh =
+        mesh.add_face(mesh.vertex_handle(t[0]), mesh.vertex_handle(t[1]), mesh.vertex_handle(t[2]));
     if (!fh.is_valid()) throw Error("internal: non-manifold bubble topology");
   }
   return mesh;
@@ -232,8 +232,9 @@ std::unique_ptr<SurfaceTopology> build_topology(int depth) {
 
 const SurfaceTopology& surface_topology(int depth) {
   if (depth < 0 || depth > kMaxDepth) {
-    throw InvalidInput("surface depth " + std::to_string(depth) + " is out of range: depth must be " +
-                       "0.." + std::to_string(kMaxDepth) + " (48 * 4^depth triangles)");
+    throw InvalidInput("surface depth " + std::to_string(depth) +
+                       " is out of range: depth must be " + "0.." + std::to_string(kMaxDepth) +
+                       " (48 * 4^depth triangles)");
   }
   static std::once_flag flags[kMaxDepth + 1];
   static std::unique_ptr<SurfaceTopology> cache[kMaxDepth + 1];
@@ -252,7 +253,8 @@ void control_positions(const std::array<Vec3, 8>& corners, Vec3* out) {
   }
 }
 
-TriMesh to_openmesh(const SurfaceTopology& topology, int level, const std::vector<Vec3>& positions) {
+TriMesh to_openmesh(const SurfaceTopology& topology, int level,
+                    const std::vector<Vec3>& positions) {
   if (level < 0 || level > topology.depth) {
     throw InvalidInput("to_openmesh: level " + std::to_string(level) + " is not in 0.." +
                        std::to_string(topology.depth));

@@ -36,7 +36,9 @@ enum class VertexClass : std::uint8_t {
   face_centre,  ///< one of the 6 control face centres
   face,         ///< inside a hex face (not on the skeleton, not a face centre)
 };
-inline bool on_skeleton(VertexClass c) { return c == VertexClass::corner || c == VertexClass::edge; }
+inline bool on_skeleton(VertexClass c) {
+  return c == VertexClass::corner || c == VertexClass::edge;
+}
 
 /// Where a vertex was born on the control mesh: a control vertex, a control edge or the
 /// interior of a control triangle. Refined vertices never leave their birth element's cone
@@ -56,10 +58,10 @@ struct VertexInfo {
 /// One level of the refinement hierarchy.
 struct TopologyLevel {
   int n_vertices = 0;
-  std::vector<Tri> triangles;                  ///< outward-oriented
-  std::vector<std::array<int, 2>> edges;       ///< OpenMesh edge order of this level's mesh
-  std::vector<std::array<Vec2, 3>> tex_coords; ///< per triangle corner (= per halfedge)
-  std::vector<int> control_triangle;           ///< control triangle each triangle lies in
+  std::vector<Tri> triangles;                   ///< outward-oriented
+  std::vector<std::array<int, 2>> edges;        ///< OpenMesh edge order of this level's mesh
+  std::vector<std::array<Vec2, 3>> tex_coords;  ///< per triangle corner (= per halfedge)
+  std::vector<int> control_triangle;            ///< control triangle each triangle lies in
   // Compressed adjacency (offsets has n_vertices + 1 entries).
   std::vector<int> ring_offsets, ring;          ///< 1-ring neighbours, in cyclic order
   std::vector<int> face_offsets, vertex_faces;  ///< incident triangles of each vertex
@@ -79,8 +81,12 @@ struct SurfaceTopology {
 const SurfaceTopology& surface_topology(int depth);
 
 /// Vertex and triangle counts of depth d: 2 + 24 * 4^d and 48 * 4^d.
-inline int vertex_count(int depth) { return 2 + 24 * (1 << (2 * depth)); }
-inline int triangle_count(int depth) { return 48 * (1 << (2 * depth)); }
+inline int vertex_count(int depth) {
+  return 2 + 24 * (1 << (2 * depth));
+}
+inline int triangle_count(int depth) {
+  return 48 * (1 << (2 * depth));
+}
 
 /// Double-precision OpenMesh triangle mesh with halfedge texture coordinates and normals.
 struct MeshTraits : public OpenMesh::DefaultTraits {

@@ -12,12 +12,12 @@ namespace bubbles::geometry {
 
 struct VerifyReport {
   int vertices = 0, triangles = 0;
-  int vertices_outside = 0;     ///< strictly outside the closed bounding volume
-  int vertices_on_boundary = 0; ///< exactly on its boundary
-  int triangles_crossing = 0;   ///< surface triangles that intersect the boundary (touch or cross)
-  int self_intersecting_pairs = 0;  ///< pairs of surface triangles that intersect other than
-                                    ///< in their shared vertex or edge
-  std::vector<int> outside_vertices;               ///< up to `max_listed` of them
+  int vertices_outside = 0;      ///< strictly outside the closed bounding volume
+  int vertices_on_boundary = 0;  ///< exactly on its boundary
+  int triangles_crossing = 0;    ///< surface triangles that intersect the boundary (touch or cross)
+  int self_intersecting_pairs = 0;    ///< pairs of surface triangles that intersect other than
+                                      ///< in their shared vertex or edge
+  std::vector<int> outside_vertices;  ///< up to `max_listed` of them
   std::vector<std::array<int, 2>> intersecting_pairs;  ///< up to `max_listed` of them
   /// Contained: no vertex outside and no triangle crossing the boundary (so the surface lies in
   /// the open interior); valid: contained and no self-intersection.

@@ -24,6 +24,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -368,6 +369,8 @@ inline bool separated_by_plane(const TriSet& set, int a, const TriSet& other, in
 /// Each of the three products carries at most 4 roundings (difference, product, two sums), so
 /// the error is below 4.5e-16 (sum |m_k| |x_k - v_k|); 1e-15 of the computed sum covers that
 /// and the rounding of the sum itself. Tiny sums (possible underflow) and inf/NaN give 0.
+struct DbgCounters { long c[8] = {}; ~DbgCounters() { for (int i = 0; i < 8; ++i) fprintf(stderr, "c%d=%ld\n", i, c[i]); } };
+DbgCounters dbg;
 inline int side_of_normal(const double m[3], const double* v, const double* x) {
   const double t0 = m[0] * (x[0] - v[0]), t1 = m[1] * (x[1] - v[1]), t2 = m[2] * (x[2] - v[2]);
   const double det = (t0 + t1) + t2;
@@ -459,7 +462,9 @@ bool vertex_pair_intersects(const TriSet& s, int i, int j, int v, int a1, int a2
   if (fs != 0 && filtered_side(s.planes[i], s.p(b2), eps) == fs) return false;
   const int fq = filtered_side(s.planes[j], s.p(a1), eps);
   if (fq != 0 && filtered_side(s.planes[j], s.p(a2), eps) == fq) return false;
+  ++dbg.c[0];
   if (separated_at_vertex(s.p(v), s.p(a1), s.p(a2), s.p(b1), s.p(b2))) return false;
+  ++dbg.c[1];
   const Triangle ta(s.point(v), s.point(a1), s.point(a2));
   const Triangle tb(s.point(v), s.point(b1), s.point(b2));
   return CGAL::do_intersect(ta, Segment(s.point(b1), s.point(b2))) ||
@@ -469,7 +474,9 @@ bool vertex_pair_intersects(const TriSet& s, int i, int j, int v, int a1, int a2
 /// Non-degenerate triangles i = (u, v, r) and j, sharing the edge (u, v), t the vertex of j
 /// opposite it: they intersect iff coplanar with r and t on the same side of the edge.
 bool edge_pair_intersects(const TriSet& s, int i, int u, int v, int r, int t, double eps) {
+  ++dbg.c[2];
   if (filtered_side(s.planes[i], s.p(t), eps) != 0) return false;
+  ++dbg.c[3];
   // The plane through the edge perpendicular to i (w = u + i's normal): r and t strictly on
   // opposite sides means no fold-over.
   const double* pu = s.p(u);
@@ -536,6 +543,7 @@ struct SelfCollider {
           const bool a2b1 = x->o2 == y->o1, a2b2 = x->o2 == y->o2;
           const int n1 = a1b1 + a1b2, n2 = a2b1 + a2b2;
           if (n1 + n2 == 0) {
+            ++dbg.c[7];
             if (vertex_pair_intersects(s, x->t, y->t, v, x->o1, x->o2, y->o1, y->o2, eps)) {
               report(x->t, y->t);
             }
@@ -557,13 +565,16 @@ struct SelfCollider {
 
   /// Triangles i and j, boxes overlapping: only the non-adjacent pairs are tested here.
   void leaf(int i, int j) {
+    ++dbg.c[6];
     if (s.degenerate[i] || s.degenerate[j]) return;
     const Tri& A = s.tris[i];
     const Tri& B = s.tris[j];
     for (int k = 0; k < 3; ++k) {
       if (B[k] == A[0] || B[k] == A[1] || B[k] == A[2]) return;
     }
+    ++dbg.c[4];
     if (separated_by_plane(s, i, s, j, eps) || separated_by_plane(s, j, s, i, eps)) return;
+    ++dbg.c[5];
     if (CGAL::do_intersect(Triangle(s.point(A[0]), s.point(A[1]), s.point(A[2])),
                            Triangle(s.point(B[0]), s.point(B[1]), s.point(B[2])))) {
       report(i, j);

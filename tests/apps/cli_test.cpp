@@ -87,8 +87,8 @@ TEST(Cli, SurfaceOptionsAndFormats) {
   const fs::path d = temp_dir("formats");
   for (const char* op : {"none", "umbrella", "curvature-weighted"}) {
     const std::string out = (d / (std::string(op) + ".off")).string();
-    const Result r = run(std::string("surface --preset twisted --depth 1 --fairing ") + op +
-                         " --out " + out);
+    const Result r =
+        run(std::string("surface --preset twisted --depth 1 --fairing ") + op + " --out " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     const io::MeshData m = io::read_mesh(out);
     EXPECT_EQ(m.triangles.size(), 192u);

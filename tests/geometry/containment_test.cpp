@@ -54,12 +54,11 @@ TEST_P(Containment, Depth2Over2500CellsOfEachKind) {
   EXPECT_EQ(t.ok, 2500);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    KindsAndOperators, Containment,
-    ::testing::Combine(::testing::Values(CellKind::convex, CellKind::concave, CellKind::thin,
-                                         CellKind::twisted),
-                       ::testing::Values(FairingOperator::curvature_weighted,
-                                         FairingOperator::umbrella)));
+INSTANTIATE_TEST_SUITE_P(KindsAndOperators, Containment,
+                         ::testing::Combine(::testing::Values(CellKind::convex, CellKind::concave,
+                                                              CellKind::thin, CellKind::twisted),
+                                            ::testing::Values(FairingOperator::curvature_weighted,
+                                                              FairingOperator::umbrella)));
 
 TEST(Containment, Depth3Sample) {
   SurfaceOptions o;

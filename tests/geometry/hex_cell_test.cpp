@@ -58,7 +58,8 @@ TEST(HexCell, RandomCellsOfEveryKindAreValidAndReproducible) {
       ASSERT_TRUE(c.ok()) << to_string(k) << " seed " << s << ": " << c.message;
     }
   }
-  EXPECT_NE(random_cell(CellKind::convex, 1).corners[0], random_cell(CellKind::convex, 2).corners[0]);
+  EXPECT_NE(random_cell(CellKind::convex, 1).corners[0],
+            random_cell(CellKind::convex, 2).corners[0]);
 }
 
 TEST(HexCell, PresetsAndParsing) {

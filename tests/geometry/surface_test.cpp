@@ -134,7 +134,8 @@ TEST(Fairing, HibernateVerticesWaitForTheFinestLevel) {
 }
 
 TEST(Fairing, HardVerticesNeverMove) {
-  // Push hex edge 2-6 past the diagonal plane: its dihedral becomes reflex and its skeleton vertices are hard.
+  // Push hex edge 2-6 past the diagonal plane: its dihedral becomes reflex and its skeleton
+  // vertices are hard.
   HexCell cell = unit_cube();
   cell.corners[2] = Vec3(0.4, 0.4, 0);
   cell.corners[6] = Vec3(0.4, 0.4, 1);
@@ -151,7 +152,8 @@ TEST(Fairing, HardVerticesNeverMove) {
   // Corners 2 and 6, the edge midpoint, and the 2 * 2^d - 1 ... points along the edge.
   EXPECT_EQ(hard.size(), 9u);
   for (int v : hard) {
-    EXPECT_EQ(t.vertices[v].cls == VertexClass::corner || t.vertices[v].cls == VertexClass::edge, true);
+    EXPECT_EQ(t.vertices[v].cls == VertexClass::corner || t.vertices[v].cls == VertexClass::edge,
+              true);
     EXPECT_NEAR(before[v].x(), 0.4, 1e-15);
     EXPECT_NEAR(before[v].y(), 0.4, 1e-15);
   }

@@ -20,7 +20,8 @@ TEST_P(TopologyDepth, CountsAndEulerCharacteristic) {
   EXPECT_EQ(static_cast<int>(f.triangles.size()), 48 * (1 << (2 * d)));
   EXPECT_EQ(f.n_vertices, vertex_count(d));
   EXPECT_EQ(static_cast<int>(f.triangles.size()), triangle_count(d));
-  const int chi = f.n_vertices - static_cast<int>(f.edges.size()) + static_cast<int>(f.triangles.size());
+  const int chi =
+      f.n_vertices - static_cast<int>(f.edges.size()) + static_cast<int>(f.triangles.size());
   EXPECT_EQ(chi, 2);
   // Closed 2-manifold: every directed edge appears once, its reverse once.
   std::set<std::pair<int, int>> directed;
@@ -106,7 +107,8 @@ TEST(Topology, SharedPerDepthAndNested) {
   const SurfaceTopology& t = surface_topology(3);
   for (int l = 0; l < 3; ++l) {
     // Vertices of level l keep their index at level l+1; the new ones are the edge children.
-    EXPECT_EQ(t.levels[l + 1].n_vertices, t.levels[l].n_vertices + static_cast<int>(t.levels[l].edges.size()));
+    EXPECT_EQ(t.levels[l + 1].n_vertices,
+              t.levels[l].n_vertices + static_cast<int>(t.levels[l].edges.size()));
     for (std::size_t e = 0; e < t.levels[l].edges.size(); ++e) {
       const VertexInfo& vi = t.vertices[t.levels[l].n_vertices + e];
       EXPECT_EQ(vi.birth_level, l + 1);
@@ -136,7 +138,8 @@ TEST(Topology, OpenMeshMeshCarriesClassesAndTexCoords) {
   OpenMesh::VPropHandleT<int> cls;
   ASSERT_TRUE(m.get_property_handle(cls, kVertexClassProperty));
   int corners = 0;
-  for (auto v : m.vertices()) corners += m.property(cls, v) == static_cast<int>(VertexClass::corner);
+  for (auto v : m.vertices())
+    corners += m.property(cls, v) == static_cast<int>(VertexClass::corner);
   EXPECT_EQ(corners, 8);
   // Halfedges of one vertex in different faces of the hex carry different charts.
   std::set<std::pair<double, double>> uvs;
