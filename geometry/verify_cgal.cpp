@@ -24,7 +24,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -58,34 +57,8 @@ constexpr double kMinorEps = 2e-15;
 // ------------------------------------------------------------------------------------------
 // The control polyhedron: 26 control vertices, 48 triangles (topology.h numbering).
 
-std::array<Tri, kControlTriangles> make_control_triangles() {
-  auto edge_mid = [](int a, int b) {
-    for (int e = 0; e < 12; ++e) {
-      if ((kHexEdges[e][0] == a && kHexEdges[e][1] == b) ||
-          (kHexEdges[e][0] == b && kHexEdges[e][1] == a)) {
-        return 8 + e;
-      }
-    }
-    return -1;
-  };
-  std::array<Tri, kControlTriangles> tris{};
-  int t = 0;
-  for (int f = 0; f < 6; ++f) {
-    const int c = 20 + f;
-    for (int k = 0; k < 4; ++k) {
-      const int a = kHexFaces[f][k], b = kHexFaces[f][(k + 1) % 4];
-      const int m = edge_mid(a, b);
-      tris[t++] = {c, a, m};
-      tris[t++] = {c, m, b};
-    }
-  }
-  return tris;
-}
-
-const std::array<Tri, kControlTriangles>& control_triangles() {
-  static const std::array<Tri, kControlTriangles> tris = make_control_triangles();
-  return tris;
-}
+// The shared control mesh of topology.h (the bounding volume's 48 triangles).
+const Tri* control_triangles() { return surface_topology(0).levels[0].triangles.data(); }
 
 // ------------------------------------------------------------------------------------------
 // Filtered orientation.
@@ -360,160 +333,54 @@ inline bool separated_by_plane(const TriSet& set, int a, const TriSet& other, in
 // triangles are reported as the pair (t, t) and not tested further; triangles sharing an edge
 // intersect iff they are coplanar and fold over; triangles sharing a vertex intersect iff the
 // edge opposite the shared vertex of one meets the other; others iff they intersect at all).
-//
-// Adjacent pairs (sharing a vertex index) always have overlapping boxes, so CGAL tests all of
-// them; they are enumerated from the vertex stars, each once (at its smallest shared vertex).
-// The box hierarchy only has to find the non-adjacent pairs and skips the adjacent ones.
 
-/// Sign of m . (x - v) for a double vector m when the double evaluation is certain, else 0.
-/// Each of the three products carries at most 4 roundings (difference, product, two sums), so
-/// the error is below 4.5e-16 (sum |m_k| |x_k - v_k|); 1e-15 of the computed sum covers that
-/// and the rounding of the sum itself. Tiny sums (possible underflow) and inf/NaN give 0.
-struct DbgCounters { long c[8] = {}; ~DbgCounters() { for (int i = 0; i < 8; ++i) fprintf(stderr, "c%d=%ld\n", i, c[i]); } };
-DbgCounters dbg;
-inline int side_of_normal(const double m[3], const double* v, const double* x) {
-  const double t0 = m[0] * (x[0] - v[0]), t1 = m[1] * (x[1] - v[1]), t2 = m[2] * (x[2] - v[2]);
-  const double det = (t0 + t1) + t2;
-  const double bound = (std::abs(t0) + std::abs(t1)) + std::abs(t2);
-  if (!(bound >= 1e-280 && bound <= 1e300)) return 0;
-  const double eps = 1e-15 * bound;
-  return (det > eps) - (det < -eps);
-}
-
-/// The plane through three double points p, q, r (any, not necessarily input points) with
-/// CGAL's static filter for orientation(p, q, r, s) evaluated per query point s.
-struct PointPlane {
-  Plane pl;
-  double m[3];  // max |q - p|, |r - p| per axis
-  PointPlane(const double* p, const double* q, const double* r) {
-    const double pqx = q[0] - p[0], pqy = q[1] - p[1], pqz = q[2] - p[2];
-    const double prx = r[0] - p[0], pry = r[1] - p[1], prz = r[2] - p[2];
-    m[0] = std::max(std::abs(pqx), std::abs(prx));
-    m[1] = std::max(std::abs(pqy), std::abs(pry));
-    m[2] = std::max(std::abs(pqz), std::abs(prz));
-    pl.a[0] = p[0];
-    pl.a[1] = p[1];
-    pl.a[2] = p[2];
-    pl.n[0] = pqy * prz - pqz * pry;
-    pl.n[1] = pqz * prx - pqx * prz;
-    pl.n[2] = pqx * pry - pqy * prx;
-  }
-  /// Sign of orientation(p, q, r, s) when certain, else 0.
-  int side(const double* s) const {
-    const double mm[3] = {std::max(m[0], std::abs(s[0] - pl.a[0])),
-                          std::max(m[1], std::abs(s[1] - pl.a[1])),
-                          std::max(m[2], std::abs(s[2] - pl.a[2]))};
-    return filtered_side(pl, s, orientation_eps(mm));
-  }
-};
-
-/// A triangle of the star of a vertex v: triangle t = (v, o1, o2) in its cyclic order.
-struct StarEntry {
-  int t, o1, o2;
-};
-
-inline void unit_dir(const double* v, const double* x, double out[3]) {
-  const double d[3] = {x[0] - v[0], x[1] - v[1], x[2] - v[2]};
-  const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-  const double inv = len > 0 ? 1 / len : 0;
-  for (int k = 0; k < 3; ++k) out[k] = d[k] * inv;
-}
-
-/// Triangles A = (v, a1, a2) and B = (v, b1, b2) sharing only v: a plane through v with A \ {v}
-/// strictly on one side and B \ {v} strictly on the other, found heuristically (normals from
-/// the directions of the four edges at v) and certified by side_of_normal. Then A and B meet
-/// only in v.
-bool separated_at_vertex(const double* v, const double* a1, const double* a2, const double* b1,
-                         const double* b2) {
-  double ua1[3], ua2[3], ub1[3], ub2[3];
-  unit_dir(v, a1, ua1);
-  unit_dir(v, a2, ua2);
-  unit_dir(v, b1, ub1);
-  unit_dir(v, b2, ub2);
-  // w points from B's bisector toward A's.
-  double w[3];
-  for (int k = 0; k < 3; ++k) w[k] = (ua1[k] + ua2[k]) - (ub1[k] + ub2[k]);
-  auto try_normal = [&](const double m[3]) {
-    return side_of_normal(m, v, a1) > 0 && side_of_normal(m, v, a2) > 0 &&
-           side_of_normal(m, v, b1) < 0 && side_of_normal(m, v, b2) < 0;
-  };
-  if (try_normal(w)) return true;
-  // w made orthogonal to the bisector of one of the gaps between the wedges (a2 to b1, b2 to
-  // a1 for consistently oriented fans; the other two for the rest).
-  const double* gaps[4][2] = {{ua2, ub1}, {ub2, ua1}, {ua1, ub1}, {ua2, ub2}};
-  for (const auto& g : gaps) {
-    double l[3];
-    for (int k = 0; k < 3; ++k) l[k] = g[0][k] + g[1][k];
-    const double ll = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-    if (!(ll > 0)) continue;
-    const double f = (w[0] * l[0] + w[1] * l[1] + w[2] * l[2]) / ll;
-    const double m[3] = {w[0] - f * l[0], w[1] - f * l[1], w[2] - f * l[2]};
-    if (try_normal(m)) return true;
-  }
-  return false;
-}
-
-/// Non-degenerate triangles i = (v, a1, a2) and j = (v, b1, b2) sharing exactly vertex v.
-bool vertex_pair_intersects(const TriSet& s, int i, int j, int v, int a1, int a2, int b1, int b2,
-                            double eps) {
-  // B's edge opposite v strictly on one side of A's plane (or vice versa): B meets A's plane
-  // only in v, which is not on A's opposite edge.
-  const int fs = filtered_side(s.planes[i], s.p(b1), eps);
-  if (fs != 0 && filtered_side(s.planes[i], s.p(b2), eps) == fs) return false;
-  const int fq = filtered_side(s.planes[j], s.p(a1), eps);
-  if (fq != 0 && filtered_side(s.planes[j], s.p(a2), eps) == fq) return false;
-  ++dbg.c[0];
-  if (separated_at_vertex(s.p(v), s.p(a1), s.p(a2), s.p(b1), s.p(b2))) return false;
-  ++dbg.c[1];
-  const Triangle ta(s.point(v), s.point(a1), s.point(a2));
-  const Triangle tb(s.point(v), s.point(b1), s.point(b2));
-  return CGAL::do_intersect(ta, Segment(s.point(b1), s.point(b2))) ||
-         CGAL::do_intersect(tb, Segment(s.point(a1), s.point(a2)));
-}
-
-/// Non-degenerate triangles i = (u, v, r) and j, sharing the edge (u, v), t the vertex of j
-/// opposite it: they intersect iff coplanar with r and t on the same side of the edge.
-bool edge_pair_intersects(const TriSet& s, int i, int u, int v, int r, int t, double eps) {
-  ++dbg.c[2];
-  if (filtered_side(s.planes[i], s.p(t), eps) != 0) return false;
-  ++dbg.c[3];
-  // The plane through the edge perpendicular to i (w = u + i's normal): r and t strictly on
-  // opposite sides means no fold-over.
-  const double* pu = s.p(u);
-  const Plane& pl = s.planes[i];
-  const double w[3] = {pu[0] + pl.n[0], pu[1] + pl.n[1], pu[2] + pl.n[2]};
-  const PointPlane perp(pu, s.p(v), w);
-  const int sr = perp.side(s.p(r));
-  if (sr != 0 && perp.side(s.p(t)) == -sr) return false;
-  const Point pu3 = s.point(u), pv3 = s.point(v), pr = s.point(r), pt = s.point(t);
-  if (!CGAL::coplanar(pu3, pv3, pr, pt)) return false;
-  return CGAL::coplanar_orientation(pu3, pv3, pr, pt) == CGAL::POSITIVE;
-}
-
-/// Vertex stars of the non-degenerate triangles of a set over `nv` vertices.
-struct Stars {
-  std::vector<int> offsets;
-  std::vector<StarEntry> entries;
-  void build(const TriSet& s, int nv) {
-    offsets.assign(nv + 1, 0);
-    for (int t = 0; t < s.n; ++t) {
-      if (s.degenerate[t]) continue;
-      for (int k = 0; k < 3; ++k) ++offsets[s.tris[t][k] + 1];
+/// Exact test of two non-degenerate triangles of `s`.
+bool pair_intersects(const TriSet& s, int i, int j, double eps) {
+  const Tri& A = s.tris[i];
+  const Tri& B = s.tris[j];
+  int shared = 0, ai = -1, bj = -1, ai2 = -1, bj2 = -1;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      if (A[a] == B[b]) {
+        if (shared == 0) {
+          ai = a;
+          bj = b;
+        } else {
+          ai2 = a;
+          bj2 = b;
+        }
+        ++shared;
+      }
     }
-    for (int v = 0; v < nv; ++v) offsets[v + 1] += offsets[v];
-    entries.resize(offsets[nv]);
-    for (int t = 0; t < s.n; ++t) {
-      if (s.degenerate[t]) continue;
-      const Tri& T = s.tris[t];
-      // Degenerate includes repeated indices, so the three vertices are distinct here.
-      entries[offsets[T[0]]++] = {t, T[1], T[2]};
-      entries[offsets[T[1]]++] = {t, T[2], T[0]};
-      entries[offsets[T[2]]++] = {t, T[0], T[1]};
-    }
-    for (int v = nv; v > 0; --v) offsets[v] = offsets[v - 1];
-    offsets[0] = 0;
   }
-};
+  if (shared >= 3) return true;  // the same triangle twice
+  if (shared == 2) {
+    // Shared edge (A[ai], A[ai2]); r, t the opposite vertices.
+    const int r = A[3 - ai - ai2];
+    const int t = B[3 - bj - bj2];
+    if (filtered_side(s.planes[i], s.p(t), eps) != 0) return false;
+    const Point pu = s.point(A[ai]), pv = s.point(A[ai2]), pr = s.point(r), pt = s.point(t);
+    if (!CGAL::coplanar(pu, pv, pr, pt)) return false;
+    return CGAL::coplanar_orientation(pu, pv, pr, pt) == CGAL::POSITIVE;
+  }
+  if (shared == 1) {
+    // B's edge opposite the shared vertex strictly on one side of A's plane (or vice versa):
+    // B meets A's plane only in the shared vertex, which is not on A's opposite edge.
+    const int s1 = B[(bj + 1) % 3], s2 = B[(bj + 2) % 3];
+    const int fs = filtered_side(s.planes[i], s.p(s1), eps);
+    if (fs != 0 && filtered_side(s.planes[i], s.p(s2), eps) == fs) return false;
+    const int q1 = A[(ai + 1) % 3], q2 = A[(ai + 2) % 3];
+    const int fq = filtered_side(s.planes[j], s.p(q1), eps);
+    if (fq != 0 && filtered_side(s.planes[j], s.p(q2), eps) == fq) return false;
+    const Triangle ta(s.point(A[0]), s.point(A[1]), s.point(A[2]));
+    const Triangle tb(s.point(B[0]), s.point(B[1]), s.point(B[2]));
+    return CGAL::do_intersect(ta, Segment(s.point(s1), s.point(s2))) ||
+           CGAL::do_intersect(tb, Segment(s.point(q1), s.point(q2)));
+  }
+  if (separated_by_plane(s, i, s, j, eps) || separated_by_plane(s, j, s, i, eps)) return false;
+  return CGAL::do_intersect(Triangle(s.point(A[0]), s.point(A[1]), s.point(A[2])),
+                            Triangle(s.point(B[0]), s.point(B[1]), s.point(B[2])));
+}
 
 struct SelfCollider {
   const TriSet& s;
@@ -532,53 +399,30 @@ struct SelfCollider {
     }
   }
 
-  /// All pairs of non-degenerate triangles sharing at least one vertex index, each once.
-  void adjacent(const Stars& stars, int nv) {
-    for (int v = 0; v < nv && !done(); ++v) {
-      const StarEntry* b = stars.entries.data() + stars.offsets[v];
-      const StarEntry* e = stars.entries.data() + stars.offsets[v + 1];
-      for (const StarEntry* x = b; x < e; ++x) {
-        for (const StarEntry* y = x + 1; y < e; ++y) {
-          const bool a1b1 = x->o1 == y->o1, a1b2 = x->o1 == y->o2;
-          const bool a2b1 = x->o2 == y->o1, a2b2 = x->o2 == y->o2;
-          const int n1 = a1b1 + a1b2, n2 = a2b1 + a2b2;
-          if (n1 + n2 == 0) {
-            ++dbg.c[7];
-            if (vertex_pair_intersects(s, x->t, y->t, v, x->o1, x->o2, y->o1, y->o2, eps)) {
-              report(x->t, y->t);
-            }
-            continue;
-          }
-          // Counted at the smallest shared vertex only.
-          if ((n1 && x->o1 < v) || (n2 && x->o2 < v)) continue;
-          if (n1 && n2) {  // the same three vertices twice
-            report(x->t, y->t);
-            continue;
-          }
-          const int shared = n1 ? x->o1 : x->o2, r = n1 ? x->o2 : x->o1;
-          const int t = (y->o1 == shared) ? y->o2 : y->o1;
-          if (edge_pair_intersects(s, x->t, v, shared, r, t, eps)) report(x->t, y->t);
-        }
-      }
-    }
-  }
-
-  /// Triangles i and j, boxes overlapping: only the non-adjacent pairs are tested here.
-  void leaf(int i, int j) {
-    ++dbg.c[6];
-    if (s.degenerate[i] || s.degenerate[j]) return;
+  /// The vertices of triangle j that are not vertices of triangle i (at least one) certainly
+  /// strictly on one side of i's plane. Then i and j do not intersect, whatever their adjacency
+  /// (no shared vertex: j misses i's plane; one: j meets it only in the shared vertex, which is
+  /// not on i's opposite edge; two: the four points are not coplanar).
+  bool separated_except_shared(int i, int j) const {
     const Tri& A = s.tris[i];
     const Tri& B = s.tris[j];
+    const Plane& pl = s.planes[i];
+    int ref = 0;
     for (int k = 0; k < 3; ++k) {
-      if (B[k] == A[0] || B[k] == A[1] || B[k] == A[2]) return;
+      const int b = B[k];
+      if (b == A[0] || b == A[1] || b == A[2]) continue;
+      const int side = filtered_side(pl, s.p(b), eps);
+      if (side == 0 || (ref != 0 && side != ref)) return false;
+      ref = side;
     }
-    ++dbg.c[4];
-    if (separated_by_plane(s, i, s, j, eps) || separated_by_plane(s, j, s, i, eps)) return;
-    ++dbg.c[5];
-    if (CGAL::do_intersect(Triangle(s.point(A[0]), s.point(A[1]), s.point(A[2])),
-                           Triangle(s.point(B[0]), s.point(B[1]), s.point(B[2])))) {
-      report(i, j);
-    }
+    return ref != 0;
+  }
+
+  /// Triangles i and j, boxes overlapping: the filter in both directions, then the exact test.
+  void leaf(int i, int j) {
+    if (s.degenerate[i] || s.degenerate[j]) return;
+    if (separated_except_shared(i, j) || separated_except_shared(j, i)) return;
+    if (pair_intersects(s, i, j, eps)) report(i, j);
   }
 
   /// Nodes (la, a) and (lb, b), whose boxes ba and bb overlap.
@@ -632,16 +476,11 @@ struct SelfCollider {
     for (int i = 0; i < n; ++i) self(level - 1, 4 * idx + i);
   }
 
-  /// `nv`: number of vertices (every index of s is below it).
-  void run(int nv) {
+  void run() {
     for (int t = 0; t < s.n && !done(); ++t) {
       if (s.degenerate[t]) report(t, t);
     }
-    if (s.n < 2 || done()) return;
-    thread_local Stars stars;
-    stars.build(s, nv);
-    adjacent(stars, nv);
-    if (!done()) self(s.top(), 0);
+    if (s.n > 1) self(s.top(), 0);
   }
 };
 
@@ -664,7 +503,7 @@ struct Control {
 
 void build_control(const HexCell& cell, Control& ctl) {
   control_positions(cell.corners, ctl.positions.data());
-  ctl.set.build(ctl.positions[0].data(), control_triangles().data(), kControlTriangles, false);
+  ctl.set.build(ctl.positions[0].data(), control_triangles(), kControlTriangles, false);
   for (int k = 0; k < 3; ++k) {
     ctl.box.lo[k] = ctl.box.hi[k] = ctl.positions[0][k];
     for (const Vec3& p : ctl.positions) {
@@ -902,7 +741,7 @@ VerifyReport verify_surface(const std::vector<Vec3>& positions, const std::vecto
   if (options.check_self_intersection && nt > 0) {
     SelfCollider collider{s, self_eps(s), options.max_listed};
     collider.listed = &report.intersecting_pairs;
-    collider.run(nv);
+    collider.run();
     report.self_intersecting_pairs = collider.count;
   }
   return report;
@@ -941,10 +780,10 @@ bool control_mesh_self_intersects(const HexCell& cell) {
   std::array<Vec3, kControlVertices> pos;
   control_positions(cell.corners, pos.data());
   thread_local TriSet set;
-  set.build(pos[0].data(), control_triangles().data(), kControlTriangles, true);
+  set.build(pos[0].data(), control_triangles(), kControlTriangles, true);
   SelfCollider collider{set, self_eps(set), 0};
   collider.stop_at_first = true;
-  collider.run(kControlVertices);
+  collider.run();
   return collider.count > 0;
 }
 

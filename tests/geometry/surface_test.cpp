@@ -257,3 +257,14 @@ TEST(SurfaceCells, KernelPointFoundForStronglyConcaveCells) {
   const Surface s = make_surface(c, {});
   EXPECT_EQ(s.status == SurfaceStatus::ok, found);
 }
+
+TEST(SurfaceCells, SelfIntersectingCellIsReportedNotFairedSilently) {
+  // Corner 6 pushed through the bottom face: check_cell calls it twisted, and make_surface,
+  // which finds no kernel point, says the cell must be broken down.
+  HexCell cell = unit_cube();
+  cell.corners[6] = Vec3(1, 1, -0.5);
+  EXPECT_EQ(check_cell(cell).defect, CellDefect::twisted);
+  const Surface s = make_surface(cell, {});
+  EXPECT_EQ(s.status, SurfaceStatus::must_break);
+  EXPECT_EQ(s.positions.size(), static_cast<std::size_t>(vertex_count(2)));
+}

@@ -345,6 +345,47 @@ TEST(VerifySurface, AgreesWithCgalGenericCalls) {
   EXPECT_LE(valid, cases - 30);
 }
 
+TEST(VerifySurface, SelfIntersectionAgreesWithCgalUnderLargeMoves) {
+  // Depth-2 refined control meshes (flat, coplanar neighbourhoods) with small noise and a few
+  // vertices moved a lot, sometimes collapsing a triangle or snapping a vertex onto a neighbour:
+  // the pair count must equal PMP::self_intersections' exactly.
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int self = 0;
+  for (int i = 0; i < 120; ++i) {
+    const HexCell cell = i % 3 == 0 ? cube() : jittered_cube(rng, 0.15);
+    Soup s = refined_control(cell, 2);
+    shrink(s, centre(cell), 0.9);
+    const double amp = i % 2 ? 0 : 1e-3 * unit(rng);
+    for (Vec3& p : s.positions) {
+      p += amp * Vec3(2 * unit(rng) - 1, 2 * unit(rng) - 1, 2 * unit(rng) - 1);
+    }
+    const int n = static_cast<int>(s.positions.size());
+    const int moves = 1 + i % 4;
+    for (int k = 0; k < moves; ++k) {
+      const int v = static_cast<int>(unit(rng) * n) % n;
+      const double big = (i % 5 == 0) ? 0.05 : 0.4;
+      s.positions[v] += big * Vec3(2 * unit(rng) - 1, 2 * unit(rng) - 1, 2 * unit(rng) - 1);
+    }
+    if (i % 6 == 1) {  // collapse a triangle onto a segment
+      const Tri t = s.triangles[static_cast<int>(unit(rng) * s.triangles.size())];
+      s.positions[t[0]] = 0.5 * (s.positions[t[1]] + s.positions[t[2]]);
+    }
+    if (i % 6 == 4) {  // move a vertex exactly onto the far end of one of its triangles' edges
+      const Tri t = s.triangles[static_cast<int>(unit(rng) * s.triangles.size())];
+      s.positions[t[0]] = s.positions[t[1]] + (s.positions[t[1]] - s.positions[t[2]]);
+    }
+    const VerifyReport r = verify_surface(s.positions, s.triangles, cell);
+    const CMesh mesh = to_cgal(s);
+    std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
+    PMP::self_intersections(mesh, std::back_inserter(pairs));
+    ASSERT_EQ(r.self_intersecting_pairs, static_cast<int>(pairs.size())) << "case " << i;
+    self += r.self_intersecting_pairs > 0;
+  }
+  EXPECT_GE(self, 30);
+  EXPECT_LE(self, 110);
+}
+
 TEST(VerifySurface, RejectsBadInput) {
   Soup s = refined_control(cube(), 0);
   s.triangles[3][1] = 99;
