@@ -63,11 +63,9 @@ inline double max_abs(const Vec3& v) {
   return v.cwiseAbs().maxCoeff();
 }
 
-// acos to 2e-8 radians (Abramowitz & Stegun 4.4.46); an even function of the symmetric input,
-// so symmetric cells stay symmetric. Written without branches (nearly parallel normals put
-// x at 1 +- rounding, which a branch would mispredict); for x already in [-1, 1], 1 - |x| >= 0.
-inline double fast_acos(double x) {
-  const double a = std::fabs(x);
+// The polynomial factor P(a) of Abramowitz & Stegun 4.4.46: acos(a) = sqrt(1 - a) * P(a) to
+// 2e-8 radians for 0 <= a <= 1.
+inline double acos_poly(double a) {
   double r = -0.0012624911;
   r = r * a + 0.0066700901;
   r = r * a - 0.0170881256;
@@ -75,29 +73,53 @@ inline double fast_acos(double x) {
   r = r * a - 0.0501743046;
   r = r * a + 0.0889789874;
   r = r * a - 0.2145988016;
-  r = r * a + 1.5707963050;
-  r *= std::sqrt(1.0 - a);
-  return x < 0 ? M_PI - r : r;
+  return r * a + 1.5707963050;
 }
 
-// min(max(x, -1), 1): std::clamp's value, as selects rather than branches.
-inline double clamp_unit(double x) {
-  const double lo = x < -1.0 ? -1.0 : x;
-  return lo > 1.0 ? 1.0 : lo;
+// k = angle(na, nb) / pi for unit normals, well conditioned. acos(x) is ill-conditioned at
+// x = +-1 (nearly parallel normals: a rounding of 1e-16 in the dot becomes 1e-8 in the angle),
+// so the sqrt(1 - |x|) factor is taken from the exact identities 1 - na.nb = |na - nb|^2 / 2 and
+// 1 + na.nb = |na + nb|^2 / 2 instead of from the rounded dot; P(|x|) is smooth, so its rounding
+// stays at 1e-16. An even function of the symmetric inputs, so symmetric cells stay symmetric.
+inline double edge_curvature(const double* na, const double* nb) {
+  const double x = (na[0] * nb[0] + na[1] * nb[1]) + na[2] * nb[2];
+  const double dx = na[0] - nb[0], dy = na[1] - nb[1], dz = na[2] - nb[2];
+  const double sx = na[0] + nb[0], sy = na[1] + nb[1], sz = na[2] + nb[2];
+  const double dm = (dx * dx + dy * dy) + dz * dz, dp = (sx * sx + sy * sy) + sz * sz;
+  const bool neg = x < 0;
+  const double r = std::sqrt(0.5 * (neg ? dp : dm)) * acos_poly(std::fabs(x)) * M_1_PI;
+  return neg ? 1.0 - r : r;
 }
 
-// k = acos(clamp(x, -1, 1)) / pi for x[0..n), in place. With SSE2 two at a time (the same
-// operations per lane, so the same bits): compilers keep branches in the scalar form, and
-// nearly parallel normals put x at 1 +- rounding, where branches mispredict.
-void curvatures_from_dots(double* x, int n) {
-  int i = 0;
+// edge_curvature for every edge into k[0..ne). With SSE2 two edges at a time (the same
+// operations per lane, so the same bits): compilers keep branches in the scalar form, and the
+// sign of the dot is unpredictable.
+void edge_curvatures(const double* __restrict nrm, const std::array<int, 2>* __restrict edges,
+                     int ne, double* __restrict k) {
+  int e = 0;
 #if defined(__SSE2__)
-  const __m128d one = _mm_set1_pd(1.0), minus_one = _mm_set1_pd(-1.0), zero = _mm_setzero_pd();
+  const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
   const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
-  for (; i + 2 <= n; i += 2) {
-    // max/min with the constant first keep a NaN, as clamp_unit does.
-    const __m128d c = _mm_min_pd(one, _mm_max_pd(minus_one, _mm_loadu_pd(x + i)));
-    const __m128d a = _mm_and_pd(c, abs_mask);
+  for (; e + 2 <= ne; e += 2) {
+    const double* a0 = nrm + 3 * edges[e][0];
+    const double* b0 = nrm + 3 * edges[e][1];
+    const double* a1 = nrm + 3 * edges[e + 1][0];
+    const double* b1 = nrm + 3 * edges[e + 1][1];
+    const __m128d ax = _mm_set_pd(a1[0], a0[0]), ay = _mm_set_pd(a1[1], a0[1]),
+                  az = _mm_set_pd(a1[2], a0[2]);
+    const __m128d bx = _mm_set_pd(b1[0], b0[0]), by = _mm_set_pd(b1[1], b0[1]),
+                  bz = _mm_set_pd(b1[2], b0[2]);
+    const __m128d x =
+        _mm_add_pd(_mm_add_pd(_mm_mul_pd(ax, bx), _mm_mul_pd(ay, by)), _mm_mul_pd(az, bz));
+    const __m128d dx = _mm_sub_pd(ax, bx), dy = _mm_sub_pd(ay, by), dz = _mm_sub_pd(az, bz);
+    const __m128d sx = _mm_add_pd(ax, bx), sy = _mm_add_pd(ay, by), sz = _mm_add_pd(az, bz);
+    const __m128d dm =
+        _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+    const __m128d dp =
+        _mm_add_pd(_mm_add_pd(_mm_mul_pd(sx, sx), _mm_mul_pd(sy, sy)), _mm_mul_pd(sz, sz));
+    const __m128d neg = _mm_cmplt_pd(x, zero);
+    const __m128d d = _mm_or_pd(_mm_and_pd(neg, dp), _mm_andnot_pd(neg, dm));
+    const __m128d a = _mm_and_pd(x, abs_mask);
     __m128d r = _mm_set1_pd(-0.0012624911);
     r = _mm_add_pd(_mm_mul_pd(r, a), _mm_set1_pd(0.0066700901));
     r = _mm_sub_pd(_mm_mul_pd(r, a), _mm_set1_pd(0.0170881256));
@@ -106,23 +128,32 @@ void curvatures_from_dots(double* x, int n) {
     r = _mm_add_pd(_mm_mul_pd(r, a), _mm_set1_pd(0.0889789874));
     r = _mm_sub_pd(_mm_mul_pd(r, a), _mm_set1_pd(0.2145988016));
     r = _mm_add_pd(_mm_mul_pd(r, a), _mm_set1_pd(1.5707963050));
-    r = _mm_mul_pd(r, _mm_sqrt_pd(_mm_sub_pd(one, a)));
-    const __m128d neg = _mm_cmplt_pd(c, zero);
-    r = _mm_or_pd(_mm_and_pd(neg, _mm_sub_pd(_mm_set1_pd(M_PI), r)), _mm_andnot_pd(neg, r));
-    _mm_storeu_pd(x + i, _mm_mul_pd(r, _mm_set1_pd(M_1_PI)));
+    r = _mm_mul_pd(_mm_mul_pd(_mm_sqrt_pd(_mm_mul_pd(half, d)), r), _mm_set1_pd(M_1_PI));
+    r = _mm_or_pd(_mm_and_pd(neg, _mm_sub_pd(one, r)), _mm_andnot_pd(neg, r));
+    _mm_storeu_pd(k + e, r);
   }
 #endif
-  for (; i < n; ++i) x[i] = fast_acos(clamp_unit(x[i])) * M_1_PI;
+  for (; e < ne; ++e) k[e] = edge_curvature(nrm + 3 * edges[e][0], nrm + 3 * edges[e][1]);
 }
 
 // Cone of each control element seen from the kernel point: the containment frame.
+// Every home cone (control vertex, edge or triangle) is one 3x3 pair: the cone coordinates of
+// q are s = M (q - c) (rows a kind does not have are zero) and the point of coordinates s is
+// c + D s, so that projection is the same branch-free code for every vertex.
+struct Cone {
+  double m[9];  // rows of M
+  double d[9];  // columns of D: the control vertices - c
+};
+inline constexpr int kCones = kControlVertices + kControlEdges + kControlTriangles;
+inline int cone_index(HomeKind kind, int home) {
+  return kind == HomeKind::vertex ? home
+         : kind == HomeKind::edge ? kControlVertices + home
+                                  : kControlVertices + kControlEdges + home;
+}
+
 struct Frame {
-  const TopologyLevel* l0;  // the control mesh, looked up once per bubble
   Vec3 c;
-  std::array<Vec3, kControlVertices> d;  // control vertex - c
-  std::array<double, kControlVertices> inv_len2;
-  std::array<std::array<double, 3>, kControlEdges> edge_ginv;  // inverse Gram of (A, B)
-  std::array<Eigen::Matrix3d, kControlTriangles> tri_inv;      // inverse of [A B C]
+  std::array<Cone, kCones> cones;
   double margin;
   double det_floor;  // orientation determinants at or below this are treated as flipped
 };
@@ -140,45 +171,59 @@ bool in_kernel(const std::array<Vec3, kControlVertices>& cp, const std::vector<T
 void build_frame(const std::array<Vec3, kControlVertices>& cp, const Vec3& c, double margin,
                  Frame& f) {
   const TopologyLevel& l0 = surface_topology(0).levels[0];
-  f.l0 = &l0;
   f.c = c;
   f.margin = margin;
   // Rounding in a determinant of vectors no longer than the cell's extent stays far below this.
   double ext = 0;
   for (const Vec3& q : cp) ext = std::max(ext, max_abs(q - c));
   f.det_floor = 1e-13 * ext * ext * ext;
+  std::array<Vec3, kControlVertices> d;
+  for (int v = 0; v < kControlVertices; ++v) d[v] = cp[v] - c;
+  // Row i of M and column i of D; unused ones stay zero.
+  const auto set = [&f](int cone, int i, const Vec3& row, const Vec3& col) {
+    for (int k = 0; k < 3; ++k) {
+      f.cones[cone].m[3 * i + k] = row[k];
+      f.cones[cone].d[3 * i + k] = col[k];
+    }
+  };
+  for (Cone& k : f.cones) k = Cone{};
   for (int v = 0; v < kControlVertices; ++v) {
-    f.d[v] = cp[v] - c;
-    f.inv_len2[v] = 1.0 / f.d[v].squaredNorm();
+    set(cone_index(HomeKind::vertex, v), 0, d[v] / d[v].squaredNorm(), d[v]);
   }
   for (int e = 0; e < kControlEdges; ++e) {
-    const Vec3& A = f.d[l0.edges[e][0]];
-    const Vec3& B = f.d[l0.edges[e][1]];
+    const Vec3& A = d[l0.edges[e][0]];
+    const Vec3& B = d[l0.edges[e][1]];
+    // The inverse Gram matrix of (A, B) applied to (A, B): the dual basis of the edge's plane.
     const double g00 = A.dot(A), g01 = A.dot(B), g11 = B.dot(B);
     const double inv = 1.0 / (g00 * g11 - g01 * g01);
-    f.edge_ginv[e] = {g11 * inv, -g01 * inv, g00 * inv};
+    const int k = cone_index(HomeKind::edge, e);
+    set(k, 0, (g11 * inv) * A - (g01 * inv) * B, A);
+    set(k, 1, (g00 * inv) * B - (g01 * inv) * A, B);
   }
   for (int t = 0; t < kControlTriangles; ++t) {
     Eigen::Matrix3d m;
-    m.col(0) = f.d[l0.triangles[t][0]];
-    m.col(1) = f.d[l0.triangles[t][1]];
-    m.col(2) = f.d[l0.triangles[t][2]];
-    f.tri_inv[t] = m.inverse();
+    for (int i = 0; i < 3; ++i) m.col(i) = d[l0.triangles[t][i]];
+    const Eigen::Matrix3d inv = m.inverse();
+    for (int i = 0; i < 3; ++i) {
+      set(cone_index(HomeKind::triangle, t), i, inv.row(i).transpose(), m.col(i));
+    }
   }
 }
 
-// Clamps cone coordinates to the cone and keeps their sum at most 1 - margin (the outer face).
-template <int N>
-inline void clamp_coords(double* s, double margin) {
-  double sum = 0;
-  for (int i = 0; i < N; ++i) {
-    s[i] = std::max(0.0, s[i]);
-    sum += s[i];
+// The point of cone k near q: q's cone coordinates clamped to >= 0 and scaled to sum to at most
+// cap = 1 - margin (the outer face). Written with selects rather than branches. out may be q.
+inline void project(const Cone& k, const double* c, double cap, const double* q, double* out) {
+  const double wx = q[0] - c[0], wy = q[1] - c[1], wz = q[2] - c[2];
+  double s[3];
+  for (int i = 0; i < 3; ++i) {
+    const double si = (k.m[3 * i] * wx + k.m[3 * i + 1] * wy) + k.m[3 * i + 2] * wz;
+    s[i] = si > 0 ? si : 0.0;
   }
-  const double cap = 1.0 - margin;
-  if (sum > cap) {
-    const double k = cap / sum;
-    for (int i = 0; i < N; ++i) s[i] *= k;
+  const double sum = (s[0] + s[1]) + s[2];
+  const double shrink = sum > cap ? cap / sum : 1.0;
+  for (int i = 0; i < 3; ++i) s[i] *= shrink;
+  for (int j = 0; j < 3; ++j) {
+    out[j] = c[j] + ((s[0] * k.d[j] + s[1] * k.d[3 + j]) + s[2] * k.d[6 + j]);
   }
 }
 
@@ -247,13 +292,14 @@ void validate(const SurfaceOptions& o) {
 // Per-depth facts the passes look up for every vertex, built once per depth: the vertices of
 // each level grouped by the kind of their home cone, so that projection runs without a switch.
 struct LevelPlan {
-  std::array<std::vector<int>, 3> by_home;  // indexed by HomeKind
+  std::vector<double> inv_valence;  // 1 / ring size of each vertex
   // Edges at each vertex in increasing edge index (the order a scatter over the edge list
   // would add them in), with the vertex at their other end.
   std::vector<int> edge_offsets, vertex_edges, edge_other;
 };
 struct DepthPlan {
   std::vector<LevelPlan> levels;
+  std::vector<int> cone;  // cone_index of each vertex's home
 };
 
 const DepthPlan& depth_plan(int depth) {
@@ -263,11 +309,15 @@ const DepthPlan& depth_plan(int depth) {
     const SurfaceTopology& topo = surface_topology(depth);
     DepthPlan& plan = plans[depth];
     plan.levels.resize(depth + 1);
+    for (const VertexInfo& vi : topo.vertices) {
+      plan.cone.push_back(cone_index(vi.home_kind, vi.home));
+    }
     for (int l = 0; l <= depth; ++l) {
       const TopologyLevel& L = topo.levels[l];
       LevelPlan& lp = plan.levels[l];
+      lp.inv_valence.resize(L.n_vertices);
       for (int v = 0; v < L.n_vertices; ++v) {
-        lp.by_home[static_cast<int>(topo.vertices[v].home_kind)].push_back(v);
+        lp.inv_valence[v] = 1.0 / (L.ring_offsets[v + 1] - L.ring_offsets[v]);
       }
       const int ne = static_cast<int>(L.edges.size());
       lp.edge_offsets.assign(L.n_vertices + 1, 0);
@@ -291,42 +341,16 @@ const DepthPlan& depth_plan(int depth) {
   return plans[depth];
 }
 
-// A point of the vertex's home cone near q: q's cone coordinates, clamped. One function per kind
-// of home (vertex, edge, triangle), so that each pass projects a list of vertices of one kind.
-inline Vec3 project_vertex(const Frame& f, int home, const Vec3& q) {
-  const Vec3 w = q - f.c;
-  double r = w.dot(f.d[home]) * f.inv_len2[home];
-  clamp_coords<1>(&r, f.margin);
-  return f.c + r * f.d[home];
-}
-
-inline Vec3 project_edge(const Frame& f, int home, const Vec3& q) {
-  const Vec3 w = q - f.c;
-  const Vec3& A = f.d[f.l0->edges[home][0]];
-  const Vec3& B = f.d[f.l0->edges[home][1]];
-  const auto& g = f.edge_ginv[home];
-  const double wa = w.dot(A), wb = w.dot(B);
-  double s[2] = {g[0] * wa + g[1] * wb, g[1] * wa + g[2] * wb};
-  clamp_coords<2>(s, f.margin);
-  return f.c + s[0] * A + s[1] * B;
-}
-
-inline Vec3 project_triangle(const Frame& f, int home, const Vec3& q) {
-  const Vec3 w = q - f.c;
-  const Vec3 st = f.tri_inv[home] * w;
-  double s[3] = {st.x(), st.y(), st.z()};
-  clamp_coords<3>(s, f.margin);
-  const Tri& t = f.l0->triangles[home];
-  return f.c + s[0] * f.d[t[0]] + s[1] * f.d[t[1]] + s[2] * f.d[t[2]];
-}
-
 // One Jacobi pass over level `level`: proposals from the operator, projection into each vertex's
 // cone, then the orientation guard. `d` is the paper's depth in gamma (levels still to come).
+// With `project_frozen` (the last pass at the finest level, standing in for the final
+// margin pass) frozen vertices do not move but are projected too, and vertices the guard
+// shortens are projected again: the final pass's result, without its own sweep.
 // The loops work on raw pointers (the vectors are sized once per bubble) so that the compiler
-// keeps them in registers; the arithmetic of every vertex and triangle is unchanged.
+// keeps them in registers.
 void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, int d, bool finest,
-               bool move_nothing, const Frame& f, const SurfaceOptions& o, SurfaceWorkspace& w,
-               Surface& out) {
+               bool move_nothing, bool project_frozen, const Frame& f, const SurfaceOptions& o,
+               SurfaceWorkspace& w, Surface& out) {
   const TopologyLevel& L = topo.levels[level];
   const LevelPlan& lp = plan.levels[level];
   const int n = L.n_vertices;
@@ -339,37 +363,61 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, in
   double* __restrict scale = w.scale.data();
   std::uint8_t* __restrict bad = w.bad.data();
   const std::uint8_t* __restrict role = w.fixed.data();
+  const int* __restrict cone = plan.cone.data();
   const Tri* __restrict tris = L.triangles.data();
   const std::array<int, 2>* __restrict edges = L.edges.data();
-  const int* __restrict ring_off = L.ring_offsets.data();
-  const bool cw = o.fairing == FairingOperator::curvature_weighted;
+  const double* __restrict pp = p->data();
+  const double* c = f.c.data();
+  const double cap = 1.0 - f.margin;
   // Hard vertices never move; hibernate ones wait for the finest level.
   const std::uint8_t frozen_mask = move_nothing ? 0 : finest ? kHard : (kHard | kHibernate);
 
+  // Projects the operator's target t of vertex v into v's cone and starts v's guard state.
+  int shortened = 0;
+  const auto place = [&](int v, const double* target, bool moving) {
+    const double t[3] = {target[0], target[1], target[2]};  // target may be proposed[v]
+    double q[3];
+    project(f.cones[cone[v]], c, cap, t, q);
+    // Shortened: the cone clipped a real part of the move (not just rounding off its plane).
+    const double* o0 = pp + 3 * v;
+    const double ex = q[0] - t[0], ey = q[1] - t[1], ez = q[2] - t[2];
+    const double mx = t[0] - o0[0], my = t[1] - o0[1], mz = t[2] - o0[2];
+    shortened +=
+        moving && (ex * ex + ey * ey) + ez * ez > 1e-12 * ((mx * mx + my * my) + mz * mz) + 1e-300;
+    cand[v] = proposed[v] = Vec3(q[0], q[1], q[2]);
+    rel[v] = Vec3(q[0] - c[0], q[1] - c[1], q[2] - c[2]);
+    scale[v] = 1.0;
+  };
+  // A frozen vertex stays where it is (or, with project_frozen, goes to its cone's margin).
+  const auto keep = [&](int v) {
+    if (project_frozen) {
+      place(v, pp + 3 * v, false);
+    } else {
+      cand[v] = proposed[v] = p[v];
+      rel[v] = p[v] - f.c;
+      scale[v] = 1.0;
+    }
+  };
+
+  int moves = 0;
   if (move_nothing) {
-    for (int v = 0; v < n; ++v) proposed[v] = p[v];
-  } else if (cw) {
-    // Written on plain doubles, with the exact operation order of the Eigen expressions they
-    // replace (Vec3 dot and norm sum (x + y) + z): the curvature k = acos(N_a . N_b) / pi is
-    // ill-conditioned for nearly parallel normals, so any change of rounding here would move
-    // vertices by far more than the rounding itself.
+    for (int v = 0; v < n; ++v) place(v, pp + 3 * v, false);
+  } else if (o.fairing == FairingOperator::curvature_weighted) {
     double* __restrict fn = w.face_normals.data()->data();
     double* __restrict nrm = w.normals.data()->data();
-    double* __restrict ksum = w.ksum.data();
-    double* __restrict kp = w.kp.data()->data();
-    const double* __restrict pp = p->data();
     const int* __restrict face_off = L.face_offsets.data();
     const int* __restrict vfaces = L.vertex_faces.data();
     for (int t = 0; t < nt; ++t) {
       const double* a = pp + 3 * tris[t][0];
       const double* b = pp + 3 * tris[t][1];
-      const double* c = pp + 3 * tris[t][2];
+      const double* cc = pp + 3 * tris[t][2];
       const double u0 = b[0] - a[0], u1 = b[1] - a[1], u2 = b[2] - a[2];
-      const double v0 = c[0] - a[0], v1 = c[1] - a[1], v2 = c[2] - a[2];
+      const double v0 = cc[0] - a[0], v1 = cc[1] - a[1], v2 = cc[2] - a[2];
       fn[3 * t] = u1 * v2 - u2 * v1;
       fn[3 * t + 1] = u2 * v0 - u0 * v2;
       fn[3 * t + 2] = u0 * v1 - u1 * v0;
     }
+    int n_zero = 0;
     for (int v = 0; v < n; ++v) {
       double x = 0, y = 0, z = 0;
       for (int k = face_off[v]; k < face_off[v + 1]; ++k) {
@@ -378,32 +426,39 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, in
         y += q[1];
         z += q[2];
       }
-      const double len = std::sqrt((x * x + y * y) + z * z);
-      if (len > 0) {
-        x /= len;
-        y /= len;
-        z /= len;
-      } else {
-        x = y = z = 0;
-      }
-      nrm[3 * v] = x;
-      nrm[3 * v + 1] = y;
-      nrm[3 * v + 2] = z;
+      const double len2 = (x * x + y * y) + z * z;
+      // One division instead of three; the normal stays unit to rounding.
+      const double inv = len2 > 0 ? 1.0 / std::sqrt(len2) : 0.0;
+      n_zero += !(len2 > 0);
+      nrm[3 * v] = x * inv;
+      nrm[3 * v + 1] = y * inv;
+      nrm[3 * v + 2] = z * inv;
     }
-    // k_i is symmetric in the edge (v, u): evaluate it once per edge. Each vertex then gathers
-    // its edges in edge order, which sums exactly as a scatter over the edge list would, without
-    // the chains of stores and reloads a scatter makes at vertices shared by consecutive edges.
+    // k_i is symmetric in the edge (v, u): evaluate it once per edge.
     double* __restrict kedge = w.kedge.data();
-    for (int e = 0; e < ne; ++e) {
-      const double* na = nrm + 3 * edges[e][0];
-      const double* nb = nrm + 3 * edges[e][1];
-      kedge[e] = (na[0] * nb[0] + na[1] * nb[1]) + na[2] * nb[2];
+    edge_curvatures(nrm, edges, ne, kedge);
+    if (n_zero > 0) {
+      // A vertex whose incident areas cancel has no normal (stored as 0): the identities above
+      // need unit normals, so its edges get acos(0) / pi as the plain dot product gives.
+      const auto none = [nrm](int v) {
+        return nrm[3 * v] == 0 && nrm[3 * v + 1] == 0 && nrm[3 * v + 2] == 0;
+      };
+      for (int e = 0; e < ne; ++e) {
+        if (none(edges[e][0]) || none(edges[e][1])) kedge[e] = acos_poly(0.0) * M_1_PI;
+      }
     }
-    curvatures_from_dots(kedge, ne);
+    // Per vertex: gather k_i and k_i p_i over its edges, move (eq. 4), project.
     const int* __restrict edge_off = lp.edge_offsets.data();
     const int* __restrict vedges = lp.vertex_edges.data();
     const int* __restrict other = lp.edge_other.data();
+    const double* __restrict inv_valence = lp.inv_valence.data();
+    const double gamma_d = static_cast<double>(d), inv_gamma_den = 1.0 / (1.0 + gamma_d);
     for (int v = 0; v < n; ++v) {
+      if (role[v] & frozen_mask) {
+        keep(v);
+        continue;
+      }
+      ++moves;
       double ks = 0, x = 0, y = 0, z = 0;
       for (int i = edge_off[v]; i < edge_off[v + 1]; ++i) {
         const double k = kedge[vedges[i]];
@@ -413,94 +468,75 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, in
         y += k * q[1];
         z += k * q[2];
       }
-      ksum[v] = ks;
-      kp[3 * v] = x;
-      kp[3 * v + 1] = y;
-      kp[3 * v + 2] = z;
-    }
-    const double gamma_d = static_cast<double>(d);
-    for (int v = 0; v < n; ++v) {
-      proposed[v] = p[v];
-      if (role[v] & frozen_mask) continue;
-      ++out.stats.moves;
-      // All k_i zero (a flat umbrella): eq. 3 is 0/0 and the vertex must not move.
-      const double ks = ksum[v];
-      if (!(ks > 1e-300)) continue;
       const double* q = pp + 3 * v;
-      const double cx = kp[3 * v] / ks - q[0], cy = kp[3 * v + 1] / ks - q[1],
-                   cz = kp[3 * v + 2] / ks - q[2];
-      const double clen = std::sqrt((cx * cx + cy * cy) + cz * cz);
-      if (!(clen > 0)) continue;
-      // alpha * beta = |N . C^|: see docs/fairing.md (N inward, alpha = -1 where the weighted
-      // centroid lies outside).
-      const double* nv = nrm + 3 * v;
-      const double ab = std::abs((nv[0] * cx + nv[1] * cy) + nv[2] * cz) / clen;
-      const double kbar = ks / (ring_off[v + 1] - ring_off[v]);
-      const double gamma = (kbar + gamma_d) / (1.0 + gamma_d);
-      const double step = ab * gamma;
-      proposed[v] = Vec3(q[0] + step * cx, q[1] + step * cy, q[2] + step * cz);
+      double t[3] = {q[0], q[1], q[2]};
+      // C = sum k_i p_i / ks - p = C' / ks with C' = sum k_i p_i - ks p: |N . C^| does not
+      // depend on ks, so one square root and one division give the step along C'.
+      const double cx = x - ks * q[0], cy = y - ks * q[1], cz = z - ks * q[2];
+      const double clen2 = (cx * cx + cy * cy) + cz * cz;
+      // All k_i zero (a flat umbrella): eq. 3 is 0/0 and the vertex must not move.
+      if (ks > 1e-300 && clen2 > 0) {
+        // alpha * beta = |N . C^|: see docs/fairing.md (N inward, alpha = -1 where the weighted
+        // centroid lies outside).
+        const double* nv = nrm + 3 * v;
+        const double gamma = (ks * inv_valence[v] + gamma_d) * inv_gamma_den;
+        const double step =
+            std::abs((nv[0] * cx + nv[1] * cy) + nv[2] * cz) * gamma / (std::sqrt(clen2) * ks);
+        t[0] += step * cx;
+        t[1] += step * cy;
+        t[2] += step * cz;
+      }
+      proposed[v] = Vec3(t[0], t[1], t[2]);
+    }
+    // Projection in a loop of its own: short loop bodies let the processor overlap the
+    // division and square root chains of consecutive vertices.
+    for (int v = 0; v < n; ++v) {
+      if (!(role[v] & frozen_mask)) place(v, proposed[v].data(), true);
     }
   } else {
+    const int* __restrict ring_off = L.ring_offsets.data();
     const int* __restrict ring = L.ring.data();
+    const bool umbrella = o.fairing == FairingOperator::umbrella;
     for (int v = 0; v < n; ++v) {
-      proposed[v] = p[v];
-      if (role[v] & frozen_mask) continue;
-      ++out.stats.moves;
-      if (o.fairing != FairingOperator::umbrella) continue;
-      const int b = ring_off[v], e = ring_off[v + 1];
-      Vec3 mean = Vec3::Zero();
-      for (int k = b; k < e; ++k) mean += p[ring[k]];
-      proposed[v] = p[v] + o.lambda * (mean / (e - b) - p[v]);
-    }
-  }
-
-  // Projection, by kind of home cone. `proposed` holds the operator's target on entry.
-  int shortened = 0;
-  const auto project_all = [&](const std::vector<int>& list, auto&& proj) {
-    for (const int v : list) {
-      const int home = topo.vertices[v].home;
-      const Vec3& target = proposed[v];
       if (role[v] & frozen_mask) {
-        cand[v] = p[v];
+        keep(v);
         continue;
       }
-      const Vec3 q = proj(f, home, target);
-      // Shortened: the cone clipped a real part of the move (not just rounding off its plane).
-      if (!move_nothing &&
-          (q - target).squaredNorm() > 1e-12 * (target - p[v]).squaredNorm() + 1e-300) {
-        ++shortened;
+      ++moves;
+      Vec3 target = p[v];
+      if (umbrella) {
+        const int b = ring_off[v], e = ring_off[v + 1];
+        Vec3 mean = Vec3::Zero();
+        for (int k = b; k < e; ++k) mean += p[ring[k]];
+        target = p[v] + o.lambda * (mean / (e - b) - p[v]);
       }
-      cand[v] = q;
+      place(v, target.data(), umbrella);
     }
-  };
-  project_all(lp.by_home[static_cast<int>(HomeKind::vertex)], project_vertex);
-  project_all(lp.by_home[static_cast<int>(HomeKind::edge)], project_edge);
-  project_all(lp.by_home[static_cast<int>(HomeKind::triangle)], project_triangle);
-  out.stats.moves_shortened += shortened;
-  for (int v = 0; v < n; ++v) {
-    proposed[v] = cand[v];
-    scale[v] = 1.0;
-    rel[v] = cand[v] - f.c;
   }
+  out.stats.moves += moves;
+  out.stats.moves_shortened += shortened;
 
   // Orientation guard: every triangle must keep facing away from the kernel point, which makes
   // the surface a radial graph around it and so free of self-intersection. A triangle can only
   // change its verdict when one of its vertices changed, so after the first full round only
-  // the triangles around the vertices just shortened are checked again.
+  // the triangles around the vertices just shortened are checked again. With project_frozen the
+  // frozen vertices are left at their margin point: that step is radial toward c, which scales
+  // the determinants of their triangles by a positive factor and so cannot flip one.
+  const std::uint8_t unshortened = project_frozen ? frozen_mask : 0;
   int* __restrict todo = w.todo.data();
   int n_todo = 0;
   const auto check = [&](int t) {
     const Tri& tri = tris[t];
     const double* a = rel[tri[0]].data();
     const double* b = rel[tri[1]].data();
-    const double* c = rel[tri[2]].data();
-    // det3(a, b, c) = a . (b x c), in Eigen's order.
-    const double det = (a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2])) +
-                       a[2] * (b[0] * c[1] - b[1] * c[0]);
+    const double* cc = rel[tri[2]].data();
+    const double det =
+        (a[0] * (b[1] * cc[2] - b[2] * cc[1]) + a[1] * (b[2] * cc[0] - b[0] * cc[2])) +
+        a[2] * (b[0] * cc[1] - b[1] * cc[0]);
     if (!(det > f.det_floor)) {
       for (int k = 0; k < 3; ++k) {
         const int v = tri[k];
-        if (!bad[v] && scale[v] > 0 && cand[v] != p[v]) {
+        if (!bad[v] && scale[v] > 0 && cand[v] != p[v] && !(role[v] & unshortened)) {
           bad[v] = 1;
           todo[n_todo++] = v;
         }
@@ -518,6 +554,9 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, in
       bad[v] = 0;
       scale[v] = round < 3 ? 0.5 * scale[v] : 0.0;
       cand[v] = p[v] + scale[v] * (proposed[v] - p[v]);
+      // As the final margin pass would: a point between p (possibly on the boundary) and the
+      // projected proposal, taken to its cone's margin.
+      if (project_frozen) project(f.cones[cone[v]], c, cap, cand[v].data(), cand[v].data());
       rel[v] = cand[v] - f.c;
       changed[i] = v;
     }
@@ -528,7 +567,9 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, in
       for (int k = face_off[v]; k < face_off[v + 1]; ++k) check(vfaces[k]);
     }
   }
-  std::copy(cand, cand + n, p);
+  // The candidates become the positions by swapping buffers rather than copying; the entries
+  // past n are not live yet (the next split writes the ones it needs).
+  out.positions.swap(w.candidate);
 }
 
 void split_positions(const TopologyLevel& L, std::vector<Vec3>& p) {
@@ -625,8 +666,6 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   w.normals.resize(nv);
   w.face_normals.resize(nt);
   w.scale.resize(nv);
-  w.ksum.resize(nv);
-  w.kp.resize(nv);
   w.relative.resize(nv);
   w.bad.assign(nv, 0);
   w.kedge.resize(topo.finest().edges.size());
@@ -650,19 +689,23 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
 
   const DepthPlan& plan = depth_plan(o.depth);
   const bool fair = o.fairing != FairingOperator::none;
+  const bool merge_final = fair && o.depth > 0 && o.iterations_per_level + o.final_iterations > 0;
   for (int l = 1; l <= o.depth; ++l) {
     split_positions(topo.levels[l - 1], out.positions);
     if (!fair) continue;
     const bool finest = l == o.depth;
     const int passes = o.iterations_per_level + (finest ? o.final_iterations : 0);
     for (int it = 0; it < passes; ++it) {
-      fair_pass(topo, plan, l, o.depth - l, finest, false, frame, o, w, out);
+      const bool last = finest && it == passes - 1;
+      fair_pass(topo, plan, l, o.depth - l, finest, false, last && merge_final, frame, o, w, out);
       if (o.observer) o.observer(l, it, out.positions);
     }
   }
-  // Final pass that moves nothing but projects every vertex into its cone with the margin, so
-  // that vertices left on the control surface end strictly inside.
-  fair_pass(topo, plan, o.depth, 0, true, true, frame, o, w, out);
+  // Final projection of every vertex into its cone with the margin, so that vertices left on
+  // the control surface (hard ones, flat regions) end strictly inside. The last fairing pass
+  // does it when there is one (so the observer sees the margin applied in that pass);
+  // otherwise it is a pass of its own that moves nothing.
+  if (!merge_final) fair_pass(topo, plan, o.depth, 0, true, true, false, frame, o, w, out);
 }
 
 Surface make_surface(const HexCell& cell, const SurfaceOptions& options) {

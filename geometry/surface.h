@@ -53,9 +53,9 @@ struct SurfaceOptions {
 
 /// Outcome of building one bubble surface.
 enum class SurfaceStatus : std::uint8_t {
-  ok,           ///< faired; contained and non-self-intersecting by construction
-  must_break,   ///< no kernel point: the bounding volume is not star-shaped; the surface is
-                ///< the (shrunken) unfaired control surface and the cell should be broken down
+  ok,          ///< faired; contained and non-self-intersecting by construction
+  must_break,  ///< no kernel point: the bounding volume is not star-shaped; the surface is
+               ///< the (shrunken) unfaired control surface and the cell should be broken down
 };
 
 struct SurfaceStats {
@@ -76,8 +76,7 @@ struct Surface {
 /// Scratch memory reused across bubbles so that the per-bubble path does not allocate once warm.
 struct SurfaceWorkspace {
   std::vector<Vec3> proposed, candidate, relative, normals, face_normals;
-  std::vector<double> scale, ksum, kedge;
-  std::vector<Vec3> kp;
+  std::vector<double> scale, kedge;
   std::vector<std::uint8_t> fixed, bad;
   std::vector<int> todo, changed;
 };

@@ -158,10 +158,17 @@ TEST(Fairing, HardVerticesNeverMove) {
     EXPECT_NEAR(before[v].y(), 0.4, 1e-15);
   }
   int observed = 0;
-  o.observer = [&](int level, int, const std::vector<Vec3>& p) {
+  o.observer = [&](int level, int pass, const std::vector<Vec3>& p) {
+    // The last pass of the finest level also applies the containment margin (1e-6 of the
+    // distance to the kernel point); before it, hard vertices are exactly where they started.
+    const bool last = level == o.depth && pass == o.iterations_per_level - 1;
     for (int v : hard) {
       if (v < t.levels[level].n_vertices) {
-        EXPECT_EQ(p[v], before[v]);
+        if (last) {
+          EXPECT_LT((p[v] - before[v]).norm(), 2e-6);
+        } else {
+          EXPECT_EQ(p[v], before[v]);
+        }
         ++observed;
       }
     }
