@@ -18,6 +18,7 @@ find_package(OpenMesh REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(OpenSubdiv REQUIRED) # cmake/FindOpenSubdiv.cmake: Debian's config names a missing .a
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Warnings for the project's own code only (third-party headers are SYSTEM).
 add_library(bubbles_warnings INTERFACE)

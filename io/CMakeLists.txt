@@ -1,5 +1,7 @@
-# bubbles::io: mesh export (OFF/PLY through OpenMesh IO), atomic file writes.
+# bubbles::io: mesh export (OFF/PLY through OpenMesh IO), atomic file writes, and the field
+# readers (VTK legacy, PLOT3D; gzip input through zlib).
 file(GLOB BUBBLES_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bubbles_io ${BUBBLES_IO_SOURCES})
 add_library(bubbles::io ALIAS bubbles_io)
-target_link_libraries(bubbles_io PUBLIC bubbles::geometry OpenMeshCore PRIVATE bubbles_warnings)
+target_link_libraries(bubbles_io PUBLIC bubbles::geometry OpenMeshCore
+  PRIVATE ZLIB::ZLIB bubbles_warnings)

@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages bubbles builds with (see docs/dependencies.md).
 set -euo pipefail
 packages=(build-essential cmake libopenmesh-dev libcgal-dev libosd-dev libeigen3-dev
-          libgtest-dev libbenchmark-dev libgmp-dev libmpfr-dev)
+          libgtest-dev libbenchmark-dev libgmp-dev libmpfr-dev zlib1g-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
