@@ -27,6 +27,7 @@ target_compile_options(bubbles_warnings INTERFACE -Wall -Wextra
   -Wno-maybe-uninitialized)
 
 add_subdirectory(geometry)
+add_subdirectory(flow)
 add_subdirectory(io)
 add_subdirectory(apps)
 

@@ -1,11 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test program per source folder, mirroring the sources.
-foreach(folder geometry io apps)
+foreach(folder geometry flow io apps)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(_srcs)
     add_executable(test_${folder} ${_srcs})
-    target_link_libraries(test_${folder} PRIVATE bubbles::io bubbles::geometry GTest::gtest_main
+    target_link_libraries(test_${folder} PRIVATE bubbles::io bubbles::flow bubbles::geometry GTest::gtest_main
                           bubbles_warnings)
     target_compile_definitions(test_${folder} PRIVATE
       BUBBLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
