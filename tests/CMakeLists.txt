@@ -11,6 +11,10 @@ foreach(folder geometry flow io apps)
       BUBBLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       BUBBLES_EXE="$<TARGET_FILE:bubbles>")
     add_dependencies(test_${folder} bubbles)
+    if(folder STREQUAL "geometry")
+      # These tests compare with CGAL's own calls, which need CGAL's compile options.
+      target_link_libraries(test_${folder} PRIVATE CGAL::CGAL)
+    endif()
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
