@@ -18,6 +18,7 @@
 
 #include "geometry/exceptions.h"
 #include "geometry/topology.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace bubbles::io {
 namespace {
@@ -26,30 +27,7 @@ namespace fs = std::filesystem;
 using geometry::SurfaceTopology;
 
 // A unique, empty directory per test, removed afterwards.
-class MeshIoTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    dir_ = fs::path(::testing::TempDir()) /
-           ("bubbles_io_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  // Names of the entries of the test directory (to detect stray temporary files).
-  std::set<std::string> entries() const {
-    std::set<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir_)) names.insert(e.path().filename().string());
-    return names;
-  }
-  fs::path dir_;
-};
+class MeshIoTest : public bubbles::testing::TempDirTest {};
 
 // Positions of a depth-`depth` bubble topology: the control mesh of the unit cube refined by
 // edge midpoints (VertexInfo::parent), then pushed onto a sphere so that the coordinates are

@@ -20,6 +20,7 @@
 #include "io/plot3d.h"
 #include "io/structured_data.h"
 #include "io/vtk_legacy.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace bubbles::io {
 namespace {
@@ -32,29 +33,14 @@ const std::string kData = std::string(BUBBLES_SOURCE_DIR) + "/data/real/";
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-class ReadersTest : public ::testing::Test {
+class ReadersTest : public bubbles::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    dir_ = fs::path(::testing::TempDir()) /
-           ("bubbles_readers_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
   std::string write(const std::string& name, const std::string& content) const {
     const std::string path = file(name);
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     return path;
   }
-  fs::path dir_;
 };
 
 std::string slurp(const std::string& path) {
