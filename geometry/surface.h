@@ -55,7 +55,8 @@ struct SurfaceOptions {
 enum class SurfaceStatus : std::uint8_t {
   ok,          ///< faired; contained and non-self-intersecting by construction
   must_break,  ///< no kernel point: the bounding volume is not star-shaped; the surface is
-               ///< the (shrunken) unfaired control surface and the cell should be broken down
+               ///< the unfaired control surface (on the bounding volume's boundary, so not
+               ///< strictly contained) and the cell should be broken down (paper section 4)
 };
 
 struct SurfaceStats {
