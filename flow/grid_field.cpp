@@ -1,0 +1,484 @@
+#include "flow/grid_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "geometry/exceptions.h"
+
+namespace bubbles::flow {
+
+namespace {
+
+// Slack in cell coordinates: points this close outside a cell still belong to it, so points on
+// the grid's boundary and faces shared by two cells are never lost to rounding.
+constexpr double kCellSlack = 1e-10;
+
+std::string vec_text(const Vec3& v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+// The trilinear weights of the 8 corners at (u, v, w), in CellCorners order.
+std::array<double, 8> weights(const Vec3& uvw) {
+  const double u = uvw.x(), v = uvw.y(), w = uvw.z();
+  const double a0 = (1 - u) * (1 - v), a1 = u * (1 - v), a2 = (1 - u) * v, a3 = u * v;
+  return {a0 * (1 - w), a1 * (1 - w), a2 * (1 - w), a3 * (1 - w), a0 * w, a1 * w, a2 * w, a3 * w};
+}
+
+Vec3 clamp01(const Vec3& uvw) {
+  return uvw.cwiseMax(0.0).cwiseMin(1.0);
+}
+
+bool inside_cell(const Vec3& uvw) {
+  return (uvw.array() >= -kCellSlack).all() && (uvw.array() <= 1 + kCellSlack).all();
+}
+
+}  // namespace
+
+// ---- Trilinear map and its inverse -------------------------------------------------------------
+
+Vec3 trilinear_map(const CellCorners& c, const Vec3& uvw) {
+  const auto w = weights(uvw);
+  Vec3 x = Vec3::Zero();
+  for (int i = 0; i < 8; ++i) x += w[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(i)];
+  return x;
+}
+
+TrilinearInverse invert_trilinear(const CellCorners& c, const Vec3& p, int max_iterations) {
+  TrilinearInverse r;
+  Vec3 uvw = Vec3::Constant(0.5);
+  // Edge vectors along each axis, four per axis; the Jacobian columns blend them.
+  const Vec3 eu[4] = {c[1] - c[0], c[3] - c[2], c[5] - c[4], c[7] - c[6]};
+  const Vec3 ev[4] = {c[2] - c[0], c[3] - c[1], c[6] - c[4], c[7] - c[5]};
+  const Vec3 ew[4] = {c[4] - c[0], c[5] - c[1], c[6] - c[2], c[7] - c[3]};
+  double last_step = INFINITY;
+  for (int it = 0; it < max_iterations; ++it) {
+    const double u = uvw.x(), v = uvw.y(), w = uvw.z();
+    Eigen::Matrix3d J;
+    J.col(0) =
+        (1 - v) * (1 - w) * eu[0] + v * (1 - w) * eu[1] + (1 - v) * w * eu[2] + v * w * eu[3];
+    J.col(1) =
+        (1 - u) * (1 - w) * ev[0] + u * (1 - w) * ev[1] + (1 - u) * w * ev[2] + u * w * ev[3];
+    J.col(2) =
+        (1 - u) * (1 - v) * ew[0] + u * (1 - v) * ew[1] + (1 - u) * v * ew[2] + u * v * ew[3];
+    const double det = J.determinant();
+    const double scale = J.col(0).norm() * J.col(1).norm() * J.col(2).norm();
+    // A (near-)singular Jacobian: the cell is degenerate here, Newton cannot be trusted.
+    if (!(std::abs(det) > 1e-12 * scale)) break;
+    const Vec3 residual = p - trilinear_map(c, uvw);
+    const Vec3 step = J.inverse() * residual;
+    if (!finite(step)) break;
+    // Keep iterates near the cell: far outside, the trilinear map folds and Newton wanders off,
+    // while the walk only needs to know on which side the point is.
+    uvw = (uvw + step).cwiseMax(-3.0).cwiseMin(4.0);
+    last_step = step.lpNorm<Eigen::Infinity>();
+    if (last_step <= 1e-13) {
+      r.converged = true;
+      break;
+    }
+  }
+  // Slow (linear) convergence near a degenerate corner still gives a usable point.
+  if (!r.converged && last_step <= 1e-9) r.converged = true;
+  r.uvw = uvw;
+  return r;
+}
+
+// ---- GridField ---------------------------------------------------------------------------------
+
+GridField::GridField(const char* what, GridDims dims, std::vector<Vec3> vectors,
+                     std::vector<int> iblank)
+    : dims_(dims), vectors_(std::move(vectors)), iblank_(std::move(iblank)) {
+  for (int a = 0; a < 3; ++a)
+    if (dims_[static_cast<std::size_t>(a)] < 2)
+      throw InvalidInput(std::string(what) + ": dims " + dims_text() +
+                         " must be at least 2 along every axis (a cell needs 8 points)");
+  const std::size_t count = static_cast<std::size_t>(dims_[0]) *
+                            static_cast<std::size_t>(dims_[1]) * static_cast<std::size_t>(dims_[2]);
+  if (count > static_cast<std::size_t>(std::numeric_limits<std::uint32_t>::max()))
+    throw InvalidInput(std::string(what) + ": dims " + dims_text() + " are too large");
+  if (vectors_.size() != count)
+    throw InvalidInput(std::string(what) + ": " + std::to_string(vectors_.size()) +
+                       " vectors for dims " + dims_text() + ", expected " + std::to_string(count));
+  if (!iblank_.empty() && iblank_.size() != count)
+    throw InvalidInput(std::string(what) + ": " + std::to_string(iblank_.size()) +
+                       " iblank values for dims " + dims_text() + ", expected " +
+                       std::to_string(count) + " (or none)");
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!iblank_.empty() && iblank_[i] == 0) continue;  // blanked data may be NaN
+    if (!finite(vectors_[i]))
+      throw InvalidInput(std::string(what) + ": vector " + std::to_string(i) + " is " +
+                         vec_text(vectors_[i]) + ", not finite, at a point that is not blanked");
+  }
+  // No blanked point at all: drop the array so interpolation skips the check.
+  if (std::none_of(iblank_.begin(), iblank_.end(), [](int b) { return b == 0; })) iblank_.clear();
+}
+
+std::int64_t GridField::cell_count() const {
+  return static_cast<std::int64_t>(dims_[0] - 1) * (dims_[1] - 1) * (dims_[2] - 1);
+}
+
+std::int64_t GridField::cell_index(const std::array<int, 3>& c) const {
+  return c[0] + static_cast<std::int64_t>(dims_[0] - 1) *
+                    (c[1] + static_cast<std::int64_t>(dims_[1] - 1) * c[2]);
+}
+
+std::array<int, 3> GridField::cell_from_index(std::int64_t index) const {
+  const std::int64_t ci = dims_[0] - 1, cj = dims_[1] - 1;
+  return {static_cast<int>(index % ci), static_cast<int>((index / ci) % cj),
+          static_cast<int>(index / (ci * cj))};
+}
+
+std::string GridField::dims_text() const {
+  return std::to_string(dims_[0]) + "x" + std::to_string(dims_[1]) + "x" + std::to_string(dims_[2]);
+}
+
+Validity GridField::interpolate(const CellLocation& loc, Vec3& v) const {
+  const std::size_t ni = static_cast<std::size_t>(dims_[0]);
+  const std::size_t nij = ni * static_cast<std::size_t>(dims_[1]);
+  const std::size_t base = static_cast<std::size_t>(loc.cell[0]) +
+                           ni * static_cast<std::size_t>(loc.cell[1]) +
+                           nij * static_cast<std::size_t>(loc.cell[2]);
+  const std::size_t offset[8] = {0, 1, ni, ni + 1, nij, nij + 1, nij + ni, nij + ni + 1};
+  if (!iblank_.empty()) {
+    for (std::size_t c : offset) {
+      if (iblank_[base + c] == 0) {
+        v.setZero();
+        return Validity::blanked;
+      }
+    }
+  }
+  const auto w = weights(loc.uvw);
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t c = 0; c < 8; ++c) sum += w[c] * vectors_[base + offset[c]];
+  v = sum;
+  return Validity::valid;
+}
+
+// ---- UniformGridField --------------------------------------------------------------------------
+
+UniformGridField::UniformGridField(GridDims dims, const Vec3& origin, const Vec3& spacing,
+                                   std::vector<Vec3> vectors, std::vector<int> iblank)
+    : GridField("uniform grid field", dims, std::move(vectors), std::move(iblank)),
+      origin_(origin),
+      spacing_(spacing) {
+  if (!finite(origin_))
+    throw InvalidInput("uniform grid field: origin " + vec_text(origin_) + " is not finite");
+  if (!finite(spacing_) || (spacing_.array() == 0).any())
+    throw InvalidInput("uniform grid field: spacing " + vec_text(spacing_) +
+                       " must be finite and non-zero");
+  const Vec3 far = origin_ + Vec3((dims_[0] - 1) * spacing_.x(), (dims_[1] - 1) * spacing_.y(),
+                                  (dims_[2] - 1) * spacing_.z());
+  bounds_.lo = origin_.cwiseMin(far);
+  bounds_.hi = origin_.cwiseMax(far);
+}
+
+bool UniformGridField::locate(const Vec3& p, CellLocation& loc) const {
+  for (int a = 0; a < 3; ++a) {
+    const double t = (p[a] - origin_[a]) / spacing_[a];
+    const int last = dims_[static_cast<std::size_t>(a)] - 1;
+    if (!(t >= -kCellSlack && t <= last + kCellSlack)) return false;  // also rejects NaN
+    const int c = std::clamp(static_cast<int>(std::floor(t)), 0, last - 1);
+    loc.cell[static_cast<std::size_t>(a)] = c;
+    loc.uvw[a] = std::clamp(t - c, 0.0, 1.0);
+  }
+  return true;
+}
+
+void UniformGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
+                              std::int64_t* /*hints*/) const {
+  CellLocation loc;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (locate(points[i], loc)) {
+      validity[i] = interpolate(loc, velocity[i]);
+    } else {
+      velocity[i].setZero();
+      validity[i] = Validity::outside_domain;
+    }
+  }
+}
+
+std::string UniformGridField::describe() const {
+  return "uniform grid field " + dims_text() + ", origin " + vec_text(origin_) + ", spacing " +
+         vec_text(spacing_) + (iblank_.empty() ? "" : ", with blanked points");
+}
+
+// ---- RectilinearGridField ----------------------------------------------------------------------
+
+namespace {
+
+GridDims dims_of(const std::vector<double>& x, const std::vector<double>& y,
+                 const std::vector<double>& z) {
+  return {static_cast<int>(x.size()), static_cast<int>(y.size()), static_cast<int>(z.size())};
+}
+
+}  // namespace
+
+RectilinearGridField::RectilinearGridField(std::vector<double> x, std::vector<double> y,
+                                           std::vector<double> z, std::vector<Vec3> vectors,
+                                           std::vector<int> iblank)
+    : GridField("rectilinear grid field", dims_of(x, y, z), std::move(vectors), std::move(iblank)),
+      coords_{std::move(x), std::move(y), std::move(z)} {
+  static const char* kAxis[3] = {"x", "y", "z"};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const auto& c = coords_[a];
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (!std::isfinite(c[i]))
+        throw InvalidInput(std::string("rectilinear grid field: ") + kAxis[a] + " coordinate " +
+                           std::to_string(i) + " is not finite");
+      if (i > 0 && !(c[i] > c[i - 1]))
+        throw InvalidInput(std::string("rectilinear grid field: ") + kAxis[a] +
+                           " coordinates must be strictly increasing, but value " +
+                           std::to_string(i) + " (" + std::to_string(c[i]) +
+                           ") does not exceed value " + std::to_string(i - 1) + " (" +
+                           std::to_string(c[i - 1]) + ")");
+    }
+    bounds_.lo[static_cast<int>(a)] = c.front();
+    bounds_.hi[static_cast<int>(a)] = c.back();
+  }
+}
+
+bool RectilinearGridField::locate(const Vec3& p, CellLocation& loc, std::int64_t hint) const {
+  const bool use_hint = hint >= 0 && hint < cell_count();
+  const std::array<int, 3> hinted = use_hint ? cell_from_index(hint) : std::array<int, 3>{};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const auto& c = coords_[a];
+    const double x = p[static_cast<int>(a)];
+    const int last = static_cast<int>(c.size()) - 1;
+    const double lo_slack = kCellSlack * (c[1] - c[0]);
+    const double hi_slack = kCellSlack * (c.back() - c[c.size() - 2]);
+    if (!(x >= c.front() - lo_slack && x <= c.back() + hi_slack)) return false;
+    int i;
+    const auto h = static_cast<std::size_t>(hinted[a]);
+    if (use_hint && x >= c[h] && x <= c[h + 1]) {
+      i = hinted[a];  // a point that moved a little is usually still in its cell
+    } else {
+      i = static_cast<int>(std::upper_bound(c.begin(), c.end(), x) - c.begin()) - 1;
+      i = std::clamp(i, 0, last - 1);
+    }
+    const auto s = static_cast<std::size_t>(i);
+    loc.cell[a] = i;
+    loc.uvw[static_cast<int>(a)] = std::clamp((x - c[s]) / (c[s + 1] - c[s]), 0.0, 1.0);
+  }
+  return true;
+}
+
+void RectilinearGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity,
+                                  Validity* validity, std::int64_t* hints) const {
+  CellLocation loc;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (locate(points[i], loc, hints ? hints[i] : -1)) {
+      validity[i] = interpolate(loc, velocity[i]);
+      if (hints) hints[i] = cell_index(loc.cell);
+    } else {
+      velocity[i].setZero();
+      validity[i] = Validity::outside_domain;
+    }
+  }
+}
+
+std::string RectilinearGridField::describe() const {
+  return "rectilinear grid field " + dims_text() + ", bounds " + vec_text(bounds_.lo) + " to " +
+         vec_text(bounds_.hi) + (iblank_.empty() ? "" : ", with blanked points");
+}
+
+// ---- CurvilinearGridField ----------------------------------------------------------------------
+
+CurvilinearGridField::CurvilinearGridField(GridDims dims, std::vector<Vec3> points,
+                                           std::vector<Vec3> vectors, std::vector<int> iblank)
+    : GridField("curvilinear grid field", dims, std::move(vectors), std::move(iblank)),
+      points_(std::move(points)) {
+  if (points_.size() != vectors_.size())
+    throw InvalidInput("curvilinear grid field: " + std::to_string(points_.size()) +
+                       " points for dims " + dims_text() + ", expected " +
+                       std::to_string(vectors_.size()));
+  bounds_.lo = Vec3::Constant(INFINITY);
+  bounds_.hi = Vec3::Constant(-INFINITY);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    if (!finite(points_[i]))
+      throw InvalidInput("curvilinear grid field: point " + std::to_string(i) + " is " +
+                         vec_text(points_[i]) + ", not finite");
+    bounds_.lo = bounds_.lo.cwiseMin(points_[i]);
+    bounds_.hi = bounds_.hi.cwiseMax(points_[i]);
+  }
+  const Vec3 extent = bounds_.hi - bounds_.lo;
+  tolerance_ = 1e-10 * std::max(extent.maxCoeff(), 1e-300);
+
+  // Per-cell bounding boxes.
+  const std::int64_t cells = cell_count();
+  cell_lo_.resize(static_cast<std::size_t>(cells));
+  cell_hi_.resize(static_cast<std::size_t>(cells));
+  for (int k = 0; k + 1 < dims_[2]; ++k)
+    for (int j = 0; j + 1 < dims_[1]; ++j)
+      for (int i = 0; i + 1 < dims_[0]; ++i) {
+        const CellCorners c = corners({i, j, k});
+        Vec3 lo = c[0], hi = c[0];
+        for (const Vec3& q : c) {
+          lo = lo.cwiseMin(q);
+          hi = hi.cwiseMax(q);
+        }
+        const auto idx = static_cast<std::size_t>(cell_index({i, j, k}));
+        cell_lo_[idx] = lo - Vec3::Constant(tolerance_);
+        cell_hi_[idx] = hi + Vec3::Constant(tolerance_);
+      }
+
+  // The bucket grid: about one bucket per cell, cubic buckets sized to the domain, so a bucket
+  // holds a handful of cells whatever the grid's aspect. A flat axis gets one bucket.
+  const double max_extent = std::max(extent.maxCoeff(), 1e-300);
+  const Vec3 ext = extent.cwiseMax(1e-6 * max_extent);
+  const double h = std::cbrt(ext.prod() / static_cast<double>(cells));
+  for (int a = 0; a < 3; ++a) {
+    buckets_[static_cast<std::size_t>(a)] =
+        std::clamp(static_cast<int>(std::ceil(ext[a] / h)), 1, 512);
+    bucket_size_[a] = ext[a] / buckets_[static_cast<std::size_t>(a)];
+  }
+  const std::size_t nb = static_cast<std::size_t>(buckets_[0]) *
+                         static_cast<std::size_t>(buckets_[1]) *
+                         static_cast<std::size_t>(buckets_[2]);
+  auto bucket_range = [&](const Vec3& lo, const Vec3& hi, std::array<int, 3>& b0,
+                          std::array<int, 3>& b1) {
+    for (int a = 0; a < 3; ++a) {
+      const auto s = static_cast<std::size_t>(a);
+      b0[s] = std::clamp(static_cast<int>(std::floor((lo[a] - bounds_.lo[a]) / bucket_size_[a])), 0,
+                         buckets_[s] - 1);
+      b1[s] = std::clamp(static_cast<int>(std::floor((hi[a] - bounds_.lo[a]) / bucket_size_[a])), 0,
+                         buckets_[s] - 1);
+    }
+  };
+  auto bucket_id = [&](int x, int y, int z) {
+    return static_cast<std::size_t>(x) +
+           static_cast<std::size_t>(buckets_[0]) *
+               (static_cast<std::size_t>(y) +
+                static_cast<std::size_t>(buckets_[1]) * static_cast<std::size_t>(z));
+  };
+  // Two passes (count, then fill) give compact CSR lists.
+  bucket_start_.assign(nb + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<std::uint32_t> fill;
+    if (pass == 1) {
+      for (std::size_t b = 0; b < nb; ++b) bucket_start_[b + 1] += bucket_start_[b];
+      bucket_cells_.resize(bucket_start_[nb]);
+      fill.assign(bucket_start_.begin(), bucket_start_.end() - 1);
+    }
+    for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) {
+      std::array<int, 3> b0, b1;
+      bucket_range(cell_lo_[c], cell_hi_[c], b0, b1);
+      for (int z = b0[2]; z <= b1[2]; ++z)
+        for (int y = b0[1]; y <= b1[1]; ++y)
+          for (int x = b0[0]; x <= b1[0]; ++x) {
+            const std::size_t b = bucket_id(x, y, z);
+            if (pass == 0)
+              ++bucket_start_[b + 1];
+            else
+              bucket_cells_[fill[b]++] = static_cast<std::uint32_t>(c);
+          }
+    }
+  }
+}
+
+CellCorners CurvilinearGridField::corners(const std::array<int, 3>& cell) const {
+  const std::size_t ni = static_cast<std::size_t>(dims_[0]);
+  const std::size_t nij = ni * static_cast<std::size_t>(dims_[1]);
+  const std::size_t base = static_cast<std::size_t>(cell[0]) +
+                           ni * static_cast<std::size_t>(cell[1]) +
+                           nij * static_cast<std::size_t>(cell[2]);
+  return {points_[base],
+          points_[base + 1],
+          points_[base + ni],
+          points_[base + ni + 1],
+          points_[base + nij],
+          points_[base + nij + 1],
+          points_[base + nij + ni],
+          points_[base + nij + ni + 1]};
+}
+
+bool CurvilinearGridField::try_cell(const Vec3& p, const std::array<int, 3>& cell,
+                                    CellLocation& loc) const {
+  const TrilinearInverse r = invert_trilinear(corners(cell), p);
+  if (!r.converged || !inside_cell(r.uvw)) return false;
+  loc.cell = cell;
+  loc.uvw = clamp01(r.uvw);
+  return true;
+}
+
+bool CurvilinearGridField::walk(const Vec3& p, std::array<int, 3> cell, CellLocation& loc) const {
+  for (int step = 0; step < kMaxWalkSteps; ++step) {
+    const TrilinearInverse r = invert_trilinear(corners(cell), p);
+    if (r.converged && inside_cell(r.uvw)) {
+      loc.cell = cell;
+      loc.uvw = clamp01(r.uvw);
+      return true;
+    }
+    // Step toward the side(s) the solution lies on; several cells at once when it lies far, so
+    // a stale hint across the grid costs a few steps, not one per cell.
+    bool moved = false;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const double u = r.uvw[static_cast<int>(a)];
+      int s = 0;
+      if (u < -kCellSlack) s = std::max(-3, static_cast<int>(std::floor(u)));
+      if (u > 1 + kCellSlack) s = std::min(3, static_cast<int>(std::floor(u)));
+      const int next = std::clamp(cell[a] + s, 0, dims_[a] - 2);
+      if (next != cell[a]) moved = true;
+      cell[a] = next;
+    }
+    // Blocked by the grid's boundary (the point is outside, or beyond a concave boundary), or
+    // Newton gave no direction: let the bucket search decide.
+    if (!moved) return false;
+  }
+  return false;
+}
+
+bool CurvilinearGridField::search_buckets(const Vec3& p, CellLocation& loc) const {
+  if (!(p.array() >= bounds_.lo.array() - tolerance_).all() ||
+      !(p.array() <= bounds_.hi.array() + tolerance_).all())
+    return false;  // also rejects NaN
+  std::size_t b = 0, stride = 1;
+  for (int a = 0; a < 3; ++a) {
+    const auto s = static_cast<std::size_t>(a);
+    const int x = std::clamp(static_cast<int>(std::floor((p[a] - bounds_.lo[a]) / bucket_size_[a])),
+                             0, buckets_[s] - 1);
+    b += stride * static_cast<std::size_t>(x);
+    stride *= static_cast<std::size_t>(buckets_[s]);
+  }
+  for (std::uint32_t i = bucket_start_[b]; i < bucket_start_[b + 1]; ++i) {
+    const std::uint32_t c = bucket_cells_[i];
+    if (!(p.array() >= cell_lo_[c].array()).all() || !(p.array() <= cell_hi_[c].array()).all())
+      continue;
+    if (try_cell(p, cell_from_index(c), loc)) return true;
+  }
+  return false;
+}
+
+bool CurvilinearGridField::locate(const Vec3& p, CellLocation& loc, std::int64_t hint) const {
+  if (hint >= 0 && hint < cell_count() && walk(p, cell_from_index(hint), loc)) return true;
+  return search_buckets(p, loc);
+}
+
+void CurvilinearGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity,
+                                  Validity* validity, std::int64_t* hints) const {
+  CellLocation loc;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (locate(points[i], loc, hints ? hints[i] : -1)) {
+      validity[i] = interpolate(loc, velocity[i]);
+      if (hints) hints[i] = cell_index(loc.cell);
+    } else {
+      velocity[i].setZero();
+      validity[i] = Validity::outside_domain;
+    }
+  }
+}
+
+std::string CurvilinearGridField::describe() const {
+  return "curvilinear grid field " + dims_text() + ", bounds " + vec_text(bounds_.lo) + " to " +
+         vec_text(bounds_.hi) + (iblank_.empty() ? "" : ", with blanked points");
+}
+
+}  // namespace bubbles::flow

@@ -1,0 +1,171 @@
+#pragma once
+// Gridded steady fields: vectors given at the points of a structured grid, trilinearly
+// interpolated inside each hexahedral cell (issue 3, "Fields").
+//
+// Three grids: uniform (origin + index * spacing), rectilinear (one coordinate array per axis)
+// and curvilinear (one position per point). Point order is i fastest, then j, then k, as in VTK
+// and PLOT3D: point (i, j, k) has index i + ni * (j + nj * k); cell (i, j, k), the cell whose
+// lowest corner is point (i, j, k), has index i + (ni - 1) * (j + (nj - 1) * k).
+//
+// Interpolation is isoparametric: a point is first expressed in cell coordinates (u, v, w) in
+// [0, 1]^3 of its cell, and the vectors are blended with the same trilinear weights that map
+// (u, v, w) to the point. So any field that is affine in space is reproduced exactly (to
+// rounding) on every grid, even on warped curvilinear cells.
+//
+// Validity: a point outside the grid is Validity::outside_domain; a point in a cell with any
+// corner blanked (iblank == 0) is Validity::blanked. Points on the grid's boundary, or outside
+// by less than about 1e-10 of a cell, count as inside.
+//
+// flow/ knows nothing of files: io/grid_fields.h builds these from what the readers return.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flow/field.h"
+
+namespace bubbles::flow {
+
+/// Points along i, j and k.
+using GridDims = std::array<int, 3>;
+
+/// The 8 corners of a hexahedral cell: corner c is at offset (c & 1, (c >> 1) & 1, (c >> 2) & 1)
+/// in (i, j, k), i.e. the bits of c select +i, +j, +k.
+using CellCorners = std::array<Vec3, 8>;
+
+/// The trilinear map of a cell: the point at cell coordinates `uvw` (any values; [0, 1]^3 is the
+/// cell itself).
+Vec3 trilinear_map(const CellCorners& corners, const Vec3& uvw);
+
+/// Result of invert_trilinear().
+struct TrilinearInverse {
+  bool converged = false;          ///< Newton converged (|step| below ~1e-13, or 1e-9 when slow)
+  Vec3 uvw = Vec3::Constant(0.5);  ///< the solution, or the last iterate when not converged
+};
+
+/// Solves trilinear_map(corners, uvw) = p for uvw by Newton's method from the cell centre, at
+/// most `max_iterations` steps. Iterates are kept within [-3, 4]^3, so for a point outside the
+/// cell the result still says on which side it lies (used by the cell walk). Not converged when
+/// the Jacobian is singular (a degenerate cell) or the iteration stalls.
+TrilinearInverse invert_trilinear(const CellCorners& corners, const Vec3& p,
+                                  int max_iterations = 30);
+
+/// Where a point was found: its cell (i, j, k) and its cell coordinates in [0, 1]^3.
+struct CellLocation {
+  std::array<int, 3> cell{0, 0, 0};
+  Vec3 uvw = Vec3::Zero();
+};
+
+/// What the three grids share: dims, per-point vectors, optional iblank and the interpolation.
+class GridField : public VectorField {
+ public:
+  const GridDims& dims() const { return dims_; }
+  std::size_t point_count() const { return vectors_.size(); }
+  /// (ni - 1) * (nj - 1) * (nk - 1).
+  std::int64_t cell_count() const;
+  /// The index of cell (i, j, k) as stored in hints.
+  std::int64_t cell_index(const std::array<int, 3>& cell) const;
+  const std::vector<Vec3>& vectors() const { return vectors_; }
+  /// Per-point iblank (0 = blanked), or empty when no point is blanked.
+  const std::vector<int>& iblank() const { return iblank_; }
+
+ protected:
+  /// Validates: every dim >= 2, vectors.size() == point count, iblank empty or of the same
+  /// size, vectors finite at every point not blanked. `what` names the grid in messages.
+  GridField(const char* what, GridDims dims, std::vector<Vec3> vectors, std::vector<int> iblank);
+  /// Blends the 8 corner vectors of `loc`'s cell; Validity::blanked (v = 0) when any corner is
+  /// blanked.
+  Validity interpolate(const CellLocation& loc, Vec3& v) const;
+  std::array<int, 3> cell_from_index(std::int64_t index) const;
+  std::string dims_text() const;
+
+  GridDims dims_;
+  std::vector<Vec3> vectors_;
+  std::vector<int> iblank_;
+};
+
+/// A uniform grid: point (i, j, k) at origin + (i sx, j sy, k sz). O(1) point location; hints
+/// are neither read nor written.
+class UniformGridField final : public GridField {
+ public:
+  /// Throws InvalidInput when origin or spacing is not finite, a spacing is zero, or the
+  /// GridField checks fail. A negative spacing (a flipped axis) is allowed.
+  UniformGridField(GridDims dims, const Vec3& origin, const Vec3& spacing,
+                   std::vector<Vec3> vectors, std::vector<int> iblank = {});
+  void sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
+              std::int64_t* hints = nullptr) const override;
+  Bounds bounds() const override { return bounds_; }
+  std::string describe() const override;
+  /// False when `p` is outside the grid.
+  bool locate(const Vec3& p, CellLocation& loc) const;
+
+ private:
+  Vec3 origin_, spacing_;
+  Bounds bounds_;
+};
+
+/// A rectilinear grid: point (i, j, k) at (x[i], y[j], z[k]), dims taken from the array sizes.
+/// Point location by binary search per axis, or O(1) when the hint's cell still holds the point.
+class RectilinearGridField final : public GridField {
+ public:
+  /// Throws InvalidInput when a coordinate array has fewer than 2 values, is not finite or not
+  /// strictly increasing, or the GridField checks fail.
+  RectilinearGridField(std::vector<double> x, std::vector<double> y, std::vector<double> z,
+                       std::vector<Vec3> vectors, std::vector<int> iblank = {});
+  void sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
+              std::int64_t* hints = nullptr) const override;
+  Bounds bounds() const override { return bounds_; }
+  std::string describe() const override;
+  /// False when `p` is outside the grid. `hint` (or null) is a cell index to try first; a
+  /// garbage value is ignored.
+  bool locate(const Vec3& p, CellLocation& loc, std::int64_t hint = -1) const;
+
+ private:
+  std::array<std::vector<double>, 3> coords_;
+  Bounds bounds_;
+};
+
+/// A curvilinear (structured) grid: one position per point. Point location walks from the hint's
+/// cell (Newton inversion in the current cell, stepping to the neighbour on the side the solution
+/// leaves [0, 1]^3, at most kMaxWalkSteps cells), and falls back to a uniform bucket grid over
+/// the cells' bounding boxes (built once here) when there is no hint or the walk fails, e.g. at a
+/// concave boundary. A point counts as outside only when no candidate cell of its bucket holds
+/// it. Cells must not be inverted; degenerate (zero-volume) cells are skipped.
+class CurvilinearGridField final : public GridField {
+ public:
+  static constexpr int kMaxWalkSteps = 32;
+
+  /// `points` has ni * nj * nk positions, i fastest; all must be finite. Throws InvalidInput
+  /// naming the first bad index otherwise, or when the GridField checks fail.
+  CurvilinearGridField(GridDims dims, std::vector<Vec3> points, std::vector<Vec3> vectors,
+                       std::vector<int> iblank = {});
+  /// Hints hold the last cell index of each point (-1: none) and are updated when a cell is
+  /// found (kept when the point is outside, so it can come back cheaply).
+  void sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
+              std::int64_t* hints = nullptr) const override;
+  Bounds bounds() const override { return bounds_; }
+  std::string describe() const override;
+  /// False when no cell holds `p`. `hint` as in sample(); out of range values are ignored.
+  bool locate(const Vec3& p, CellLocation& loc, std::int64_t hint = -1) const;
+  /// The 8 corners of cell (i, j, k) (no range check).
+  CellCorners corners(const std::array<int, 3>& cell) const;
+  const std::vector<Vec3>& points() const { return points_; }
+
+ private:
+  bool walk(const Vec3& p, std::array<int, 3> cell, CellLocation& loc) const;
+  bool search_buckets(const Vec3& p, CellLocation& loc) const;
+  bool try_cell(const Vec3& p, const std::array<int, 3>& cell, CellLocation& loc) const;
+
+  std::vector<Vec3> points_;
+  Bounds bounds_;
+  double tolerance_ = 0;  // spatial slack for bounding-box tests, ~1e-10 of the extent
+  // The bucket grid: buckets_ per axis over bounds_, CSR lists of cell indices.
+  std::array<int, 3> buckets_{1, 1, 1};
+  Vec3 bucket_size_ = Vec3::Ones();
+  std::vector<std::uint32_t> bucket_start_;
+  std::vector<std::uint32_t> bucket_cells_;
+  std::vector<Vec3> cell_lo_, cell_hi_;  // per-cell bounding boxes
+};
+
+}  // namespace bubbles::flow
