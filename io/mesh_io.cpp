@@ -17,11 +17,8 @@
 
 #include "io/mesh_io.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -34,6 +31,7 @@
 #include <tuple>
 
 #include "geometry/exceptions.h"
+#include "io/atomic_file.h"
 
 // What the files hold (OpenMesh 9.0 writers; see also docs):
 //  - Positions and normals are written as 32-bit floats by both the OFF and the PLY writer,
@@ -273,12 +271,6 @@ class TempFile {
   std::string path_;
 };
 
-std::string temp_name(const std::string& path) {
-  static std::atomic<unsigned long> counter{0};
-  return path + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" +
-         std::to_string(counter.fetch_add(1));
-}
-
 // Writes `mesh` to `path` atomically in the format of its extension.
 void write_atomic(const std::string& path, const std::string& format, const WriteMesh& mesh,
                   bool normals, bool colours, bool tex_coords, bool binary) {
@@ -302,7 +294,7 @@ void write_atomic(const std::string& path, const std::string& format, const Writ
   }
   if (binary && format == "ply") opt += OpenMesh::IO::Options::Binary;
 
-  TempFile temp(temp_name(path));
+  TempFile temp(temporary_name_for(path));
   {
     std::ofstream out(temp.path(), std::ios::out | std::ios::binary | std::ios::trunc);
     if (!out) {
