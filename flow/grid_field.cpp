@@ -195,15 +195,9 @@ bool UniformGridField::locate(const Vec3& p, CellLocation& loc) const {
 
 void UniformGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
                               std::int64_t* /*hints*/) const {
-  CellLocation loc;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (locate(points[i], loc)) {
-      validity[i] = interpolate(loc, velocity[i]);
-    } else {
-      velocity[i].setZero();
-      validity[i] = Validity::outside_domain;
-    }
-  }
+  // O(1) location: hints are neither read nor written.
+  sample_located([this](const Vec3& p, CellLocation& loc, std::int64_t) { return locate(p, loc); },
+                 points, n, velocity, validity, nullptr);
 }
 
 std::string UniformGridField::describe() const {
@@ -273,16 +267,9 @@ bool RectilinearGridField::locate(const Vec3& p, CellLocation& loc, std::int64_t
 
 void RectilinearGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity,
                                   Validity* validity, std::int64_t* hints) const {
-  CellLocation loc;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (locate(points[i], loc, hints ? hints[i] : -1)) {
-      validity[i] = interpolate(loc, velocity[i]);
-      if (hints) hints[i] = cell_index(loc.cell);
-    } else {
-      velocity[i].setZero();
-      validity[i] = Validity::outside_domain;
-    }
-  }
+  sample_located(
+      [this](const Vec3& p, CellLocation& loc, std::int64_t hint) { return locate(p, loc, hint); },
+      points, n, velocity, validity, hints);
 }
 
 std::string RectilinearGridField::describe() const {
@@ -464,16 +451,9 @@ bool CurvilinearGridField::locate(const Vec3& p, CellLocation& loc, std::int64_t
 
 void CurvilinearGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity,
                                   Validity* validity, std::int64_t* hints) const {
-  CellLocation loc;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (locate(points[i], loc, hints ? hints[i] : -1)) {
-      validity[i] = interpolate(loc, velocity[i]);
-      if (hints) hints[i] = cell_index(loc.cell);
-    } else {
-      velocity[i].setZero();
-      validity[i] = Validity::outside_domain;
-    }
-  }
+  sample_located(
+      [this](const Vec3& p, CellLocation& loc, std::int64_t hint) { return locate(p, loc, hint); },
+      points, n, velocity, validity, hints);
 }
 
 std::string CurvilinearGridField::describe() const {

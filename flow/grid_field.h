@@ -79,6 +79,22 @@ class GridField : public VectorField {
   Validity interpolate(const CellLocation& loc, Vec3& v) const;
   std::array<int, 3> cell_from_index(std::int64_t index) const;
   std::string dims_text() const;
+  /// The shared sampling loop of the grids: `locate(p, loc, hint)` of the concrete grid, then
+  /// interpolation; hints are written back when `hints` is not null.
+  template <class Locate>
+  void sample_located(const Locate& locate, const Vec3* points, std::size_t n, Vec3* velocity,
+                      Validity* validity, std::int64_t* hints) const {
+    CellLocation loc;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (locate(points[i], loc, hints ? hints[i] : -1)) {
+        validity[i] = interpolate(loc, velocity[i]);
+        if (hints) hints[i] = cell_index(loc.cell);
+      } else {
+        velocity[i].setZero();
+        validity[i] = Validity::outside_domain;
+      }
+    }
+  }
 
   GridDims dims_;
   std::vector<Vec3> vectors_;
