@@ -614,7 +614,8 @@ struct RecordWriter {
   }
 };
 
-std::string p3d_grid(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f) {
+// The header both PLOT3D files share: the block count (multi-block only), then every block's dims.
+RecordWriter p3d_header(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f) {
   RecordWriter w{{f.big_endian, {}}, f.record_markers};
   if (f.multi_block) {
     w.begin();
@@ -626,6 +627,11 @@ std::string p3d_grid(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f)
     for (int d : b.dims) w.out.i32(d);
   }
   w.end();
+  return w;
+}
+
+std::string p3d_grid(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f) {
+  RecordWriter w = p3d_header(blocks, f);
   for (const auto& b : blocks) {
     w.begin();
     for (int a = 0; a < 3; ++a) {
@@ -640,17 +646,7 @@ std::string p3d_grid(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f)
 }
 
 std::string p3d_q(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f) {
-  RecordWriter w{{f.big_endian, {}}, f.record_markers};
-  if (f.multi_block) {
-    w.begin();
-    w.out.i32(static_cast<int>(blocks.size()));
-    w.end();
-  }
-  w.begin();
-  for (const auto& b : blocks) {
-    for (int d : b.dims) w.out.i32(d);
-  }
-  w.end();
+  RecordWriter w = p3d_header(blocks, f);
   for (const auto& b : blocks) {
     w.begin();
     for (double v : b.params) w.out.real(v, f.float64);
