@@ -19,6 +19,8 @@ find_package(CGAL REQUIRED)
 find_package(OpenSubdiv REQUIRED) # cmake/FindOpenSubdiv.cmake: Debian's config names a missing .a
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(TBB REQUIRED)                 # oneTBB (libtbb-dev): parallel over bubbles
+find_package(nlohmann_json 3.10 REQUIRED)  # nlohmann-json3-dev: scene files
 
 # Warnings for the project's own code only (third-party headers are SYSTEM).
 add_library(bubbles_warnings INTERFACE)
@@ -29,6 +31,7 @@ target_compile_options(bubbles_warnings INTERFACE -Wall -Wextra
 add_subdirectory(geometry)
 add_subdirectory(flow)
 add_subdirectory(io)
+add_subdirectory(viewer)
 add_subdirectory(apps)
 
 if(BUBBLES_BUILD_TESTS)

@@ -23,7 +23,7 @@ namespace bubbles::apps {
 namespace g = bubbles::geometry;
 
 namespace {
-const std::set<std::string> kFlags = {"help", "ascii", "no-hibernate"};
+const std::set<std::string> kFlags = {"help", "ascii", "no-hibernate", "quiet"};
 
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -28,5 +28,11 @@ class Args {
 int run_surface(Args& args);
 int run_verify(Args& args);
 int run_fairing_study(Args& args);
+/// `bubbles run SCENE --out DIR` (apps/run_command.cpp).
+int run_run(Args& args);
+/// `bubbles render` / `bubbles view` (apps/view_command.cpp): the viewer parses its own
+/// options from the words after the command.
+int run_render_command(int argc, char** argv);
+int run_view_command(int argc, char** argv);
 
 }  // namespace bubbles::apps

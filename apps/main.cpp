@@ -18,6 +18,9 @@ const char* kUsage =
     "  surface        build a bubble surface of one cell, print metrics and verdict, export it\n"
     "  verify         exact containment / self-intersection report of a mesh against a cell\n"
     "  fairing-study  compare fairing operators over many random cells (CSV + Markdown)\n"
+    "  run            simulate a scene file; write PLY/OFF, VTK .vtp + .pvd, summary, events\n"
+    "  render         render steps of a scene to PNG without a display (EGL)\n"
+    "  view           open a scene in the interactive viewer (playback, seeding, events)\n"
     "\n"
     "`bubbles <command> --help` describes each command's options.\n";
 
@@ -31,10 +34,13 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   bubbles::apps::Args args;
   try {
+    if (cmd == "render") return bubbles::apps::run_render_command(argc - 2, argv + 2);
+    if (cmd == "view") return bubbles::apps::run_view_command(argc - 2, argv + 2);
     args = bubbles::apps::Args::parse(argc - 2, argv + 2);
     if (cmd == "surface") return bubbles::apps::run_surface(args);
     if (cmd == "verify") return bubbles::apps::run_verify(args);
     if (cmd == "fairing-study") return bubbles::apps::run_fairing_study(args);
+    if (cmd == "run") return bubbles::apps::run_run(args);
     std::cerr << "bubbles: unknown command '" << cmd << "'\n\n" << kUsage;
     return 1;
   } catch (const bubbles::InvalidInput& e) {

@@ -2,4 +2,4 @@
 file(GLOB BUBBLES_FLOW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bubbles_flow ${BUBBLES_FLOW_SOURCES})
 add_library(bubbles::flow ALIAS bubbles_flow)
-target_link_libraries(bubbles_flow PUBLIC bubbles::geometry PRIVATE bubbles_warnings)
+target_link_libraries(bubbles_flow PUBLIC bubbles::geometry PRIVATE TBB::tbb bubbles_warnings)

@@ -95,8 +95,8 @@ TrilinearInverse invert_trilinear(const CellCorners& c, const Vec3& p, int max_i
 // ---- GridField ---------------------------------------------------------------------------------
 
 GridField::GridField(const char* what, GridDims dims, std::vector<Vec3> vectors,
-                     std::vector<int> iblank)
-    : dims_(dims), vectors_(std::move(vectors)), iblank_(std::move(iblank)) {
+                     std::vector<int> iblank, const WallOptions& walls)
+    : dims_(dims), vectors_(std::move(vectors)), iblank_(std::move(iblank)), wall_options_(walls) {
   for (int a = 0; a < 3; ++a)
     if (dims_[static_cast<std::size_t>(a)] < 2)
       throw InvalidInput(std::string(what) + ": dims " + dims_text() +
@@ -120,6 +120,7 @@ GridField::GridField(const char* what, GridDims dims, std::vector<Vec3> vectors,
   }
   // No blanked point at all: drop the array so interpolation skips the check.
   if (std::none_of(iblank_.begin(), iblank_.end(), [](int b) { return b == 0; })) iblank_.clear();
+  classify_walls(what);  // flow/grid_walls.cpp
 }
 
 std::int64_t GridField::cell_count() const {
@@ -166,8 +167,9 @@ Validity GridField::interpolate(const CellLocation& loc, Vec3& v) const {
 // ---- UniformGridField --------------------------------------------------------------------------
 
 UniformGridField::UniformGridField(GridDims dims, const Vec3& origin, const Vec3& spacing,
-                                   std::vector<Vec3> vectors, std::vector<int> iblank)
-    : GridField("uniform grid field", dims, std::move(vectors), std::move(iblank)),
+                                   std::vector<Vec3> vectors, std::vector<int> iblank,
+                                   const WallOptions& walls)
+    : GridField("uniform grid field", dims, std::move(vectors), std::move(iblank), walls),
       origin_(origin),
       spacing_(spacing) {
   if (!finite(origin_))
@@ -195,9 +197,62 @@ bool UniformGridField::locate(const Vec3& p, CellLocation& loc) const {
 
 void UniformGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
                               std::int64_t* /*hints*/) const {
-  // O(1) location: hints are neither read nor written.
-  sample_located([this](const Vec3& p, CellLocation& loc, std::int64_t) { return locate(p, loc); },
-                 points, n, velocity, validity, nullptr);
+  // The hot path of advection (issue 3, "Performance"): locate() and interpolate() fused into one
+  // loop, with their arithmetic unchanged to the bit, but without per-axis loops, floor() calls
+  // (truncation is floor here: t >= -kCellSlack, and c is clamped to 0 from below anyway) and
+  // the CellLocation round trip. O(1) location: hints are neither read nor written.
+  const double ox = origin_.x(), oy = origin_.y(), oz = origin_.z();
+  const double sx = spacing_.x(), sy = spacing_.y(), sz = spacing_.z();
+  const int lx = dims_[0] - 1, ly = dims_[1] - 1, lz = dims_[2] - 1;
+  const double hx = lx + kCellSlack, hy = ly + kCellSlack, hz = lz + kCellSlack;
+  const std::size_t ni = static_cast<std::size_t>(dims_[0]);
+  const std::size_t nij = ni * static_cast<std::size_t>(dims_[1]);
+  const std::size_t offset[8] = {0, 1, ni, ni + 1, nij, nij + 1, nij + ni, nij + ni + 1};
+  const Vec3* vec = vectors_.data();
+  const int* blank = iblank_.empty() ? nullptr : iblank_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& p = points[i];
+    const double tx = (p.x() - ox) / sx, ty = (p.y() - oy) / sy, tz = (p.z() - oz) / sz;
+    // One branch for the six tests (bitwise &, not &&); also rejects NaN.
+    const bool inside = (tx >= -kCellSlack) & (tx <= hx) & (ty >= -kCellSlack) & (ty <= hy) &
+                        (tz >= -kCellSlack) & (tz <= hz);
+    if (!inside) {
+      velocity[i].setZero();
+      validity[i] = has_walls() ? outside_validity(p, -1) : Validity::outside_domain;
+      continue;
+    }
+    const int cx = std::min(static_cast<int>(tx), lx - 1);
+    const int cy = std::min(static_cast<int>(ty), ly - 1);
+    const int cz = std::min(static_cast<int>(tz), lz - 1);
+    const std::size_t base = static_cast<std::size_t>(cx) + ni * static_cast<std::size_t>(cy) +
+                             nij * static_cast<std::size_t>(cz);
+    if (blank) {
+      bool blanked = false;
+      for (std::size_t c : offset) blanked |= blank[base + c] == 0;
+      if (blanked) {
+        velocity[i].setZero();
+        validity[i] = Validity::blanked;
+        continue;
+      }
+    }
+    // std::clamp(t - c, 0, 1) as min/max without branches (the same values: t is not NaN here).
+    const double u = std::max(0.0, std::min(tx - cx, 1.0)),
+                 v = std::max(0.0, std::min(ty - cy, 1.0)),
+                 w = std::max(0.0, std::min(tz - cz, 1.0));
+    // weights() and the blend of interpolate(), term by term in the same order.
+    const double a0 = (1 - u) * (1 - v), a1 = u * (1 - v), a2 = (1 - u) * v, a3 = u * v;
+    const double wt[8] = {a0 * (1 - w), a1 * (1 - w), a2 * (1 - w), a3 * (1 - w),
+                          a0 * w,       a1 * w,       a2 * w,       a3 * w};
+    double rx = 0, ry = 0, rz = 0;
+    for (std::size_t c = 0; c < 8; ++c) {
+      const Vec3& q = vec[base + offset[c]];
+      rx += wt[c] * q.x();
+      ry += wt[c] * q.y();
+      rz += wt[c] * q.z();
+    }
+    velocity[i] = Vec3(rx, ry, rz);
+    validity[i] = Validity::valid;
+  }
 }
 
 std::string UniformGridField::describe() const {
@@ -218,8 +273,9 @@ GridDims dims_of(const std::vector<double>& x, const std::vector<double>& y,
 
 RectilinearGridField::RectilinearGridField(std::vector<double> x, std::vector<double> y,
                                            std::vector<double> z, std::vector<Vec3> vectors,
-                                           std::vector<int> iblank)
-    : GridField("rectilinear grid field", dims_of(x, y, z), std::move(vectors), std::move(iblank)),
+                                           std::vector<int> iblank, const WallOptions& walls)
+    : GridField("rectilinear grid field", dims_of(x, y, z), std::move(vectors), std::move(iblank),
+                walls),
       coords_{std::move(x), std::move(y), std::move(z)} {
   static const char* kAxis[3] = {"x", "y", "z"};
   for (std::size_t a = 0; a < 3; ++a) {
@@ -274,14 +330,15 @@ void RectilinearGridField::sample(const Vec3* points, std::size_t n, Vec3* veloc
 
 std::string RectilinearGridField::describe() const {
   return "rectilinear grid field " + dims_text() + ", bounds " + vec_text(bounds_.lo) + " to " +
-         vec_text(bounds_.hi) + (iblank_.empty() ? "" : ", with blanked points");
+         vec_text(bounds_.hi) + (iblank_.empty() ? "" : ", with blanked points") + walls_text();
 }
 
 // ---- CurvilinearGridField ----------------------------------------------------------------------
 
 CurvilinearGridField::CurvilinearGridField(GridDims dims, std::vector<Vec3> points,
-                                           std::vector<Vec3> vectors, std::vector<int> iblank)
-    : GridField("curvilinear grid field", dims, std::move(vectors), std::move(iblank)),
+                                           std::vector<Vec3> vectors, std::vector<int> iblank,
+                                           const WallOptions& walls)
+    : GridField("curvilinear grid field", dims, std::move(vectors), std::move(iblank), walls),
       points_(std::move(points)) {
   if (points_.size() != vectors_.size())
     throw InvalidInput("curvilinear grid field: " + std::to_string(points_.size()) +
@@ -369,6 +426,7 @@ CurvilinearGridField::CurvilinearGridField(GridDims dims, std::vector<Vec3> poin
           }
     }
   }
+  index_boundary_faces();  // flow/grid_walls.cpp
 }
 
 CellCorners CurvilinearGridField::corners(const std::array<int, 3>& cell) const {
@@ -396,7 +454,8 @@ bool CurvilinearGridField::try_cell(const Vec3& p, const std::array<int, 3>& cel
   return true;
 }
 
-bool CurvilinearGridField::walk(const Vec3& p, std::array<int, 3> cell, CellLocation& loc) const {
+bool CurvilinearGridField::walk(const Vec3& p, std::array<int, 3> cell, CellLocation& loc,
+                                std::optional<BoundaryFace>* exit) const {
   for (int step = 0; step < kMaxWalkSteps; ++step) {
     const TrilinearInverse r = invert_trilinear(corners(cell), p);
     if (r.converged && inside_cell(r.uvw)) {
@@ -418,7 +477,24 @@ bool CurvilinearGridField::walk(const Vec3& p, std::array<int, 3> cell, CellLoca
     }
     // Blocked by the grid's boundary (the point is outside, or beyond a concave boundary), or
     // Newton gave no direction: let the bucket search decide.
-    if (!moved) return false;
+    if (!moved) {
+      if (exit) {
+        // The side the solution lies farthest beyond, among those the boundary blocks.
+        double farthest = 0;
+        for (int a = 0; a < 3; ++a) {
+          const double u = r.uvw[a];
+          const auto s = static_cast<std::size_t>(a);
+          const double beyond = cell[s] == 0 && u < -kCellSlack                 ? -u
+                                : cell[s] == dims_[s] - 2 && u > 1 + kCellSlack ? u - 1
+                                                                                : 0;
+          if (beyond <= farthest) continue;
+          farthest = beyond;
+          const std::size_t b = a == 0 ? 1 : 0, c = a == 2 ? 1 : 2;
+          *exit = BoundaryFace{static_cast<GridSide>(2 * a + (u > 1 ? 1 : 0)), {cell[b], cell[c]}};
+        }
+      }
+      return false;
+    }
   }
   return false;
 }
@@ -458,7 +534,7 @@ void CurvilinearGridField::sample(const Vec3* points, std::size_t n, Vec3* veloc
 
 std::string CurvilinearGridField::describe() const {
   return "curvilinear grid field " + dims_text() + ", bounds " + vec_text(bounds_.lo) + " to " +
-         vec_text(bounds_.hi) + (iblank_.empty() ? "" : ", with blanked points");
+         vec_text(bounds_.hi) + (iblank_.empty() ? "" : ", with blanked points") + walls_text();
 }
 
 }  // namespace bubbles::flow

@@ -12,14 +12,16 @@
 // (u, v, w) to the point. So any field that is affine in space is reproduced exactly (to
 // rounding) on every grid, even on warped curvilinear cells.
 //
-// Validity: a point outside the grid is Validity::outside_domain; a point in a cell with any
-// corner blanked (iblank == 0) is Validity::blanked. Points on the grid's boundary, or outside
-// by less than about 1e-10 of a cell, count as inside.
+// Validity: a point outside the grid is Validity::outside_domain, or Validity::inside_obstacle
+// when it left the grid through a wall (see WallOptions); a point in a cell with any corner
+// blanked (iblank == 0) is Validity::blanked. Points on the grid's boundary, or outside by less
+// than about 1e-10 of a cell, count as inside.
 //
 // flow/ knows nothing of files: io/grid_fields.h builds these from what the readers return.
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +59,38 @@ struct CellLocation {
   Vec3 uvw = Vec3::Zero();
 };
 
+/// The six boundaries of a structured grid, named by the index that is extreme there.
+enum class GridSide : std::uint8_t { i_min, i_max, j_min, j_max, k_min, k_max };
+/// "i-", "i+", "j-", "j+", "k-", "k+".
+const char* to_string(GridSide side);
+
+/// A cell face on the grid's boundary: on `side`, the outer face of the boundary cell whose other
+/// two cell indices are `cell`, in axis order ((j, k) on the i sides, (i, k) on the j sides,
+/// (i, j) on the k sides).
+struct BoundaryFace {
+  GridSide side = GridSide::i_min;
+  std::array<int, 2> cell{0, 0};
+};
+
+/// Which boundary faces of a grid are walls (solid, no-slip), so that a point that left the grid
+/// through one is Validity::inside_obstacle instead of outside_domain (an open boundary, through
+/// which a bubble leaves the domain). A face is a wall when either rule below makes it one.
+/// Gridded CFD data has its solid surfaces as grid boundaries with zero velocity (the blunt
+/// fin's fin and plate), so the speed rule finds them without an obstacle mesh; the list is for
+/// data whose walls are not at rest (a moving wall) or have no-slip only approximately.
+struct WallOptions {
+  /// A face is a wall when the speed at each of its 4 points is below this fraction of the
+  /// field's largest speed (max_speed()). Faces with a blanked point never are. 0 turns the rule
+  /// off. Default 1e-3: a no-slip wall stores exact zeros (the blunt fin's fin and plate), while
+  /// an open boundary has speeds of the order of the free stream; a far-field corner point that
+  /// is slow by chance does not make a face, which needs 4 slow points. A field whose speeds are
+  /// all zero has no walls by this rule.
+  double wall_speed_fraction = 1e-3;
+  /// Whole boundaries that are walls whatever the speed, indexed by GridSide (i-, i+, j-, j+,
+  /// k-, k+).
+  std::array<bool, 6> wall_sides{};
+};
+
 /// What the three grids share: dims, per-point vectors, optional iblank and the interpolation.
 class GridField : public VectorField {
  public:
@@ -70,10 +104,36 @@ class GridField : public VectorField {
   /// Per-point iblank (0 = blanked), or empty when no point is blanked.
   const std::vector<int>& iblank() const { return iblank_; }
 
+  /// The position of grid point (i, j, k); no range check.
+  virtual Vec3 grid_point(const std::array<int, 3>& ijk) const = 0;
+
+  // ---- Walls (see WallOptions) ----
+  const WallOptions& wall_options() const { return wall_options_; }
+  /// The largest speed at a point not blanked (0 when every point is blanked).
+  double max_speed() const { return max_speed_; }
+  /// Cells along the two other axes of `side`: the extent of BoundaryFace::cell there.
+  std::array<int, 2> boundary_cells(GridSide side) const;
+  /// Whether `face` is a wall; false for a face index out of range.
+  bool is_wall(const BoundaryFace& face) const;
+  /// Wall faces on `side`, of boundary_cells(side) product faces.
+  std::size_t wall_face_count(GridSide side) const;
+  bool has_walls() const { return has_walls_; }
+  /// For a point that no cell holds: the boundary face through which it left the grid (each grid
+  /// says how it finds it); false when there is none (a NaN point). `hint` as in sample().
+  virtual bool exit_face(const Vec3& p, std::int64_t hint, BoundaryFace& face) const = 0;
+  /// The validity of a point that no cell holds: inside_obstacle when its exit_face() is a wall,
+  /// else outside_domain. Only called for points that failed location, so it costs nothing on
+  /// the hot path.
+  Validity outside_validity(const Vec3& p, std::int64_t hint) const;
+
  protected:
   /// Validates: every dim >= 2, vectors.size() == point count, iblank empty or of the same
-  /// size, vectors finite at every point not blanked. `what` names the grid in messages.
-  GridField(const char* what, GridDims dims, std::vector<Vec3> vectors, std::vector<int> iblank);
+  /// size, vectors finite at every point not blanked, a finite wall_speed_fraction. Classifies
+  /// the boundary faces by `walls`. `what` names the grid in messages.
+  GridField(const char* what, GridDims dims, std::vector<Vec3> vectors, std::vector<int> iblank,
+            const WallOptions& walls = {});
+  /// ", walls on j- (1209 of 1209 faces), k- (...)", or "" without walls; for describe().
+  std::string walls_text() const;
   /// Blends the 8 corner vectors of `loc`'s cell; Validity::blanked (v = 0) when any corner is
   /// blanked.
   Validity interpolate(const CellLocation& loc, Vec3& v) const;
@@ -91,7 +151,8 @@ class GridField : public VectorField {
         if (hints) hints[i] = cell_index(loc.cell);
       } else {
         velocity[i].setZero();
-        validity[i] = Validity::outside_domain;
+        validity[i] = has_walls_ ? outside_validity(points[i], hints ? hints[i] : -1)
+                                 : Validity::outside_domain;
       }
     }
   }
@@ -99,6 +160,16 @@ class GridField : public VectorField {
   GridDims dims_;
   std::vector<Vec3> vectors_;
   std::vector<int> iblank_;
+
+ private:
+  void classify_walls(const char* what);
+
+  WallOptions wall_options_;
+  double max_speed_ = 0;
+  bool has_walls_ = false;
+  // Per GridSide, one flag per boundary face, index cell[0] + boundary_cells[0] * cell[1].
+  std::array<std::vector<std::uint8_t>, 6> walls_;
+  std::array<std::size_t, 6> wall_counts_{};
 };
 
 /// A uniform grid: point (i, j, k) at origin + (i sx, j sy, k sz). O(1) point location; hints
@@ -108,13 +179,18 @@ class UniformGridField final : public GridField {
   /// Throws InvalidInput when origin or spacing is not finite, a spacing is zero, or the
   /// GridField checks fail. A negative spacing (a flipped axis) is allowed.
   UniformGridField(GridDims dims, const Vec3& origin, const Vec3& spacing,
-                   std::vector<Vec3> vectors, std::vector<int> iblank = {});
+                   std::vector<Vec3> vectors, std::vector<int> iblank = {},
+                   const WallOptions& walls = {});
   void sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
               std::int64_t* hints = nullptr) const override;
   Bounds bounds() const override { return bounds_; }
   std::string describe() const override;
   /// False when `p` is outside the grid.
   bool locate(const Vec3& p, CellLocation& loc) const;
+  Vec3 grid_point(const std::array<int, 3>& ijk) const override;
+  /// The side on which `p` is farthest outside the grid (in space), and the boundary cell there
+  /// nearest `p` (`hint` is not used).
+  bool exit_face(const Vec3& p, std::int64_t hint, BoundaryFace& face) const override;
 
  private:
   Vec3 origin_, spacing_;
@@ -128,7 +204,8 @@ class RectilinearGridField final : public GridField {
   /// Throws InvalidInput when a coordinate array has fewer than 2 values, is not finite or not
   /// strictly increasing, or the GridField checks fail.
   RectilinearGridField(std::vector<double> x, std::vector<double> y, std::vector<double> z,
-                       std::vector<Vec3> vectors, std::vector<int> iblank = {});
+                       std::vector<Vec3> vectors, std::vector<int> iblank = {},
+                       const WallOptions& walls = {});
   void sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
               std::int64_t* hints = nullptr) const override;
   Bounds bounds() const override { return bounds_; }
@@ -136,6 +213,9 @@ class RectilinearGridField final : public GridField {
   /// False when `p` is outside the grid. `hint` (or null) is a cell index to try first; a
   /// garbage value is ignored.
   bool locate(const Vec3& p, CellLocation& loc, std::int64_t hint = -1) const;
+  Vec3 grid_point(const std::array<int, 3>& ijk) const override;
+  /// As UniformGridField::exit_face.
+  bool exit_face(const Vec3& p, std::int64_t hint, BoundaryFace& face) const override;
 
  private:
   std::array<std::vector<double>, 3> coords_;
@@ -155,7 +235,7 @@ class CurvilinearGridField final : public GridField {
   /// `points` has ni * nj * nk positions, i fastest; all must be finite. Throws InvalidInput
   /// naming the first bad index otherwise, or when the GridField checks fail.
   CurvilinearGridField(GridDims dims, std::vector<Vec3> points, std::vector<Vec3> vectors,
-                       std::vector<int> iblank = {});
+                       std::vector<int> iblank = {}, const WallOptions& walls = {});
   /// Hints hold the last cell index of each point (-1: none) and are updated when a cell is
   /// found (kept when the point is outside, so it can come back cheaply).
   void sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
@@ -167,9 +247,21 @@ class CurvilinearGridField final : public GridField {
   /// The 8 corners of cell (i, j, k) (no range check).
   CellCorners corners(const std::array<int, 3>& cell) const;
   const std::vector<Vec3>& points() const { return points_; }
+  Vec3 grid_point(const std::array<int, 3>& ijk) const override;
+  /// With a hint: the boundary face at which the walk from the hinted cell is blocked (the side
+  /// the Newton solution lies beyond, the farthest when several). Without a hint, or when the
+  /// walk ends elsewhere (out of steps, no direction): the boundary face nearest `p` (its two
+  /// triangles; faces of zero area, a collapsed boundary, are skipped).
+  bool exit_face(const Vec3& p, std::int64_t hint, BoundaryFace& face) const override;
+  /// The boundary face nearest `p` (as exit_face without a hint); false only for a NaN point.
+  bool nearest_boundary_face(const Vec3& p, BoundaryFace& face) const;
 
  private:
-  bool walk(const Vec3& p, std::array<int, 3> cell, CellLocation& loc) const;
+  /// The cell walk of locate(). When it is blocked by the grid's boundary and `exit` is not
+  /// null, *exit receives the face it was blocked at (left empty otherwise).
+  bool walk(const Vec3& p, std::array<int, 3> cell, CellLocation& loc,
+            std::optional<BoundaryFace>* exit = nullptr) const;
+  void index_boundary_faces();  // fills boundary_faces_ ... face_bucket_faces_
   bool search_buckets(const Vec3& p, CellLocation& loc) const;
   bool try_cell(const Vec3& p, const std::array<int, 3>& cell, CellLocation& loc) const;
 
@@ -182,6 +274,15 @@ class CurvilinearGridField final : public GridField {
   std::vector<std::uint32_t> bucket_start_;
   std::vector<std::uint32_t> bucket_cells_;
   std::vector<Vec3> cell_lo_, cell_hi_;  // per-cell bounding boxes
+  // Boundary faces of non-zero area, their outward unit normals, and a bucket grid of cubes of
+  // side face_bucket_size_ from bounds_.lo listing (CSR) the faces whose box meets each bucket,
+  // for nearest_boundary_face().
+  std::vector<BoundaryFace> boundary_faces_;
+  std::vector<Vec3> face_normal_;
+  std::vector<Vec3> face_lo_, face_hi_;  // boxes
+  std::array<int, 3> face_buckets_{1, 1, 1};
+  double face_bucket_size_ = 1;
+  std::vector<std::uint32_t> face_bucket_start_, face_bucket_faces_;
 };
 
 }  // namespace bubbles::flow

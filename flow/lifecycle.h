@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 
+#include "flow/field.h"
 #include "geometry/hex_cell.h"
 #include "geometry/obstacle.h"
 
@@ -90,5 +91,47 @@ int break_direction(const HexCell& cell);
 /// has the bilinear patch's flux), and the halves are the parent's trilinear map restricted to
 /// the two half parameter boxes. Tested to 1e-12 relative (observed ~1e-15).
 std::array<HexCell, 2> break_in_half(const HexCell& cell);
+
+/// Erosion against the field's own invalid region (Validity::inside_obstacle or blanked: an
+/// analytic field's solid, a grid's walls or IBLANK holes), for fields without an obstacle mesh.
+/// Corners whose mask bit is set are invalid; each is moved toward the centre c of its valid
+/// neighbours (Jacobi sweeps as in erode()), to the valid point of the segment from c toward the
+/// corner closest to the corner (bisection on the field's validity, `bisection_steps` halvings),
+/// which is valid by construction. A corner whose centre c is itself invalid waits a sweep; one
+/// that no sweep can place stays counted in still_inside. All 8 invalid: extinguished.
+struct FieldErodeOptions {
+  int bisection_steps = 30;
+  int max_iterations = 8;
+};
+ErodeResult erode_in_field(HexCell& cell, std::uint8_t invalid_mask, const VectorField& field,
+                           const FieldErodeOptions& options = {});
+
+struct SplitOptions {
+  /// New vertices stop this far (relative to cell_size()) in front of the obstacle's tangent
+  /// plane.
+  double clearance = 1e-2;
+  /// A child whose volume is below this fraction of the parent's is dropped (eroded away).
+  double min_child_fraction = 0.1;
+};
+
+/// Outcome of split_at_obstacle().
+struct SplitResult {
+  int children = 0;              ///< 0 (nothing kept), 1 or 2
+  std::array<HexCell, 2> cells;  ///< the first `children` are valid
+  int direction = -1;            ///< the parametric direction cut (0 u, 1 v, 2 w)
+  double volume_ratio = 0;       ///< children's volume / parent's
+};
+
+/// Split (§3.1.2): the cell's corners are all outside `obstacle` but its bounding volume meets it.
+/// For each parametric direction the cell is cut into a low and a high part; each part keeps
+/// its 4 corners and gets 4 new ones on the 4 edges along the direction, where those edges meet
+/// the obstacle's tangent plane (at the closest point to the kept face's centre, pushed out by
+/// the clearance), shrunk further toward the kept face until the part no longer meets the
+/// obstacle (exact test). When the obstacle holds one of the cell's 26 control points or its
+/// centroid ("deep") both parts are kept; otherwise it only grazes the bounding volume and only
+/// the larger part is kept (a trim). The direction whose kept parts conserve the most volume wins. Children
+/// never meet the obstacle and are valid cells (geometry::check_cell). See docs/lifecycle.md.
+SplitResult split_at_obstacle(const HexCell& cell, const geometry::Obstacle& obstacle,
+                              const SplitOptions& options = {});
 
 }  // namespace bubbles::flow

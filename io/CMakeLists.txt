@@ -4,4 +4,4 @@ file(GLOB BUBBLES_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_library(bubbles_io ${BUBBLES_IO_SOURCES})
 add_library(bubbles::io ALIAS bubbles_io)
 target_link_libraries(bubbles_io PUBLIC bubbles::flow bubbles::geometry OpenMeshCore
-  PRIVATE ZLIB::ZLIB bubbles_warnings)
+  PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json bubbles_warnings)

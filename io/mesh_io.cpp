@@ -26,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <tuple>
@@ -151,10 +152,11 @@ void check_inputs(const char* fn, const std::vector<Vec3>& positions,
 // Builds the mesh to write: positions, triangles, vertex normals, colours from the scalar and,
 // if `corner_uv` is given, per-vertex texture coordinates (vertices split along uv seams).
 // Triangles that OpenMesh rejects as non-manifold get their own copies of their vertices
-// (appended after the given ones), as OpenMesh's readers do.
+// (appended after the given ones), as OpenMesh's readers do. If `origin_out` is given, it
+// receives for every vertex of the result the index of the given position it copies.
 WriteMesh build_mesh(const std::vector<Vec3>& positions, const std::vector<Tri>& triangles,
                      const std::vector<std::array<Vec2, 3>>* corner_uv,
-                     const ExportOptions& options) {
+                     const ExportOptions& options, std::vector<int>* origin_out = nullptr) {
   WriteMesh welded;
   welded.reserve(positions.size(), 3 * triangles.size() / 2, triangles.size());
   for (const Vec3& p : positions) welded.add_vertex(WriteMesh::Point(p.x(), p.y(), p.z()));
@@ -189,7 +191,10 @@ WriteMesh build_mesh(const std::vector<Vec3>& positions, const std::vector<Tri>&
                        to_uchar(colour_map((s - options.scalar_min) / range, options.colour_map)));
     }
   }
-  if (corner_uv == nullptr) return welded;
+  if (corner_uv == nullptr) {
+    if (origin_out != nullptr) *origin_out = origin;
+    return welded;
+  }
 
   // Per-vertex texture coordinates: one output vertex per distinct (vertex, uv).
   const int nv = static_cast<int>(welded.n_vertices());
@@ -210,14 +215,18 @@ WriteMesh build_mesh(const std::vector<Vec3>& positions, const std::vector<Tri>&
       const Vec2 uv = c < 0 ? Vec2(0, 0) : (*corner_uv)[c / 3][c % 3];
       welded.set_texcoord2D(welded.vertex_handle(v), WriteMesh::TexCoord2D(uv.x(), uv.y()));
     }
+    if (origin_out != nullptr) *origin_out = origin;
     return welded;
   }
   WriteMesh split;
   split.reserve(nv + nv / 4, 3 * triangles.size() / 2, triangles.size());
   std::map<std::tuple<int, double, double>, int> index;
+  std::vector<int> split_origin;  // given position each split vertex copies
+  split_origin.reserve(nv + nv / 4);
   const auto copy_vertex = [&](int v, const Vec2& uv) {
     const auto src = welded.vertex_handle(v);
     const auto dst = split.add_vertex(welded.point(src));
+    split_origin.push_back(origin[v]);
     split.set_normal(dst, welded.normal(src));
     split.set_color(dst, welded.color(src));
     split.set_texcoord2D(dst, WriteMesh::TexCoord2D(uv.x(), uv.y()));
@@ -245,6 +254,7 @@ WriteMesh build_mesh(const std::vector<Vec3>& positions, const std::vector<Tri>&
       for (int k = 0; k < 3; ++k) {
         const auto src = vh[k];
         vh[k] = split.add_vertex(split.point(src));
+        split_origin.push_back(split_origin[src.idx()]);
         split.set_normal(vh[k], split.normal(src));
         split.set_color(vh[k], split.color(src));
         split.set_texcoord2D(vh[k], split.texcoord2D(src));
@@ -252,6 +262,7 @@ WriteMesh build_mesh(const std::vector<Vec3>& positions, const std::vector<Tri>&
       split.add_face(vh[0], vh[1], vh[2]);
     }
   }
+  if (origin_out != nullptr) *origin_out = std::move(split_origin);
   return split;
 }
 
@@ -272,8 +283,9 @@ class TempFile {
 };
 
 // Writes `mesh` to `path` atomically in the format of its extension.
+// With `custom`, the mesh's persistent vertex properties are written too (PLY only).
 void write_atomic(const std::string& path, const std::string& format, const WriteMesh& mesh,
-                  bool normals, bool colours, bool tex_coords, bool binary) {
+                  bool normals, bool colours, bool tex_coords, bool binary, bool custom = false) {
   const fs::path parent = fs::path(path).parent_path();
   const fs::path dir = parent.empty() ? fs::path(".") : parent;
   std::error_code ec;
@@ -293,6 +305,7 @@ void write_atomic(const std::string& path, const std::string& format, const Writ
     if (format == "ply") opt += OpenMesh::IO::Options::TexCoordST;  // MeshLab reads s/t
   }
   if (binary && format == "ply") opt += OpenMesh::IO::Options::Binary;
+  if (custom && format == "ply") opt += OpenMesh::IO::Options::Custom;
 
   TempFile temp(temporary_name_for(path));
   {
@@ -403,6 +416,108 @@ void write_mesh(const std::string& path, const std::vector<Vec3>& positions,
   check_inputs("write_mesh", positions, triangles, options);
   const WriteMesh mesh = build_mesh(positions, triangles, nullptr, options);
   write_atomic(path, format, mesh, options.normals, !options.scalar.empty(), false, options.binary);
+}
+
+// The bubble id and scalars are OpenMesh persistent vertex properties: OpenMesh 9's PLY writer
+// writes every persistent vertex property of a supported type after the standard ones when
+// Options::Custom is set, ASCII and binary alike (int -> "int", float -> "float"; PLY has no
+// 64-bit integers, hence int32 ids), and its reader reads them back by name, so no PLY code of
+// our own is needed.
+void write_bubbles(const std::string& path, const geometry::SurfaceTopology& topology,
+                   const BubbleMeshes& bubbles, const ExportOptions& options) {
+  const std::string format = write_format(path);
+  const std::string fn = "write_bubbles " + quoted(path);
+  const std::size_t nb = bubbles.positions.size();
+  if (bubbles.ids.size() != nb) {
+    throw InvalidInput(fn + ": " + std::to_string(bubbles.ids.size()) + " ids for " +
+                       std::to_string(nb) + " bubbles");
+  }
+  if (!options.scalar.empty()) {
+    throw InvalidInput(fn + ": options.scalar must be empty (colour by a bubble scalar instead)");
+  }
+  static const char* const kReserved[] = {"x",   "y",     "z",    "nx", "ny", "nz",
+                                          "red", "green", "blue", "s",  "t",  "bubble_id"};
+  const BubbleScalar* colour = nullptr;
+  for (std::size_t k = 0; k < bubbles.scalars.size(); ++k) {
+    const BubbleScalar& sc = bubbles.scalars[k];
+    const std::string what = fn + ": scalar '" + sc.name + "'";
+    bool valid = !sc.name.empty() && !std::isdigit(static_cast<unsigned char>(sc.name[0]));
+    for (char c : sc.name)
+      valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    if (!valid) throw InvalidInput(what + " is not a valid PLY property name");
+    for (const char* r : kReserved) {
+      if (sc.name == r) throw InvalidInput(what + " clashes with a standard PLY property");
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      if (bubbles.scalars[j].name == sc.name) throw InvalidInput(what + " is given twice");
+    }
+    if (sc.values.size() != nb) {
+      throw InvalidInput(what + " has " + std::to_string(sc.values.size()) + " values for " +
+                         std::to_string(nb) + " bubbles");
+    }
+    if (sc.name == bubbles.colour_by) colour = &sc;
+  }
+  if (!bubbles.colour_by.empty() && colour == nullptr) {
+    throw InvalidInput(fn + ": colour_by '" + bubbles.colour_by + "' names no scalar");
+  }
+  // One mesh of all bubbles; vertex_bubble maps a concatenated vertex to its bubble.
+  std::vector<Vec3> positions;
+  std::vector<Tri> triangles;
+  std::vector<std::array<Vec2, 3>> corner_uv;
+  std::vector<int> vertex_bubble;
+  ExportOptions opts = options;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::vector<Vec3>* p = bubbles.positions[b];
+    if (p == nullptr)
+      throw InvalidInput(fn + ": positions of bubble " + std::to_string(b) + " are null");
+    if (bubbles.ids[b] < std::numeric_limits<std::int32_t>::min() ||
+        bubbles.ids[b] > std::numeric_limits<std::int32_t>::max()) {
+      throw InvalidInput(fn + ": id " + std::to_string(bubbles.ids[b]) + " of bubble " +
+                         std::to_string(b) + " does not fit the PLY int bubble_id");
+    }
+    const geometry::TopologyLevel* level = nullptr;
+    for (const auto& l : topology.levels) {
+      if (static_cast<std::size_t>(l.n_vertices) == p->size()) level = &l;
+    }
+    if (level == nullptr) {
+      throw InvalidInput(fn + ": bubble " + std::to_string(b) + " has " +
+                         std::to_string(p->size()) +
+                         " positions, which match no level of the depth-" +
+                         std::to_string(topology.depth) + " topology");
+    }
+    const int offset = static_cast<int>(positions.size());
+    positions.insert(positions.end(), p->begin(), p->end());
+    vertex_bubble.insert(vertex_bubble.end(), p->size(), static_cast<int>(b));
+    for (const Tri& t : level->triangles) {
+      triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    }
+    if (options.tex_coords) {
+      corner_uv.insert(corner_uv.end(), level->tex_coords.begin(), level->tex_coords.end());
+    }
+    if (colour != nullptr) opts.scalar.insert(opts.scalar.end(), p->size(), colour->values[b]);
+  }
+  check_inputs("write_bubbles", positions, triangles, opts);
+  std::vector<int> origin;
+  WriteMesh mesh =
+      build_mesh(positions, triangles, options.tex_coords ? &corner_uv : nullptr, opts, &origin);
+
+  OpenMesh::VPropHandleT<int> id_prop;
+  mesh.add_property(id_prop, "bubble_id");
+  mesh.property(id_prop).set_persistent(true);
+  std::vector<OpenMesh::VPropHandleT<float>> scalar_props(bubbles.scalars.size());
+  for (std::size_t k = 0; k < scalar_props.size(); ++k) {
+    mesh.add_property(scalar_props[k], bubbles.scalars[k].name);
+    mesh.property(scalar_props[k]).set_persistent(true);
+  }
+  for (auto v : mesh.vertices()) {
+    const int b = vertex_bubble[origin[v.idx()]];
+    mesh.property(id_prop, v) = static_cast<int>(bubbles.ids[b]);
+    for (std::size_t k = 0; k < scalar_props.size(); ++k) {
+      mesh.property(scalar_props[k], v) = static_cast<float>(bubbles.scalars[k].values[b]);
+    }
+  }
+  write_atomic(path, format, mesh, options.normals, colour != nullptr, options.tex_coords,
+               options.binary, /*custom=*/true);
 }
 
 MeshData read_mesh(const std::string& path) {

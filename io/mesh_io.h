@@ -1,6 +1,8 @@
 #pragma once
-// Mesh export and import through OpenMesh IO: OFF and PLY (ASCII or binary), OBJ and STL read.
+// Mesh export and import through OpenMesh IO: OFF and PLY (ASCII or binary), OBJ and STL read;
+// many bubbles in one PLY with per-vertex bubble id and scalar properties.
 // Writes are atomic: the file is written under a temporary name in the same folder and renamed.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,39 @@ void write_surface(const std::string& path, const geometry::SurfaceTopology& top
 /// (non-manifold) get their own copies of their vertices, appended after the given ones.
 void write_mesh(const std::string& path, const std::vector<Vec3>& positions,
                 const std::vector<Tri>& triangles, const ExportOptions& options = {});
+
+/// A per-bubble scalar for write_bubbles: values[b] belongs to bubble b.
+struct BubbleScalar {
+  std::string name;  ///< PLY property name: a letter or '_', then letters, digits or '_'
+  std::vector<double> values;
+};
+
+/// Many bubble surfaces for one PLY file (MeshLab), every vertex tagged with its bubble.
+struct BubbleMeshes {
+  /// Positions of each bubble (not null), each indexed like a level of the topology (the
+  /// finest for a geometry::Surface); bubbles may be at different levels.
+  std::vector<const std::vector<Vec3>*> positions;
+  /// One id per bubble, written as the PLY vertex property `int bubble_id` (so within int32).
+  std::vector<std::int64_t> ids;
+  /// Written as PLY vertex properties `float <name>`, each vertex taking its bubble's value
+  /// (NaN allowed, e.g. a speed with no valid sample).
+  std::vector<BubbleScalar> scalars;
+  /// Name of the scalar that colours the vertices through the options' colour map and range
+  /// (which must then not be NaN); empty: no colours.
+  std::string colour_by;
+};
+
+/// Writes all bubbles to one mesh file: .ply with the standard vertex properties MeshLab reads
+/// (x y z, nx ny nz, s t, red green blue, as for write_surface; the order is OpenMesh's) and
+/// then `int bubble_id` and one `float` per scalar; faces as `list uchar int vertex_indices`.
+/// Bubble b's vertices follow bubble b-1's (seam copies of texture coordinates stay inside
+/// their bubble, see ExportOptions::tex_coords). .off gets the same mesh without the bubble
+/// properties (OFF cannot hold them). options.scalar must be empty (use colour_by). Atomic;
+/// throws IoError naming the file on failure and InvalidInput for bad arguments (sizes, null
+/// positions, no matching level, bad or duplicate or reserved property names, ids outside
+/// int32, an unknown colour_by).
+void write_bubbles(const std::string& path, const geometry::SurfaceTopology& topology,
+                   const BubbleMeshes& bubbles, const ExportOptions& options = {});
 
 struct MeshData {
   std::vector<Vec3> positions;

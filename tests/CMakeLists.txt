@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test program per source folder, mirroring the sources.
-foreach(folder geometry flow io apps)
+foreach(folder geometry flow io apps viewer)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(_srcs)
     add_executable(test_${folder} ${_srcs})
@@ -11,6 +11,9 @@ foreach(folder geometry flow io apps)
       BUBBLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       BUBBLES_EXE="$<TARGET_FILE:bubbles>")
     add_dependencies(test_${folder} bubbles)
+    if(folder STREQUAL "viewer")
+      target_link_libraries(test_${folder} PRIVATE bubbles::viewer)
+    endif()
     if(folder STREQUAL "geometry")
       # These tests compare with CGAL's own calls, which need CGAL's compile options.
       target_link_libraries(test_${folder} PRIVATE CGAL::CGAL)
@@ -18,3 +21,22 @@ foreach(folder geometry flow io apps)
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# io.vtk_readers: VTK's own readers (python3-vtk9 for /usr/bin/python3) read the .vtp, .pvd and
+# .ply files that a small writer program produces (tests/io/read_with_vtk.py).
+add_executable(write_vtk_fixtures io/fixtures/write_vtk_fixtures.cpp)
+target_link_libraries(write_vtk_fixtures PRIVATE bubbles::io nlohmann_json::nlohmann_json
+                      bubbles_warnings)
+find_program(BUBBLES_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(BUBBLES_PYTHON3)
+  execute_process(COMMAND ${BUBBLES_PYTHON3} -c
+                  "import vtkmodules.vtkIOXML, vtkmodules.vtkIOPLY"
+                  RESULT_VARIABLE _bubbles_vtk_missing OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(BUBBLES_PYTHON3 AND NOT _bubbles_vtk_missing)
+  add_test(NAME io.vtk_readers
+           COMMAND ${BUBBLES_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/io/read_with_vtk.py
+                   --writer $<TARGET_FILE:write_vtk_fixtures>)
+else()
+  message(STATUS "io.vtk_readers not registered: /usr/bin/python3 with VTK (python3-vtk9) not found")
+endif()

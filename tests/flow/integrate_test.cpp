@@ -331,3 +331,26 @@ TEST(Integrate, BatchAdvanceEqualsOnePointAtATime) {
   }
   for (std::size_t i = 0; i < batch.size(); ++i) EXPECT_EQ(batch[i], single[i]);  // bit for bit
 }
+
+TEST(Integrate, RankineOrbitsDriftInRadiusAtFourthOrder) {
+  // Outside the core the Rankine vortex has v_theta = G / (2 pi r): circular orbits of period
+  // 4 pi^2 r^2 / G. Inside it is a rigid rotation. Stated bound: after one period RK4's radial
+  // drift is below 1e-6 r at 100 steps a period, and falls at least 12x (order 4: 16x) when the
+  // step halves.
+  const auto f = make_analytic_field("rankine", {{"circulation", 2.0}, {"core_radius", 0.5}});
+  for (const double r0 : {0.3, 1.5}) {
+    const double v = r0 <= 0.5 ? 2.0 * r0 / (2 * M_PI * 0.25) : 2.0 / (2 * M_PI * r0);
+    const double period = 2 * M_PI * r0 / v;
+    double drift[2];
+    for (int k = 0; k < 2; ++k) {
+      const int steps = 100 << k;
+      std::vector<Vec3> p = {Vec3(r0, 0, 0.2)};
+      run(*f, Method::rk4, period / steps, steps, p);
+      drift[k] = std::abs(std::hypot(p[0].x(), p[0].y()) - r0) / r0;
+      EXPECT_NEAR(p[0].z(), 0.2, 1e-15);
+    }
+    EXPECT_LT(drift[0], 1e-6) << "r0 " << r0;
+    EXPECT_TRUE(drift[1] < drift[0] / 12 || drift[1] < 1e-14)
+        << "r0 " << r0 << ": " << drift[0] << " -> " << drift[1];
+  }
+}

@@ -280,3 +280,85 @@ TEST(Break, JitteredCellHalvesAreValidAndConserveVolume) {
   }
   std::printf("worst relative volume defect of break: %.3g\n", worst);
 }
+
+namespace bubbles::flow {
+namespace {
+
+geometry::Obstacle ball(const Vec3& c, double r) {
+  geometry::ShapeMesh m = geometry::icosphere(c, r, 3);
+  return geometry::Obstacle("ball", std::move(m.positions), std::move(m.triangles));
+}
+
+HexCell cube_cell(double half) {
+  HexCell c = geometry::unit_cube();
+  for (Vec3& p : c.corners) p = (p - Vec3::Constant(0.5)) * (2 * half);
+  return c;
+}
+
+void expect_clear_children(const SplitResult& r, const geometry::Obstacle& o) {
+  for (int k = 0; k < r.children; ++k) {
+    EXPECT_TRUE(geometry::check_cell(r.cells[k]).ok()) << "child " << k;
+    EXPECT_FALSE(o.intersects_hex(r.cells[k].corners)) << "child " << k;
+    for (const Vec3& p : r.cells[k].corners) EXPECT_FALSE(o.inside(p));
+  }
+}
+
+TEST(Split, ABallInTheMiddleOfAFaceSplitsTheCellInTwoAroundIt) {
+  // A ball of radius 0.3 sinks 0.2 into the +x face of the cube [-0.5, 0.5]^3; all corners are
+  // outside it. The cut runs across y or z (not x, whose low part would lose the whole front).
+  const HexCell cell = cube_cell(0.5);
+  const geometry::Obstacle o = ball(Vec3(0.6, 0, 0), 0.3);
+  ASSERT_TRUE(o.intersects_hex(cell.corners));
+  const SplitResult r = split_at_obstacle(cell, o);
+  ASSERT_EQ(r.children, 2);
+  EXPECT_NE(r.direction, 0);
+  expect_clear_children(r, o);
+  // The ball takes 0.2 of the front; the tangent planes leave at least 60% of the volume
+  // (measured: see docs/lifecycle.md) and never more than the parent.
+  EXPECT_GT(r.volume_ratio, 0.6);
+  EXPECT_LE(r.volume_ratio, 1.0);
+  const double sum = geometry::bounding_volume(r.cells[0]) + geometry::bounding_volume(r.cells[1]);
+  EXPECT_NEAR(sum / geometry::bounding_volume(cell), r.volume_ratio, 1e-12);
+}
+
+TEST(Split, AGrazingBallTrimsTheCellToOneChild) {
+  // The ball dips 0.02 into the +x face between its control points (centred off the face's
+  // centre and edge midpoints): a trim, which keeps nearly all of the volume.
+  const HexCell cell = cube_cell(0.5);
+  const geometry::Obstacle o = ball(Vec3(0.75, 0.25, 0.25), 0.27);
+  ASSERT_TRUE(o.intersects_hex(cell.corners));
+  const SplitResult r = split_at_obstacle(cell, o);
+  ASSERT_EQ(r.children, 1);
+  expect_clear_children(r, o);
+  EXPECT_GT(r.volume_ratio, 0.85);
+  EXPECT_LT(r.volume_ratio, 1.0);
+}
+
+TEST(Split, RandomBallsAroundRandomCellsGiveClearValidChildren) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int splits = 0, two = 0;
+  double worst = 1;
+  for (int trial = 0; trial < 60; ++trial) {
+    const HexCell cell = geometry::random_cell(geometry::CellKind::convex, 100 + trial);
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& p : cell.corners) c += p / 8;
+    const double s = cell_size(cell);
+    const geometry::Obstacle o = ball(c + 0.6 * s * Vec3(u(rng), u(rng), u(rng)), 0.25 * s);
+    bool corner_inside = false;
+    for (const Vec3& p : cell.corners) corner_inside = corner_inside || o.inside(p);
+    if (corner_inside || !o.intersects_hex(cell.corners)) continue;
+    const SplitResult r = split_at_obstacle(cell, o);
+    ++splits;
+    two += r.children == 2;
+    expect_clear_children(r, o);
+    if (r.children > 0) worst = std::min(worst, r.volume_ratio);
+    EXPECT_LE(r.volume_ratio, 1.0 + 1e-12);
+  }
+  EXPECT_GT(splits, 20);
+  EXPECT_GT(two, 0);
+  std::printf("split: %d cases, %d in two, worst volume kept %.3f\n", splits, two, worst);
+}
+
+}  // namespace
+}  // namespace bubbles::flow

@@ -1,17 +1,26 @@
 // The real datasets of data/real become fields (io/grid_fields): the blunt fin (PLOT3D,
 // curvilinear) and the carotid (VTK, uniform) reproduce their stored vectors at the grid points,
-// are valid with speeds in the ranges of SOURCES.md inside, and outside_domain beyond their box.
+// are valid with speeds in the ranges of SOURCES.md inside, and outside_domain beyond their box
+// except beyond the blunt fin's walls (its fin and plate, found from the data); a two-block
+// PLOT3D file becomes a multi-block field that reproduces a linear field across both blocks.
 #include "io/grid_fields.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "flow/grid_walls.h"
 #include "geometry/exceptions.h"
 #include "io/plot3d.h"
 #include "io/vtk_legacy.h"
+#include "tests/support/plot3d_writer.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace bubbles::io {
 namespace {
@@ -74,7 +83,11 @@ void expect_valid_with_speeds_up_to(const flow::VectorField& f, const std::vecto
   EXPECT_GT(top, 0.2 * max_speed);  // the field is not silently zero
 }
 
-void expect_outside_beyond_bounds(const flow::VectorField& f) {
+// Points beyond the middle of each side of the box (x+, x-, y+, y-, z+, z-) and beyond its top
+// corner: outside_domain unless `expected` says otherwise.
+void expect_beyond_bounds(const flow::VectorField& f,
+                          std::vector<flow::Validity> expected =
+                              std::vector<flow::Validity>(7, flow::Validity::outside_domain)) {
   const flow::Bounds b = f.bounds();
   const Vec3 mid = 0.5 * (b.lo + b.hi), size = b.hi - b.lo;
   std::vector<Vec3> pts;
@@ -87,7 +100,35 @@ void expect_outside_beyond_bounds(const flow::VectorField& f) {
   std::vector<flow::Validity> s(pts.size());
   f.sample(pts.data(), pts.size(), v.data(), s.data());
   for (std::size_t i = 0; i < pts.size(); ++i)
-    EXPECT_EQ(s[i], flow::Validity::outside_domain) << pts[i].transpose();
+    EXPECT_EQ(s[i], expected[i]) << pts[i].transpose() << ": " << flow::to_string(s[i]);
+}
+
+// The wall rule checked against the stored vectors, face by face: a face is a wall exactly when
+// its 4 points are slower than 1e-3 of the largest speed.
+void expect_face_rule_holds(const flow::GridField& f, const StructuredBlock& b) {
+  double top = 0;
+  for (const Vec3& v : b.vectors) top = std::max(top, v.norm());
+  EXPECT_EQ(f.max_speed(), top);
+  for (int side = 0; side < 6; ++side) {
+    const auto s = static_cast<flow::GridSide>(side);
+    const int a = side / 2, o0 = a == 0 ? 1 : 0, o1 = a == 2 ? 1 : 2;
+    const auto n = f.boundary_cells(s);
+    std::size_t walls = 0;
+    for (int v = 0; v < n[1]; ++v)
+      for (int u = 0; u < n[0]; ++u) {
+        bool slow = true;
+        for (int c = 0; c < 4; ++c) {
+          std::array<int, 3> ijk{};
+          ijk[std::size_t(a)] = side % 2 ? b.dims[std::size_t(a)] - 1 : 0;
+          ijk[std::size_t(o0)] = u + (c & 1);
+          ijk[std::size_t(o1)] = v + (c >> 1);
+          slow = slow && b.vectors[b.index(ijk[0], ijk[1], ijk[2])].norm() < 1e-3 * top;
+        }
+        EXPECT_EQ(f.is_wall({s, {u, v}}), slow) << flow::to_string(s) << " " << u << " " << v;
+        walls += slow;
+      }
+    EXPECT_EQ(f.wall_face_count(s), walls);
+  }
 }
 
 TEST(GridFieldsReal, BluntFin) {
@@ -102,7 +143,11 @@ TEST(GridFieldsReal, BluntFin) {
   EXPECT_NEAR(f->bounds().hi.z(), 5.72, 0.01);
   expect_reproduces_grid_points(*f, d.blocks[0]);
   expect_valid_with_speeds_up_to(*f, random_domain_points(d.blocks[0], 5000), 3.125);
-  expect_outside_beyond_bounds(*f);
+  // Beyond y- (y < 0 at the box's middle x = 3.27) is inside the fin, beyond z- under the plate.
+  using V = flow::Validity;
+  expect_beyond_bounds(*f,
+                       {V::outside_domain, V::outside_domain, V::outside_domain, V::inside_obstacle,
+                        V::outside_domain, V::inside_obstacle, V::outside_domain});
 }
 
 TEST(GridFieldsReal, Carotid) {
@@ -114,7 +159,24 @@ TEST(GridFieldsReal, Carotid) {
   EXPECT_EQ(f->bounds().hi, Vec3(175, 128, 45));
   expect_reproduces_grid_points(*f, d.blocks[0]);
   expect_valid_with_speeds_up_to(*f, random_domain_points(d.blocks[0], 5000), 22.75);
-  expect_outside_beyond_bounds(*f);
+  const auto& g = dynamic_cast<const flow::GridField&>(*f);
+  std::cout << "carotid: max speed " << g.max_speed() << "; wall faces per side:";
+  for (int side = 0; side < 6; ++side) {
+    const auto s = static_cast<flow::GridSide>(side);
+    const auto n = g.boundary_cells(s);
+    std::cout << " " << flow::to_string(s) << " " << g.wall_face_count(s) << "/" << n[0] * n[1];
+  }
+  std::cout << "\n";
+  // Around the vessels the box holds tissue at rest (below 1e-3 of the top speed), so most of
+  // each side is a wall and the faces where the vessels cross it are open; beyond y- the
+  // middle of the side is such an opening.
+  expect_face_rule_holds(g, d.blocks[0]);
+  EXPECT_GT(g.wall_face_count(flow::GridSide::k_max), 3500u);
+  EXPECT_LT(g.wall_face_count(flow::GridSide::j_min), 1800u);
+  using V = flow::Validity;
+  expect_beyond_bounds(
+      *f, {V::inside_obstacle, V::inside_obstacle, V::inside_obstacle, V::outside_domain,
+           V::inside_obstacle, V::inside_obstacle, V::inside_obstacle});
 }
 
 TEST(GridFieldsReal, RejectsWhatIsNotASingleBlockField) {
@@ -136,6 +198,184 @@ TEST(GridFieldsReal, RejectsWhatIsNotASingleBlockField) {
   rect.y_coords = rect.z_coords = {0, 1};
   rect.vectors.assign(8, Vec3::Zero());
   EXPECT_THROW(make_grid_field(rect), InvalidInput);
+}
+
+// The blunt fin's walls from its data (WallOptions defaults): every face of j- (the fin: a
+// quarter circle of radius 0.5 about (0.5, 0), then the flat side y = 0.5) and of k- (the plate
+// z = 0) is at rest; i- (the symmetry plane y = 0 ahead of the fin), i+ (outflow x = 14.36),
+// j+ (far field) and k+ (top) are open.
+TEST(GridFieldsReal, BluntFinWallsAreTheFinAndThePlate) {
+  const StructuredDataset d = read_plot3d(kData + "bluntfinxyz.bin", kData + "bluntfinq.bin");
+  const auto f = make_grid_field(d);
+  std::cout << "blunt fin: max speed " << f->max_speed() << "; wall faces per side:";
+  for (int side = 0; side < 6; ++side) {
+    const auto s = static_cast<flow::GridSide>(side);
+    const auto n = f->boundary_cells(s);
+    std::cout << " " << flow::to_string(s) << " " << f->wall_face_count(s) << "/" << n[0] * n[1];
+    const bool wall = s == flow::GridSide::j_min || s == flow::GridSide::k_min;
+    EXPECT_EQ(f->wall_face_count(s), wall ? std::size_t(n[0]) * std::size_t(n[1]) : 0u)
+        << flow::to_string(s);
+  }
+  std::cout << "\n";
+  EXPECT_EQ(f->wall_face_count(flow::GridSide::j_min), 39u * 31u);
+  EXPECT_EQ(f->wall_face_count(flow::GridSide::k_min), 39u * 31u);
+  EXPECT_NEAR(f->max_speed(), 3.12, 0.005);  // SOURCES.md
+  expect_face_rule_holds(*f, d.blocks[0]);
+
+  using V = flow::Validity;
+  auto at = [&](const Vec3& p, std::int64_t* hint = nullptr) {
+    Vec3 v;
+    V s;
+    f->sample(&p, 1, &v, &s, hint);
+    return s;
+  };
+  // Without hints (the nearest boundary face decides).
+  EXPECT_EQ(at(Vec3(3, 0.25, 2)), V::inside_obstacle);   // inside the fin's flat part
+  EXPECT_EQ(at(Vec3(0.3, 0.1, 4)), V::inside_obstacle);  // inside the rounded nose
+  EXPECT_EQ(at(Vec3(5, 3, -0.1)), V::inside_obstacle);   // under the plate
+  EXPECT_EQ(at(Vec3(-3, -0.1, 1)), V::outside_domain);   // across the symmetry plane
+  EXPECT_EQ(at(Vec3(14.5, 3, 2)), V::outside_domain);    // past the outflow
+  EXPECT_EQ(at(Vec3(5, 3, 5.8)), V::outside_domain);     // above the top
+  EXPECT_EQ(at(Vec3(-7.9, 4, 2)), V::outside_domain);    // upstream of the far field
+  // With hints: a point beside the fin, then through its side; one above the plate, then under.
+  std::int64_t hint = -1;
+  ASSERT_EQ(at(Vec3(3, 0.56, 2), &hint), V::valid);
+  EXPECT_EQ(at(Vec3(3, 0.45, 2), &hint), V::inside_obstacle);
+  hint = -1;
+  ASSERT_EQ(at(Vec3(5, 3, 0.02), &hint), V::valid);
+  EXPECT_EQ(at(Vec3(5, 3, -0.02), &hint), V::inside_obstacle);
+  hint = -1;
+  ASSERT_EQ(at(Vec3(14.3, 3, 2), &hint), V::valid);
+  EXPECT_EQ(at(Vec3(14.4, 3, 2), &hint), V::outside_domain);
+
+  // The wall mesh: the fin's triangles on its profile, the plate's at z = 0, normals into the
+  // fluid (away from the fin's inside, up from the plate).
+  const flow::WallMesh m = flow::extract_wall_mesh(*f);
+  std::cout << "blunt fin wall mesh: " << m.positions.size() << " vertices, " << m.triangles.size()
+            << " triangles\n";
+  // Two triangles per wall face, but for 77 of zero area: in the plate's first row of faces
+  // (cell j = 0) the points j = 0 and j = 1 coincide at k = 0 for i >= 1 (the grid's corner
+  // where plate and fin meet), and those triangles are left out.
+  EXPECT_EQ(m.triangles.size(), 2u * 2u * 1209u - 77u);
+  std::map<std::pair<int, std::array<int, 2>>, int> per_face;
+  for (const auto& face : m.faces) ++per_face[{static_cast<int>(face.side), face.cell}];
+  for (const auto& [key, count] : per_face)
+    EXPECT_TRUE(count == 2 || (key.first == int(flow::GridSide::k_min) && key.second[1] == 0));
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const auto& tri = m.triangles[t];
+    const Vec3 a = m.positions[std::size_t(tri[0])], b = m.positions[std::size_t(tri[1])],
+               c = m.positions[std::size_t(tri[2])];
+    const Vec3 n = (b - a).cross(c - a), centre = (a + b + c) / 3;
+    if (m.faces[t].side == flow::GridSide::k_min) {
+      EXPECT_EQ(a.z(), 0);
+      EXPECT_GT(n.z(), 0);
+    } else {
+      ASSERT_EQ(m.faces[t].side, flow::GridSide::j_min);
+      for (const Vec3& q : {a, b, c}) {
+        const double off = q.x() < 0.5 ? std::hypot(q.x() - 0.5, q.y()) - 0.5 : q.y() - 0.5;
+        EXPECT_LT(std::abs(off), 0.002) << q.transpose();
+      }
+      // Away from the fin's axis (the segment y = 0, x >= 0.5).
+      const Vec3 axis(std::max(centre.x(), 0.5), 0, centre.z());
+      EXPECT_GT(n.dot(centre - axis), 0) << centre.transpose();
+    }
+  }
+}
+
+// A linear field v = A x + b in a two-block PLOT3D file (float64, big-endian, multi-block):
+// block 0 over [0, 1] x [0, 1]^2 (warped inside), block 1 over [1, 2] x [0, 1]^2 (other
+// resolution); momentum = density * v with a varying density. make_field gives a multi-block
+// field that reproduces v exactly (to rounding) across both blocks and their interface.
+class MultiBlockPlot3d : public bubbles::testing::TempDirTest {};
+
+Vec3 linear_v(const Vec3& x) {
+  const Eigen::Matrix3d A =
+      (Eigen::Matrix3d() << 0.3, -1.2, 0.5, 0.7, 0.1, -0.4, -0.2, 0.9, -0.6).finished();
+  return A * x + Vec3(0.25, -1.5, 2.0);
+}
+
+bubbles::testing::Plot3dBlockData linear_block(double x0, std::array<int, 3> dims, double warp) {
+  bubbles::testing::Plot3dBlockData b;
+  b.dims = dims;
+  b.params = {0.5, 0, 1e6, 0};
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) {
+        const double x = double(i) / (dims[0] - 1), y = double(j) / (dims[1] - 1),
+                     z = double(k) / (dims[2] - 1);
+        const double bump = warp * std::sin(M_PI * x) * std::sin(M_PI * y) * std::sin(M_PI * z);
+        const Vec3 p(x0 + x + bump, y - bump, z + 0.5 * bump);
+        b.xyz.push_back(p);
+        b.iblank.push_back(1);
+        const double rho = 1 + 0.3 * p.x() + 0.1 * p.y();
+        const Vec3 m = rho * linear_v(p);
+        b.q.push_back({rho, m.x(), m.y(), m.z(), 2.5});
+      }
+  return b;
+}
+
+TEST_F(MultiBlockPlot3d, LinearFieldAcrossTwoBlocks) {
+  const std::vector<bubbles::testing::Plot3dBlockData> blocks = {linear_block(0, {5, 4, 6}, 0.06),
+                                                                 linear_block(1, {3, 5, 4}, 0.0)};
+  Plot3dFormat format;
+  format.big_endian = true;
+  format.float64 = true;
+  format.multi_block = true;
+  auto write = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(file(name), std::ios::binary) << bytes;
+    return file(name);
+  };
+  const std::string grid = write("two.xyz", bubbles::testing::plot3d_grid_bytes(blocks, format));
+  const std::string q = write("two.q", bubbles::testing::plot3d_q_bytes(blocks, format));
+  Plot3dFormats found;
+  const StructuredDataset d = read_plot3d(grid, q, {}, &found);
+  ASSERT_EQ(d.blocks.size(), 2u);
+  EXPECT_TRUE(found.grid.multi_block);
+  EXPECT_TRUE(found.grid.float64);
+
+  const auto f = make_field(d);
+  const auto* mb = dynamic_cast<const flow::MultiBlockField*>(f.get());
+  ASSERT_NE(mb, nullptr) << f->describe();
+  ASSERT_EQ(mb->block_count(), 2u);
+  EXPECT_EQ(f->bounds().lo, Vec3(0, 0, 0));
+  EXPECT_EQ(f->bounds().hi, Vec3(2, 1, 1));
+  // Random points of both blocks and of the interface, twice with hints (second time from the
+  // hints of the first).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(0, 2), u01(0, 1);
+  std::vector<Vec3> pts;
+  for (int s = 0; s < 3000; ++s) pts.push_back(Vec3(ux(rng), u01(rng), u01(rng)));
+  for (int s = 0; s < 100; ++s) pts.push_back(Vec3(1, u01(rng), u01(rng)));
+  std::vector<Vec3> v(pts.size());
+  std::vector<flow::Validity> s(pts.size());
+  std::vector<std::int64_t> hints(pts.size(), -1);
+  std::size_t in_block[2] = {0, 0};
+  for (int pass = 0; pass < 2; ++pass) {
+    f->sample(pts.data(), pts.size(), v.data(), s.data(), hints.data());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      ASSERT_EQ(s[i], flow::Validity::valid) << pts[i].transpose();
+      EXPECT_LT((v[i] - linear_v(pts[i])).lpNorm<Eigen::Infinity>(), 1e-12) << pts[i].transpose();
+      if (pass == 1) ++in_block[flow::MultiBlockField::hint_block(hints[i])];
+    }
+  }
+  EXPECT_GT(in_block[0], 1300u);
+  EXPECT_GT(in_block[1], 1300u);
+  expect_beyond_bounds(*f);  // no walls: the field moves everywhere
+
+  // make_grid_field keeps taking single blocks; make_field takes one block too.
+  EXPECT_THROW(make_grid_field(d), InvalidInput);
+  StructuredDataset one;
+  one.blocks.push_back(d.blocks[1]);
+  EXPECT_NE(dynamic_cast<const flow::GridField*>(make_field(one).get()), nullptr);
+  EXPECT_THROW(make_field(StructuredDataset{}), InvalidInput);
+  StructuredDataset bad = d;
+  bad.blocks[1].vectors.clear();
+  try {
+    make_field(bad);
+    FAIL() << "no throw";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("block 1 of 2"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

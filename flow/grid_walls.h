@@ -1,0 +1,33 @@
+#pragma once
+// Walls implied by gridded data (issue 3, "Obstacles"): the boundary faces of a grid field that
+// WallOptions makes walls (flow/grid_field.h), as a triangle mesh for display.
+//
+// The mesh is open (a plate and the side of a fin are not a closed solid), so it is not a
+// geometry::Obstacle: the fields themselves answer Validity::inside_obstacle beyond a wall, and
+// erosion works from that validity.
+#include <vector>
+
+#include "flow/grid_field.h"
+#include "geometry/types.h"
+
+namespace bubbles::flow {
+
+class MultiBlockField;
+
+/// Wall faces as an indexed triangle mesh: each wall face (a bilinear quad) as its two triangles,
+/// vertices shared between faces of one block. Triangles are counter-clockwise seen from the
+/// fluid, i.e. their normals point into the grid, as an obstacle's outward normals would;
+/// triangles of zero area (a collapsed face) are left out.
+struct WallMesh {
+  std::vector<Vec3> positions;
+  std::vector<geometry::Tri> triangles;
+  std::vector<BoundaryFace> faces;  ///< per triangle: the face it comes from
+  std::vector<int> blocks;          ///< per triangle: the block (0 for a single grid)
+};
+
+/// The wall faces of `field`; empty when it has none.
+WallMesh extract_wall_mesh(const GridField& field);
+/// The wall faces of every block, in block order.
+WallMesh extract_wall_mesh(const MultiBlockField& field);
+
+}  // namespace bubbles::flow

@@ -1,0 +1,28 @@
+#pragma once
+// Internal to io/scene*.cpp: rethrowing a library error with the scene file and key path in
+// front, keeping its type so that callers can still tell bad input from a failed read.
+#include <string>
+
+#include "geometry/exceptions.h"
+
+namespace bubbles::io::scene_detail {
+
+/// Runs fn(); a bubbles::Error it throws is rethrown as the same class with the message
+/// "scene '<file>': <key>: <original message>".
+template <class Fn>
+void with_key(const std::string& file, const std::string& key, Fn&& fn) {
+  const std::string prefix = "scene '" + file + "': " + key + ": ";
+  try {
+    fn();
+  } catch (const InvalidCell& e) {
+    throw InvalidCell(prefix + e.what());
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(prefix + e.what());
+  } catch (const IoError& e) {
+    throw IoError(prefix + e.what());
+  } catch (const Error& e) {
+    throw Error(prefix + e.what());
+  }
+}
+
+}  // namespace bubbles::io::scene_detail

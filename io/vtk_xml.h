@@ -1,0 +1,177 @@
+#pragma once
+// VTK XML PolyData (.vtp) output and ParaView .pvd collections (issue 4, "bubbles run" outputs).
+//
+// Encoding: binary *appended raw* data (`<AppendedData encoding="raw">`), header_type UInt64,
+// the host's byte order declared in `byte_order` (LittleEndian on x86-64). This is the default
+// of VTK's own vtkXMLPolyDataWriter, so vtkXMLPolyDataReader and ParaView read it without any
+// conversion; it is smaller and faster than inline base64 and needs no zlib. Each array is one
+// block in the appended section: a UInt64 byte count followed by the values; the `offset` of a
+// DataArray counts bytes from the first byte after the `_` marker. File format version 1.0:
+// cell `offsets` arrays hold the end offset of each cell (no leading zero); connectivity and
+// offsets are Int64.
+//
+// Every file is written through io/atomic_file.h (temporary name, then rename), so a reader
+// sees either the previous file or the whole new one.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geometry/topology.h"
+#include "geometry/types.h"
+
+namespace bubbles::flow {
+struct TracePolyline;
+struct TraceMesh;
+}  // namespace bubbles::flow
+
+namespace bubbles::io {
+
+using geometry::Tri;
+using geometry::Vec3;
+
+/// Value types of VTK XML data arrays written here.
+enum class VtkType : std::uint8_t { float32, float64, int32, int64 };
+/// "Float32", "Float64", "Int32" or "Int64" (the XML `type` attribute).
+const char* vtk_type_name(VtkType type);
+
+/// A named point- or cell-data array of `components` values per tuple (point or cell), tuple
+/// after tuple. Real types keep their values in `reals`, integer types in `integers` (so Int64
+/// ids are exact); the other vector stays empty.
+struct DataArray {
+  std::string name;
+  VtkType type = VtkType::float64;
+  int components = 1;  ///< 1..9 (1 scalars, 3 vectors or normals)
+  std::vector<double> reals;
+  std::vector<std::int64_t> integers;
+  /// Number of values divided by components.
+  std::size_t tuples() const;
+};
+/// A Float64 (or Float32) array; values.size() must be a multiple of components.
+DataArray real_array(std::string name, std::vector<double> values, int components = 1,
+                     VtkType type = VtkType::float64);
+/// An Int64 (or Int32) array.
+DataArray integer_array(std::string name, std::vector<std::int64_t> values, int components = 1,
+                        VtkType type = VtkType::int64);
+/// A 3-component array from vectors (Float32 by default, enough for normals and velocities).
+DataArray vector_array(std::string name, const std::vector<Vec3>& values,
+                       VtkType type = VtkType::float32);
+
+/// One poly-data piece. Cells are numbered as VTK numbers them: all lines first, then all
+/// triangles, then all strips (vtkPolyData's order verts, lines, polys, strips; no verts here),
+/// and `cell_data` arrays have one tuple per cell in that order.
+struct PolyData {
+  std::vector<Vec3> points;
+  std::vector<std::vector<int>> lines;   ///< polylines, at least 2 point indices each
+  std::vector<Tri> triangles;            ///< written as VTK polys
+  std::vector<std::vector<int>> strips;  ///< triangle strips, at least 3 point indices each
+  std::vector<DataArray> point_data;     ///< one tuple per point
+  std::vector<DataArray> cell_data;      ///< one tuple per cell (lines, triangles, strips)
+  /// Point arrays to mark as the active attributes (`<PointData Scalars= Normals=>`, which is
+  /// what ParaView colours and shades by first); empty for none. Normals must have 3 components.
+  std::string active_scalars, active_normals;
+
+  std::size_t n_cells() const { return lines.size() + triangles.size() + strips.size(); }
+  /// Empties every vector but keeps its capacity (for reuse step after step).
+  void clear();
+};
+
+struct VtpOptions {
+  /// Type of the point coordinates: Float64 (default, exact) or Float32 (half the size).
+  VtkType points = VtkType::float64;
+};
+
+/// The complete .vtp file for `data`. Throws InvalidInput (naming the array, cell or point) when
+/// a point is not finite, a cell index is out of range or a cell too short, an array is empty-
+/// named, named twice within its section, has components outside 1..9, values in the vector
+/// its type does not use, the wrong number of tuples, an Int32 value out of range, or when an
+/// active attribute names no point array (or normals without 3 components), or the points type
+/// is not Float32/Float64. Array values may be NaN (a speed with no valid sample is NaN).
+std::string to_vtp(const PolyData& data, const VtpOptions& options = {});
+
+/// Writes to_vtp(data) to `path` atomically. Throws the InvalidInput of to_vtp before touching
+/// the disk, and IoError naming the path when it cannot be written (no partial or temporary file
+/// is left).
+void write_vtp(const std::string& path, const PolyData& data, const VtpOptions& options = {});
+
+/// Per-bubble values spread to every point of the bubble by BubblePolyDataBuilder.
+struct BubbleValues {
+  std::int64_t id = 0;
+  double volume = 0;
+  double relative_volume = 1;  ///< V / V0
+  double speed = 0;            ///< mean corner speed; NaN allowed (no valid sample)
+};
+
+/// Appends many bubble surfaces into one PolyData (one .vtp per output step): the triangles of
+/// each bubble's topology level, with point arrays `bubble_id` (Int64), `volume`,
+/// `relative_volume`, `speed` (Float64, the bubble's value at each of its points) and `Normals`
+/// (Float32, area-weighted vertex normals of the bubble's triangles, unit length, zero where a
+/// vertex has only degenerate triangles; the active normals). Stateful because the PolyData's
+/// memory is reused: after the first steps, clear() + add() do not allocate.
+class BubblePolyDataBuilder {
+ public:
+  BubblePolyDataBuilder();
+  /// Removes every bubble (keeps the memory).
+  void clear();
+  /// Reserves room for `bubbles` bubbles of `vertices` vertices and `triangles` triangles each.
+  void reserve(std::size_t bubbles, std::size_t vertices, std::size_t triangles);
+  /// Appends one bubble whose positions are indexed like the level of `topology` with as many
+  /// vertices (the finest for a geometry::Surface). Throws InvalidInput when no level matches
+  /// or a position is not finite; the builder is then unchanged.
+  void add(const geometry::SurfaceTopology& topology, const std::vector<Vec3>& positions,
+           const BubbleValues& values);
+  std::size_t bubbles() const { return bubbles_; }
+  const PolyData& poly_data() const { return data_; }
+
+ private:
+  PolyData data_;
+  std::size_t bubbles_ = 0;
+};
+
+/// Corner paths as polylines, one line per TracePolyline in order, with point arrays `time`,
+/// `speed`, `relative_volume` (Float64) and `corner` (Int32), and cell array `corner` (Int32).
+/// Throws InvalidInput when a polyline's scalars differ in length from its positions.
+PolyData traces_poly_data(const std::vector<flow::TracePolyline>& lines);
+/// A stream ribbon or tube (flow::stream_ribbon / stream_tube) as triangles with point arrays
+/// `time`, `speed` and `relative_volume`. Throws InvalidInput on mismatched scalar lengths.
+PolyData traces_poly_data(const flow::TraceMesh& mesh);
+
+/// One dataset of a .pvd collection: a file (relative to the .pvd's folder, as ParaView
+/// resolves it) at a time step; `part` distinguishes several datasets of one step.
+struct PvdEntry {
+  double time = 0;
+  std::string file;
+  int part = 0;
+};
+
+/// The .pvd XML listing `entries` in order (times with 17 significant digits, exact).
+std::string to_pvd(const std::vector<PvdEntry>& entries);
+
+/// Reads the DataSet entries of a .pvd collection (as written by to_pvd, or any file with
+/// `<DataSet timestep= file= [part=]/>` elements). Throws IoError naming the file and the byte
+/// offset when it is missing, not a VTKFile of type Collection, or an entry lacks a file or has
+/// a bad timestep.
+std::vector<PvdEntry> read_pvd(const std::string& path);
+
+/// A time series for ParaView: the .pvd is rewritten whole and atomically every time an entry
+/// is added, so after an interruption at any point it lists exactly the entries added so far.
+/// Protocol: write the step's .vtp (write_vtp renames it into place when complete), then add()
+/// it; the .pvd then only ever names complete files.
+class PvdSeries {
+ public:
+  /// Writes an empty collection to `path` at once (replacing a previous run's). Throws IoError
+  /// when it cannot be written.
+  explicit PvdSeries(std::string path);
+  /// Appends an entry and rewrites the .pvd. `file` is relative to the .pvd's folder (or
+  /// absolute). Throws InvalidInput for a non-finite time or an empty file name and IoError
+  /// when `file` does not exist as a regular file yet (add it after it is written) or the .pvd
+  /// cannot be written; the series is then unchanged, in memory and on disk.
+  void add(double time, const std::string& file, int part = 0);
+  const std::vector<PvdEntry>& entries() const { return entries_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::vector<PvdEntry> entries_;
+};
+
+}  // namespace bubbles::io

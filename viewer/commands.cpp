@@ -1,0 +1,280 @@
+#include "viewer/commands.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "geometry/exceptions.h"
+#include "io/mesh_io.h"
+#include "viewer/headless.h"
+#include "viewer/window.h"
+
+namespace bubbles::viewer {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<double> numbers(const std::string& option, const std::string& text, char sep,
+                            std::size_t lo, std::size_t hi) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = text.find(sep, start);
+    const std::string word = text.substr(start, end == std::string::npos ? end : end - start);
+    char* stop = nullptr;
+    const double v = std::strtod(word.c_str(), &stop);
+    if (word.empty() || *stop != '\0' || !std::isfinite(v)) {
+      throw InvalidInput("--" + option + " '" + text + "': '" + word + "' is not a number");
+    }
+    out.push_back(v);
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  if (out.size() < lo || out.size() > hi) {
+    throw InvalidInput("--" + option + " '" + text + "': expected " + std::to_string(lo) +
+                       (lo == hi ? "" : " to " + std::to_string(hi)) + " values separated by '" +
+                       sep + "'");
+  }
+  return out;
+}
+
+int integer(const std::string& option, const std::string& text, int lo, int hi) {
+  const auto v = numbers(option, text, ',', 1, 1)[0];
+  if (v != std::floor(v) || v < lo || v > hi) {
+    throw InvalidInput("--" + option + " '" + text + "' must be an integer in " +
+                       std::to_string(lo) + ".." + std::to_string(hi));
+  }
+  return static_cast<int>(v);
+}
+
+Camera make_camera(const CommandOptions& o, const Box& bounds) {
+  if (!o.camera) return fit_camera(bounds);
+  Camera c = fit_camera(bounds, (*o.camera)[0], (*o.camera)[1]);
+  if ((*o.camera)[2] > 0) c.distance = (*o.camera)[2];
+  return c;
+}
+
+// Everything a whole run shows, for a camera that does not move between frames.
+Box scene_bounds(const ViewerScene& scene, const std::vector<Snapshot>& history) {
+  Box box = history_bounds(history);
+  box.add(domain_box(scene));
+  for (const auto& obstacle : scene.obstacles) {
+    const auto b = obstacle->bounds();
+    box.add(b.lo);
+    box.add(b.hi);
+  }
+  return box;
+}
+
+}  // namespace
+
+const char* render_usage() {
+  return "usage: bubbles render SCENE [--step N] [--out frame.png] [--size WxH]\n"
+         "                      [--camera az,el[,dist]] [display options]\n"
+         "       bubbles render SCENE --frames DIR [--steps N] [...]\n"
+         "  --step N           the step drawn (default 0)\n"
+         "  --out FILE         the PNG written (default frame.png)\n"
+         "  --frames DIR       every step 0..steps as DIR/frame_00000.png, ...\n"
+         "  --steps N          run length for --frames (default: the scene's)\n"
+         "  --size WxH         image size (default 960x720)\n"
+         "  --camera az,el[,d] azimuth and elevation in degrees about +z, distance (fitted)\n"
+         "display options:\n"
+         "  --scalar volume|relative_volume|speed   colour scalar (default: the scene's)\n"
+         "  --colour-map viridis|coolwarm|grey      --range lo,hi (default: automatic)\n"
+         "  --depth D  --fairing none|umbrella|curvature-weighted\n"
+         "  --texture  --framed  --streamlines  --ribbons  --tubes\n"
+         "  --no-obstacles  --no-domain  --no-colour-bar  --unlit  --samples 0|1|2|4|8\n";
+}
+
+const char* view_usage() {
+  return "usage: bubbles view SCENE [--size WxH] [--step N] [--camera az,el[,dist]]\n"
+         "                    [--script \"wait 5; key n; screenshot a.png\"]\n"
+         "                    [--script-file PATH] [display options as for render]\n"
+         "mouse: left drag orbit, right drag pan, wheel zoom, click pick\n"
+         "keys: n/b step, p play, home start, r reset camera, t texture, f framed,\n"
+         "      o obstacles, l streamlines, c colour scalar, +/- depth, q quit\n";
+}
+
+CommandOptions parse_command_options(const std::string& command,
+                                     const std::vector<std::string>& args) {
+  CommandOptions o;
+  const bool view = command == "view";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.rfind("--", 0) != 0) {
+      if (!o.scene.empty()) {
+        throw InvalidInput(command + ": unexpected argument '" + a + "' (the scene is '" + o.scene +
+                           "')");
+      }
+      o.scene = a;
+      continue;
+    }
+    const std::string name = a.substr(2);
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw InvalidInput(command + ": option " + a + " needs a value");
+      return args[++i];
+    };
+    if (name == "step") {
+      o.step = integer(name, value(), 0, 100000000);
+    } else if (name == "out" && !view) {
+      o.out = value();
+    } else if (name == "frames" && !view) {
+      o.frames_dir = value();
+    } else if (name == "steps") {
+      o.steps = integer(name, value(), 0, 100000000);
+    } else if (name == "size") {
+      const auto v = numbers(name, value(), 'x', 2, 2);
+      for (double d : v) {
+        if (d != std::floor(d) || d < 1 || d > 16384) {
+          throw InvalidInput("--size: width and height must be integers in 1..16384");
+        }
+      }
+      o.width = static_cast<int>(v[0]);
+      o.height = static_cast<int>(v[1]);
+    } else if (name == "camera") {
+      const auto v = numbers(name, value(), ',', 2, 3);
+      o.camera = std::array<double, 3>{v[0], v[1], v.size() > 2 ? v[2] : 0.0};
+    } else if (name == "samples") {
+      o.samples = integer(name, value(), 0, 8);
+    } else if (name == "script" && view) {
+      o.script = value();
+    } else if (name == "script-file" && view) {
+      const std::string path = value();
+      std::FILE* f = std::fopen(path.c_str(), "rb");
+      if (!f) throw IoError("--script-file: cannot read '" + path + "'");
+      char buf[4096];
+      for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) o.script.append(buf, n);
+      std::fclose(f);
+    } else if (name == "scalar") {
+      o.scalar = parse_colour_scalar(value());
+    } else if (name == "colour-map" || name == "color-map") {
+      o.colour_map = value();
+      io::colour_map(0.0, *o.colour_map);
+    } else if (name == "range") {
+      const auto v = numbers(name, value(), ',', 2, 2);
+      if (!(v[1] > v[0])) throw InvalidInput("--range: hi must exceed lo");
+      o.range = std::array<double, 2>{v[0], v[1]};
+    } else if (name == "depth") {
+      o.depth = integer(name, value(), 0, geometry::kMaxDepth);
+    } else if (name == "fairing") {
+      o.fairing = geometry::parse_fairing_operator(value());
+    } else if (name == "texture") {
+      o.render.texture = true;
+    } else if (name == "framed") {
+      o.render.framed = true;
+    } else if (name == "streamlines") {
+      o.streamlines = true;
+    } else if (name == "ribbons") {
+      o.ribbons = true;
+    } else if (name == "tubes") {
+      o.tubes = true;
+    } else if (name == "no-obstacles") {
+      o.render.obstacles = false;
+    } else if (name == "no-domain") {
+      o.render.domain = false;
+    } else if (name == "no-colour-bar" || name == "no-color-bar") {
+      o.render.colour_bar = false;
+    } else if (name == "unlit") {
+      o.render.lighting = false;
+    } else {
+      throw InvalidInput(command + ": unknown option '" + a + "' (see bubbles " + command +
+                         " --help)");
+    }
+  }
+  if (o.scene.empty()) throw InvalidInput(command + ": no scene given");
+  if (o.samples == 3 || o.samples == 5 || o.samples == 6 || o.samples == 7) {
+    throw InvalidInput("--samples " + std::to_string(o.samples) + " is not 0, 1, 2, 4 or 8");
+  }
+  return o;
+}
+
+void apply_overrides(const CommandOptions& o, ViewerScene& scene) {
+  if (o.scalar) scene.display.scalar = *o.scalar;
+  if (o.colour_map) scene.display.colour_map = *o.colour_map;
+  if (o.range) {
+    scene.display.scalar_min = (*o.range)[0];
+    scene.display.scalar_max = (*o.range)[1];
+  }
+  if (o.depth) scene.surface.depth = *o.depth;
+  if (o.fairing) scene.surface.fairing = *o.fairing;
+  scene.display.streamlines = scene.display.streamlines || o.streamlines;
+  scene.display.ribbons = scene.display.ribbons || o.ribbons;
+  scene.display.tubes = scene.display.tubes || o.tubes;
+  if (o.steps >= 0) scene.steps = o.steps;
+}
+
+int run_render(const CommandOptions& o, const SceneFileLoader& load) {
+  ViewerScene scene = load(o.scene);
+  apply_overrides(o, scene);
+  const bool frames = !o.frames_dir.empty();
+  const int last = frames ? scene.steps : o.step;
+  Run run(scene);
+  run.advance_to(last);
+  const Camera camera = make_camera(o, scene_bounds(scene, run.snapshots()));
+  FrameOptions display = scene.display;
+  if (frames && (std::isnan(display.scalar_min) || std::isnan(display.scalar_max))) {
+    // One colour range for the whole run, so that a colour means the same in every frame.
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Snapshot& s : run.snapshots()) {
+      for (const BubbleState& b : s.bubbles) {
+        const double v = bubble_scalar(b, display.scalar);
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      }
+    }
+    if (lo <= hi) {
+      if (std::isnan(display.scalar_min)) display.scalar_min = lo;
+      if (std::isnan(display.scalar_max)) display.scalar_max = hi;
+    }
+  }
+  HeadlessRenderer renderer(o.width, o.height, o.samples);
+  FrameBuilder builder;
+  Frame frame;
+  const Box domain = domain_box(scene);
+  const auto draw = [&](int step, const std::string& path) {
+    builder.build(run.snapshots(), step, scene.obstacles, domain, scene.surface, display, frame);
+    write_png(path, renderer.render(frame, camera, o.render));
+    std::cout << "wrote " << path << " (" << o.width << "x" << o.height << ", step " << step << ", "
+              << frame.bubble_states.size() << " bubbles)\n";
+  };
+  if (!frames) {
+    draw(o.step, o.out);
+    return 0;
+  }
+  std::error_code ec;
+  fs::create_directories(o.frames_dir, ec);
+  if (!fs::is_directory(o.frames_dir)) {
+    throw IoError("--frames: cannot create directory '" + o.frames_dir + "'");
+  }
+  for (int s = 0; s <= last; ++s) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", s);
+    draw(s, (fs::path(o.frames_dir) / name).string());
+  }
+  return 0;
+}
+
+int run_render(const std::vector<std::string>& args, const SceneFileLoader& load) {
+  return run_render(parse_command_options("render", args), load);
+}
+
+int run_view(const CommandOptions& o, const SceneFileLoader& load) {
+  ViewerScene scene = load(o.scene);
+  apply_overrides(o, scene);
+  WindowOptions w;
+  w.width = o.width;
+  w.height = o.height;
+  w.step = o.step;
+  w.camera = o.camera;
+  w.script = o.script;
+  w.render = o.render;
+  w.samples = o.samples;
+  return run_window(std::move(scene), w);
+}
+
+int run_view(const std::vector<std::string>& args, const SceneFileLoader& load) {
+  return run_view(parse_command_options("view", args), load);
+}
+
+}  // namespace bubbles::viewer

@@ -1,0 +1,71 @@
+#pragma once
+// The `bubbles render` and `bubbles view` commands. The CLI passes the words after the command
+// name and a loader that turns the scene argument into a ViewerScene (io/scene); the viewer
+// parses its own options so that both commands share them.
+//
+//   bubbles render SCENE [--step N] [--out frame.png] | [--frames DIR [--steps N]]
+//                  [--size WxH] [--camera az,el[,dist]] [display options]
+//   bubbles view SCENE [--size WxH] [--step N] [--camera az,el[,dist]] [--script "..."]
+//                [--script-file PATH] [display options]
+//   display options: --scalar volume|relative_volume|speed  --colour-map viridis|coolwarm|grey
+//                    --range lo,hi  --depth D  --fairing none|umbrella|curvature-weighted
+//                    --texture  --framed  --streamlines  --ribbons  --tubes  --no-obstacles
+//                    --no-domain  --no-colour-bar  --unlit  --samples S
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "viewer/renderer.h"
+#include "viewer/scene.h"
+
+namespace bubbles::viewer {
+
+/// Turns the SCENE argument into a scene; throws (InvalidInput / IoError) naming the file.
+using SceneFileLoader = std::function<ViewerScene(const std::string& scene_argument)>;
+
+struct CommandOptions {
+  std::string scene;  ///< the positional argument
+  int step = 0;       ///< render: the step drawn; view: the step shown first
+  std::string out = "frame.png";
+  std::string frames_dir;  ///< render --frames: every step 0..steps as DIR/frame_00000.png ...
+  int steps = -1;          ///< --steps: overrides the scene's run length (-1: the scene's)
+  int width = 960, height = 720;
+  std::optional<std::array<double, 3>> camera;  ///< az, el, dist (dist <= 0: fitted)
+  int samples = 4;
+  std::string script;  ///< view: scripted input (see window.h)
+  RenderOptions render;
+  // Display overrides, applied over the scene's own settings when set.
+  std::optional<ColourScalar> scalar;
+  std::optional<std::string> colour_map;
+  std::optional<std::array<double, 2>> range;
+  std::optional<int> depth;
+  std::optional<geometry::FairingOperator> fairing;
+  bool streamlines = false, ribbons = false, tubes = false;
+};
+
+/// Parses the words after `render` / `view` (command is "render" or "view", for messages).
+/// Throws InvalidInput naming the option for an unknown option, a missing or malformed value.
+CommandOptions parse_command_options(const std::string& command,
+                                     const std::vector<std::string>& args);
+/// The options text of `bubbles render --help` / `bubbles view --help`.
+const char* render_usage();
+const char* view_usage();
+
+/// Applies the display overrides of `options` to `scene`.
+void apply_overrides(const CommandOptions& options, ViewerScene& scene);
+
+/// `bubbles render`: runs the scene headless and writes one PNG (--out) or one per step
+/// (--frames). The camera is fitted to the domain, the obstacles and every cell of the run up to
+/// the last step drawn, so that it stays put over --frames; with --frames and no --range the
+/// colour range is fixed over the whole run too. Prints one line per file written. Returns 0.
+int run_render(const CommandOptions& options, const SceneFileLoader& load);
+int run_render(const std::vector<std::string>& args, const SceneFileLoader& load);
+
+/// `bubbles view`: the interactive window (window.h). Returns 0 on a normal close, 2 when the
+/// script failed (its message on stderr).
+int run_view(const CommandOptions& options, const SceneFileLoader& load);
+int run_view(const std::vector<std::string>& args, const SceneFileLoader& load);
+
+}  // namespace bubbles::viewer

@@ -1,0 +1,482 @@
+#include "viewer/frame.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include "geometry/exceptions.h"
+#include "geometry/topology.h"
+#include "io/mesh_io.h"
+
+namespace bubbles::viewer {
+namespace {
+
+// The finest level of a depth split along the texture atlas's chart seams: GPU vertices carry
+// one uv each, so a topology vertex on a seam appears once per chart (as io::write_surface does).
+struct Layout {
+  std::vector<int> source;  // topology vertex of each render vertex
+  std::vector<geometry::Vec2> uv;
+  std::vector<std::uint32_t> indices;  // 3 per finest triangle, into the render vertices
+  int n_topology_vertices = 0;
+};
+
+Layout make_layout(int depth) {
+  const geometry::SurfaceTopology& topo = geometry::surface_topology(depth);
+  const geometry::TopologyLevel& level = topo.finest();
+  Layout l;
+  l.n_topology_vertices = level.n_vertices;
+  std::map<std::tuple<int, double, double>, std::uint32_t> index;
+  l.indices.reserve(3 * level.triangles.size());
+  for (std::size_t t = 0; t < level.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = level.triangles[t][k];
+      const geometry::Vec2& uv = level.tex_coords[t][k];
+      const auto key = std::make_tuple(v, uv.x(), uv.y());
+      auto it = index.find(key);
+      if (it == index.end()) {
+        it = index.emplace(key, static_cast<std::uint32_t>(l.source.size())).first;
+        l.source.push_back(v);
+        l.uv.push_back(uv);
+      }
+      l.indices.push_back(it->second);
+    }
+  }
+  return l;
+}
+
+void set3(float* dst, const Vec3& v) {
+  dst[0] = static_cast<float>(v.x());
+  dst[1] = static_cast<float>(v.y());
+  dst[2] = static_cast<float>(v.z());
+}
+
+void add_line(Lines& lines, const Vec3& a, const Vec3& b, const Vec3& colour) {
+  LineVertex va, vb;
+  set3(va.position, a);
+  set3(va.colour, colour);
+  set3(vb.position, b);
+  set3(vb.colour, colour);
+  lines.vertices.push_back(va);
+  lines.vertices.push_back(vb);
+}
+
+void add_box_edges(Lines& lines, const Box& box, const Vec3& colour) {
+  std::array<Vec3, 8> c;
+  for (int i = 0; i < 8; ++i) {
+    // VTK corner order of the unit cube, scaled to the box.
+    static constexpr int kU[8] = {0, 1, 1, 0, 0, 1, 1, 0}, kV[8] = {0, 0, 1, 1, 0, 0, 1, 1},
+                         kW[8] = {0, 0, 0, 0, 1, 1, 1, 1};
+    c[i] = Vec3(kU[i] ? box.hi.x() : box.lo.x(), kV[i] ? box.hi.y() : box.lo.y(),
+                kW[i] ? box.hi.z() : box.lo.z());
+  }
+  for (const auto& e : geometry::kHexEdges) add_line(lines, c[e[0]], c[e[1]], colour);
+}
+
+// A triangle mesh with smooth area-weighted normals and per-vertex colours.
+void add_smooth_mesh(Mesh& mesh, const std::vector<Vec3>& positions,
+                     const std::vector<geometry::Tri>& triangles,
+                     const std::vector<Vec3>& colours) {
+  std::vector<Vec3> normals(positions.size(), Vec3::Zero());
+  for (const auto& t : triangles) {
+    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    for (int k = 0; k < 3; ++k) normals[t[k]] += n;
+  }
+  const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    MeshVertex mv{};
+    set3(mv.position, positions[v]);
+    const double len = normals[v].norm();
+    set3(mv.normal, len > 0 ? Vec3(normals[v] / len) : Vec3(Vec3::UnitZ()));
+    set3(mv.colour, colours[v]);
+    mesh.vertices.push_back(mv);
+  }
+  for (const auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) mesh.indices.push_back(base + static_cast<std::uint32_t>(t[k]));
+  }
+}
+
+const BubbleState* find_bubble(const Snapshot& s, std::int64_t id) {
+  auto it = std::lower_bound(s.bubbles.begin(), s.bubbles.end(), id,
+                             [](const BubbleState& b, std::int64_t i) { return b.id < i; });
+  return it != s.bubbles.end() && it->id == id ? &*it : nullptr;
+}
+
+}  // namespace
+
+Snapshot take_snapshot(const flow::Simulation& sim) {
+  Snapshot s;
+  s.step = sim.step_index();
+  s.time = sim.time();
+  s.bubbles.reserve(sim.alive().size());
+  const auto& all = sim.bubbles();
+  for (const std::int64_t id : sim.alive()) {
+    const flow::Bubble& b = all[static_cast<std::size_t>(id)];
+    BubbleState st;
+    st.id = b.id;
+    st.parent = b.parent;
+    st.birth_step = b.birth_step;
+    st.cell = b.cell;
+    st.volume = b.volume;
+    st.initial_volume = b.initial_volume;
+    st.speed = b.speed;
+    st.corner_speed = b.corner_speed;
+    s.bubbles.push_back(st);
+  }
+  return s;
+}
+
+const char* to_string(ColourScalar s) {
+  switch (s) {
+    case ColourScalar::volume:
+      return "volume";
+    case ColourScalar::relative_volume:
+      return "relative_volume";
+    case ColourScalar::speed:
+      return "speed";
+  }
+  return "?";
+}
+
+ColourScalar parse_colour_scalar(const std::string& name) {
+  if (name == "volume") return ColourScalar::volume;
+  if (name == "relative_volume" || name == "relative-volume") return ColourScalar::relative_volume;
+  if (name == "speed") return ColourScalar::speed;
+  throw InvalidInput("colour scalar '" + name +
+                     "' is unknown (expected volume, relative_volume or speed)");
+}
+
+double bubble_scalar(const BubbleState& b, ColourScalar s) {
+  switch (s) {
+    case ColourScalar::volume:
+      return b.volume;
+    case ColourScalar::relative_volume:
+      return b.relative_volume();
+    case ColourScalar::speed:
+      return b.speed;
+  }
+  return NAN;
+}
+
+Vec3 frame_colour(const Frame& frame, double value) {
+  if (!std::isfinite(value))
+    return Vec3::Constant(0.5);  // no data (e.g. speed with no valid corner)
+  return io::colour_map((value - frame.scalar_min) / (frame.scalar_max - frame.scalar_min),
+                        frame.colour_map);
+}
+
+int pick_bubble(const Frame& frame, const Vec3& origin, const Vec3& direction, double* distance) {
+  int best = -1;
+  double best_t = INFINITY;
+  const auto& verts = frame.bubbles.vertices;
+  const auto at = [&](std::uint32_t i) {
+    const float* p = verts[i].position;
+    return Vec3(p[0], p[1], p[2]);
+  };
+  for (std::size_t b = 0; b < frame.bubble_states.size(); ++b) {
+    // Slab test against the cell's bounds first: the surface lies inside its cell.
+    Box box;
+    for (const Vec3& c : frame.bubble_states[b].cell.corners) box.add(c);
+    double t0 = 0, t1 = best_t;
+    for (int k = 0; k < 3; ++k) {
+      const double inv = 1.0 / direction[k];
+      double a = (box.lo[k] - origin[k]) * inv, z = (box.hi[k] - origin[k]) * inv;
+      if (a > z) std::swap(a, z);
+      t0 = std::max(t0, a);
+      t1 = std::min(t1, z);
+    }
+    if (!(t0 <= t1)) continue;
+    // Moller-Trumbore over the bubble's triangles.
+    for (std::uint32_t i = frame.first_index[b]; i < frame.first_index[b + 1]; i += 3) {
+      const Vec3 p0 = at(frame.bubbles.indices[i]), p1 = at(frame.bubbles.indices[i + 1]),
+                 p2 = at(frame.bubbles.indices[i + 2]);
+      const Vec3 e1 = p1 - p0, e2 = p2 - p0, q = direction.cross(e2);
+      const double det = e1.dot(q);
+      if (std::abs(det) < 1e-300) continue;
+      const Vec3 s = origin - p0;
+      const double u = s.dot(q) / det;
+      if (u < 0 || u > 1) continue;
+      const Vec3 r = s.cross(e1);
+      const double v = direction.dot(r) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double t = e2.dot(r) / det;
+      if (t > 0 && t < best_t) {
+        best_t = t;
+        best = static_cast<int>(b);
+      }
+    }
+  }
+  if (distance) *distance = best_t;
+  return best;
+}
+
+Box history_bounds(const std::vector<Snapshot>& history) {
+  Box box;
+  for (const Snapshot& s : history) {
+    for (const BubbleState& b : s.bubbles) {
+      for (const Vec3& c : b.cell.corners) box.add(c);
+    }
+  }
+  return box;
+}
+
+struct FrameBuilder::Impl {
+  struct Scratch {
+    geometry::SurfaceWorkspace work;
+    std::vector<Vec3> normals;
+  };
+  std::mutex layout_mutex;
+  std::map<int, Layout> layouts;
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  std::vector<geometry::Surface> surfaces;
+  std::vector<std::uint8_t> ok;
+
+  const Layout& layout(int depth) {
+    const std::lock_guard<std::mutex> lock(layout_mutex);
+    auto it = layouts.find(depth);
+    if (it == layouts.end()) it = layouts.emplace(depth, make_layout(depth)).first;
+    return it->second;
+  }
+};
+
+FrameBuilder::FrameBuilder() : impl_(std::make_unique<Impl>()) {}
+FrameBuilder::~FrameBuilder() = default;
+
+const std::vector<geometry::Surface>& FrameBuilder::surfaces() const {
+  return impl_->surfaces;
+}
+
+void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int depth,
+                                const std::vector<geometry::Surface>& surfaces, Frame& out) {
+  if (surfaces.size() < bubbles.size()) {
+    throw InvalidInput("FrameBuilder::fill_bubbles: " + std::to_string(surfaces.size()) +
+                       " surfaces for " + std::to_string(bubbles.size()) + " bubbles");
+  }
+  const Layout& layout = impl_->layout(depth);
+  const auto& triangles = geometry::surface_topology(depth).finest().triangles;
+  const std::size_t nb = bubbles.size(), nv = layout.source.size(), ni = layout.indices.size();
+  out.depth = depth;
+  out.bubble_states = bubbles;
+  out.bubbles.vertices.resize(nb * nv);
+  out.bubbles.indices.resize(nb * ni);
+  out.first_index.resize(nb + 1);
+  for (std::size_t b = 0; b <= nb; ++b) out.first_index[b] = static_cast<std::uint32_t>(b * ni);
+
+  tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+    const std::vector<Vec3>& p = surfaces[b].positions;
+    std::vector<Vec3>& normals = impl_->scratch.local().normals;
+    normals.assign(static_cast<std::size_t>(layout.n_topology_vertices), Vec3::Zero());
+    for (const auto& t : triangles) {
+      const Vec3 n = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);  // area-weighted
+      normals[t[0]] += n;
+      normals[t[1]] += n;
+      normals[t[2]] += n;
+    }
+    const Vec3 colour = frame_colour(out, bubble_scalar(bubbles[b], out.scalar));
+    MeshVertex* dst = out.bubbles.vertices.data() + b * nv;
+    for (std::size_t i = 0; i < nv; ++i) {
+      const int v = layout.source[i];
+      set3(dst[i].position, p[v]);
+      const double len = normals[v].norm();
+      set3(dst[i].normal, len > 0 ? Vec3(normals[v] / len) : Vec3(Vec3::UnitZ()));
+      set3(dst[i].colour, colour);
+      dst[i].uv[0] = static_cast<float>(layout.uv[i].x());
+      dst[i].uv[1] = static_cast<float>(layout.uv[i].y());
+    }
+    std::uint32_t* idx = out.bubbles.indices.data() + b * ni;
+    const auto base = static_cast<std::uint32_t>(b * nv);
+    for (std::size_t i = 0; i < ni; ++i) idx[i] = base + layout.indices[i];
+  });
+
+  out.cell_edges.vertices.clear();
+  out.cell_edges.vertices.reserve(nb * 24);
+  const Vec3 edge_colour(0.08, 0.08, 0.08);
+  for (const BubbleState& b : bubbles) {
+    for (const auto& e : geometry::kHexEdges) {
+      add_line(out.cell_edges, b.cell.corners[e[0]], b.cell.corners[e[1]], edge_colour);
+    }
+  }
+}
+
+void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
+                         const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
+                         const Box& domain, const geometry::SurfaceOptions& surface,
+                         const FrameOptions& options, Frame& out) {
+  if (step < 0 || step >= static_cast<int>(history.size())) {
+    throw InvalidInput("FrameBuilder::build: step " + std::to_string(step) + " is not in the " +
+                       std::to_string(history.size()) + " snapshots");
+  }
+  if (options.ribbon_edge < 0 || options.ribbon_edge > 11) {
+    throw InvalidInput("ribbon edge " + std::to_string(options.ribbon_edge) + " is not in 0..11");
+  }
+  if (options.tube_face < 0 || options.tube_face > 5) {
+    throw InvalidInput("tube face " + std::to_string(options.tube_face) + " is not in 0..5");
+  }
+  io::colour_map(0.0, options.colour_map);  // rejects an unknown map before any work
+  const Snapshot& snap = history[static_cast<std::size_t>(step)];
+  out.step = snap.step;
+  out.time = snap.time;
+
+  // Surfaces in parallel, one workspace per thread; a cell make_surface rejects is left out.
+  geometry::SurfaceOptions so = surface;
+  so.observer = nullptr;
+  const std::size_t n = snap.bubbles.size();
+  impl_->surfaces.resize(n);
+  impl_->ok.assign(n, 0);
+  tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
+    try {
+      geometry::make_surface(snap.bubbles[b].cell, so, impl_->scratch.local().work,
+                             impl_->surfaces[b]);
+      impl_->ok[b] = 1;
+    } catch (const InvalidCell&) {
+      impl_->ok[b] = 0;
+    }
+  });
+  std::vector<BubbleState> drawn;
+  std::vector<geometry::Surface> surfaces;
+  drawn.reserve(n);
+  out.must_break.clear();
+  out.failed.clear();
+  bool all_ok = true;
+  for (std::size_t b = 0; b < n; ++b) {
+    if (!impl_->ok[b]) {
+      out.failed.push_back(snap.bubbles[b].id);
+      all_ok = false;
+      continue;
+    }
+    if (impl_->surfaces[b].status == geometry::SurfaceStatus::must_break) {
+      out.must_break.push_back(snap.bubbles[b].id);
+    }
+    drawn.push_back(snap.bubbles[b]);
+  }
+  if (!all_ok) {  // compact the surfaces to the drawn bubbles
+    for (std::size_t b = 0; b < n; ++b) {
+      if (impl_->ok[b]) surfaces.push_back(std::move(impl_->surfaces[b]));
+    }
+    impl_->surfaces = std::move(surfaces);
+  }
+
+  // Colour range.
+  out.scalar = options.scalar;
+  out.colour_map = options.colour_map;
+  double lo = options.scalar_min, hi = options.scalar_max;
+  if (std::isnan(lo) || std::isnan(hi)) {
+    double a = INFINITY, z = -INFINITY;
+    for (const BubbleState& b : drawn) {
+      const double v = bubble_scalar(b, options.scalar);
+      if (std::isfinite(v)) a = std::min(a, v), z = std::max(z, v);
+    }
+    if (!(a <= z)) a = z = options.scalar == ColourScalar::relative_volume ? 1.0 : 0.0;
+    if (std::isnan(lo)) lo = a;
+    if (std::isnan(hi)) hi = z;
+  }
+  if (!(hi > lo)) {
+    const double mid = 0.5 * (lo + hi), h = std::max(0.05 * std::abs(mid), 1e-9);
+    lo = mid - h;
+    hi = mid + h;
+  }
+  out.scalar_min = lo;
+  out.scalar_max = hi;
+
+  fill_bubbles(drawn, surface.depth, impl_->surfaces, out);
+
+  // Static layers.
+  out.domain.vertices.clear();
+  if (!domain.empty()) add_box_edges(out.domain, domain, Vec3(0.55, 0.55, 0.6));
+  out.obstacles.clear();
+  const Vec3 grey(0.62, 0.62, 0.62);
+  for (const auto& obstacle : obstacles) {
+    const auto& pos = obstacle->positions();
+    for (const auto& t : obstacle->triangles()) {
+      const Vec3 nrm =
+          (pos[t[1]] - pos[t[0]]).cross(pos[t[2]] - pos[t[0]]).normalized();  // flat shading
+      for (int k = 0; k < 3; ++k) {
+        MeshVertex mv{};
+        set3(mv.position, pos[t[k]]);
+        set3(mv.normal, nrm);
+        set3(mv.colour, grey);
+        out.obstacles.indices.push_back(static_cast<std::uint32_t>(out.obstacles.vertices.size()));
+        out.obstacles.vertices.push_back(mv);
+      }
+    }
+  }
+
+  // Traces of the first max_traced drawn bubbles, from their snapshots up to this step.
+  out.streamlines.vertices.clear();
+  out.ribbons.clear();
+  out.tubes.clear();
+  if (options.streamlines || options.ribbons || options.tubes) {
+    const std::size_t traced = std::min<std::size_t>(
+        drawn.size(), static_cast<std::size_t>(std::max(0, options.max_traced)));
+    flow::BubbleHistory h;
+    std::vector<Vec3> colours;
+    for (std::size_t b = 0; b < traced; ++b) {
+      const BubbleState& bs = drawn[b];
+      h.corners_per_step.clear();
+      h.time.clear();
+      h.speed.clear();
+      h.relative_volume.clear();
+      for (int s = std::max(0, bs.birth_step); s <= step; ++s) {
+        const BubbleState* at = find_bubble(history[static_cast<std::size_t>(s)], bs.id);
+        if (at == nullptr) continue;
+        h.corners_per_step.push_back(at->cell.corners);
+        h.time.push_back(history[static_cast<std::size_t>(s)].time);
+        h.speed.push_back(at->corner_speed);
+        h.relative_volume.push_back(at->relative_volume());
+      }
+      if (h.corners_per_step.size() < 2) continue;
+      // Trace vertices carry per-vertex scalars; volume is V/V0 times the bubble's V0.
+      auto scalar_of = [&](double speed, double rel) {
+        switch (options.scalar) {
+          case ColourScalar::speed:
+            return speed;
+          case ColourScalar::relative_volume:
+            return rel;
+          case ColourScalar::volume:
+            return rel * bs.initial_volume;
+        }
+        return rel;
+      };
+      if (options.streamlines) {
+        for (const flow::TracePolyline& line : flow::streamlines(h)) {
+          for (std::size_t i = 0; i + 1 < line.positions.size(); ++i) {
+            const Vec3 c = frame_colour(out, scalar_of(line.speed[i], line.relative_volume[i]));
+            add_line(out.streamlines, line.positions[i], line.positions[i + 1], c);
+          }
+        }
+      }
+      auto add_trace = [&](const flow::TraceMesh& m, Mesh& dst) {
+        colours.resize(m.positions.size());
+        for (std::size_t v = 0; v < m.positions.size(); ++v) {
+          colours[v] = frame_colour(out, scalar_of(m.speed[v], m.relative_volume[v]));
+        }
+        add_smooth_mesh(dst, m.positions, m.triangles, colours);
+      };
+      if (options.ribbons) {
+        const auto& e = geometry::kHexEdges[static_cast<std::size_t>(options.ribbon_edge)];
+        add_trace(flow::stream_ribbon(h, e[0], e[1]), out.ribbons);
+      }
+      if (options.tubes) add_trace(flow::stream_tube(h, options.tube_face), out.tubes);
+    }
+  }
+
+  // Bounds of everything drawn.
+  out.bounds = Box();
+  for (const BubbleState& b : drawn) {
+    for (const Vec3& c : b.cell.corners) out.bounds.add(c);
+  }
+  out.bounds.add(domain);
+  for (const auto& obstacle : obstacles) {
+    const auto ob = obstacle->bounds();
+    out.bounds.add(ob.lo);
+    out.bounds.add(ob.hi);
+  }
+  for (const LineVertex& v : out.streamlines.vertices) {
+    out.bounds.add(Vec3(v.position[0], v.position[1], v.position[2]));
+  }
+}
+
+}  // namespace bubbles::viewer

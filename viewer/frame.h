@@ -1,0 +1,147 @@
+#pragma once
+// What one picture shows, as flat CPU arrays ready for OpenGL: the bubbles of one step in one
+// vertex buffer (positions, normals, colour-mapped scalar, checker texture coordinates), the
+// cells' edges (framed mode), obstacles, the domain box, traces and the colour bar's range.
+// Built without OpenGL, so it is testable and the cost of building it can be measured apart.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flow/simulation.h"
+#include "geometry/surface.h"
+#include "viewer/camera.h"
+
+namespace bubbles::viewer {
+
+/// One live bubble at one step: what drawing and picking need.
+struct BubbleState {
+  std::int64_t id = -1;
+  std::int64_t parent = -1;
+  int birth_step = 0;
+  geometry::HexCell cell;
+  double volume = 0, initial_volume = 0, speed = 0;
+  std::array<double, 8> corner_speed{};
+  double relative_volume() const { return volume / initial_volume; }
+};
+
+/// The live bubbles after `step` steps, ascending id.
+struct Snapshot {
+  int step = 0;
+  double time = 0;
+  std::vector<BubbleState> bubbles;
+};
+Snapshot take_snapshot(const flow::Simulation& sim);
+
+enum class ColourScalar : std::uint8_t { volume, relative_volume, speed };
+const char* to_string(ColourScalar s);
+/// Parses "volume", "relative_volume" (or "relative-volume") and "speed"; InvalidInput otherwise.
+ColourScalar parse_colour_scalar(const std::string& name);
+
+struct FrameOptions {
+  ColourScalar scalar = ColourScalar::relative_volume;
+  std::string colour_map = "viridis";  ///< io::colour_map name
+  /// Colour range; NaN takes the range of the step's drawn bubbles. When all of them have the
+  /// same value v the range is v -/+ max(0.05 |v|, 1e-9), so v sits in the middle of the bar.
+  double scalar_min = NAN, scalar_max = NAN;
+  bool streamlines = false;  ///< corner paths of every drawn bubble up to the step
+  bool ribbons = false;      ///< the ribbon of hex edge `ribbon_edge`
+  bool tubes = false;        ///< the tube of hex face `tube_face`
+  int ribbon_edge = 0;       ///< 0..11, geometry::kHexEdges
+  int tube_face = 5;         ///< 0..5, geometry::kHexFaces
+  int max_traced = 64;       ///< traces for at most this many bubbles (lowest ids)
+};
+
+/// Interleaved mesh vertex (44 bytes).
+struct MeshVertex {
+  float position[3];
+  float normal[3];
+  float colour[3];
+  float uv[2];
+};
+struct LineVertex {
+  float position[3];
+  float colour[3];
+};
+
+struct Mesh {
+  std::vector<MeshVertex> vertices;
+  std::vector<std::uint32_t> indices;  ///< triangles
+  void clear() {
+    vertices.clear();
+    indices.clear();
+  }
+};
+/// GL_LINES: vertices 2i and 2i + 1 are one segment.
+struct Lines {
+  std::vector<LineVertex> vertices;
+};
+
+struct Frame {
+  int step = 0;
+  double time = 0;
+  int depth = 0;
+  /// All bubbles in one buffer; bubble b's triangles are indices [first_index[b],
+  /// first_index[b+1]).
+  Mesh bubbles;
+  std::vector<BubbleState> bubble_states;  ///< the drawn bubbles, in buffer order
+  std::vector<std::uint32_t> first_index;  ///< bubble_states.size() + 1 entries
+  std::vector<std::int64_t> must_break;    ///< ids whose surface is the unfaired control mesh
+  std::vector<std::int64_t> failed;        ///< ids with no surface (degenerate or inverted cell)
+  Lines cell_edges;                        ///< the 12 hex edges of every bubble
+  Lines domain;                            ///< the domain box's 12 edges
+  Lines streamlines;
+  Mesh obstacles;  ///< grey, flat-shaded per triangle
+  Mesh ribbons, tubes;
+  ColourScalar scalar = ColourScalar::relative_volume;
+  std::string colour_map = "viridis";
+  double scalar_min = 0, scalar_max = 1;  ///< the colour bar's range
+  Box bounds;                             ///< of everything in the frame
+};
+
+/// The colour of `value` on the frame's bar (io::colour_map over [scalar_min, scalar_max]).
+Vec3 frame_colour(const Frame& frame, double value);
+/// The scalar of a bubble that FrameOptions::scalar names.
+double bubble_scalar(const BubbleState& b, ColourScalar s);
+
+/// Builds frames; keeps per-thread surface workspaces and the per-depth vertex layout between
+/// calls, so that a warm builder allocates only to grow.
+class FrameBuilder {
+ public:
+  FrameBuilder();
+  ~FrameBuilder();
+  FrameBuilder(const FrameBuilder&) = delete;
+  FrameBuilder& operator=(const FrameBuilder&) = delete;
+
+  /// The frame of `history[step]` (history[s] is the snapshot of step s; earlier ones feed the
+  /// traces). Surfaces are built with `surface` (its observer is ignored) in parallel over bubbles;
+  /// `obstacles` and `domain` are added as they are. Deterministic: same inputs, same arrays.
+  void build(const std::vector<Snapshot>& history, int step,
+             const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
+             const Box& domain, const geometry::SurfaceOptions& surface,
+             const FrameOptions& options, Frame& out);
+
+  /// The surfaces of the last build, in Frame::bubble_states order (for benchmarks).
+  const std::vector<geometry::Surface>& surfaces() const;
+  /// Only the vertex-buffer part of build(): bubble vertices, indices and cell edges of
+  /// `bubbles` from surfaces already built (surfaces()[i] for bubbles[i]) - measured apart.
+  void fill_bubbles(const std::vector<BubbleState>& bubbles, int depth,
+                    const std::vector<geometry::Surface>& surfaces, Frame& out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The drawn bubble hit first by the ray (origin, unit direction): its index in
+/// frame.bubble_states, or -1 when the ray misses every bubble triangle. `distance` (optional)
+/// receives the ray parameter of the hit.
+int pick_bubble(const Frame& frame, const Vec3& origin, const Vec3& direction,
+                double* distance = nullptr);
+
+/// The bounds of every snapshot's cells (for a camera that stays put over a whole run).
+Box history_bounds(const std::vector<Snapshot>& history);
+
+}  // namespace bubbles::viewer

@@ -1,0 +1,152 @@
+#include "viewer/playback.h"
+
+#include <algorithm>
+#include <exception>
+
+namespace bubbles::viewer {
+
+Playback::Playback(ViewerScene scene) {
+  surface_ = scene.surface;
+  options_ = scene.display;
+  restart_scene_ = std::make_unique<ViewerScene>(std::move(scene));
+  generation_ = 1;
+  thread_ = std::thread([this] { work(); });
+}
+
+Playback::~Playback() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void Playback::request_step(int step) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    requested_step_ = std::max(0, step);
+    ++generation_;
+  }
+  wake_.notify_all();
+}
+
+void Playback::request_display(const geometry::SurfaceOptions& surface,
+                               const FrameOptions& options) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    surface_ = surface;
+    options_ = options;
+    ++generation_;
+  }
+  wake_.notify_all();
+}
+
+void Playback::restart(ViewerScene scene, int step) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    restart_scene_ = std::make_unique<ViewerScene>(std::move(scene));
+    requested_step_ = std::max(0, step);
+    ++generation_;
+  }
+  wake_.notify_all();
+}
+
+std::shared_ptr<const Published> Playback::take() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (!published_ || published_->generation == taken_generation_) return nullptr;
+  taken_generation_ = published_->generation;
+  return published_;
+}
+
+PlaybackStatus Playback::status() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  PlaybackStatus s;
+  s.requested_step = requested_step_;
+  s.steps_done = steps_done_;
+  s.busy = published_generation_ != generation_;
+  s.error = error_;
+  return s;
+}
+
+bool Playback::idle() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return published_generation_ == generation_;
+}
+
+void Playback::work() {
+  std::unique_ptr<Run> run;
+  FrameBuilder builder;
+  std::uint64_t done = 0;
+  for (;;) {
+    std::uint64_t gen = 0;
+    int target = 0;
+    geometry::SurfaceOptions surface;
+    FrameOptions options;
+    std::unique_ptr<ViewerScene> fresh;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || generation_ != done; });
+      if (stop_) return;
+      gen = generation_;
+      target = requested_step_;
+      surface = surface_;
+      options = options_;
+      fresh = std::move(restart_scene_);
+    }
+    try {
+      if (fresh) {
+        scene_ = std::move(*fresh);
+        run.reset();
+        {
+          const std::lock_guard<std::mutex> lock(mutex_);
+          steps_done_ = 0;
+          error_.clear();
+        }
+        run = std::make_unique<Run>(scene_);
+      }
+      if (!run) {  // the last restart failed: nothing to show until the next one
+        done = gen;
+        const std::lock_guard<std::mutex> lock(mutex_);
+        published_generation_ = gen;
+        continue;
+      }
+      // Step one at a time so that a newer request (or a stop) is seen between steps.
+      bool superseded = false;
+      while (run->steps_done() < target) {
+        run->advance_to(run->steps_done() + 1);
+        const std::lock_guard<std::mutex> lock(mutex_);
+        steps_done_ = run->steps_done();
+        if (stop_) return;
+        if (restart_scene_) {
+          superseded = true;
+          break;
+        }
+        target = std::max(requested_step_, 0);
+        if (generation_ != gen) gen = generation_, surface = surface_, options = options_;
+      }
+      if (superseded) continue;
+      auto pub = std::make_shared<Published>();
+      const int shown = std::min(target, run->steps_done());
+      builder.build(run->snapshots(), shown, scene_.obstacles, domain_box(scene_), surface, options,
+                    pub->frame);
+      for (const flow::Event& e : run->simulation().events()) {
+        if (e.step <= shown) pub->events.push_back(e);
+      }
+      pub->steps_done = run->steps_done();
+      pub->generation = gen;
+      done = gen;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      published_ = std::move(pub);
+      published_generation_ = gen;
+    } catch (const std::exception& e) {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      error_ = e.what();
+      if (fresh) run.reset();
+      done = gen;
+      published_generation_ = gen;
+    }
+  }
+}
+
+}  // namespace bubbles::viewer
