@@ -121,7 +121,8 @@ ErodeResult erode(HexCell& cell, const geometry::Obstacle& obstacle, const Erode
 }
 
 BreakMeasure break_measure(const HexCell& cell) {
-  std::vector<Vec3> cp(geometry::kControlVertices);
+  // thread_local: the break test runs for every bubble every step; no allocation once warm.
+  thread_local std::vector<Vec3> cp(geometry::kControlVertices);
   geometry::control_positions(cell.corners, cp.data());
   const geometry::ShapeAxes a =
       geometry::principal_axes(cp, geometry::surface_topology(0).levels[0].triangles);

@@ -133,6 +133,7 @@ struct Simulation::Impl {
   std::vector<std::int64_t> alive;
   std::vector<Event> events;
   std::vector<Outcome> outcomes;  // per alive slot, reused
+  std::vector<std::int64_t> next_alive;
   int step = 0;
   mutable tbb::task_arena arena;
   tbb::enumerable_thread_specific<ThreadScratch> scratch;
@@ -320,8 +321,8 @@ void Simulation::Impl::process(std::int64_t id, bool allow_new, Outcome& out, Th
 
 void Simulation::Impl::merge(bool /*allow_new*/) {
   const double t = step * options.dt;
-  std::vector<std::int64_t> next;
-  next.reserve(alive.size());
+  std::vector<std::int64_t>& next = next_alive;  // reused: no allocation in a steady state
+  next.clear();
   for (std::size_t slot = 0; slot < alive.size(); ++slot) {
     const std::int64_t id = alive[slot];
     Outcome& o = outcomes[slot];

@@ -5,7 +5,7 @@ packages=(build-essential cmake libopenmesh-dev libcgal-dev libosd-dev libeigen3
           libgtest-dev libbenchmark-dev libgmp-dev libmpfr-dev zlib1g-dev
           libtbb-dev nlohmann-json3-dev python3-vtk9
           libglfw3-dev libimgui-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0
-          libgl1-mesa-dri libpng-dev xvfb xauth)
+          libgl1-mesa-dri libpng-dev xvfb xauth pkg-config)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -357,6 +357,9 @@ TEST(Split, RandomBallsAroundRandomCellsGiveClearValidChildren) {
   }
   EXPECT_GT(splits, 20);
   EXPECT_GT(two, 0);
+  // Stated in docs/lifecycle.md: every split or trim keeps at least 45% of the parent's volume
+  // on these cells (measured worst 0.513).
+  EXPECT_GT(worst, 0.45);
   std::printf("split: %d cases, %d in two, worst volume kept %.3f\n", splits, two, worst);
 }
 
