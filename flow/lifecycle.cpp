@@ -58,27 +58,15 @@ bool place_outside(const Vec3& p, const Vec3& target, double clearance,
   return false;
 }
 
-}  // namespace
-
-double cell_size(const HexCell& cell) {
-  double sum = 0;
-  for (const auto& e : geometry::kHexEdges) sum += (cell.corners[e[1]] - cell.corners[e[0]]).norm();
-  return sum / 12.0;
-}
-
-ErodeResult erode(HexCell& cell, const geometry::Obstacle& obstacle, const ErodeOptions& options) {
-  if (!(std::isfinite(options.clearance) && options.clearance > 0))
-    throw InvalidInput("erode: clearance must be finite and positive, got " +
-                       std::to_string(options.clearance));
-  if (options.max_iterations < 1)
-    throw InvalidInput("erode: max_iterations must be at least 1, got " +
-                       std::to_string(options.max_iterations));
+// The erosion shared by erode() and erode_in_field(): Jacobi sweeps (targets and flags from the
+// state at the start of each sweep, so the result does not depend on corner order) moving each
+// flagged corner toward the centre of its unflagged neighbours; `place(corner, centre, out)`
+// returns false to let a corner wait for a later sweep. All 8 flagged: extinguished, unchanged.
+template <class Place>
+ErodeResult sweep_erode(HexCell& cell, std::array<bool, 8> inside, int max_iterations,
+                        const Place& place) {
   ErodeResult r;
-  std::array<bool, 8> inside{};
-  for (int i = 0; i < 8; ++i) {
-    inside[i] = obstacle.inside(cell.corners[i]);
-    r.still_inside += inside[i] ? 1 : 0;
-  }
+  for (int i = 0; i < 8; ++i) r.still_inside += inside[i] ? 1 : 0;
   if (r.still_inside == 8) {
     r.extinguished = true;
     r.valid = geometry::check_cell(cell).ok();
@@ -88,9 +76,7 @@ ErodeResult erode(HexCell& cell, const geometry::Obstacle& obstacle, const Erode
     r.valid = geometry::check_cell(cell).ok();
     return r;
   }
-  const double clearance = options.clearance * cell_size(cell);
-  for (int it = 0; it < options.max_iterations && r.still_inside > 0; ++it) {
-    // Jacobi sweep: targets and "outside" flags come from the state at the start of the sweep.
+  for (int it = 0; it < max_iterations && r.still_inside > 0; ++it) {
     const HexCell before = cell;
     const std::array<bool, 8> was_inside = inside;
     bool any = false;
@@ -106,7 +92,7 @@ ErodeResult erode(HexCell& cell, const geometry::Obstacle& obstacle, const Erode
       if (n == 0) continue;
       centre /= n;
       Vec3 placed;
-      if (!place_outside(before.corners[i], centre, clearance, obstacle, placed)) continue;
+      if (!place(before.corners[i], centre, placed)) continue;
       cell.corners[i] = placed;
       inside[i] = false;
       --r.still_inside;
@@ -118,6 +104,30 @@ ErodeResult erode(HexCell& cell, const geometry::Obstacle& obstacle, const Erode
   }
   r.valid = geometry::check_cell(cell).ok();
   return r;
+}
+
+}  // namespace
+
+double cell_size(const HexCell& cell) {
+  double sum = 0;
+  for (const auto& e : geometry::kHexEdges) sum += (cell.corners[e[1]] - cell.corners[e[0]]).norm();
+  return sum / 12.0;
+}
+
+ErodeResult erode(HexCell& cell, const geometry::Obstacle& obstacle, const ErodeOptions& options) {
+  if (!(std::isfinite(options.clearance) && options.clearance > 0))
+    throw InvalidInput("erode: clearance must be finite and positive, got " +
+                       std::to_string(options.clearance));
+  if (options.max_iterations < 1)
+    throw InvalidInput("erode: max_iterations must be at least 1, got " +
+                       std::to_string(options.max_iterations));
+  std::array<bool, 8> inside{};
+  for (int i = 0; i < 8; ++i) inside[i] = obstacle.inside(cell.corners[i]);
+  const double clearance = options.clearance * cell_size(cell);
+  return sweep_erode(cell, inside, options.max_iterations,
+                     [&](const Vec3& p, const Vec3& centre, Vec3& out) {
+                       return place_outside(p, centre, clearance, obstacle, out);
+                     });
 }
 
 BreakMeasure break_measure(const HexCell& cell) {
@@ -221,54 +231,23 @@ ErodeResult erode_in_field(HexCell& cell, std::uint8_t invalid_mask, const Vecto
                            const FieldErodeOptions& options) {
   if (options.bisection_steps < 1 || options.max_iterations < 1)
     throw InvalidInput("erode_in_field: bisection_steps and max_iterations must be at least 1");
-  ErodeResult r;
   std::array<bool, 8> invalid{};
-  for (int i = 0; i < 8; ++i) {
-    invalid[i] = (invalid_mask >> i) & 1u;
-    r.still_inside += invalid[i] ? 1 : 0;
-  }
-  if (r.still_inside == 8) {
-    r.extinguished = true;
-    r.valid = geometry::check_cell(cell).ok();
-    return r;
-  }
-  for (int it = 0; it < options.max_iterations && r.still_inside > 0; ++it) {
-    const HexCell before = cell;
-    const std::array<bool, 8> was_invalid = invalid;
-    bool any = false;
-    for (int i = 0; i < 8; ++i) {
-      if (!was_invalid[i]) continue;
-      Vec3 centre = Vec3::Zero();
-      int n = 0;
-      for (const int j : kCornerNeighbours[i])
-        if (!was_invalid[j]) {
-          centre += before.corners[j];
-          ++n;
-        }
-      if (n == 0) continue;
-      centre /= n;
-      if (!valid_at(field, centre)) continue;
-      // Keep the valid end: lo is always a valid parameter (0 = the centre).
-      const Vec3 x = before.corners[i];
-      double lo = 0, hi = 1;
-      for (int k = 0; k < options.bisection_steps; ++k) {
-        const double mid = 0.5 * (lo + hi);
-        if (valid_at(field, centre + mid * (x - centre)))
-          lo = mid;
-        else
-          hi = mid;
-      }
-      cell.corners[i] = centre + lo * (x - centre);
-      invalid[i] = false;
-      --r.still_inside;
-      if (!(r.moved_mask & (1u << i))) ++r.moved;
-      r.moved_mask = static_cast<std::uint8_t>(r.moved_mask | (1u << i));
-      any = true;
-    }
-    if (any) ++r.iterations;
-  }
-  r.valid = geometry::check_cell(cell).ok();
-  return r;
+  for (int i = 0; i < 8; ++i) invalid[i] = (invalid_mask >> i) & 1u;
+  return sweep_erode(cell, invalid, options.max_iterations,
+                     [&](const Vec3& x, const Vec3& centre, Vec3& out) {
+                       if (!valid_at(field, centre)) return false;
+                       // Keep the valid end: lo is always a valid parameter (0 = the centre).
+                       double lo = 0, hi = 1;
+                       for (int k = 0; k < options.bisection_steps; ++k) {
+                         const double mid = 0.5 * (lo + hi);
+                         if (valid_at(field, centre + mid * (x - centre)))
+                           lo = mid;
+                         else
+                           hi = mid;
+                       }
+                       out = centre + lo * (x - centre);
+                       return true;
+                     });
 }
 
 SplitResult split_at_obstacle(const HexCell& cell, const geometry::Obstacle& obstacle,

@@ -14,6 +14,11 @@ foreach(folder geometry flow io apps viewer)
     if(folder STREQUAL "viewer")
       target_link_libraries(test_${folder} PRIVATE bubbles::viewer)
     endif()
+    if(folder STREQUAL "apps")
+      # The scene-to-viewer mapping and the viewer's Save hook (apps/view_scene.h), called directly.
+      target_sources(test_${folder} PRIVATE ${PROJECT_SOURCE_DIR}/apps/view_scene.cpp)
+      target_link_libraries(test_${folder} PRIVATE bubbles::viewer)
+    endif()
     if(folder STREQUAL "geometry")
       # These tests compare with CGAL's own calls, which need CGAL's compile options.
       target_link_libraries(test_${folder} PRIVATE CGAL::CGAL)

@@ -50,9 +50,15 @@ int integer(const std::string& option, const std::string& text, int lo, int hi) 
 }
 
 Camera make_camera(const CommandOptions& o, const Box& bounds) {
-  if (!o.camera) return fit_camera(bounds);
+  if (!o.camera && !o.target) return fit_camera(bounds);
+  if (!o.camera) {
+    Camera c = fit_camera(bounds);
+    c.target = Vec3((*o.target)[0], (*o.target)[1], (*o.target)[2]);
+    return c;
+  }
   Camera c = fit_camera(bounds, (*o.camera)[0], (*o.camera)[1]);
   if ((*o.camera)[2] > 0) c.distance = (*o.camera)[2];
+  if (o.target) c.target = Vec3((*o.target)[0], (*o.target)[1], (*o.target)[2]);
   return c;
 }
 
@@ -80,18 +86,21 @@ const char* render_usage() {
          "  --steps N          run length for --frames (default: the scene's)\n"
          "  --size WxH         image size (default 960x720)\n"
          "  --camera az,el[,d] azimuth and elevation in degrees about +z, distance (fitted)\n"
+         "  --target x,y,z     the point the camera looks at (default: the fitted centre)\n"
          "display options:\n"
          "  --scalar volume|relative_volume|speed   colour scalar (default: the scene's)\n"
          "  --colour-map viridis|coolwarm|grey      --range lo,hi (default: automatic)\n"
          "  --depth D  --fairing none|umbrella|curvature-weighted\n"
          "  --texture  --framed  --streamlines  --ribbons  --tubes\n"
+         "  --spline   the bicubic B-spline bubble through the corners instead (Fig. 1)\n"
          "  --no-obstacles  --no-domain  --no-colour-bar  --unlit  --samples 0|1|2|4|8\n";
 }
 
 const char* view_usage() {
   return "usage: bubbles view SCENE [--size WxH] [--step N] [--camera az,el[,dist]]\n"
          "                    [--script \"wait 5; key n; screenshot a.png\"]\n"
-         "                    [--script-file PATH] [display options as for render]\n"
+         "                    [--script-file PATH] [--save PATH] [display options as for render]\n"
+         "  --save PATH        where \"save scene\" writes (default: SCENE-edited.json beside it)\n"
          "mouse: left drag orbit, right drag pan, wheel zoom, click pick\n"
          "keys: n/b step, p play, home start, r reset camera, t texture, f framed,\n"
          "      o obstacles, l streamlines, c colour scalar, +/- depth, q quit\n";
@@ -136,10 +145,15 @@ CommandOptions parse_command_options(const std::string& command,
     } else if (name == "camera") {
       const auto v = numbers(name, value(), ',', 2, 3);
       o.camera = std::array<double, 3>{v[0], v[1], v.size() > 2 ? v[2] : 0.0};
+    } else if (name == "target" && !view) {
+      const auto v = numbers(name, value(), ',', 3, 3);
+      o.target = std::array<double, 3>{v[0], v[1], v[2]};
     } else if (name == "samples") {
       o.samples = integer(name, value(), 0, 8);
     } else if (name == "script" && view) {
       o.script = value();
+    } else if (name == "save" && view) {
+      o.save_path = value();
     } else if (name == "script-file" && view) {
       const std::string path = value();
       std::FILE* f = std::fopen(path.c_str(), "rb");
@@ -170,6 +184,8 @@ CommandOptions parse_command_options(const std::string& command,
       o.ribbons = true;
     } else if (name == "tubes") {
       o.tubes = true;
+    } else if (name == "spline") {
+      o.spline = true;
     } else if (name == "no-obstacles") {
       o.render.obstacles = false;
     } else if (name == "no-domain") {
@@ -202,7 +218,9 @@ void apply_overrides(const CommandOptions& o, ViewerScene& scene) {
   scene.display.streamlines = scene.display.streamlines || o.streamlines;
   scene.display.ribbons = scene.display.ribbons || o.ribbons;
   scene.display.tubes = scene.display.tubes || o.tubes;
+  if (o.spline) scene.display.surface_kind = SurfaceKind::spline;
   if (o.steps >= 0) scene.steps = o.steps;
+  if (!o.save_path.empty()) scene.save_path = o.save_path;
 }
 
 int run_render(const CommandOptions& o, const SceneFileLoader& load) {
@@ -228,15 +246,22 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
       if (std::isnan(display.scalar_max)) display.scalar_max = hi;
     }
   }
+  RenderOptions render = o.render;
+  render.texture = render.texture || scene.texture;
   HeadlessRenderer renderer(o.width, o.height, o.samples);
   FrameBuilder builder;
   Frame frame;
   const Box domain = domain_box(scene);
   const auto draw = [&](int step, const std::string& path) {
     builder.build(run.snapshots(), step, scene.obstacles, domain, scene.surface, display, frame);
-    write_png(path, renderer.render(frame, camera, o.render));
+    write_png(path, renderer.render(frame, camera, render));
     std::cout << "wrote " << path << " (" << o.width << "x" << o.height << ", step " << step << ", "
-              << frame.bubble_states.size() << " bubbles)\n";
+              << frame.bubble_states.size() << " bubbles"
+              << (frame.surface_kind == SurfaceKind::spline
+                      ? ", spline: " + std::to_string(frame.vertices_outside) +
+                            " vertices outside their cell"
+                      : std::string())
+              << ")\n";
   };
   if (!frames) {
     draw(o.step, o.out);
@@ -269,6 +294,7 @@ int run_view(const CommandOptions& o, const SceneFileLoader& load) {
   w.camera = o.camera;
   w.script = o.script;
   w.render = o.render;
+  w.render.texture = w.render.texture || scene.texture;
   w.samples = o.samples;
   return run_window(std::move(scene), w);
 }

@@ -4,13 +4,13 @@
 // parses its own options so that both commands share them.
 //
 //   bubbles render SCENE [--step N] [--out frame.png] | [--frames DIR [--steps N]]
-//                  [--size WxH] [--camera az,el[,dist]] [display options]
+//                  [--size WxH] [--camera az,el[,dist]] [--target x,y,z] [display options]
 //   bubbles view SCENE [--size WxH] [--step N] [--camera az,el[,dist]] [--script "..."]
-//                [--script-file PATH] [display options]
+//                [--script-file PATH] [--save PATH] [display options]
 //   display options: --scalar volume|relative_volume|speed  --colour-map viridis|coolwarm|grey
 //                    --range lo,hi  --depth D  --fairing none|umbrella|curvature-weighted
-//                    --texture  --framed  --streamlines  --ribbons  --tubes  --no-obstacles
-//                    --no-domain  --no-colour-bar  --unlit  --samples S
+//                    --texture  --framed  --streamlines  --ribbons  --tubes  --spline
+//                    --no-obstacles  --no-domain  --no-colour-bar  --unlit  --samples S
 #include <array>
 #include <functional>
 #include <optional>
@@ -33,8 +33,10 @@ struct CommandOptions {
   int steps = -1;          ///< --steps: overrides the scene's run length (-1: the scene's)
   int width = 960, height = 720;
   std::optional<std::array<double, 3>> camera;  ///< az, el, dist (dist <= 0: fitted)
+  std::optional<std::array<double, 3>> target;  ///< render --target: the point looked at (fitted)
   int samples = 4;
-  std::string script;  ///< view: scripted input (see window.h)
+  std::string script;     ///< view: scripted input (see window.h)
+  std::string save_path;  ///< view --save: where the window's Save writes (empty: the loader's)
   RenderOptions render;
   // Display overrides, applied over the scene's own settings when set.
   std::optional<ColourScalar> scalar;
@@ -43,6 +45,7 @@ struct CommandOptions {
   std::optional<int> depth;
   std::optional<geometry::FairingOperator> fairing;
   bool streamlines = false, ribbons = false, tubes = false;
+  bool spline = false;  ///< --spline: draw the spline bubble (SurfaceKind::spline)
 };
 
 /// Parses the words after `render` / `view` (command is "render" or "view", for messages).
@@ -53,7 +56,7 @@ CommandOptions parse_command_options(const std::string& command,
 const char* render_usage();
 const char* view_usage();
 
-/// Applies the display overrides of `options` to `scene`.
+/// Applies the display overrides of `options` (and --save) to `scene`.
 void apply_overrides(const CommandOptions& options, ViewerScene& scene);
 
 /// `bubbles render`: runs the scene headless and writes one PNG (--out) or one per step

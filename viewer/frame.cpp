@@ -9,7 +9,9 @@
 #include <tuple>
 
 #include "geometry/exceptions.h"
+#include "geometry/spline_bubble.h"
 #include "geometry/topology.h"
+#include "geometry/verify.h"
 #include "io/mesh_io.h"
 
 namespace bubbles::viewer {
@@ -99,6 +101,61 @@ void add_smooth_mesh(Mesh& mesh, const std::vector<Vec3>& positions,
   }
 }
 
+// The 12 hex edges of every bubble (framed mode).
+void fill_cell_edges(const std::vector<BubbleState>& bubbles, Frame& out) {
+  out.cell_edges.vertices.clear();
+  out.cell_edges.vertices.reserve(bubbles.size() * 24);
+  const Vec3 edge_colour(0.08, 0.08, 0.08);
+  for (const BubbleState& b : bubbles) {
+    for (const auto& e : geometry::kHexEdges) {
+      add_line(out.cell_edges, b.cell.corners[e[0]], b.cell.corners[e[1]], edge_colour);
+    }
+  }
+}
+
+// The spline bubbles' vertex buffer: smooth area-weighted normals, one colour a bubble but
+// kOutsideColour at the vertices outside[b] lists, uv 0. Every spline of one depth has the same
+// size, so bubble b's triangles start at b * ni.
+void fill_splines(const std::vector<BubbleState>& bubbles, int depth,
+                  const std::vector<geometry::SplineBubble>& splines,
+                  const std::vector<std::vector<int>>& outside, Frame& out) {
+  const std::size_t nb = bubbles.size();
+  const std::size_t nv = nb ? splines[0].positions.size() : 0;
+  const std::size_t ni = nb ? 3 * splines[0].triangles.size() : 0;
+  out.depth = depth;
+  out.surface_kind = SurfaceKind::spline;
+  out.bubble_states = bubbles;
+  out.bubbles.vertices.resize(nb * nv);
+  out.bubbles.indices.resize(nb * ni);
+  out.first_index.resize(nb + 1);
+  for (std::size_t b = 0; b <= nb; ++b) out.first_index[b] = static_cast<std::uint32_t>(b * ni);
+  tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+    const geometry::SplineBubble& s = splines[b];
+    std::vector<Vec3> normals(nv, Vec3::Zero());
+    for (const auto& t : s.triangles) {
+      const Vec3 n =
+          (s.positions[t[1]] - s.positions[t[0]]).cross(s.positions[t[2]] - s.positions[t[0]]);
+      for (int k = 0; k < 3; ++k) normals[t[k]] += n;
+    }
+    const Vec3 colour = frame_colour(out, bubble_scalar(bubbles[b], out.scalar));
+    MeshVertex* dst = out.bubbles.vertices.data() + b * nv;
+    for (std::size_t i = 0; i < nv; ++i) {
+      set3(dst[i].position, s.positions[i]);
+      const double len = normals[i].norm();
+      set3(dst[i].normal, len > 0 ? Vec3(normals[i] / len) : Vec3(Vec3::UnitZ()));
+      set3(dst[i].colour, colour);
+      dst[i].uv[0] = dst[i].uv[1] = 0.0f;
+    }
+    for (const int v : outside[b]) std::copy(kOutsideColour, kOutsideColour + 3, dst[v].colour);
+    std::uint32_t* idx = out.bubbles.indices.data() + b * ni;
+    const auto base = static_cast<std::uint32_t>(b * nv);
+    for (const auto& t : s.triangles) {
+      for (int k = 0; k < 3; ++k) *idx++ = base + static_cast<std::uint32_t>(t[k]);
+    }
+  });
+  fill_cell_edges(bubbles, out);
+}
+
 const BubbleState* find_bubble(const Snapshot& s, std::int64_t id) {
   auto it = std::lower_bound(s.bubbles.begin(), s.bubbles.end(), id,
                              [](const BubbleState& b, std::int64_t i) { return b.id < i; });
@@ -139,6 +196,10 @@ const char* to_string(ColourScalar s) {
       return "speed";
   }
   return "?";
+}
+
+const char* to_string(SurfaceKind k) {
+  return k == SurfaceKind::spline ? "spline" : "bubble";
 }
 
 ColourScalar parse_colour_scalar(const std::string& name) {
@@ -232,6 +293,8 @@ struct FrameBuilder::Impl {
   std::map<int, Layout> layouts;
   tbb::enumerable_thread_specific<Scratch> scratch;
   std::vector<geometry::Surface> surfaces;
+  std::vector<geometry::SplineBubble> splines;
+  std::vector<std::vector<int>> outside;  // per spline: its vertices outside the cell
   std::vector<std::uint8_t> ok;
 
   const Layout& layout(int depth) {
@@ -259,6 +322,7 @@ void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int dep
   const auto& triangles = geometry::surface_topology(depth).finest().triangles;
   const std::size_t nb = bubbles.size(), nv = layout.source.size(), ni = layout.indices.size();
   out.depth = depth;
+  out.surface_kind = SurfaceKind::bubble;
   out.bubble_states = bubbles;
   out.bubbles.vertices.resize(nb * nv);
   out.bubbles.indices.resize(nb * ni);
@@ -291,14 +355,7 @@ void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int dep
     for (std::size_t i = 0; i < ni; ++i) idx[i] = base + layout.indices[i];
   });
 
-  out.cell_edges.vertices.clear();
-  out.cell_edges.vertices.reserve(nb * 24);
-  const Vec3 edge_colour(0.08, 0.08, 0.08);
-  for (const BubbleState& b : bubbles) {
-    for (const auto& e : geometry::kHexEdges) {
-      add_line(out.cell_edges, b.cell.corners[e[0]], b.cell.corners[e[1]], edge_colour);
-    }
-  }
+  fill_cell_edges(bubbles, out);
 }
 
 void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
@@ -320,43 +377,72 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
   out.step = snap.step;
   out.time = snap.time;
 
-  // Surfaces in parallel, one workspace per thread; a cell make_surface rejects is left out.
-  geometry::SurfaceOptions so = surface;
-  so.observer = nullptr;
   const std::size_t n = snap.bubbles.size();
-  impl_->surfaces.resize(n);
-  impl_->ok.assign(n, 0);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
-    try {
-      geometry::make_surface(snap.bubbles[b].cell, so, impl_->scratch.local().work,
-                             impl_->surfaces[b]);
-      impl_->ok[b] = 1;
-    } catch (const InvalidCell&) {
-      impl_->ok[b] = 0;
-    }
-  });
+  const bool spline = options.surface_kind == SurfaceKind::spline;
   std::vector<BubbleState> drawn;
-  std::vector<geometry::Surface> surfaces;
-  drawn.reserve(n);
   out.must_break.clear();
   out.failed.clear();
-  bool all_ok = true;
-  for (std::size_t b = 0; b < n; ++b) {
-    if (!impl_->ok[b]) {
-      out.failed.push_back(snap.bubbles[b].id);
-      all_ok = false;
-      continue;
+  out.leaves_cell.clear();
+  out.vertices_outside = 0;
+  if (spline) {
+    // The spline has no validity condition: every bubble is drawn.
+    if (surface.depth < 0 || surface.depth + 1 > geometry::kMaxSplineDepth) {
+      throw InvalidInput("spline display: depth " + std::to_string(surface.depth) +
+                         " is outside 0.." + std::to_string(geometry::kMaxSplineDepth - 1));
     }
-    if (impl_->surfaces[b].status == geometry::SurfaceStatus::must_break) {
-      out.must_break.push_back(snap.bubbles[b].id);
-    }
-    drawn.push_back(snap.bubbles[b]);
-  }
-  if (!all_ok) {  // compact the surfaces to the drawn bubbles
+    impl_->surfaces.clear();  // surfaces() is of bubble builds only
+    impl_->splines.resize(n);
+    impl_->outside.resize(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
+      const geometry::SplineBubble& s = impl_->splines[b] =
+          geometry::spline_bubble(snap.bubbles[b].cell, surface.depth + 1);
+      geometry::VerifyOptions vo;
+      vo.max_listed = static_cast<int>(s.positions.size());
+      vo.check_self_intersection = false;
+      impl_->outside[b] =
+          geometry::verify_surface(s.positions, s.triangles, snap.bubbles[b].cell, vo)
+              .outside_vertices;
+    });
+    drawn = snap.bubbles;
     for (std::size_t b = 0; b < n; ++b) {
-      if (impl_->ok[b]) surfaces.push_back(std::move(impl_->surfaces[b]));
+      if (!impl_->outside[b].empty()) out.leaves_cell.push_back(snap.bubbles[b].id);
+      out.vertices_outside += static_cast<int>(impl_->outside[b].size());
     }
-    impl_->surfaces = std::move(surfaces);
+  } else {
+    // Surfaces in parallel, one workspace per thread; a cell make_surface rejects is left out.
+    geometry::SurfaceOptions so = surface;
+    so.observer = nullptr;
+    impl_->surfaces.resize(n);
+    impl_->ok.assign(n, 0);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
+      try {
+        geometry::make_surface(snap.bubbles[b].cell, so, impl_->scratch.local().work,
+                               impl_->surfaces[b]);
+        impl_->ok[b] = 1;
+      } catch (const InvalidCell&) {
+        impl_->ok[b] = 0;
+      }
+    });
+    std::vector<geometry::Surface> surfaces;
+    drawn.reserve(n);
+    bool all_ok = true;
+    for (std::size_t b = 0; b < n; ++b) {
+      if (!impl_->ok[b]) {
+        out.failed.push_back(snap.bubbles[b].id);
+        all_ok = false;
+        continue;
+      }
+      if (impl_->surfaces[b].status == geometry::SurfaceStatus::must_break) {
+        out.must_break.push_back(snap.bubbles[b].id);
+      }
+      drawn.push_back(snap.bubbles[b]);
+    }
+    if (!all_ok) {  // compact the surfaces to the drawn bubbles
+      for (std::size_t b = 0; b < n; ++b) {
+        if (impl_->ok[b]) surfaces.push_back(std::move(impl_->surfaces[b]));
+      }
+      impl_->surfaces = std::move(surfaces);
+    }
   }
 
   // Colour range.
@@ -381,7 +467,11 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
   out.scalar_min = lo;
   out.scalar_max = hi;
 
-  fill_bubbles(drawn, surface.depth, impl_->surfaces, out);
+  if (spline) {
+    fill_splines(drawn, surface.depth, impl_->splines, impl_->outside, out);
+  } else {
+    fill_bubbles(drawn, surface.depth, impl_->surfaces, out);
+  }
 
   // Static layers.
   out.domain.vertices.clear();

@@ -40,6 +40,18 @@ const char* to_string(ColourScalar s);
 /// Parses "volume", "relative_volume" (or "relative-volume") and "speed"; InvalidInput otherwise.
 ColourScalar parse_colour_scalar(const std::string& name);
 
+/// Which surface stands for a bubble. `spline` is the bicubic B-spline (Catmull-Clark limit)
+/// surface through the same 8 corners (geometry/spline_bubble.h), the paper's Fig. 1 reference:
+/// it is not kept in the cell, so a concave cell shows it leaving the cell - its vertices outside
+/// the cell (exact, geometry::verify_surface) are drawn in kOutsideColour, and framed mode draws
+/// the cell's edges over it. It is sampled at spline depth `depth + 1` (48 * 4^depth triangles, as
+/// many as the bubble), carries no texture chart (uv 0: the checker shows one colour) and is
+/// built from scratch per bubble and frame: a reference display, not a hot path.
+enum class SurfaceKind : std::uint8_t { bubble, spline };
+const char* to_string(SurfaceKind k);
+/// The colour of spline vertices outside their cell (pure red, as in the spline PLY files).
+inline constexpr float kOutsideColour[3] = {1.0f, 0.0f, 0.0f};
+
 struct FrameOptions {
   ColourScalar scalar = ColourScalar::relative_volume;
   std::string colour_map = "viridis";  ///< io::colour_map name
@@ -52,6 +64,7 @@ struct FrameOptions {
   int ribbon_edge = 0;       ///< 0..11, geometry::kHexEdges
   int tube_face = 5;         ///< 0..5, geometry::kHexFaces
   int max_traced = 64;       ///< traces for at most this many bubbles (lowest ids)
+  SurfaceKind surface_kind = SurfaceKind::bubble;  ///< the surface drawn for each bubble
 };
 
 /// Interleaved mesh vertex (44 bytes).
@@ -83,6 +96,7 @@ struct Frame {
   int step = 0;
   double time = 0;
   int depth = 0;
+  SurfaceKind surface_kind = SurfaceKind::bubble;  ///< what `bubbles` holds
   /// All bubbles in one buffer; bubble b's triangles are indices [first_index[b],
   /// first_index[b+1]).
   Mesh bubbles;
@@ -90,8 +104,11 @@ struct Frame {
   std::vector<std::uint32_t> first_index;  ///< bubble_states.size() + 1 entries
   std::vector<std::int64_t> must_break;    ///< ids whose surface is the unfaired control mesh
   std::vector<std::int64_t> failed;        ///< ids with no surface (degenerate or inverted cell)
-  Lines cell_edges;                        ///< the 12 hex edges of every bubble
-  Lines domain;                            ///< the domain box's 12 edges
+  /// Spline display: ids whose spline has a vertex outside the cell, and how many in all.
+  std::vector<std::int64_t> leaves_cell;
+  int vertices_outside = 0;
+  Lines cell_edges;  ///< the 12 hex edges of every bubble
+  Lines domain;      ///< the domain box's 12 edges
   Lines streamlines;
   Mesh obstacles;  ///< grey, flat-shaded per triangle
   Mesh ribbons, tubes;
@@ -116,14 +133,16 @@ class FrameBuilder {
   FrameBuilder& operator=(const FrameBuilder&) = delete;
 
   /// The frame of `history[step]` (history[s] is the snapshot of step s; earlier ones feed the
-  /// traces). Surfaces are built with `surface` (its observer is ignored) in parallel over bubbles;
+  /// traces). Surfaces are built with `surface` (its observer is ignored) in parallel over bubbles
+  /// - or, with options.surface_kind == spline, the spline bubbles of depth surface.depth + 1;
   /// `obstacles` and `domain` are added as they are. Deterministic: same inputs, same arrays.
   void build(const std::vector<Snapshot>& history, int step,
              const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
              const Box& domain, const geometry::SurfaceOptions& surface,
              const FrameOptions& options, Frame& out);
 
-  /// The surfaces of the last build, in Frame::bubble_states order (for benchmarks).
+  /// The surfaces of the last build, in Frame::bubble_states order (for benchmarks); empty after a
+  /// spline build.
   const std::vector<geometry::Surface>& surfaces() const;
   /// Only the vertex-buffer part of build(): bubble vertices, indices and cell edges of
   /// `bubbles` from surfaces already built (surfaces()[i] for bubbles[i]) - measured apart.

@@ -28,6 +28,7 @@ struct ViewerScene {
   int steps = 100;              ///< the run's length: --frames renders 0..steps, the slider's end
   geometry::SurfaceOptions surface;  ///< depth and fairing of the drawn bubbles
   FrameOptions display;              ///< colour scalar, map, range, traces
+  bool texture = false;  ///< the checker texture on at start (or'ed into RenderOptions::texture)
   /// The box drawn as the domain; when unset, the field's bounds if they are finite.
   std::optional<flow::Bounds> domain;
   /// Optional: writes the (edited) scene back to a file; the window's "Save" calls it.

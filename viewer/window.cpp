@@ -305,6 +305,11 @@ void panels(Viewer& v, int fb_width) {
     v.surface.fairing = static_cast<geometry::FairingOperator>(fairing);
     changed = true;
   }
+  bool spline = v.display.surface_kind == SurfaceKind::spline;  // Fig. 1's reference surface
+  if (ImGui::Checkbox("spline bubble (Fig. 1)", &spline)) {
+    v.display.surface_kind = spline ? SurfaceKind::spline : SurfaceKind::bubble;
+    changed = true;
+  }
   if (changed) v.redisplay();
   if (ImGui::Button("reset camera (r)")) v.reset_camera();
   ImGui::End();
@@ -360,6 +365,7 @@ void panels(Viewer& v, int fb_width) {
       ViewerScene out = v.scene;
       out.surface = v.surface;
       out.display = v.display;
+      out.texture = v.render.texture;
       try {
         v.scene.save(out, v.scene.save_path);
       } catch (const std::exception& e) {

@@ -10,27 +10,16 @@
 #include "geometry/surface.h"
 #include "geometry/verify.h"
 #include "io/mesh_io.h"
+#include "tests/support/run_cli.h"
 
 namespace fs = std::filesystem;
 using namespace bubbles;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
-
+using Result = bubbles::testing::CliResult;
 Result run(const std::string& args) {
-  const std::string cmd = std::string(BUBBLES_EXE) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return bubbles::testing::run_cli(args);
 }
 
 fs::path temp_dir(const std::string& name) {

@@ -21,25 +21,15 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/run_cli.h"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
-
+using Result = bubbles::testing::CliResult;
 Result run(const std::string& args) {
-  const std::string cmd = std::string(BUBBLES_EXE) + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, p)) r.out += buf;
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return bubbles::testing::run_cli(args);
 }
 
 std::string scene(const std::string& name) {

@@ -13,7 +13,10 @@
 #include "flow/analytic.h"
 #include "flow/seeds.h"
 #include "geometry/exceptions.h"
+#include "geometry/obstacle.h"
+#include "geometry/spline_bubble.h"
 #include "geometry/topology.h"
+#include "geometry/verify.h"
 #include "io/mesh_io.h"
 #include "tests/support/temp_dir_test.h"
 #include "viewer/commands.h"
@@ -366,4 +369,120 @@ TEST_F(ViewerFiles, WindowPlaysStepsOnKeysAndScreenshotsDiffer) {
   }
   EXPECT_GT(differ, 1000u) << text;  // the bubbles turned by 0.5 rad about z
   EXPECT_NE(text.find("(step 5)"), std::string::npos) << text;
+}
+
+// The spline display (Fig. 1-2) ----------------------------------------------------------------
+
+namespace {
+
+// The concave cell of data/cells/fig01-concave.txt: corner 6 pushed 80% toward the centre (and
+// corner 1 in a little), deep enough that the spline bubble through the 8 corners leaves it.
+geometry::HexCell fig01_concave_cell() {
+  geometry::HexCell c;
+  c.corners = {Vec3(0, 0, 0), Vec3(0.85, 0.15, 0.15), Vec3(1, 1, 0),       Vec3(0, 1, 0),
+               Vec3(0, 0, 1), Vec3(1, 0, 1),          Vec3(0.6, 0.6, 0.6), Vec3(0, 1, 1)};
+  return c;
+}
+
+// The cell's bounding volume (its 48 control triangles) as a solid with exact inside tests.
+geometry::Obstacle cell_solid(const geometry::HexCell& cell) {
+  std::vector<Vec3> control(26);
+  geometry::control_positions(cell.corners, control.data());
+  return geometry::Obstacle("cell", control, geometry::surface_topology(0).levels[0].triangles);
+}
+
+}  // namespace
+
+// The spline bubble of a concave cell leaves the cell by under 1% of its size, inside the cell's
+// silhouette from every side, so the check is by depth: looking into the dent at corner 6, the
+// surface seen at a pixel (ray-cast through the frame's triangles) lies outside the cell for some
+// spline pixels and for no bubble pixel.
+TEST(ViewerHeadless, SplineBubbleOfAConcaveCellIsSeenOutsideTheCellWhereTheBubbleIsNot) {
+  ViewerScene scene;
+  scene.field = std::shared_ptr<const flow::VectorField>(flow::make_analytic_field("rotation"));
+  scene.seeds = {{"concave", fig01_concave_cell()}};
+  scene.steps = 0;
+  scene.surface.depth = 2;
+
+  FrameBuilder builder;
+  const Frame bubble = frame_of(scene, 0, builder);
+  scene.display.surface_kind = SurfaceKind::spline;
+  const Frame spline = frame_of(scene, 0, builder);
+  EXPECT_EQ(bubble.surface_kind, SurfaceKind::bubble);
+  EXPECT_EQ(spline.surface_kind, SurfaceKind::spline);
+  // As many triangles as the depth-2 bubble (48 * 4^2), the same cell edges, all in the buffer.
+  EXPECT_EQ(spline.bubbles.indices.size(), 3u * 48u * 16u);
+  EXPECT_EQ(spline.bubbles.indices.size(), bubble.bubbles.indices.size());
+  EXPECT_EQ(spline.cell_edges.vertices.size(), 24u);
+  ASSERT_EQ(spline.first_index.size(), 2u);
+  EXPECT_EQ(spline.first_index[1], spline.bubbles.indices.size());
+  // The frame names the spline that leaves its cell and marks its outside vertices.
+  // (exact, geometry::verify_surface; the premise is that there are some).
+  const geometry::SplineBubble sb = geometry::spline_bubble(fig01_concave_cell(), 3);
+  const int outside =
+      geometry::verify_surface(sb.positions, sb.triangles, fig01_concave_cell()).vertices_outside;
+  ASSERT_GT(outside, 0);
+  EXPECT_EQ(spline.leaves_cell, std::vector<std::int64_t>{0});
+  EXPECT_EQ(spline.vertices_outside, outside);
+  EXPECT_TRUE(bubble.leaves_cell.empty());
+  int red_vertices = 0;
+  for (const MeshVertex& v : spline.bubbles.vertices) red_vertices += v.colour[0] == 1.0f;
+  EXPECT_EQ(red_vertices, outside);
+
+  // Eye on the (1, 1, 1) diagonal from the cell's middle: straight into the dent at corner 6.
+  const int w = 160, h = 160;
+  Camera cam = fit_camera(bubble.bounds, 135, std::asin(1 / std::sqrt(3.0)) * 180 / M_PI);
+  cam.distance = 1.6;
+  HeadlessRenderer r(w, h, 0);  // no multisampling: a pixel is covered or background
+  RenderOptions opt;
+  opt.lighting = false;
+  opt.colour_bar = false;
+  opt.domain = false;
+  const Image bi = r.render(bubble, cam, opt), si = r.render(spline, cam, opt);
+  const geometry::Obstacle cell = cell_solid(fig01_concave_cell());
+  const auto seen_outside = [&](const Frame& f, int x, int y) {
+    Vec3 o, d;
+    pixel_ray(cam, w, h, x + 0.5, y + 0.5, o, d);
+    double t = 0;
+    if (pick_bubble(f, o, d, &t) < 0) return false;
+    return cell.signed_distance(o + t * d) > 1e-4;  // float positions: well above rounding
+  };
+  int bubble_px = 0, spline_px = 0, bubble_out = 0, spline_out = 0, differ = 0;
+  int bubble_red = 0, spline_red = 0;  // kOutsideColour dominates the pixel
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const bool b = (pixel_rgb(bi, x, y) - opt.background).norm() > 1e-6;
+      const bool s = (pixel_rgb(si, x, y) - opt.background).norm() > 1e-6;
+      bubble_px += b;
+      spline_px += s;
+      differ += b != s;
+      bubble_red += pixel_rgb(bi, x, y).x() > 0.6 && pixel_rgb(bi, x, y).y() < 0.4;
+      spline_red += pixel_rgb(si, x, y).x() > 0.6 && pixel_rgb(si, x, y).y() < 0.4;
+      if (b && seen_outside(bubble, x, y)) ++bubble_out;
+      if (s && seen_outside(spline, x, y)) ++spline_out;
+    }
+  }
+  EXPECT_GT(bubble_px, w * h / 10);
+  EXPECT_GT(spline_px, w * h / 10);
+  EXPECT_GT(differ, w * h / 50);                    // the spline is the smaller, rounder surface
+  EXPECT_EQ(bubble_out, 0) << "of " << bubble_px;   // the bubble stays in its cell
+  EXPECT_GT(spline_out, 20) << "of " << spline_px;  // the spline bulges out of the dent
+  EXPECT_EQ(bubble_red, 0);
+  EXPECT_GT(spline_red, 20);  // and its outside vertices show red there
+}
+
+TEST(ViewerCommands, SplineAndTargetOptions) {
+  const auto o = parse_command_options("render", {"s", "--spline", "--target", "1,-2,0.5"});
+  EXPECT_TRUE(o.spline);
+  ASSERT_TRUE(o.target);
+  EXPECT_EQ((*o.target)[1], -2);
+  ViewerScene scene = two_cubes();
+  apply_overrides(o, scene);
+  EXPECT_EQ(scene.display.surface_kind, SurfaceKind::spline);
+  EXPECT_THROW(parse_command_options("render", {"s", "--target", "1,2"}), InvalidInput);
+  EXPECT_THROW(parse_command_options("view", {"s", "--target", "1,2,3"}), InvalidInput);
+  // Every bubble depth 0..6 has a spline (depth + 1 <= 7); a negative depth is rejected.
+  FrameBuilder builder;
+  scene.surface.depth = -1;
+  EXPECT_THROW(frame_of(scene, 0, builder), InvalidInput);
 }
