@@ -10,6 +10,7 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,6 +42,7 @@ struct Viewer {
   double play_clock = 0;
   std::int64_t picked = -1;
   int selected_seed = 0;
+  int selected_corner = 0;
   bool quit = false;
   // Mouse.
   bool left = false, right = false, moved = false;
@@ -338,6 +340,26 @@ void panels(Viewer& v, int fb_width) {
         p = c + Vec3((p - c).x() * scale[0], (p - c).y() * scale[1], (p - c).z() * scale[2]);
       }
     }
+    // Rotation about the seed's centre, degrees about x, y, z (applied in that order).
+    double degrees[3] = {0, 0, 0};
+    if (ImGui::InputScalarN("rotate", ImGuiDataType_Double, degrees, 3, nullptr, nullptr, "%.4g",
+                            ImGuiInputTextFlags_EnterReturnsTrue)) {
+      const double k = 3.14159265358979323846 / 180.0;
+      const Eigen::Matrix3d r = (Eigen::AngleAxisd(degrees[2] * k, Vec3::UnitZ()) *
+                                 Eigen::AngleAxisd(degrees[1] * k, Vec3::UnitY()) *
+                                 Eigen::AngleAxisd(degrees[0] * k, Vec3::UnitX()))
+                                    .toRotationMatrix();
+      for (Vec3& p : seed.cell.corners) p = c + r * (p - c);
+    }
+    // Reshape: any corner moved on its own (the seed need not stay a box; an invalid cell is
+    // refused with its reason when the run restarts).
+    v.selected_corner = std::clamp(v.selected_corner, 0, 7);
+    ImGui::SliderInt("corner", &v.selected_corner, 0, 7);
+    Vec3& corner = seed.cell.corners[static_cast<std::size_t>(v.selected_corner)];
+    double at[3] = {corner.x(), corner.y(), corner.z()};
+    if (ImGui::InputScalarN("corner at", ImGuiDataType_Double, at, 3, nullptr, nullptr, "%.4g",
+                            ImGuiInputTextFlags_EnterReturnsTrue))
+      corner = Vec3(at[0], at[1], at[2]);
     if (ImGui::Button("add copy")) {
       SeedSpec copy = seed;
       copy.name += "+";
