@@ -296,6 +296,7 @@ struct FrameBuilder::Impl {
   std::vector<geometry::SplineBubble> splines;
   std::vector<std::vector<int>> outside;  // per spline: its vertices outside the cell
   std::vector<std::uint8_t> ok;
+  std::vector<std::uint32_t> first_vertex;  // per drawn bubble, then the total
 
   const Layout& layout(int depth) {
     const std::lock_guard<std::mutex> lock(layout_mutex);
@@ -318,18 +319,29 @@ void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int dep
     throw InvalidInput("FrameBuilder::fill_bubbles: " + std::to_string(surfaces.size()) +
                        " surfaces for " + std::to_string(bubbles.size()) + " bubbles");
   }
-  const Layout& layout = impl_->layout(depth);
-  const auto& triangles = geometry::surface_topology(depth).finest().triangles;
-  const std::size_t nb = bubbles.size(), nv = layout.source.size(), ni = layout.indices.size();
+  // Each bubble at its own surface's depth (multi-resolution): offsets by prefix sums.
+  const std::size_t nb = bubbles.size();
   out.depth = depth;
   out.surface_kind = SurfaceKind::bubble;
   out.bubble_states = bubbles;
-  out.bubbles.vertices.resize(nb * nv);
-  out.bubbles.indices.resize(nb * ni);
   out.first_index.resize(nb + 1);
-  for (std::size_t b = 0; b <= nb; ++b) out.first_index[b] = static_cast<std::uint32_t>(b * ni);
+  impl_->first_vertex.resize(nb + 1);
+  out.first_index[0] = 0;
+  impl_->first_vertex[0] = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const Layout& layout = impl_->layout(surfaces[b].depth);
+    out.first_index[b + 1] = out.first_index[b] + static_cast<std::uint32_t>(layout.indices.size());
+    impl_->first_vertex[b + 1] =
+        impl_->first_vertex[b] + static_cast<std::uint32_t>(layout.source.size());
+  }
+  out.bubbles.vertices.resize(impl_->first_vertex[nb]);
+  out.bubbles.indices.resize(out.first_index[nb]);
 
   tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+    const int d = surfaces[b].depth;
+    const Layout& layout = impl_->layout(d);
+    const auto& triangles = geometry::surface_topology(d).finest().triangles;
+    const std::size_t nv = layout.source.size(), ni = layout.indices.size();
     const std::vector<Vec3>& p = surfaces[b].positions;
     std::vector<Vec3>& normals = impl_->scratch.local().normals;
     normals.assign(static_cast<std::size_t>(layout.n_topology_vertices), Vec3::Zero());
@@ -340,7 +352,7 @@ void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int dep
       normals[t[2]] += n;
     }
     const Vec3 colour = frame_colour(out, bubble_scalar(bubbles[b], out.scalar));
-    MeshVertex* dst = out.bubbles.vertices.data() + b * nv;
+    MeshVertex* dst = out.bubbles.vertices.data() + impl_->first_vertex[b];
     for (std::size_t i = 0; i < nv; ++i) {
       const int v = layout.source[i];
       set3(dst[i].position, p[v]);
@@ -350,8 +362,8 @@ void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int dep
       dst[i].uv[0] = static_cast<float>(layout.uv[i].x());
       dst[i].uv[1] = static_cast<float>(layout.uv[i].y());
     }
-    std::uint32_t* idx = out.bubbles.indices.data() + b * ni;
-    const auto base = static_cast<std::uint32_t>(b * nv);
+    std::uint32_t* idx = out.bubbles.indices.data() + out.first_index[b];
+    const std::uint32_t base = impl_->first_vertex[b];
     for (std::size_t i = 0; i < ni; ++i) idx[i] = base + layout.indices[i];
   });
 
@@ -416,7 +428,10 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
     impl_->ok.assign(n, 0);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
       try {
-        geometry::make_surface(snap.bubbles[b].cell, so, impl_->scratch.local().work,
+        geometry::SurfaceOptions own = so;  // a bubble's own depth, when it has one
+        const auto d = options.bubble_depth.find(snap.bubbles[b].id);
+        if (d != options.bubble_depth.end()) own.depth = d->second;
+        geometry::make_surface(snap.bubbles[b].cell, own, impl_->scratch.local().work,
                                impl_->surfaces[b]);
         impl_->ok[b] = 1;
       } catch (const InvalidCell&) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -64,6 +65,9 @@ struct FrameOptions {
   int ribbon_edge = 0;       ///< 0..11, geometry::kHexEdges
   int tube_face = 5;         ///< 0..5, geometry::kHexFaces
   int max_traced = 64;       ///< traces for at most this many bubbles (lowest ids)
+  /// Multi-resolution: bubbles (by id) drawn at their own depth instead of the surface
+  /// options' (0..geometry::kMaxDepth; each costs 48 * 4^d triangles).
+  std::map<std::int64_t, int> bubble_depth;
   SurfaceKind surface_kind = SurfaceKind::bubble;  ///< the surface drawn for each bubble
 };
 

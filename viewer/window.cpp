@@ -410,6 +410,18 @@ void panels(Viewer& v, int fb_width) {
                   static_cast<long long>(b->parent));
       ImGui::Text("volume %.5g  V/V0 %.4f  speed %.4g", b->volume, b->relative_volume(), b->speed);
       ImGui::Text("age %d steps (born at step %d)", frame->step - b->birth_step, b->birth_step);
+      // Multi-resolution: this bubble's own depth, live.
+      const auto own = v.display.bubble_depth.find(b->id);
+      int depth = own != v.display.bubble_depth.end() ? own->second : v.surface.depth;
+      if (ImGui::SliderInt("its depth", &depth, 0, 5)) {
+        v.display.bubble_depth[b->id] = depth;
+        v.redisplay();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("as all") && own != v.display.bubble_depth.end()) {
+        v.display.bubble_depth.erase(b->id);
+        v.redisplay();
+      }
     } else {
       ImGui::Text("bubble %lld is not alive at this step", static_cast<long long>(v.picked));
     }

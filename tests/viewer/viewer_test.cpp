@@ -135,6 +135,37 @@ TEST(ViewerFrame, OneBufferForAllBubblesWithTheirColourMapColours) {
   EXPECT_TRUE(f.domain.vertices.empty());  // the rotation field is unbounded
 }
 
+TEST(ViewerFrame, EachBubbleCanHaveItsOwnDepth) {
+  // Multi-resolution: the large cube at depth 3, the small one at the scene's depth 2, in one
+  // buffer; the large one's vertices are exactly its depth-3 surface.
+  ViewerScene scene = two_cubes();
+  scene.surface.depth = 2;
+  FrameBuilder builder;
+  const Frame plain = frame_of(scene, 0, builder);
+  const std::int64_t large = plain.bubble_states[1].id;
+  scene.display.bubble_depth[large] = 3;
+  const Frame f = frame_of(scene, 0, builder);
+  ASSERT_EQ(f.first_index.size(), 3u);
+  EXPECT_EQ(f.first_index[1], 3 * geometry::triangle_count(2));
+  EXPECT_EQ(f.first_index[2] - f.first_index[1], 3 * geometry::triangle_count(3));
+  // The small bubble is unchanged; the large one has the depth-3 surface's positions.
+  const std::size_t small_vertices = f.bubbles.indices[f.first_index[1]];
+  for (std::size_t i = 0; i < small_vertices; ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(f.bubbles.vertices[i].position[k], plain.bubbles.vertices[i].position[k]);
+  geometry::SurfaceOptions so = scene.surface;
+  so.depth = 3;
+  const geometry::Surface deep = geometry::make_surface(f.bubble_states[1].cell, so);
+  for (std::uint32_t i = f.first_index[1]; i < f.first_index[2]; ++i) {
+    const MeshVertex& v = f.bubbles.vertices[f.bubbles.indices[i]];
+    double best = 1e30;
+    for (const Vec3& p : deep.positions)
+      best = std::min(best, (p - Vec3(v.position[0], v.position[1], v.position[2])).norm());
+    ASSERT_LT(best, 1e-6) << "index " << i;
+    if (i > f.first_index[1] + 300) break;  // a sample is enough
+  }
+}
+
 TEST(ViewerFrame, PicksTheBubbleInFrontAndTracesFollowTheCorners) {
   ViewerScene scene = two_cubes();
   scene.display.streamlines = true;
