@@ -163,4 +163,11 @@ std::unique_ptr<AnalyticVectorField> make_analytic_field(
   return find_entry(name).make(params);
 }
 
+void Vortical::prepare() {
+  if (!(swirl_decay >= 0))
+    throw InvalidInput(std::string(kName) + ": parameter 'swirl_decay' must be >= 0, got " +
+                       number(swirl_decay));
+  c_ = 0.5 * (stretch - expansion);
+}
+
 }  // namespace bubbles::flow

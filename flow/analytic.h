@@ -410,8 +410,8 @@ struct Lorenz {
 /// The vortical field of the paper's Fig. 13-15: swirl about the z axis with an axial speed that
 /// grows along z and away from the axis, so an off-axis bubble rotates, is stretched along z and
 /// sheared (its outer side rises faster). With s^2 = x^2 + y^2:
-///   v = (-omega y - c x, omega x - c y, w0 + stretch z + shear s^2),
-///   c = (stretch - expansion) / 2.
+///   v = (-w y - c x, w x - c y, w0 + stretch z + shear s^2),
+///   c = (stretch - expansion) / 2,  w = omega / (1 + swirl_decay s^2).
 /// The radial inflow -c (x, y) balances the axial stretching, so div v = `expansion` exactly:
 /// the default 0 gives a divergence-free field (a swirling Burgers-like strain); a positive value
 /// makes bubbles grow as e^{expansion t}.
@@ -422,13 +422,17 @@ struct Vortical {
   double stretch = 0.2;  ///< axial growth along z (d v_z / d z)
   double shear = 0.1;    ///< axial growth away from the axis (v_z gains shear * s^2)
   double expansion = 0;  ///< the constant div v
-  double c_ = 0;         // derived: radial inflow rate
+  /// Differential swirl: the angular speed is omega / (1 + swirl_decay s^2), so that a bubble
+  /// is also drawn out along its helical path (0: rigid swirl). An azimuthal velocity that
+  /// depends on s alone is divergence-free, so div v stays `expansion`.
+  double swirl_decay = 0;
+  double c_ = 0;  // derived: radial inflow rate
 
-  void prepare() { c_ = 0.5 * (stretch - expansion); }
+  void prepare();  ///< throws InvalidInput for a negative swirl_decay
   Validity eval(const Vec3& p, Vec3& v) const {
     const double s2 = p.x() * p.x() + p.y() * p.y();
-    v = Vec3(-omega * p.y() - c_ * p.x(), omega * p.x() - c_ * p.y(),
-             w0 + stretch * p.z() + shear * s2);
+    const double w = omega / (1 + swirl_decay * s2);
+    v = Vec3(-w * p.y() - c_ * p.x(), w * p.x() - c_ * p.y(), w0 + stretch * p.z() + shear * s2);
     return Validity::valid;
   }
   double divergence(const Vec3&) const { return expansion; }
@@ -440,6 +444,7 @@ struct Vortical {
     fn("stretch", stretch);
     fn("shear", shear);
     fn("expansion", expansion);
+    fn("swirl_decay", swirl_decay);
   }
 };
 

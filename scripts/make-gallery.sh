@@ -90,7 +90,7 @@ render fig13-vortical.json fig14-tube.png "${small[@]}" --step 300 --tubes --cam
 # Fig. 15: the same field with break on: the chain of bubbles, by speed.
 for s in 150 300 450; do
   render fig15-vortical-break.json "fig15-vortical-break-$(printf %03d $s).png" "${small[@]}" \
-    --step $s --camera 0,10
+    --step $s --camera 60,25,9 --target -1,0,2.5
 done
 
 du -ch "$OUT"/fig*.png | tail -1

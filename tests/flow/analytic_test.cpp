@@ -88,6 +88,18 @@ TEST(AnalyticFields, NumericalDivergenceMatchesTheExactOne) {
   EXPECT_FALSE(v->divergence_free());
   for (const Vec3& p : smooth_points("vortical", 50, 8))
     EXPECT_NEAR(jacobian(*v, p, 1e-4).trace(), 0.3, 1e-8);
+  // A differential swirl keeps the divergence: the azimuthal speed depends on s alone.
+  const auto swirl = make_analytic_field("vortical", {{"swirl_decay", 1.0}, {"expansion", 0.3}});
+  for (const Vec3& p : smooth_points("vortical", 50, 9)) {
+    EXPECT_NEAR(jacobian(*swirl, p, 1e-4).trace(), 0.3, 1e-8);
+    Vec3 w;
+    Validity ok;
+    swirl->sample(&p, 1, &w, &ok);
+    const double s2 = p.x() * p.x() + p.y() * p.y();
+    // Angular speed omega / (1 + s^2) about z (omega = 1): v . (-y, x) / s^2.
+    EXPECT_NEAR((w.y() * p.x() - w.x() * p.y()) / s2, 1.0 / (1 + s2), 1e-12);
+  }
+  EXPECT_THROW(make_analytic_field("vortical", {{"swirl_decay", -1.0}}), InvalidInput);
   const auto saddle = make_analytic_field("saddle", {{"rate_z", 0.5}});
   EXPECT_FALSE(saddle->divergence_free());
   EXPECT_NEAR(jacobian(*saddle, Vec3(0.3, -0.2, 1), 1e-4).trace(), 0.5, 1e-10);

@@ -110,7 +110,9 @@ TEST(Simulation, NoCornerIsEverInsideTheSphereAndTheBubblesPassIt) {
           ASSERT_FALSE(obstacle.inside(p)) << "step " << s << " bubble " << id;
     }
     EXPECT_GT(count(sim, split ? EventKind::split : EventKind::erode), 0) << "split " << split;
-    if (!split) EXPECT_EQ(count(sim, EventKind::split), 0);
+    if (!split) {
+      EXPECT_EQ(count(sim, EventKind::split), 0);
+    }
     // 140 steps of 0.05 at speed 1 carry a free bubble from x = -3 to x = 4: every survivor has
     // slid past the sphere, and some survive.
     ASSERT_FALSE(sim.alive().empty()) << "split " << split;
