@@ -72,9 +72,12 @@ done
 
 # Fig. 12: three bubbles from one rake around the wing, seen from its tip (flow to the right),
 # by speed: approaching, after the centre bubble's split at the leading edge, behind the wing.
-for s in 15 80 170; do
-  render fig12-wing.json "fig12-wing-$(printf %03d $s).png" "${small[@]}" --step $s \
-    --scalar speed --camera 0,89,0.7 --target 0.12,-0.01,0
+# The camera follows the bubbles (target x per step), close enough for them to read.
+for st in 15:0.03 80:0.1 170:0.2; do
+  s=${st%%:*}
+  x=${st##*:}
+  render fig12-wing.json "fig12-wing-$(printf %03d $s).png" --size 400x300 --step $s \
+    --scalar speed --camera 0,89,0.45 --target "$x,-0.01,0"
 done
 
 # Fig. 13-14: the vortical field without break (by volume), then its traces.
