@@ -126,7 +126,7 @@ TEST(Simulation, NoCornerIsEverInsideTheSphereAndTheBubblesPassIt) {
 
 TEST(Simulation, PotentialFlowCarriesBubblesAroundTheSphere) {
   // Bubbles squashed at the stagnation point split repeatedly and a few small pieces end there
-  // (measured: 6 of 132 bubbles); 30% of the seeded volume goes round (docs/lifecycle.md).
+  // (measured: 6 pieces, 120 splits); 30% of the seeded volume goes round (docs/lifecycle.md).
   Simulation sim = sphere_scene(0, true);
   const double v0 = sim.total_volume();
   sim.run(160);
