@@ -11,6 +11,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(BUBBLES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BUBBLES_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(BUBBLES_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # Dependencies, all from Debian packages (see docs/dependencies.md).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -41,4 +42,7 @@ endif()
 if(BUBBLES_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(BUBBLES_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

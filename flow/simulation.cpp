@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -271,8 +272,12 @@ void Simulation::Impl::process(std::int64_t id, bool allow_new, Outcome& out, Th
     }
     out.eroded |= r.moved_mask;
   }
-  if (collapsed(cell)) {
-    out.cell = cell;
+  // Numerical guard: a non-finite corner (a field that is valid but singular, e.g. a point
+  // vortex's core) never enters a bubble; it ends collapsed with its last finite cell.
+  bool finite = true;
+  for (const Vec3& p : cell.corners) finite = finite && p.allFinite();
+  if (!finite || collapsed(cell)) {
+    out.cell = finite ? cell : b.cell;
     out.end = EndReason::collapsed;
     return;
   }
@@ -327,18 +332,23 @@ void Simulation::Impl::merge(bool /*allow_new*/) {
     const std::int64_t id = alive[slot];
     Outcome& o = outcomes[slot];
     Bubble& b = bubbles[id];
-    b.cell = o.cell;
+    bool finite = true;
+    for (const Vec3& p : o.cell.corners) finite = finite && p.allFinite();
+    if (finite) b.cell = o.cell;  // else the bubble ends (process()) with its last finite cell
     if (o.eroded) {
       Event e;
       e.kind = EventKind::erode;
       e.step = step;
       e.time = t;
       e.bubble = id;
-      e.place = centroid(o.cell);
+      e.place = centroid(b.cell);
       e.detail = o.eroded;
       events.push_back(e);
     }
     if (o.end == EndReason::alive) {
+#ifndef NDEBUG
+      for (const Vec3& p : o.cell.corners) assert(p.allFinite() && "guarded in process()");
+#endif
       b.volume = o.volume;
       b.corner_speed = o.speed;
       b.speed = mean_of(o.speed);
@@ -348,12 +358,12 @@ void Simulation::Impl::merge(bool /*allow_new*/) {
     }
     b.end_reason = o.end;
     b.end_step = step;
-    if (o.end != EndReason::split && o.end != EndReason::broken) b.volume = volume(o.cell);
+    if (o.end != EndReason::split && o.end != EndReason::broken) b.volume = volume(b.cell);
     Event e;
     e.step = step;
     e.time = t;
     e.bubble = id;
-    e.place = centroid(o.cell);
+    e.place = centroid(b.cell);
     switch (o.end) {
       case EndReason::left_domain:
         e.kind = EventKind::leave;

@@ -291,3 +291,70 @@ TEST(Simulation, SurfacesOfAllLiveBubblesAreBuilt) {
 
 }  // namespace
 }  // namespace bubbles::flow
+
+namespace bubbles::flow {
+namespace {
+
+// A point vortex that claims to be valid everywhere: v = (-y, x) / r^2, NaN on the axis.
+class PointVortex final : public VectorField {
+ public:
+  void sample(const Vec3* p, std::size_t n, Vec3* v, Validity* s, std::int64_t*) const override {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r2 = p[i].x() * p[i].x() + p[i].y() * p[i].y();
+      v[i] = Vec3(-p[i].y() / r2, p[i].x() / r2, 0);
+      s[i] = Validity::valid;
+    }
+  }
+  std::string describe() const override { return "point vortex"; }
+};
+
+void expect_all_finite(const Simulation& sim, const char* what) {
+  for (const Bubble& b : sim.bubbles())
+    for (const Vec3& p : b.cell.corners) ASSERT_TRUE(p.allFinite()) << what << " bubble " << b.id;
+  std::vector<geometry::Surface> surfaces;
+  sim.build_surfaces(geometry::SurfaceOptions{}, surfaces);
+  for (const auto& s : surfaces)
+    for (const Vec3& p : s.positions) ASSERT_TRUE(p.allFinite()) << what;
+}
+
+TEST(SimulationGuards, NoNaNEntersABubbleAtWallsStagnationPointsOrSingularCores) {
+  // A singular core: one corner exactly on the axis gets NaN velocity "valid" data.
+  {
+    Simulation sim(std::make_shared<PointVortex>(), {});
+    HexCell c = box(Vec3(0.2, 0.2, 0), 0.4);  // corner 0 at (0, 0, -0.2): on the axis
+    ASSERT_EQ(c.corners[0].head<2>().norm(), 0.0);
+    // check_seed samples the (NaN) speed but only checks validity, which the field claims.
+    sim.add_seed(c, "core");
+    sim.add_seed(box(Vec3(1.0, 0, 0), 0.2), "near");
+    sim.run(50);
+    expect_all_finite(sim, "point vortex");
+    EXPECT_EQ(sim.bubbles()[0].end_reason, EndReason::collapsed);
+    EXPECT_EQ(sim.bubbles()[0].end_step, 1);
+  }
+  // The stagnation point of the sphere, head on, and a wall the bubble is pushed into.
+  {
+    SimulationOptions o;
+    o.dt = 0.05;
+    Simulation sim(analytic("potential_sphere"), o);
+    sim.add_seed(box(Vec3(-2, 0, 0), 0.3), "head-on");
+    sim.add_obstacle(sphere_obstacle(Vec3::Zero(), 1.0));
+    sim.run(200);
+    expect_all_finite(sim, "stagnation");
+  }
+  {
+    const GridDims dims{5, 5, 5};
+    std::vector<Vec3> v(125, Vec3(1, 0, 0));
+    for (int k = 0; k < 5; ++k)
+      for (int j = 0; j < 5; ++j) v[4 + 5 * (j + 5 * k)].setZero();  // the i+ side: a wall
+    auto grid = std::make_shared<UniformGridField>(dims, Vec3::Zero(), Vec3::Constant(0.5), v);
+    SimulationOptions o;
+    o.dt = 0.1;
+    Simulation sim(grid, o);
+    sim.add_seed(box(Vec3(1.0, 1.0, 1.0), 0.4), "into the wall");
+    sim.run(60);
+    expect_all_finite(sim, "wall");
+  }
+}
+
+}  // namespace
+}  // namespace bubbles::flow
