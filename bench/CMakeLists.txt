@@ -14,3 +14,7 @@ target_link_libraries(bench_advect PRIVATE bubbles::io bubbles::flow bubbles::ge
 # threads.
 add_executable(bench_population bench_population.cpp)
 target_link_libraries(bench_population PRIVATE bubbles::flow bubbles::geometry bubbles_warnings)
+
+# soak: 10,000 bubbles for 1000 steps with break on; time, live count and memory every 100 steps.
+add_executable(soak soak.cpp)
+target_link_libraries(soak PRIVATE bubbles::flow bubbles::geometry bubbles_warnings)

@@ -1,0 +1,83 @@
+// Soak run (issue 6): 10,000 bubbles for 1000 steps in the vortical field with break on, on all
+// cores, depth-2 surfaces of every live bubble every 100 steps. Prints time, the live count and
+// the resident memory (VmRSS, VmHWM from /proc/self/status) every 100 steps, so that memory can
+// be seen to stay flat after warm-up. Run under LeakSanitizer by building with
+// -fsanitize=address (docs/reliability.md).
+//
+// Usage: soak [--bubbles N] [--steps S] [--threads T]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "flow/analytic.h"
+#include "flow/seeds.h"
+#include "flow/simulation.h"
+
+using namespace bubbles;
+using namespace bubbles::flow;
+
+namespace {
+
+long status_kb(const char* key) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key, 0) == 0) return std::atol(line.c_str() + std::strlen(key));
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int bubbles = 10000, steps = 1000, threads = 0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--bubbles")) bubbles = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--steps")) steps = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
+  }
+  SimulationOptions o;
+  o.dt = 0.01;
+  o.threads = threads;
+  o.break_enabled = true;
+  o.break_options.max_aspect_ratio = 3;
+  o.break_options.min_size = 0.05;
+  o.max_bubbles = 4 * bubbles;  // the cascade stops here
+  std::shared_ptr<const VectorField> field(
+      make_analytic_field("vortical", {{"swirl_decay", 1.0}, {"stretch", 0.05}}));
+  Simulation sim(field, o);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int b = 0; b < bubbles; ++b) {
+    const double r = 0.3 + 1.2 * u(rng), a = 6.283185307179586 * u(rng);
+    BoxSeed s;
+    s.centre = Vec3(r * std::cos(a), r * std::sin(a), -1 + 2 * u(rng));
+    s.size = Vec3::Constant(0.04);
+    sim.add_seed(seed_box(s), "s");
+  }
+  geometry::SurfaceOptions so;
+  so.depth = 2;
+  std::vector<geometry::Surface> surfaces;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::printf(
+      "soak: %d bubbles, %d steps, vortical (swirl_decay 1, stretch 0.05), break on, "
+      "max_bubbles %d\n",
+      bubbles, steps, o.max_bubbles);
+  std::printf("%6s %9s %9s %10s %10s %10s\n", "step", "seconds", "alive", "events", "rss_MB",
+              "peak_MB");
+  for (int s = 1; s <= steps; ++s) {
+    sim.step();
+    if (s % 100 == 0 || s == steps) {
+      sim.build_surfaces(so, surfaces);
+      const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("%6d %9.2f %9zu %10zu %10.1f %10.1f\n", s, t, sim.alive().size(),
+                  sim.events().size(), status_kb("VmRSS:") / 1024.0, status_kb("VmHWM:") / 1024.0);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
