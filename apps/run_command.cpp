@@ -17,6 +17,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "apps/commands.h"
@@ -178,7 +179,7 @@ struct Writer {
   fs::path dir;
   const io::Scene& scene;
   const flow::Simulation& sim;
-  io::PvdSeries pvd;
+  std::optional<io::PvdSeries> pvd;  // only when .vtp files are written
   std::string summary =
       "step,time,alive,total_volume,bubbles_ever,seed,erode,split,break,"
       "extinguish,leave,surface_warnings\n";
@@ -193,7 +194,9 @@ struct Writer {
   int spline_outside = 0, spline_vertices = 0;  // at the last output step, all bubbles
 
   Writer(fs::path d, const io::Scene& s, const flow::Simulation& m)
-      : dir(std::move(d)), scene(s), sim(m), pvd((dir / "bubbles.pvd").string()) {}
+      : dir(std::move(d)), scene(s), sim(m) {
+    if (scene.output.vtp) pvd.emplace((dir / "bubbles.pvd").string());
+  }
 
   void write_step(bool quiet) {
     const int step = sim.step_index();
@@ -278,7 +281,7 @@ struct Writer {
       }
       const std::string name = step_name("bubbles", step, "vtp");
       io::write_vtp((dir / name).string(), vtp.poly_data());
-      pvd.add(sim.time(), name);
+      pvd->add(sim.time(), name);
     }
     if (scene.output.spline_reference) write_spline(step);
     write_logs();

@@ -979,8 +979,14 @@ geometry::ShapeMesh surface_mesh(const SceneSurface& s) {
 std::shared_ptr<const geometry::Obstacle> make_obstacle(const std::string& name,
                                                         const SceneSurface& s) {
   geometry::ShapeMesh m = surface_mesh(s);
-  return std::make_shared<const geometry::Obstacle>(name, std::move(m.positions),
-                                                    std::move(m.triangles), s.options);
+  try {
+    return std::make_shared<const geometry::Obstacle>(name, std::move(m.positions),
+                                                      std::move(m.triangles), s.options);
+  } catch (const InvalidInput& e) {
+    // Name the mesh file too: the obstacle's name is only its stem.
+    if (s.file.empty()) throw;
+    throw InvalidInput("mesh file '" + s.file.string() + "': " + e.what());
+  }
 }
 
 }  // namespace
