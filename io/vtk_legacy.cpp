@@ -394,6 +394,14 @@ void Parser::geometry_line(const Tokens& t, const std::string& key) {
     }
     const ValueType type = type_token(t, 2);
     auto v = values(static_cast<std::uint64_t>(n), type, std::string(t[0]), true, true);
+    // A zero or negative spacing: refused here, where the file and line can be named.
+    for (std::size_t i = 1; i < v.size(); ++i) {
+      if (!(v[i] > v[i - 1])) {
+        fail(std::string(t[0]) + " must be strictly increasing, but value " + std::to_string(i) +
+             " (" + std::to_string(v[i]) + ") does not exceed value " + std::to_string(i - 1) +
+             " (" + std::to_string(v[i - 1]) + ")");
+      }
+    }
     (a == 0 ? block_.x_coords : a == 1 ? block_.y_coords : block_.z_coords) = std::move(v);
     have_coords_[a] = true;
   } else if (block_.kind == Kind::curvilinear && key == "points") {

@@ -31,7 +31,8 @@ struct VtkReadOptions {
 /// dataset of one block. Throws IoError naming the file, the place (line number in ASCII files
 /// and headers, byte offset in binary data), the keyword and what is wrong: missing file, not a
 /// VTK file, unknown or unsupported DATASET type, unknown keyword, bad number, dimensions that
-/// do not match the data, truncated data, non-finite values, absurd sizes.
+/// do not match the data, truncated data, non-finite values, absurd sizes, RECTILINEAR_GRID
+/// coordinates that do not strictly increase (a zero or negative spacing).
 StructuredDataset read_vtk_legacy(const std::string& path, const VtkReadOptions& options = {});
 
 }  // namespace bubbles::io
