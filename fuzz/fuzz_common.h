@@ -15,8 +15,7 @@ namespace bubbles::fuzz {
 /// Aborts if the file cannot be written: that is a broken setup, not a finding.
 inline std::string write_temp(const std::uint8_t* data, std::size_t size, const std::string& tag,
                               const std::string& ext) {
-  const std::string path =
-      "/tmp/bubbles-fuzz-" + std::to_string(::getpid()) + "-" + tag + ext;
+  const std::string path = "/tmp/bubbles-fuzz-" + std::to_string(::getpid()) + "-" + tag + ext;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) std::abort();
   if (size > 0 && std::fwrite(data, 1, size, f) != size) std::abort();

@@ -21,14 +21,19 @@
 #include <array>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <mutex>
+#include <set>
+#include <string_view>
 #include <tuple>
 
 #include "geometry/exceptions.h"
@@ -76,10 +81,51 @@ using WriteMesh = OpenMesh::TriMesh_ArrayKernelT<WriteTraits>;
 struct ReadTraits : public OpenMesh::DefaultTraits {
   using Point = OpenMesh::Vec3d;
   using Normal = OpenMesh::Vec3d;
+  // Float colours: OpenMesh's conversion of float colours to unsigned char (color_cast) is
+  // undefined for values outside [0, 1], which OFF files may hold (found by fuzz/fuzz_off.cpp);
+  // read_mesh checks and clamps them itself.
+  using Color = OpenMesh::Vec3f;
   VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Color);
   FaceAttributes(OpenMesh::Attributes::Normal);
 };
-using ReadMesh = OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>;
+// OpenMesh's readers reserve the element counts of a file's header before reading the elements
+// (its OFF reader: 40 million vertices for the 12-byte file "OFF\n40403939", 3.9 GB; found by
+// fuzz/fuzz_off.cpp). OpenMesh::IO::ImporterT calls the mesh type's reserve(), so this one
+// checks the counts against the file's size first: every vertex takes at least 3 bytes (binary
+// PLY with uchar x y z) and every face at least 4 (a binary PLY triangle with uchar indices).
+struct ReadMesh : OpenMesh::PolyMesh_ArrayKernelT<ReadTraits> {
+  std::string path;
+  std::uint64_t file_size = 0;
+  void reserve(std::size_t n_vertices, std::size_t n_edges, std::size_t n_faces) {
+    const auto nv = static_cast<std::uint64_t>(n_vertices);
+    const auto nf = static_cast<std::uint64_t>(n_faces);
+    if (nv > file_size / 3 || nf > file_size / 4 || 3 * nv + 4 * nf > file_size) {
+      throw IoError("cannot read '" + path + "': its header gives " + std::to_string(nv) +
+                    " vertices and " + std::to_string(nf) + " faces, more than its " +
+                    std::to_string(file_size) + " bytes can hold");
+    }
+    OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::reserve(n_vertices, n_edges, n_faces);
+  }
+  // OpenMesh's OBJ reader sets normals (and colours) of vertices that a face names but the
+  // file never defined, past the end of the property arrays (an assertion in debug builds, a
+  // heap overflow otherwise; found by fuzz/fuzz_obj.cpp). ImporterT calls these.
+  using OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::set_normal;
+  using OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::set_color;
+  void set_normal(OpenMesh::VertexHandle v, const Normal& n) {
+    check_vertex(v, "normal");
+    OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::set_normal(v, n);
+  }
+  void set_color(OpenMesh::VertexHandle v, const Color& c) {
+    check_vertex(v, "colour");
+    OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::set_color(v, c);
+  }
+  void check_vertex(OpenMesh::VertexHandle v, const char* what) const {
+    if (!v.is_valid() || static_cast<std::size_t>(v.idx()) >= n_vertices()) {
+      throw IoError("cannot read '" + path + "': a " + what + " is given to vertex " +
+                    std::to_string(v.idx()) + " of " + std::to_string(n_vertices()));
+    }
+  }
+};
 
 std::string quoted(const std::string& path) {
   return "'" + path + "'";
@@ -520,6 +566,189 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
                options.binary, /*custom=*/true);
 }
 
+namespace {
+
+// Debian's OpenMesh readers trust their input: found by fuzz/fuzz_{off,ply,obj}.cpp, its PLY
+// reader loops forever on a malformed header (and crashes on a property before any element), its
+// OFF reader reads a face of 1888832103 vertices at the end of the file forever, and its OBJ reader
+// aborts (an assertion) on a face without valid vertices and indexes past its arrays for references
+// to undefined vertices, normals or texture coordinates. So the text these readers rely on is
+// checked here first, line by line, with a message naming the file, line and what is wrong. Only
+// what read_mesh accepts anyway is let through (triangles; OFF positions in 3D).
+using Tokens = std::vector<std::string_view>;
+
+Tokens split_tokens(std::string_view line) {
+  Tokens t;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    const std::size_t b = i;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i > b) t.push_back(line.substr(b, i - b));
+  }
+  return t;
+}
+
+bool to_int(std::string_view s, long long& v) {
+  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+class LineChecker {
+ public:
+  LineChecker(const std::string& path, const std::string& text) : path_(path), text_(text) {}
+  // The next line's tokens; false at the end of the text.
+  bool next(Tokens& t) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t e = text_.find('\n', pos_);
+    if (e == std::string::npos) e = text_.size();
+    t = split_tokens(std::string_view(text_).substr(pos_, e - pos_));
+    pos_ = e + 1;
+    ++line_;
+    return true;
+  }
+  // The next line that is neither empty nor a '#' comment.
+  bool next_content(Tokens& t) {
+    while (next(t)) {
+      if (!t.empty() && t[0][0] != '#') return true;
+    }
+    return false;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw IoError("cannot read " + quoted(path_) + ": line " + std::to_string(line_) + ": " + what);
+  }
+  std::size_t size() const { return text_.size(); }
+
+ private:
+  const std::string& path_;
+  const std::string& text_;
+  std::size_t pos_ = 0, line_ = 0;
+};
+
+void check_ply_header(const std::string& path, const std::string& text) {
+  static const std::set<std::string_view> kTypes = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+  LineChecker in(path, text);
+  Tokens t;
+  if (!in.next(t) || t.size() != 1 || t[0] != "ply") in.fail("not a PLY file (no 'ply' line)");
+  bool have_element = false;
+  while (in.next(t)) {
+    if (t.empty()) continue;
+    const std::string_view k = t[0];
+    long long n = 0;
+    if (k == "end_header") return;
+    if (k == "comment" || k == "obj_info") continue;
+    if (k == "format") {
+      if (t.size() != 3 || t[2] != "1.0" ||
+          (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian")) {
+        in.fail("bad PLY format line");
+      }
+    } else if (k == "element") {
+      // Every element takes at least one byte of the file.
+      if (t.size() != 3 || !to_int(t[2], n) || n < 0 || static_cast<std::uint64_t>(n) > in.size()) {
+        in.fail("bad PLY element line (or a count that the file's size cannot hold)");
+      }
+      have_element = true;
+    } else if (k == "property") {
+      if (!have_element) in.fail("a PLY property line before any element line");
+      const bool list = t.size() == 5 && t[1] == "list" && kTypes.count(t[2]) && kTypes.count(t[3]);
+      if (!list && !(t.size() == 3 && kTypes.count(t[1]))) in.fail("bad PLY property line");
+    } else {
+      in.fail("unknown PLY header keyword '" + std::string(k.substr(0, 40)) + "'");
+    }
+  }
+  in.fail("the PLY header has no 'end_header' line");
+}
+
+void check_off(const std::string& path, const std::string& text) {
+  LineChecker in(path, text);
+  Tokens t;
+  if (!in.next_content(t)) in.fail("empty OFF file");
+  const std::string_view header = t[0];
+  if (header.size() < 3 || header.substr(header.size() - 3) != "OFF" ||
+      header.find_first_not_of("STCN", 0) != header.size() - 3) {
+    in.fail("unsupported OFF header '" + std::string(header.substr(0, 40)) +
+            "' (expected [ST][C][N]OFF, 3D positions)");
+  }
+  std::size_t k = 1;
+  if (k < t.size() && t[k] == "BINARY") return;  // binary: the counts are checked by reserve()
+  Tokens counts(t.begin() + static_cast<std::ptrdiff_t>(k), t.end());
+  while (counts.size() < 2 && in.next_content(t)) counts.insert(counts.end(), t.begin(), t.end());
+  long long nv = 0, nf = 0;
+  if (counts.size() < 2 || !to_int(counts[0], nv) || !to_int(counts[1], nf) || nv < 0 || nf < 0) {
+    in.fail("bad OFF vertex and face counts");
+  }
+  for (long long v = 0; v < nv; ++v) {
+    if (!in.next_content(t)) in.fail("truncated: " + std::to_string(nv) + " vertices expected");
+  }
+  for (long long f = 0; f < nf; ++f) {
+    if (!in.next_content(t)) in.fail("truncated: " + std::to_string(nf) + " faces expected");
+    long long n = 0, idx = 0;
+    if (!to_int(t[0], n)) {
+      in.fail("face " + std::to_string(f) + ": bad vertex count '" +
+              std::string(t[0].substr(0, 40)) + "'");
+    }
+    if (n != 3) {
+      in.fail("face " + std::to_string(f) + " has " + std::to_string(n) +
+              " vertices; only triangle meshes are supported");
+    }
+    for (std::size_t c = 1; c <= 3; ++c) {
+      if (c >= t.size() || !to_int(t[c], idx) || idx < 0 || idx >= nv) {
+        in.fail("face " + std::to_string(f) + " has a bad vertex index");
+      }
+    }
+  }
+}
+
+void check_obj(const std::string& path, const std::string& text) {
+  LineChecker in(path, text);
+  Tokens t;
+  long long counts[3] = {0, 0, 0};  // v, vt, vn defined so far
+  while (in.next(t)) {
+    if (t.empty()) continue;
+    if (t[0] == "v") ++counts[0];
+    if (t[0] == "vt") ++counts[1];
+    if (t[0] == "vn") ++counts[2];
+    if (t[0] != "f") continue;
+    if (t.size() < 4) in.fail("a face with fewer than 3 vertices");
+    for (std::size_t c = 1; c < t.size(); ++c) {
+      // v, v/vt, v//vn or v/vt/vn; negative references count back from the last defined.
+      std::string_view ref = t[c];
+      for (int part = 0; part < 3 && !ref.empty(); ++part) {
+        const std::size_t slash = ref.find('/');
+        const std::string_view s = ref.substr(0, slash);
+        long long idx = 0;
+        if (!(part > 0 && s.empty())) {
+          if (!to_int(s, idx) || idx == 0 || idx > counts[part] || -idx > counts[part]) {
+            in.fail("face reference '" + std::string(t[c].substr(0, 40)) +
+                    "' names an undefined vertex, texture coordinate or normal");
+          }
+        }
+        if (slash == std::string_view::npos) break;
+        ref.remove_prefix(slash + 1);
+      }
+    }
+  }
+}
+
+// Reads the whole file and checks it for the OpenMesh reader of its extension.
+void check_before_openmesh(const std::string& path, const std::string& ext) {
+  if (ext != "ply" && ext != "off" && ext != "obj") return;
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (ext == "ply") {
+    check_ply_header(path, text);
+  } else if (ext == "off") {
+    check_off(path, text);
+  } else {
+    check_obj(path, text);
+  }
+}
+
+}  // namespace
+
 MeshData read_mesh(const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext != "off" && ext != "ply" && ext != "obj" && ext != "stl") {
@@ -539,6 +768,10 @@ MeshData read_mesh(const std::string& path) {
   }
 
   ReadMesh mesh;
+  mesh.path = path;
+  mesh.file_size = fs::file_size(path, ec);
+  if (ec) throw IoError("cannot read " + quoted(path) + ": " + ec.message());
+  check_before_openmesh(path, ext);
   OpenMesh::IO::Options opt =
       OpenMesh::IO::Options::VertexNormal | OpenMesh::IO::Options::VertexColor;
   bool read = false;
@@ -571,9 +804,19 @@ MeshData read_mesh(const std::string& path) {
     data.positions.emplace_back(p[0], p[1], p[2]);
   }
   if (opt.check(OpenMesh::IO::Options::VertexColor)) {
+    // OpenMesh gives [0, 1] (unsigned char colours divided by 255, float colours as written):
+    // those are rounded to the 8 bits the files mostly hold, so both read alike.
     for (auto v : mesh.vertices()) {
       const auto& c = mesh.color(v);
-      data.colours.emplace_back(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+      Vec3 rgb;
+      for (int k = 0; k < 3; ++k) {
+        if (!std::isfinite(c[k])) {
+          throw IoError("cannot read " + quoted(path) + ": vertex " + std::to_string(v.idx()) +
+                        " has a non-finite colour");
+        }
+        rgb[k] = std::round(std::clamp(static_cast<double>(c[k]), 0.0, 1.0) * 255.0) / 255.0;
+      }
+      data.colours.push_back(rgb);
     }
   }
   if (opt.check(OpenMesh::IO::Options::VertexNormal)) {

@@ -909,6 +909,13 @@ Scene parse_scene(const std::string& text_in, const fs::path& source, const fs::
     if (colon != std::string::npos) what = what.substr(colon + 2);
     throw IoError("scene '" + c.file + "': JSON syntax error at line " + std::to_string(line) +
                   ", column " + std::to_string(column) + ": " + what);
+  } catch (const json::exception& e) {
+    // E.g. out_of_range 406, a number too large for a double (found by fuzz/fuzz_scene.cpp);
+    // the library gives no position for these.
+    std::string what = e.what();
+    const std::size_t end = what.find("] ");  // drop the library's "[json.exception...] "
+    if (end != std::string::npos) what = what.substr(end + 2);
+    throw IoError("scene '" + c.file + "': JSON error: " + what);
   }
 
   const Obj top(c, root, "",

@@ -59,7 +59,7 @@ if [[ -z $(ls -A "$corpus") ]]; then
     vtk)
       # The real file is 2.6 MB decompressed: its first 64 kB (the header and the start of the
       # data) make a better seed than the whole, which would slow every execution down.
-      zcat "$data/real/carotid.vtk.gz" | head -c 65536 >"$corpus/carotid-head.vtk"
+      (zcat "$data/real/carotid.vtk.gz" || true) | head -c 65536 >"$corpus/carotid-head.vtk" # zcat: SIGPIPE
       cp "$data/real/carotid.vtk.gz" "$corpus/carotid.vtk.gz"
       printf '# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 2 1\nORIGIN 0 0 0\nSPACING 1 1 1\nPOINT_DATA 4\nVECTORS v float\n1 0 0 1 0 0 1 0 0 1 0 0\nSCALARS s float 1\nLOOKUP_TABLE default\n1 2 3 4\n' >"$corpus/points.vtk"
       printf '# vtk DataFile Version 3.0\nt\nASCII\nDATASET RECTILINEAR_GRID\nDIMENSIONS 2 1 1\nX_COORDINATES 2 float\n0 1\nY_COORDINATES 1 float\n0\nZ_COORDINATES 1 float\n0\nPOINT_DATA 2\nFIELD f 1\nvel 3 2 double\n1 0 0 1 0 0\n' >"$corpus/rect.vtk"
