@@ -71,7 +71,7 @@ io::Scene edited_scene(const io::Scene& original,
   s.surface.observer = nullptr;
 
   const viewer::FrameOptions& d = edited.display;
-  s.colour.scalar = static_cast<io::ColourScalar>(d.scalar);
+  s.colour.scalar = d.scalar;
   s.colour.map = d.colour_map;
   s.colour.auto_range = std::isnan(d.scalar_min) || std::isnan(d.scalar_max);
   if (!s.colour.auto_range) {
@@ -112,7 +112,7 @@ viewer::ViewerScene make_viewer_scene(const io::Scene& scene) {
   v.steps = o.steps;
   v.surface = o.surface;
   for (const io::SceneSeedCell& s : o.seeds) v.seeds.push_back({s.name, s.cell});
-  v.display.scalar = static_cast<viewer::ColourScalar>(scene.colour.scalar);
+  v.display.scalar = scene.colour.scalar;
   v.display.colour_map = scene.colour.map;
   if (!scene.colour.auto_range) {
     v.display.scalar_min = scene.colour.range_min;

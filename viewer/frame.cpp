@@ -186,18 +186,6 @@ Snapshot take_snapshot(const flow::Simulation& sim) {
   return s;
 }
 
-const char* to_string(ColourScalar s) {
-  switch (s) {
-    case ColourScalar::volume:
-      return "volume";
-    case ColourScalar::relative_volume:
-      return "relative_volume";
-    case ColourScalar::speed:
-      return "speed";
-  }
-  return "?";
-}
-
 const char* to_string(SurfaceKind k) {
   return k == SurfaceKind::spline ? "spline" : "bubble";
 }

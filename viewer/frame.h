@@ -13,6 +13,7 @@
 
 #include "flow/simulation.h"
 #include "geometry/surface.h"
+#include "io/scene.h"
 #include "viewer/camera.h"
 
 namespace bubbles::viewer {
@@ -36,8 +37,9 @@ struct Snapshot {
 };
 Snapshot take_snapshot(const flow::Simulation& sim);
 
-enum class ColourScalar : std::uint8_t { volume, relative_volume, speed };
-const char* to_string(ColourScalar s);
+/// The scene's colour scalar (io/scene.h): one enum for scenes, runs and the viewer.
+using io::ColourScalar;
+using io::to_string;
 /// Parses "volume", "relative_volume" (or "relative-volume") and "speed"; InvalidInput otherwise.
 ColourScalar parse_colour_scalar(const std::string& name);
 
