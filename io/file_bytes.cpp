@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -23,7 +24,18 @@ struct FileCloser {
                 std::to_string(max_bytes) + " bytes");
 }
 
+// A gzip bomb (a megabyte that inflates to a gigabyte of zeros) must not take the machine's
+// memory: deflate's ratio tops out near 1032:1, real CFD exports (floats, ASCII numbers) compress
+// 2-10:1. So beyond a floor that any small file may fill, the content may grow to at most
+// kMaxGzipRatio times the compressed file.
+constexpr std::uint64_t kMaxGzipRatio = 256;
+constexpr std::uint64_t kGzipFloorBytes = std::uint64_t{64} << 20;
+
 std::string read_gzip(const std::string& path, std::uint64_t max_bytes) {
+  std::error_code ec;
+  const std::uint64_t compressed = std::filesystem::file_size(path, ec);
+  if (ec) throw IoError("cannot read '" + path + "': " + ec.message());
+  const std::uint64_t ratio_limit = std::max(kGzipFloorBytes, kMaxGzipRatio * compressed);
   gzFile gz = gzopen(path.c_str(), "rb");
   if (gz == nullptr) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
   gzbuffer(gz, 1u << 17);
@@ -36,6 +48,13 @@ std::string read_gzip(const std::string& path, std::uint64_t max_bytes) {
     if (out.size() + static_cast<std::size_t>(n) > max_bytes) {
       gzclose(gz);
       too_large(path, max_bytes);
+    }
+    if (out.size() + static_cast<std::size_t>(n) > ratio_limit) {
+      gzclose(gz);
+      throw IoError("cannot read '" + path + "': its " + std::to_string(compressed) +
+                    " gzip-compressed bytes inflate to more than " + std::to_string(ratio_limit) +
+                    " bytes (more than " + std::to_string(kMaxGzipRatio) +
+                    " times; a gzip bomb?)");
     }
     out.append(chunk, static_cast<std::size_t>(n));
   }

@@ -119,6 +119,28 @@ struct ReadMesh : OpenMesh::PolyMesh_ArrayKernelT<ReadTraits> {
     check_vertex(v, "colour");
     OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::set_color(v, c);
   }
+  // OpenMesh's importer gives a face that it cannot attach (a non-manifold edge or vertex) its
+  // own copies of its vertices, so an obstacle would look open instead of non-manifold. These two
+  // (ImporterT calls them) record each copy's original, and read_mesh maps the copies back.
+  using Base = OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>;
+  using Base::add_face;
+  using Base::add_vertex;
+  std::vector<std::pair<int, int>> copies;  // (copy, original)
+  std::vector<OpenMesh::VertexHandle> unattached;
+  std::size_t next_copy = 0;
+  OpenMesh::FaceHandle add_face(const std::vector<OpenMesh::VertexHandle>& vs) {
+    const OpenMesh::FaceHandle f = Base::add_face(vs);
+    if (!f.is_valid()) {
+      unattached = vs;
+      next_copy = 0;
+    }
+    return f;
+  }
+  OpenMesh::VertexHandle add_vertex(const Point& p) {
+    const OpenMesh::VertexHandle v = Base::add_vertex(p);
+    if (next_copy < unattached.size()) copies.emplace_back(v.idx(), unattached[next_copy++].idx());
+    return v;
+  }
   void check_vertex(OpenMesh::VertexHandle v, const char* what) const {
     if (!v.is_valid() || static_cast<std::size_t>(v.idx()) >= n_vertices()) {
       throw IoError("cannot read '" + path + "': a " + what + " is given to vertex " +
@@ -619,6 +641,8 @@ class LineChecker {
     throw IoError("cannot read " + quoted(path_) + ": line " + std::to_string(line_) + ": " + what);
   }
   std::size_t size() const { return text_.size(); }
+  std::size_t position() const { return pos_; }  // the offset of the next line
+  std::size_t line() const { return line_; }      // the number of the last line read
 
  private:
   const std::string& path_;
@@ -626,40 +650,172 @@ class LineChecker {
   std::size_t pos_ = 0, line_ = 0;
 };
 
-void check_ply_header(const std::string& path, const std::string& text) {
+struct PlyProperty {
+  bool list = false;
+  std::string_view count_type, type;  // count_type only for lists
+  std::string_view name;
+};
+struct PlyElement {
+  std::string_view name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+struct PlyHeader {
+  bool ascii = false;
+  std::vector<PlyElement> elements;
+  std::size_t body_offset = 0, body_line = 0;  // where the data starts
+};
+
+PlyHeader check_ply_header(const std::string& path, const std::string& text) {
   static const std::set<std::string_view> kTypes = {
       "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   LineChecker in(path, text);
   Tokens t;
+  PlyHeader header;
   if (!in.next(t) || t.size() != 1 || t[0] != "ply") in.fail("not a PLY file (no 'ply' line)");
-  bool have_element = false;
   while (in.next(t)) {
     if (t.empty()) continue;
     const std::string_view k = t[0];
     long long n = 0;
-    if (k == "end_header") return;
+    if (k == "end_header") {
+      header.body_offset = in.position();
+      header.body_line = in.line();
+      return header;
+    }
     if (k == "comment" || k == "obj_info") continue;
     if (k == "format") {
       if (t.size() != 3 || t[2] != "1.0" ||
           (t[1] != "ascii" && t[1] != "binary_little_endian" && t[1] != "binary_big_endian")) {
         in.fail("bad PLY format line");
       }
+      header.ascii = t[1] == "ascii";
     } else if (k == "element") {
       // Every element takes at least one byte of the file.
       if (t.size() != 3 || !to_int(t[2], n) || n < 0 || static_cast<std::uint64_t>(n) > in.size()) {
         in.fail("bad PLY element line (or a count that the file's size cannot hold)");
       }
-      have_element = true;
+      header.elements.push_back(PlyElement{t[1], n, {}});
     } else if (k == "property") {
-      if (!have_element) in.fail("a PLY property line before any element line");
+      if (header.elements.empty()) in.fail("a PLY property line before any element line");
       const bool list = t.size() == 5 && t[1] == "list" && kTypes.count(t[2]) && kTypes.count(t[3]);
       if (!list && !(t.size() == 3 && kTypes.count(t[1]))) in.fail("bad PLY property line");
+      header.elements.back().properties.push_back(
+          list ? PlyProperty{true, t[2], t[3], t[4]} : PlyProperty{false, {}, t[1], t[2]});
     } else {
       in.fail("unknown PLY header keyword '" + std::string(k.substr(0, 40)) + "'");
     }
   }
   in.fail("the PLY header has no 'end_header' line");
+}
+
+// The range of a PLY integer type; false for the floating-point types.
+bool ply_integer_range(std::string_view type, long long& lo, long long& hi) {
+  struct Range {
+    std::string_view a, b;
+    long long lo, hi;
+  };
+  static constexpr Range kRanges[] = {
+      {"char", "int8", -128, 127},          {"uchar", "uint8", 0, 255},
+      {"short", "int16", -32768, 32767},    {"ushort", "uint16", 0, 65535},
+      {"int", "int32", -2147483648LL, 2147483647LL}, {"uint", "uint32", 0, 4294967295LL}};
+  for (const Range& r : kRanges) {
+    if (type == r.a || type == r.b) {
+      lo = r.lo;
+      hi = r.hi;
+      return true;
+    }
+  }
+  return false;
+}
+
+// OpenMesh's ASCII PLY reader reads its numbers with operator>> and never checks the stream: a
+// list count that overflows its type (fuzz finding 11, a 130-digit face count) makes it read
+// forever, and a token that is not a number silently zeroes the rest of the mesh. So the body is
+// checked first, token by token against the header: every number parses as its type and lies in
+// its range, faces are triangles of vertex indices that exist, and nothing is missing.
+void check_ply_ascii_body(const std::string& path, const std::string& text,
+                          const PlyHeader& header) {
+  std::size_t pos = header.body_offset, line = header.body_line + 1;
+  const auto fail = [&](const std::string& what) {
+    throw IoError("cannot read " + quoted(path) + ": line " + std::to_string(line) + ": " + what);
+  };
+  const auto next_token = [&](std::string_view& token) {
+    while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) {
+      if (text[pos] == '\n') ++line;
+      ++pos;
+    }
+    const std::size_t b = pos;
+    while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
+    token = std::string_view(text).substr(b, pos - b);
+    return !token.empty();
+  };
+  long long n_vertices = 0;
+  for (const PlyElement& e : header.elements) {
+    if (e.name == "vertex") n_vertices = e.count;
+  }
+  std::string_view token;
+  for (const PlyElement& e : header.elements) {
+    const std::string where = "PLY " + std::string(e.name.substr(0, 40)) + " ";
+    const auto read_number = [&](std::string_view type, long long index, long long& as_int,
+                                 bool position = false) {
+      if (!next_token(token)) {
+        fail("truncated: " + std::to_string(e.count) + " " + std::string(e.name.substr(0, 40)) +
+             " entries expected, the file ends in entry " + std::to_string(index));
+      }
+      long long lo = 0, hi = 0;
+      if (ply_integer_range(type, lo, hi)) {
+        if (!to_int(token, as_int) || as_int < lo || as_int > hi) {
+          fail(where + std::to_string(index) + ": '" + std::string(token.substr(0, 40)) +
+               "' is not a " + std::string(type) + " (an integer in [" + std::to_string(lo) +
+               ", " + std::to_string(hi) + "])");
+        }
+        return;
+      }
+      double x = 0;
+      std::string_view s = token;
+      if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+      // Positions must be finite; other floats (a bubble's relative volume, say) may be NaN or
+      // infinite, as write_bubbles writes them.
+      if (r.ec != std::errc() || r.ptr != s.data() + s.size() || (position && !std::isfinite(x))) {
+        fail(where + std::to_string(index) + ": '" + std::string(token.substr(0, 40)) +
+             "' is not a " + (position ? "finite " : "") + std::string(type));
+      }
+    };
+    for (long long i = 0; i < e.count; ++i) {
+      for (const PlyProperty& p : e.properties) {
+        long long value = 0;
+        if (!p.list) {
+          const bool position =
+              e.name == "vertex" && (p.name == "x" || p.name == "y" || p.name == "z");
+          read_number(p.type, i, value, position);
+          continue;
+        }
+        long long count = 0;
+        read_number(p.count_type, i, count);
+        const bool face_indices =
+            e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
+        if (face_indices && count != 3) {
+          fail("face " + std::to_string(i) + " has " + std::to_string(count) +
+               " vertices; only triangle meshes are supported");
+        }
+        if (count < 0) fail(where + std::to_string(i) + ": a negative list length");
+        for (long long c = 0; c < count; ++c) {
+          read_number(p.type, i, value);
+          if (face_indices && (value < 0 || value >= n_vertices)) {
+            fail("face " + std::to_string(i) + " has vertex index " + std::to_string(value) +
+                 ", not one of the " + std::to_string(n_vertices) + " vertices");
+          }
+        }
+      }
+    }
+  }
+}
+
+void check_ply(const std::string& path, const std::string& text) {
+  const PlyHeader header = check_ply_header(path, text);
+  if (header.ascii) check_ply_ascii_body(path, text, header);
 }
 
 void check_off(const std::string& path, const std::string& text) {
@@ -739,7 +895,7 @@ void check_before_openmesh(const std::string& path, const std::string& ext) {
   std::ifstream in(path, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (ext == "ply") {
-    check_ply_header(path, text);
+    check_ply(path, text);
   } else if (ext == "off") {
     check_off(path, text);
   } else {
@@ -785,6 +941,17 @@ MeshData read_mesh(const std::string& path) {
   if (mesh.n_faces() == 0) {
     throw IoError("cannot read " + quoted(path) + ": the mesh has no faces");
   }
+  // The file's vertex of each of OpenMesh's, and the index it gets here (copies dropped).
+  const int n_read = static_cast<int>(mesh.n_vertices());
+  std::vector<int> original(static_cast<std::size_t>(n_read));
+  for (int v = 0; v < n_read; ++v) original[v] = v;
+  for (const auto& [copy, of] : mesh.copies) original[copy] = of;
+  std::vector<int> index(static_cast<std::size_t>(n_read), -1);
+  int n_kept = 0;
+  for (int v = 0; v < n_read; ++v) {
+    if (original[v] == v) index[v] = n_kept++;
+  }
+  const auto kept = [&](OpenMesh::VertexHandle v) { return original[v.idx()] == v.idx(); };
   MeshData data;
   data.triangles.reserve(mesh.n_faces());
   for (auto f : mesh.faces()) {
@@ -795,11 +962,12 @@ MeshData read_mesh(const std::string& path) {
     }
     Tri t;
     int k = 0;
-    for (auto v : mesh.fv_range(f)) t[k++] = v.idx();
+    for (auto v : mesh.fv_range(f)) t[k++] = index[original[v.idx()]];
     data.triangles.push_back(t);
   }
-  data.positions.reserve(mesh.n_vertices());
+  data.positions.reserve(static_cast<std::size_t>(n_kept));
   for (auto v : mesh.vertices()) {
+    if (!kept(v)) continue;
     const auto& p = mesh.point(v);
     data.positions.emplace_back(p[0], p[1], p[2]);
   }
@@ -807,11 +975,12 @@ MeshData read_mesh(const std::string& path) {
     // OpenMesh gives [0, 1] (unsigned char colours divided by 255, float colours as written):
     // those are rounded to the 8 bits the files mostly hold, so both read alike.
     for (auto v : mesh.vertices()) {
+      if (!kept(v)) continue;
       const auto& c = mesh.color(v);
       Vec3 rgb;
       for (int k = 0; k < 3; ++k) {
         if (!std::isfinite(c[k])) {
-          throw IoError("cannot read " + quoted(path) + ": vertex " + std::to_string(v.idx()) +
+          throw IoError("cannot read " + quoted(path) + ": vertex " + std::to_string(index[v.idx()]) +
                         " has a non-finite colour");
         }
         rgb[k] = std::round(std::clamp(static_cast<double>(c[k]), 0.0, 1.0) * 255.0) / 255.0;
@@ -821,6 +990,7 @@ MeshData read_mesh(const std::string& path) {
   }
   if (opt.check(OpenMesh::IO::Options::VertexNormal)) {
     for (auto v : mesh.vertices()) {
+      if (!kept(v)) continue;
       const auto& n = mesh.normal(v);
       data.normals.emplace_back(n[0], n[1], n[2]);
     }

@@ -82,8 +82,10 @@ struct MeshData {
   std::vector<Vec3> colours;  ///< empty if the file had none, else RGB in [0,1]
   std::vector<Vec3> normals;  ///< empty if the file had none
 };
-/// Reads OFF, PLY, OBJ or STL. Throws IoError naming the file when it cannot be read, is not a
-/// mesh, is empty or has non-triangle faces.
+/// Reads OFF, PLY, OBJ or STL. The triangles index the file's vertices also where the mesh is
+/// non-manifold (OpenMesh's reader gives such faces copies of their vertices; they are mapped
+/// back), so a caller can see and name non-manifold edges and vertices. Throws IoError naming the
+/// file when it cannot be read, is not a mesh, is empty or has non-triangle faces.
 MeshData read_mesh(const std::string& path);
 
 }  // namespace bubbles::io

@@ -31,7 +31,7 @@ struct StructuredBlock {
 
   // --- Kind::uniform ---
   Vec3 origin = Vec3::Zero();
-  Vec3 spacing = Vec3::Ones();  ///< non-zero; may be negative (a flipped axis)
+  Vec3 spacing = Vec3::Ones();  ///< positive (the VTK reader refuses zero and negative spacing)
 
   // --- Kind::rectilinear --- (sizes dims[0], dims[1], dims[2])
   std::vector<double> x_coords, y_coords, z_coords;

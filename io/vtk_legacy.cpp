@@ -379,7 +379,12 @@ void Parser::geometry_line(const Tokens& t, const std::string& key) {
     if (key == "origin") {
       block_.origin = v;
     } else {
+      // Refused rather than read as a flipped axis: VTK's own readers and filters assume positive
+      // spacing, so a file with a negative one is far more likely wrong than meant (issue 6).
       if (v.x() == 0 || v.y() == 0 || v.z() == 0) fail("zero spacing in " + std::string(t[0]));
+      if (v.x() < 0 || v.y() < 0 || v.z() < 0) {
+        fail("negative spacing in " + std::string(t[0]) + " (a spacing must be positive)");
+      }
       block_.spacing = v;
     }
   } else if (block_.kind == Kind::rectilinear &&

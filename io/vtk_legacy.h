@@ -32,7 +32,8 @@ struct VtkReadOptions {
 /// and headers, byte offset in binary data), the keyword and what is wrong: missing file, not a
 /// VTK file, unknown or unsupported DATASET type, unknown keyword, bad number, dimensions that
 /// do not match the data, truncated data, non-finite values, absurd sizes, RECTILINEAR_GRID
-/// coordinates that do not strictly increase (a zero or negative spacing).
+/// coordinates that do not strictly increase, a zero or negative STRUCTURED_POINTS SPACING, gzip
+/// content that inflates more than 256-fold beyond 64 MiB.
 StructuredDataset read_vtk_legacy(const std::string& path, const VtkReadOptions& options = {});
 
 }  // namespace bubbles::io

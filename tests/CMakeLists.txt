@@ -19,6 +19,10 @@ foreach(folder geometry flow io apps viewer)
       target_sources(test_${folder} PRIVATE ${PROJECT_SOURCE_DIR}/apps/view_scene.cpp)
       target_link_libraries(test_${folder} PRIVATE bubbles::viewer)
     endif()
+    if(folder STREQUAL "io")
+      # The gzip-bomb test writes its bomb with zlib.
+      target_link_libraries(test_${folder} PRIVATE ZLIB::ZLIB)
+    endif()
     if(folder STREQUAL "geometry")
       # These tests compare with CGAL's own calls, which need CGAL's compile options.
       target_link_libraries(test_${folder} PRIVATE CGAL::CGAL)

@@ -169,17 +169,12 @@ TEST_F(BadInput, ZeroVtkSpacing) {
   expect_refused(vtk_scene(v), {"field.vtk", "line 7", "zero spacing"});
 }
 
-TEST_F(BadInput, NegativeUniformSpacingIsAFlippedAxisNotAnError) {
-  // By design (flow/grid_field.h, io/structured_data.h) a negative STRUCTURED_POINTS spacing is a
-  // flipped axis: y runs from 0 down to -1. A seed in that range runs; one in [0, 1] is outside.
+TEST_F(BadInput, NegativeVtkSpacing) {
+  // flow::UniformGridField accepts a flipped axis from code; a file's negative spacing is refused.
   Vtk v;
   v.spacing = "1 -1 1";
-  const std::string s = vtk_scene(v, seed_box("0.5, -0.5, 0.5"));
-  const fs::path out = dir_ / "out";
-  const CliResult r = bubbles::testing::run_cli("run " + s + " --out " + out.string() + " --quiet");
-  EXPECT_EQ(r.code, 0) << r.out;
-  fs::remove_all(out);
-  expect_refused(vtk_scene(v), {"scene.json", "seeds[0]", "corner 0", "outside the domain"});
+  expect_refused(vtk_scene(v, seed_box("0.5, -0.5, 0.5")),
+                 {"field.vtk", "line 7", "negative spacing in SPACING"});
 }
 
 std::string rectilinear(const std::string& y) {
@@ -262,14 +257,12 @@ TEST_F(BadInput, OpenObstacleMesh) {
 
 TEST_F(BadInput, NonManifoldObstacleMesh) {
   // Two closed tetrahedra that share only the edge 0-1: that edge is used by four triangles.
-  // OpenMesh's reader (io::read_mesh) gives the triangles it cannot attach their own copies of
-  // their vertices, so the obstacle sees an open mesh, not a non-manifold one: refused all the
-  // same, but the message says "not closed" and names the copied vertices (6, 7, ...), which are
-  // not in the file.
+  // (io::read_mesh maps OpenMesh's vertex copies back, so the obstacle sees the file's edge.)
   expect_refused(obstacle_scene(std::string("OFF\n6 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
                                             "0 -1 0\n0 0 -1\n") +
                                 kTetFaces + "3 0 4 1\n3 0 1 5\n3 0 5 4\n3 1 4 5\n"),
-                 {"scene.json", "obstacles[0]", "obstacle 'body'"});
+                 {"scene.json", "obstacles[0]", "obstacle 'body'", "edge (0, 1)",
+                  "non-manifold edge"});
 }
 
 TEST_F(BadInput, SelfIntersectingObstacleMesh) {

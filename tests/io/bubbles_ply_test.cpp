@@ -236,6 +236,14 @@ TEST_F(BubblesPlyTest, TextureCoordinatesSplitSeamsWithinEachBubble) {
     EXPECT_EQ(data.positions.size(), ply.n_vertices);
     EXPECT_EQ(data.triangles.size(), ply.n_faces);
     EXPECT_EQ(data.colours.size(), ply.n_vertices);
+    // ... and reads every position right, also after rows with NaN scalars.
+    const int x = ply.column("x");
+    ASSERT_GE(x, 0);
+    for (std::size_t v = 0; v < ply.n_vertices; ++v) {
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(data.positions[v][k], static_cast<float>(ply.vertices[v][x + k])) << v;
+      }
+    }
   }
 }
 

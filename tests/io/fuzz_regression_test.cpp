@@ -54,6 +54,9 @@ const std::vector<Kept> kKept = {
     {"ply-bad-format-version-hang.ply", "line 2: bad PLY format line"},
     // A property before any element: a SEGV in OpenMesh's PLY reader (can_u_read).
     {"ply-property-before-element-segv.ply", "line 4: a PLY property line before any element"},
+    // An ASCII face whose count "0822...2" (130 digits) overflows its uchar: OpenMesh's
+    // read_ascii read forever; now the body check refuses it.
+    {"ply-ascii-face-count-hang.ply", "line 16: PLY face 0: '0822222222"},
     // fuzz_obj. "f 1/1/1 4/1/1 3/1/1" with 3 vertices: OpenMesh's OBJ reader set the normal of
     // vertex 3 past the end of the normals (assertion; heap overflow without assertions).
     {"obj-normal-of-missing-vertex.obj", "names an undefined vertex"},

@@ -259,6 +259,24 @@ TEST_F(MeshIoTest, WriteMeshKeepsNonManifoldInputByDuplicatingVertices) {
   }
 }
 
+TEST_F(MeshIoTest, ReadMeshGivesTheFilesTrianglesWhereTheMeshIsNonManifold) {
+  // Three triangles on the edge 0-1 in a 5-vertex OFF: OpenMesh's reader gives the third its own
+  // copies of its vertices; read_mesh maps them back to the file's.
+  write_text(file("nm.off"),
+             "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+  const MeshData m = read_mesh(file("nm.off"));
+  ASSERT_EQ(m.positions.size(), 5u);
+  const std::vector<Tri> expected = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  ASSERT_EQ(m.triangles.size(), 3u);
+  for (int t = 0; t < 3; ++t) {
+    // OpenMesh may start a face at another corner: compare up to rotation.
+    Tri got = m.triangles[t];
+    while (got[0] != expected[t][0]) got = {got[1], got[2], got[0]};
+    EXPECT_EQ(got, expected[t]) << "triangle " << t;
+  }
+  EXPECT_EQ(m.positions[4], Vec3(0, 0, 1));
+}
+
 TEST_F(MeshIoTest, ReplacesAnExistingFileAndLeavesNoTemporary) {
   const SurfaceTopology& topo = geometry::surface_topology(0);
   const std::vector<Vec3> pos = bubble_positions(topo);
@@ -303,6 +321,45 @@ TEST_F(MeshIoTest, NonTriangleFaceIsAnIoErrorNamingTheFace) {
     const std::string what = e.what();
     EXPECT_NE(what.find(path), std::string::npos) << what;
     EXPECT_NE(what.find("face 1 has 4 vertices"), std::string::npos) << what;
+  }
+}
+
+// The ASCII PLY body is checked against its header before OpenMesh reads it (which loops forever
+// on a list count that overflows its type and zeroes the rest of the mesh after a bad number).
+TEST_F(MeshIoTest, AsciiPlyBodyErrorsNameTheLineAndTheEntry) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n";
+  struct Case {
+    std::string body, expected;
+  };
+  const Case cases[] = {
+      {vertices + "3 0 1 2\n", ""},  // the valid file
+      {"0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n", "line 11: PLY vertex 1: 'zero' is not a finite float"},
+      {"0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n", "line 11: PLY vertex 1: 'nan' is not a finite float"},
+      {vertices + "256 0 1 2\n", "line 13: PLY face 0: '256' is not a uchar"},
+      {vertices + "4 0 1 2 0\n", "line 13: face 0 has 4 vertices; only triangle meshes"},
+      {vertices + "3 0 1 3\n", "line 13: face 0 has vertex index 3, not one of the 3 vertices"},
+      {vertices + "3 0 1\n", "truncated: 1 face entries expected"},
+      {"0 0 0\n1 0 0\n", "truncated: 3 vertex entries expected"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.body);
+    const std::string path = file("body.ply");
+    write_text(path, header + c.body);
+    if (c.expected.empty()) {
+      EXPECT_EQ(read_mesh(path).triangles.size(), 1u);
+      continue;
+    }
+    try {
+      read_mesh(path);
+      ADD_FAILURE() << "no exception";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(c.expected), std::string::npos) << what;
+    }
   }
 }
 

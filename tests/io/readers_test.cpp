@@ -1,6 +1,7 @@
 // Tests of the field readers (io/vtk_legacy, io/plot3d): the real datasets of data/real against
 // SOURCES.md, procedural fixtures of every variant read back exactly, and error paths.
 #include <gtest/gtest.h>
+#include <zlib.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -221,6 +222,26 @@ TEST_F(ReadersTest, BadGzipIsAnErrorNamingTheFile) {
   const std::string corrupt = write("corrupt.vtk.gz", bad);
   msg = io_error([&] { read_vtk_legacy(corrupt); });
   EXPECT_NE(msg.find(corrupt), std::string::npos) << msg;
+}
+
+// 80 MiB of blanks gzip to about 80 kB: beyond the 64 MiB floor and 256 times the compressed size,
+// so the reader stops inflating and says why instead of filling memory. A VTK header in front
+// makes it otherwise a file the reader would start on.
+TEST_F(ReadersTest, GzipBombIsRefusedBeforeItFillsMemory) {
+  const std::string path = (dir_ / "bomb.vtk.gz").string();
+  gzFile gz = gzopen(path.c_str(), "wb9");
+  ASSERT_NE(gz, nullptr);
+  const std::string header = "# vtk DataFile Version 3.0\nbomb\nASCII\n";
+  gzwrite(gz, header.data(), static_cast<unsigned>(header.size()));
+  const std::string blanks(1 << 20, ' ');
+  for (int k = 0; k < 80; ++k) gzwrite(gz, blanks.data(), static_cast<unsigned>(blanks.size()));
+  ASSERT_EQ(gzclose(gz), Z_OK);
+  const std::string msg = io_error([&] { read_vtk_legacy(path); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("gzip bomb"), std::string::npos) << msg;
+  // The same content uncompressed is not refused for its size (it fails later, for its data).
+  const std::string plain = write("plain.vtk", header + std::string(1 << 20, ' '));
+  EXPECT_EQ(io_error([&] { read_vtk_legacy(plain); }).find("gzip bomb"), std::string::npos);
 }
 
 // ---------------------------------------------------------------------------------------------
