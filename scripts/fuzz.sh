@@ -109,13 +109,22 @@ fi
 log=$build/fuzz-$target.log
 echo "fuzzing $target for ${seconds}s (log: $log)"
 status=0
-# One process (the machine is shared: libFuzzer's default without -jobs/-workers); inputs up to
-# 1.1 MB (the PLOT3D seeds are ~1.3 MB and are still read whole); 10 s per input is a hang,
-# 2 GB RSS (or a single 2 GB malloc) a memory blow-up.
-"$build/fuzz/fuzz_$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-  -max_len=1100000 -print_final_stats=1 -artifact_prefix="$findings/" \
+# BUBBLES_FUZZ_WORKERS processes (default 1; the 10-minute runs of docs/reliability.md used 2 in
+# libFuzzer's fork mode, which shares one corpus, with timeouts, OOMs and crashes all stopping the
+# run as in the one-process mode); inputs up to 1.1 MB (the PLOT3D seeds are ~1.3 MB and are still
+# read whole); 10 s per input is a hang, 2 GB RSS (or a single 2 GB malloc) a memory blow-up.
+workers=${BUBBLES_FUZZ_WORKERS:-1}
+parallel=()
+if ((workers > 1)); then
+  parallel=(-fork="$workers" -ignore_timeouts=0 -ignore_ooms=0 -ignore_crashes=0)
+fi
+"$build/fuzz/fuzz_$target" "$corpus" "${parallel[@]}" -max_total_time="$seconds" -timeout=10 \
+  -rss_limit_mb=2048 -max_len=1100000 -print_final_stats=1 -artifact_prefix="$findings/" \
   >"$log" 2>&1 || status=$?
 grep -E '^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb|stat::new_units_added)' "$log" || true
+# Fork mode's progress lines ("#N: cov: ... exec/s: ... oom/timeout/crash: ... time: ...") count
+# the executions of all workers; the last one is the run's total.
+grep -E '^#[0-9]+: cov:' "$log" | tail -1 || true
 n_corpus=$(ls "$corpus" | wc -l)
 echo "corpus: $n_corpus inputs"
 found=$(ls "$findings" 2>/dev/null | wc -l)
