@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <unordered_map>
 
@@ -9,8 +10,10 @@
 
 namespace bubbles::geometry {
 
-double enclosed_volume(const std::vector<Vec3>& p, const std::vector<Tri>& tris) {
-  if (p.empty()) return 0;
+namespace {
+
+double enclosed_volume(const Vec3* p, std::size_t n, const std::vector<Tri>& tris) {
+  if (n == 0) return 0;
   // Relative to the first vertex, to keep the sum well conditioned far from the origin.
   const Vec3 o = p[0];
   double six_v = 0;
@@ -18,10 +21,18 @@ double enclosed_volume(const std::vector<Vec3>& p, const std::vector<Tri>& tris)
   return six_v / 6.0;
 }
 
+}  // namespace
+
+double enclosed_volume(const std::vector<Vec3>& p, const std::vector<Tri>& tris) {
+  return enclosed_volume(p.data(), p.size(), tris);
+}
+
 double bounding_volume(const HexCell& cell) {
-  std::vector<Vec3> cp(kControlVertices);
+  // On the stack: the simulation asks for every bubble's volume every step (the soak counted
+  // two heap allocations per bubble per step here while this was a std::vector).
+  std::array<Vec3, kControlVertices> cp;
   control_positions(cell.corners, cp.data());
-  return enclosed_volume(cp, surface_topology(0).levels[0].triangles);
+  return enclosed_volume(cp.data(), cp.size(), surface_topology(0).levels[0].triangles);
 }
 
 ShapeAxes principal_axes(const std::vector<Vec3>& p, const std::vector<Tri>& tris) {
