@@ -10,12 +10,12 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <new>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -47,8 +47,12 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -86,8 +90,8 @@ int main_soak(int argc, char** argv) {
       "soak: %d bubbles, %d steps, vortical (swirl_decay 1, stretch 0.05), break on, "
       "max_bubbles %d\n",
       bubbles, steps, o.max_bubbles);
-  std::printf("%6s %9s %9s %10s %10s %10s %10s %12s\n", "step", "seconds", "alive", "events", "rss_MB",
-              "peak_MB", "heap_MB", "news/step");
+  std::printf("%6s %9s %9s %10s %10s %10s %10s %12s\n", "step", "seconds", "alive", "events",
+              "rss_MB", "peak_MB", "heap_MB", "news/step");
   std::uint64_t news_before = g_news.load();
   for (int s = 1; s <= steps; ++s) {
     if (s % 100 == 1) news_before = g_news.load();
@@ -111,4 +115,6 @@ int main_soak(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return main_soak(argc, argv); }
+int main(int argc, char** argv) {
+  return main_soak(argc, argv);
+}

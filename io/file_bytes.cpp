@@ -53,8 +53,7 @@ std::string read_gzip(const std::string& path, std::uint64_t max_bytes) {
       gzclose(gz);
       throw IoError("cannot read '" + path + "': its " + std::to_string(compressed) +
                     " gzip-compressed bytes inflate to more than " + std::to_string(ratio_limit) +
-                    " bytes (more than " + std::to_string(kMaxGzipRatio) +
-                    " times; a gzip bomb?)");
+                    " bytes (more than " + std::to_string(kMaxGzipRatio) + " times; a gzip bomb?)");
     }
     out.append(chunk, static_cast<std::size_t>(n));
   }

@@ -641,8 +641,9 @@ class LineChecker {
     throw IoError("cannot read " + quoted(path_) + ": line " + std::to_string(line_) + ": " + what);
   }
   std::size_t size() const { return text_.size(); }
-  std::size_t position() const { return pos_; }  // the offset of the next line
-  std::size_t line() const { return line_; }      // the number of the last line read
+  // The offset of the next line (the text's size after the last line).
+  std::size_t position() const { return std::min(pos_, text_.size()); }
+  std::size_t line() const { return line_; }  // the number of the last line read
 
  private:
   const std::string& path_;
@@ -700,8 +701,8 @@ PlyHeader check_ply_header(const std::string& path, const std::string& text) {
       if (header.elements.empty()) in.fail("a PLY property line before any element line");
       const bool list = t.size() == 5 && t[1] == "list" && kTypes.count(t[2]) && kTypes.count(t[3]);
       if (!list && !(t.size() == 3 && kTypes.count(t[1]))) in.fail("bad PLY property line");
-      header.elements.back().properties.push_back(
-          list ? PlyProperty{true, t[2], t[3], t[4]} : PlyProperty{false, {}, t[1], t[2]});
+      header.elements.back().properties.push_back(list ? PlyProperty{true, t[2], t[3], t[4]}
+                                                       : PlyProperty{false, {}, t[1], t[2]});
     } else {
       in.fail("unknown PLY header keyword '" + std::string(k.substr(0, 40)) + "'");
     }
@@ -715,10 +716,12 @@ bool ply_integer_range(std::string_view type, long long& lo, long long& hi) {
     std::string_view a, b;
     long long lo, hi;
   };
-  static constexpr Range kRanges[] = {
-      {"char", "int8", -128, 127},          {"uchar", "uint8", 0, 255},
-      {"short", "int16", -32768, 32767},    {"ushort", "uint16", 0, 65535},
-      {"int", "int32", -2147483648LL, 2147483647LL}, {"uint", "uint32", 0, 4294967295LL}};
+  static constexpr Range kRanges[] = {{"char", "int8", -128, 127},
+                                      {"uchar", "uint8", 0, 255},
+                                      {"short", "int16", -32768, 32767},
+                                      {"ushort", "uint16", 0, 65535},
+                                      {"int", "int32", -2147483648LL, 2147483647LL},
+                                      {"uint", "uint32", 0, 4294967295LL}};
   for (const Range& r : kRanges) {
     if (type == r.a || type == r.b) {
       lo = r.lo;
@@ -767,8 +770,8 @@ void check_ply_ascii_body(const std::string& path, const std::string& text,
       if (ply_integer_range(type, lo, hi)) {
         if (!to_int(token, as_int) || as_int < lo || as_int > hi) {
           fail(where + std::to_string(index) + ": '" + std::string(token.substr(0, 40)) +
-               "' is not a " + std::string(type) + " (an integer in [" + std::to_string(lo) +
-               ", " + std::to_string(hi) + "])");
+               "' is not a " + std::string(type) + " (an integer in [" + std::to_string(lo) + ", " +
+               std::to_string(hi) + "])");
         }
         return;
       }
@@ -818,6 +821,55 @@ void check_ply(const std::string& path, const std::string& text) {
   if (header.ascii) check_ply_ascii_body(path, text, header);
 }
 
+// OpenMesh's ASCII OFF reader takes the header line whole (anything after the keyword, such as
+// counts, is ignored: "OFF 4 4 0" reads the first vertex as the counts), then reads tokens with
+// operator>>: the counts, per vertex 3 coordinates (and 3 normal components for N) and the rest
+// of that line, per face a vertex count and that many indices (more on the line is read as the
+// next face: refused here). It knows no
+// comments after the header. This check walks the text the same way, so that what it passes
+// is what OpenMesh reads (fuzz finding 12: counts on the header line let a face of 7777777070
+// vertices through to OpenMesh).
+class OffTokens {
+ public:
+  OffTokens(const std::string& path, const std::string& text, std::size_t pos, std::size_t line)
+      : path_(path), text_(text), pos_(pos), line_(line) {}
+  bool token(std::string_view& t) {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) {
+      if (text_[pos_] == '\n') ++line_;
+      ++pos_;
+    }
+    const std::size_t b = pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    t = std::string_view(text_).substr(b, pos_ - b);
+    return !t.empty();
+  }
+  // True when only blanks are left on the current line (then skipped).
+  bool line_is_done() {
+    std::size_t p = pos_;
+    while (p < text_.size() && text_[p] != '\n') {
+      if (!std::isspace(static_cast<unsigned char>(text_[p]))) return false;
+      ++p;
+    }
+    rest_of_line();
+    return true;
+  }
+  void rest_of_line() {
+    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+    if (pos_ < text_.size()) {
+      ++pos_;
+      ++line_;
+    }
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw IoError("cannot read " + quoted(path_) + ": line " + std::to_string(line_) + ": " + what);
+  }
+
+ private:
+  const std::string& path_;
+  const std::string& text_;
+  std::size_t pos_, line_;
+};
+
 void check_off(const std::string& path, const std::string& text) {
   LineChecker in(path, text);
   Tokens t;
@@ -828,32 +880,54 @@ void check_off(const std::string& path, const std::string& text) {
     in.fail("unsupported OFF header '" + std::string(header.substr(0, 40)) +
             "' (expected [ST][C][N]OFF, 3D positions)");
   }
-  std::size_t k = 1;
-  if (k < t.size() && t[k] == "BINARY") return;  // binary: the counts are checked by reserve()
-  Tokens counts(t.begin() + static_cast<std::ptrdiff_t>(k), t.end());
-  while (counts.size() < 2 && in.next_content(t)) counts.insert(counts.end(), t.begin(), t.end());
-  long long nv = 0, nf = 0;
-  if (counts.size() < 2 || !to_int(counts[0], nv) || !to_int(counts[1], nf) || nv < 0 || nf < 0) {
-    in.fail("bad OFF vertex and face counts");
+  if (t.size() > 1 && t[1] == "BINARY") return;  // binary: the counts are checked by reserve()
+  if (t.size() > 1) {
+    in.fail("'" + std::string(t[1].substr(0, 40)) +
+            "' after the OFF header: the vertex and face counts go on the next line (OpenMesh's "
+            "reader ignores the rest of the header line)");
+  }
+  const bool normals = header.find('N') != std::string_view::npos;
+  OffTokens tok(path, text, in.position(), in.line() + 1);
+  std::string_view s;
+  long long nv = 0, nf = 0, ne = 0;
+  if (!tok.token(s) || !to_int(s, nv) || !tok.token(s) || !to_int(s, nf) || !tok.token(s) ||
+      !to_int(s, ne) || nv < 0 || nf < 0) {
+    tok.fail("bad OFF vertex and face counts (expected three integers: vertices faces edges)");
   }
   for (long long v = 0; v < nv; ++v) {
-    if (!in.next_content(t)) in.fail("truncated: " + std::to_string(nv) + " vertices expected");
+    for (int c = 0; c < (normals ? 6 : 3); ++c) {
+      if (!tok.token(s)) tok.fail("truncated: " + std::to_string(nv) + " vertices expected");
+      double x = 0;
+      std::string_view n = s;
+      if (!n.empty() && n[0] == '+') n.remove_prefix(1);
+      const auto r = std::from_chars(n.data(), n.data() + n.size(), x);
+      if (r.ec != std::errc() || r.ptr != n.data() + n.size() || !std::isfinite(x)) {
+        tok.fail("vertex " + std::to_string(v) + ": '" + std::string(s.substr(0, 40)) +
+                 "' is not a finite number");
+      }
+    }
+    tok.rest_of_line();  // colours and texture coordinates: read from the line by OpenMesh
   }
   for (long long f = 0; f < nf; ++f) {
-    if (!in.next_content(t)) in.fail("truncated: " + std::to_string(nf) + " faces expected");
     long long n = 0, idx = 0;
-    if (!to_int(t[0], n)) {
-      in.fail("face " + std::to_string(f) + ": bad vertex count '" +
-              std::string(t[0].substr(0, 40)) + "'");
+    if (!tok.token(s)) tok.fail("truncated: " + std::to_string(nf) + " faces expected");
+    if (!to_int(s, n)) {
+      tok.fail("face " + std::to_string(f) + ": bad vertex count '" + std::string(s.substr(0, 40)) +
+               "'");
     }
     if (n != 3) {
-      in.fail("face " + std::to_string(f) + " has " + std::to_string(n) +
-              " vertices; only triangle meshes are supported");
+      tok.fail("face " + std::to_string(f) + " has " + std::to_string(n) +
+               " vertices; only triangle meshes are supported");
     }
-    for (std::size_t c = 1; c <= 3; ++c) {
-      if (c >= t.size() || !to_int(t[c], idx) || idx < 0 || idx >= nv) {
-        in.fail("face " + std::to_string(f) + " has a bad vertex index");
+    for (int c = 0; c < 3; ++c) {
+      if (!tok.token(s) || !to_int(s, idx) || idx < 0 || idx >= nv) {
+        tok.fail("face " + std::to_string(f) + " has a bad vertex index");
       }
+    }
+    // OpenMesh would read anything more (a face colour) as the next face.
+    if (!tok.line_is_done()) {
+      tok.fail("face " + std::to_string(f) +
+               ": values after its 3 vertex indices (face colours are not supported)");
     }
   }
 }
@@ -980,8 +1054,8 @@ MeshData read_mesh(const std::string& path) {
       Vec3 rgb;
       for (int k = 0; k < 3; ++k) {
         if (!std::isfinite(c[k])) {
-          throw IoError("cannot read " + quoted(path) + ": vertex " + std::to_string(index[v.idx()]) +
-                        " has a non-finite colour");
+          throw IoError("cannot read " + quoted(path) + ": vertex " +
+                        std::to_string(index[v.idx()]) + " has a non-finite colour");
         }
         rgb[k] = std::round(std::clamp(static_cast<double>(c[k]), 0.0, 1.0) * 255.0) / 255.0;
       }

@@ -258,11 +258,11 @@ TEST_F(BadInput, OpenObstacleMesh) {
 TEST_F(BadInput, NonManifoldObstacleMesh) {
   // Two closed tetrahedra that share only the edge 0-1: that edge is used by four triangles.
   // (io::read_mesh maps OpenMesh's vertex copies back, so the obstacle sees the file's edge.)
-  expect_refused(obstacle_scene(std::string("OFF\n6 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
-                                            "0 -1 0\n0 0 -1\n") +
-                                kTetFaces + "3 0 4 1\n3 0 1 5\n3 0 5 4\n3 1 4 5\n"),
-                 {"scene.json", "obstacles[0]", "obstacle 'body'", "edge (0, 1)",
-                  "non-manifold edge"});
+  expect_refused(
+      obstacle_scene(std::string("OFF\n6 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                 "0 -1 0\n0 0 -1\n") +
+                     kTetFaces + "3 0 4 1\n3 0 1 5\n3 0 5 4\n3 1 4 5\n"),
+      {"scene.json", "obstacles[0]", "obstacle 'body'", "edge (0, 1)", "non-manifold edge"});
 }
 
 TEST_F(BadInput, SelfIntersectingObstacleMesh) {

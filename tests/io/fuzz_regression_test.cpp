@@ -45,6 +45,9 @@ const std::vector<Kept> kKept = {
     {"off-float-colour-out-of-range.off", nullptr},
     // A face of "0" vertices, then one of 1888832103: OpenMesh read indices forever at the end.
     {"off-face-valence-hang.off", "face 0 has 0 vertices"},
+    // Counts on the header line ("NOFF 0 0 0..."), which OpenMesh ignores: it read the next
+    // lines as counts and a face of 7777777070 vertices, forever. Found in the 10-minute runs.
+    {"off-header-line-counts-hang.off", "line 1: '0' after the OFF header"},
     // Crafted (not found): counts that only ReadMesh::reserve sees (binary OFF, binary PLY).
     {"off-binary-vertex-count.off", "bytes can hold"},
     {"ply-vertex-count-exceeds-size.ply", "bytes can hold"},
@@ -57,6 +60,9 @@ const std::vector<Kept> kKept = {
     // An ASCII face whose count "0822...2" (130 digits) overflows its uchar: OpenMesh's
     // read_ascii read forever; now the body check refuses it.
     {"ply-ascii-face-count-hang.ply", "line 16: PLY face 0: '0822222222"},
+    // A header whose end_header is the file's last byte (no newline): the body check started past
+    // the end of the text (std::out_of_range, uncaught). Found in the 10-minute runs.
+    {"ply-end-header-at-eof-out-of-range.ply", "truncated: 1 "},
     // fuzz_obj. "f 1/1/1 4/1/1 3/1/1" with 3 vertices: OpenMesh's OBJ reader set the normal of
     // vertex 3 past the end of the normals (assertion; heap overflow without assertions).
     {"obj-normal-of-missing-vertex.obj", "names an undefined vertex"},

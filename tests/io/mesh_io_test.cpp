@@ -363,6 +363,46 @@ TEST_F(MeshIoTest, AsciiPlyBodyErrorsNameTheLineAndTheEntry) {
   }
 }
 
+// ASCII OFF is checked the way OpenMesh's reader walks it: header line, then tokens.
+TEST_F(MeshIoTest, AsciiOffErrorsNameTheLineAndTheProblem) {
+  const std::string tet = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  struct Case {
+    std::string text, expected;
+  };
+  const Case cases[] = {
+      {"OFF\n4 4 0\n" + tet, ""},
+      {"OFF\n4 4 0\n0 0 0 255 0 0\n1 0\n0\n0 1 0\n0 0 1\n" + tet.substr(24), ""},  // as OpenMesh
+      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3 9 9\n3 0 3 2\n3 1 2 3\n",
+       "line 8: face 1: values after its 3 vertex indices"},
+      {"OFF 4 4 0\n" + tet, "line 1: '4' after the OFF header"},
+      {"OFF\n# a comment\n4 4 0\n" + tet, "line 2: bad OFF vertex and face counts"},
+      {"OFF\n4 4\n" + tet, "line 11: truncated: 4 faces expected"},  // 0 read as edges
+      {"OFF\n4 4 0\n0 0 0\n1 x 0\n0 1 0\n0 0 1\n", "line 4: vertex 1: 'x' is not a finite"},
+      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n4294967295 0 1 3\n",
+       "line 8: face 1 has 4294967295 vertices"},
+      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 4\n", "face 1 has a bad vertex"},
+      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n", "truncated: 4 faces expected"},
+      {"NOFF\n1 0 0\n0 0 0 0 0\n", "truncated: 1 vertices expected"},  // 6 numbers with N
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    const std::string path = file("t.off");
+    write_text(path, c.text);
+    if (c.expected.empty()) {
+      EXPECT_EQ(read_mesh(path).triangles.size(), 4u);
+      continue;
+    }
+    try {
+      read_mesh(path);
+      ADD_FAILURE() << "no exception";
+    } catch (const IoError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(c.expected), std::string::npos) << what;
+    }
+  }
+}
+
 TEST_F(MeshIoTest, MeshWithoutFacesIsAnIoError) {
   const std::string path = file("points.off");
   write_text(path, "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");

@@ -1,8 +1,8 @@
 // Tests of the field readers (io/vtk_legacy, io/plot3d): the real datasets of data/real against
 // SOURCES.md, procedural fixtures of every variant read back exactly, and error paths.
 #include <gtest/gtest.h>
-#include <zlib.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>

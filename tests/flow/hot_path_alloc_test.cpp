@@ -1,0 +1,116 @@
+// The per-bubble, per-step work is the hot path and makes no heap allocation once warm: a
+// Simulation step over many bubbles, and the surfaces built for them, call operator new zero
+// times. (The soak found two allocations per bubble per step in geometry::bounding_volume.)
+// One thread, so that the warm-up surely covers every thread: a worker thread that first gets
+// work later builds its own workspace then (4 allocations, once; seen with 2 threads).
+// This binary's operator new is replaced by a counting one; under AddressSanitizer, whose own
+// operator new must stay, the test is skipped.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <random>
+#include <vector>
+
+#include "flow/analytic.h"
+#include "flow/grid_field.h"
+#include "flow/seeds.h"
+#include "flow/simulation.h"
+#include "geometry/surface.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define BUBBLES_COUNT_NEW 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BUBBLES_COUNT_NEW 0
+#endif
+#endif
+#ifndef BUBBLES_COUNT_NEW
+#define BUBBLES_COUNT_NEW 1
+#endif
+
+namespace {
+std::atomic<long> g_news{0};
+}  // namespace
+
+#if BUBBLES_COUNT_NEW
+void* operator new(std::size_t n) {
+  g_news.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+#endif
+
+namespace bubbles::flow {
+namespace {
+
+void seed(Simulation& sim, int n, double radius_lo, double radius_hi, double z_lo, double z_hi) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int b = 0; b < n; ++b) {
+    const double r = radius_lo + (radius_hi - radius_lo) * u(rng), a = 6.283185307179586 * u(rng);
+    BoxSeed s;
+    s.centre = Vec3(r * std::cos(a), r * std::sin(a), z_lo + (z_hi - z_lo) * u(rng));
+    s.size = Vec3::Constant(0.05);
+    sim.add_seed(seed_box(s), "s");
+  }
+}
+
+// Warm up, then count operator new over `steps` steps with surfaces built after each.
+long news_in_steady_steps(Simulation& sim, int steps) {
+  geometry::SurfaceOptions so;
+  so.depth = 2;
+  std::vector<geometry::Surface> surfaces;
+  for (int s = 0; s < 3; ++s) {
+    sim.step();
+    sim.build_surfaces(so, surfaces);
+  }
+  const long before = g_news.load();
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    sim.build_surfaces(so, surfaces);
+  }
+  return g_news.load() - before;
+}
+
+TEST(HotPath, SteadyStepsInAnAnalyticFieldAllocateNothing) {
+  if (!BUBBLES_COUNT_NEW) GTEST_SKIP() << "operator new is AddressSanitizer's here";
+  SimulationOptions o;
+  o.dt = 0.01;
+  o.threads = 1;
+  o.break_enabled = true;  // tested every step, never met by these small cubes
+  Simulation sim(std::shared_ptr<const VectorField>(make_analytic_field("vortical", {})), o);
+  seed(sim, 300, 0.3, 1.2, -0.5, 0.5);
+  EXPECT_EQ(news_in_steady_steps(sim, 10), 0);
+  EXPECT_EQ(sim.alive().size(), 300u);  // the steady state really was steady
+}
+
+TEST(HotPath, SteadyStepsInAGridFieldAllocateNothing) {
+  if (!BUBBLES_COUNT_NEW) GTEST_SKIP() << "operator new is AddressSanitizer's here";
+  // Rigid rotation about z sampled on a uniform 21^3 grid over [-2, 2]^3.
+  const GridDims d{21, 21, 21};
+  std::vector<Vec3> v;
+  for (int k = 0; k < 21; ++k)
+    for (int j = 0; j < 21; ++j)
+      for (int i = 0; i < 21; ++i) v.emplace_back(-(-2 + 0.2 * j), -2 + 0.2 * i, 0.0);
+  auto field = std::make_shared<UniformGridField>(d, Vec3(-2, -2, -2), Vec3::Constant(0.2), v);
+  SimulationOptions o;
+  o.dt = 0.01;
+  o.threads = 1;
+  Simulation sim(field, o);
+  seed(sim, 300, 0.3, 1.2, -0.5, 0.5);
+  EXPECT_EQ(news_in_steady_steps(sim, 10), 0);
+  EXPECT_EQ(sim.alive().size(), 300u);
+}
+
+}  // namespace
+}  // namespace bubbles::flow
