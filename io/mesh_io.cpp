@@ -732,6 +732,49 @@ bool ply_integer_range(std::string_view type, long long& lo, long long& hi) {
   return false;
 }
 
+// A cursor over whitespace-separated tokens, the way operator>> reads them (newlines are blanks),
+// that knows its line for messages.
+class TextTokens {
+ public:
+  TextTokens(const std::string& path, const std::string& text, std::size_t pos, std::size_t line)
+      : path_(path), text_(text), pos_(pos), line_(line) {}
+  bool token(std::string_view& t) {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) {
+      if (text_[pos_] == '\n') ++line_;
+      ++pos_;
+    }
+    const std::size_t b = pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    t = std::string_view(text_).substr(b, pos_ - b);
+    return !t.empty();
+  }
+  // True when only blanks are left on the current line (then skipped).
+  bool line_is_done() {
+    std::size_t p = pos_;
+    while (p < text_.size() && text_[p] != '\n') {
+      if (!std::isspace(static_cast<unsigned char>(text_[p]))) return false;
+      ++p;
+    }
+    rest_of_line();
+    return true;
+  }
+  void rest_of_line() {
+    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+    if (pos_ < text_.size()) {
+      ++pos_;
+      ++line_;
+    }
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw IoError("cannot read " + quoted(path_) + ": line " + std::to_string(line_) + ": " + what);
+  }
+
+ private:
+  const std::string& path_;
+  const std::string& text_;
+  std::size_t pos_, line_;
+};
+
 // OpenMesh's ASCII PLY reader reads its numbers with operator>> and never checks the stream: a
 // list count that overflows its type (fuzz finding 11, a 130-digit face count) makes it read
 // forever, and a token that is not a number silently zeroes the rest of the mesh. So the body is
@@ -739,20 +782,9 @@ bool ply_integer_range(std::string_view type, long long& lo, long long& hi) {
 // its range, faces are triangles of vertex indices that exist, and nothing is missing.
 void check_ply_ascii_body(const std::string& path, const std::string& text,
                           const PlyHeader& header) {
-  std::size_t pos = header.body_offset, line = header.body_line + 1;
-  const auto fail = [&](const std::string& what) {
-    throw IoError("cannot read " + quoted(path) + ": line " + std::to_string(line) + ": " + what);
-  };
-  const auto next_token = [&](std::string_view& token) {
-    while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) {
-      if (text[pos] == '\n') ++line;
-      ++pos;
-    }
-    const std::size_t b = pos;
-    while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
-    token = std::string_view(text).substr(b, pos - b);
-    return !token.empty();
-  };
+  TextTokens tok(path, text, header.body_offset, header.body_line + 1);
+  const auto fail = [&](const std::string& what) { tok.fail(what); };
+  const auto next_token = [&](std::string_view& token) { return tok.token(token); };
   long long n_vertices = 0;
   for (const PlyElement& e : header.elements) {
     if (e.name == "vertex") n_vertices = e.count;
@@ -829,47 +861,6 @@ void check_ply(const std::string& path, const std::string& text) {
 // comments after the header. This check walks the text the same way, so that what it passes
 // is what OpenMesh reads (fuzz finding 12: counts on the header line let a face of 7777777070
 // vertices through to OpenMesh).
-class OffTokens {
- public:
-  OffTokens(const std::string& path, const std::string& text, std::size_t pos, std::size_t line)
-      : path_(path), text_(text), pos_(pos), line_(line) {}
-  bool token(std::string_view& t) {
-    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) {
-      if (text_[pos_] == '\n') ++line_;
-      ++pos_;
-    }
-    const std::size_t b = pos_;
-    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-    t = std::string_view(text_).substr(b, pos_ - b);
-    return !t.empty();
-  }
-  // True when only blanks are left on the current line (then skipped).
-  bool line_is_done() {
-    std::size_t p = pos_;
-    while (p < text_.size() && text_[p] != '\n') {
-      if (!std::isspace(static_cast<unsigned char>(text_[p]))) return false;
-      ++p;
-    }
-    rest_of_line();
-    return true;
-  }
-  void rest_of_line() {
-    while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
-    if (pos_ < text_.size()) {
-      ++pos_;
-      ++line_;
-    }
-  }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw IoError("cannot read " + quoted(path_) + ": line " + std::to_string(line_) + ": " + what);
-  }
-
- private:
-  const std::string& path_;
-  const std::string& text_;
-  std::size_t pos_, line_;
-};
-
 void check_off(const std::string& path, const std::string& text) {
   LineChecker in(path, text);
   Tokens t;
@@ -887,7 +878,7 @@ void check_off(const std::string& path, const std::string& text) {
             "reader ignores the rest of the header line)");
   }
   const bool normals = header.find('N') != std::string_view::npos;
-  OffTokens tok(path, text, in.position(), in.line() + 1);
+  TextTokens tok(path, text, in.position(), in.line() + 1);
   std::string_view s;
   long long nv = 0, nf = 0, ne = 0;
   if (!tok.token(s) || !to_int(s, nv) || !tok.token(s) || !to_int(s, nf) || !tok.token(s) ||

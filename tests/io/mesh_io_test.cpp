@@ -324,32 +324,19 @@ TEST_F(MeshIoTest, NonTriangleFaceIsAnIoErrorNamingTheFace) {
   }
 }
 
-// The ASCII PLY body is checked against its header before OpenMesh reads it (which loops forever
-// on a list count that overflows its type and zeroes the rest of the mesh after a bad number).
-TEST_F(MeshIoTest, AsciiPlyBodyErrorsNameTheLineAndTheEntry) {
-  const std::string header =
-      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
-  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n";
-  struct Case {
-    std::string body, expected;
-  };
-  const Case cases[] = {
-      {vertices + "3 0 1 2\n", ""},  // the valid file
-      {"0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n", "line 11: PLY vertex 1: 'zero' is not a finite float"},
-      {"0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n", "line 11: PLY vertex 1: 'nan' is not a finite float"},
-      {vertices + "256 0 1 2\n", "line 13: PLY face 0: '256' is not a uchar"},
-      {vertices + "4 0 1 2 0\n", "line 13: face 0 has 4 vertices; only triangle meshes"},
-      {vertices + "3 0 1 3\n", "line 13: face 0 has vertex index 3, not one of the 3 vertices"},
-      {vertices + "3 0 1\n", "truncated: 1 face entries expected"},
-      {"0 0 0\n1 0 0\n", "truncated: 3 vertex entries expected"},
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.body);
-    const std::string path = file("body.ply");
-    write_text(path, header + c.body);
+// A file's text and what reading it must give: `triangles` triangles when `expected` is empty,
+// else an IoError naming the file and containing `expected`.
+struct ReadCase {
+  std::string text, expected;
+};
+
+void expect_read_cases(const std::string& path, const std::vector<ReadCase>& cases,
+                       std::size_t triangles) {
+  for (const ReadCase& c : cases) {
+    SCOPED_TRACE(c.text);
+    write_text(path, c.text);
     if (c.expected.empty()) {
-      EXPECT_EQ(read_mesh(path).triangles.size(), 1u);
+      EXPECT_EQ(read_mesh(path).triangles.size(), triangles);
       continue;
     }
     try {
@@ -363,44 +350,52 @@ TEST_F(MeshIoTest, AsciiPlyBodyErrorsNameTheLineAndTheEntry) {
   }
 }
 
+// The ASCII PLY body is checked against its header before OpenMesh reads it (which loops forever
+// on a list count that overflows its type and zeroes the rest of the mesh after a bad number).
+TEST_F(MeshIoTest, AsciiPlyBodyErrorsNameTheLineAndTheEntry) {
+  const std::string h =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string vertices = h + "0 0 0\n1 0 0\n0 1 0\n";
+  expect_read_cases(
+      file("body.ply"),
+      {
+          {vertices + "3 0 1 2\n", ""},  // the valid file
+          {h + "0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n",
+           "line 11: PLY vertex 1: 'zero' is not a finite"},
+          {h + "0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n", "line 11: PLY vertex 1: 'nan' is not a finite"},
+          {vertices + "256 0 1 2\n", "line 13: PLY face 0: '256' is not a uchar"},
+          {vertices + "4 0 1 2 0\n", "line 13: face 0 has 4 vertices; only triangle meshes"},
+          {vertices + "3 0 1 3\n", "line 13: face 0 has vertex index 3, not one of the 3"},
+          {vertices + "3 0 1\n", "truncated: 1 face entries expected"},
+          {h + "0 0 0\n1 0 0\n", "truncated: 3 vertex entries expected"},
+      },
+      1);
+}
+
 // ASCII OFF is checked the way OpenMesh's reader walks it: header line, then tokens.
 TEST_F(MeshIoTest, AsciiOffErrorsNameTheLineAndTheProblem) {
-  const std::string tet = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-  struct Case {
-    std::string text, expected;
-  };
-  const Case cases[] = {
-      {"OFF\n4 4 0\n" + tet, ""},
-      {"OFF\n4 4 0\n0 0 0 255 0 0\n1 0\n0\n0 1 0\n0 0 1\n" + tet.substr(24), ""},  // as OpenMesh
-      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3 9 9\n3 0 3 2\n3 1 2 3\n",
-       "line 8: face 1: values after its 3 vertex indices"},
-      {"OFF 4 4 0\n" + tet, "line 1: '4' after the OFF header"},
-      {"OFF\n# a comment\n4 4 0\n" + tet, "line 2: bad OFF vertex and face counts"},
-      {"OFF\n4 4\n" + tet, "line 11: truncated: 4 faces expected"},  // 0 read as edges
-      {"OFF\n4 4 0\n0 0 0\n1 x 0\n0 1 0\n0 0 1\n", "line 4: vertex 1: 'x' is not a finite"},
-      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n4294967295 0 1 3\n",
-       "line 8: face 1 has 4294967295 vertices"},
-      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 4\n", "face 1 has a bad vertex"},
-      {"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n", "truncated: 4 faces expected"},
-      {"NOFF\n1 0 0\n0 0 0 0 0\n", "truncated: 1 vertices expected"},  // 6 numbers with N
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.text);
-    const std::string path = file("t.off");
-    write_text(path, c.text);
-    if (c.expected.empty()) {
-      EXPECT_EQ(read_mesh(path).triangles.size(), 4u);
-      continue;
-    }
-    try {
-      read_mesh(path);
-      ADD_FAILURE() << "no exception";
-    } catch (const IoError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(path), std::string::npos) << what;
-      EXPECT_NE(what.find(c.expected), std::string::npos) << what;
-    }
-  }
+  const std::string v = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string tet = v + "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string h = "OFF\n4 4 0\n";
+  expect_read_cases(
+      file("t.off"),
+      {
+          {h + tet, ""},
+          // Extra values on a vertex line and a vertex over two lines read as OpenMesh reads them.
+          {h + "0 0 0 255 0 0\n1 0\n0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", ""},
+          {h + v + "3 0 2 1\n3 0 1 3 9 9\n3 0 3 2\n3 1 2 3\n",
+           "line 8: face 1: values after its 3 vertex indices"},
+          {"OFF 4 4 0\n" + tet, "line 1: '4' after the OFF header"},
+          {"OFF\n# a comment\n4 4 0\n" + tet, "line 2: bad OFF vertex and face counts"},
+          {"OFF\n4 4\n" + tet, "line 11: truncated: 4 faces expected"},  // 0 read as edges
+          {h + "0 0 0\n1 x 0\n0 1 0\n0 0 1\n", "line 4: vertex 1: 'x' is not a finite"},
+          {h + v + "3 0 2 1\n4294967295 0 1 3\n", "line 8: face 1 has 4294967295 vertices"},
+          {h + v + "3 0 2 1\n3 0 1 4\n", "face 1 has a bad vertex"},
+          {h + v + "3 0 2 1\n", "truncated: 4 faces expected"},
+          {"NOFF\n1 0 0\n0 0 0 0 0\n", "truncated: 1 vertices expected"},  // 6 numbers with N
+      },
+      4);
 }
 
 TEST_F(MeshIoTest, MeshWithoutFacesIsAnIoError) {
