@@ -625,7 +625,8 @@ class LineChecker {
     if (pos_ >= text_.size()) return false;
     std::size_t e = text_.find('\n', pos_);
     if (e == std::string::npos) e = text_.size();
-    t = split_tokens(std::string_view(text_).substr(pos_, e - pos_));
+    last_ = std::string_view(text_).substr(pos_, e - pos_);
+    t = split_tokens(last_);
     pos_ = e + 1;
     ++line_;
     return true;
@@ -643,12 +644,14 @@ class LineChecker {
   std::size_t size() const { return text_.size(); }
   // The offset of the next line (the text's size after the last line).
   std::size_t position() const { return std::min(pos_, text_.size()); }
-  std::size_t line() const { return line_; }  // the number of the last line read
+  std::size_t line() const { return line_; }            // the number of the last line read
+  std::string_view last_line() const { return last_; }  // the text of the last line read
 
  private:
   const std::string& path_;
   const std::string& text_;
   std::size_t pos_ = 0, line_ = 0;
+  std::string_view last_;
 };
 
 struct PlyProperty {
@@ -871,7 +874,16 @@ void check_off(const std::string& path, const std::string& text) {
     in.fail("unsupported OFF header '" + std::string(header.substr(0, 40)) +
             "' (expected [ST][C][N]OFF, 3D positions)");
   }
-  if (t.size() > 1 && t[1] == "BINARY") return;  // binary: the counts are checked by reserve()
+  // OpenMesh reads binary only after exactly one blank ("NOFF  BINARY" is read as ASCII: fuzz
+  // finding 14, a hang); the counts of binary files are checked by reserve().
+  const std::string_view line = in.last_line();
+  const std::string_view rest = line.substr(line.find(header) + header.size());
+  if (rest.substr(0, 7) == " BINARY" && split_tokens(rest.substr(7)).empty()) return;
+  if (t.size() > 1 && t[1] == "BINARY") {
+    in.fail(
+        "'BINARY' after the OFF header must follow it after exactly one blank, alone (OpenMesh "
+        "reads anything else as ASCII)");
+  }
   if (t.size() > 1) {
     in.fail("'" + std::string(t[1].substr(0, 40)) +
             "' after the OFF header: the vertex and face counts go on the next line (OpenMesh's "

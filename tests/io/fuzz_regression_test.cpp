@@ -48,6 +48,9 @@ const std::vector<Kept> kKept = {
     // Counts on the header line ("NOFF 0 0 0..."), which OpenMesh ignores: it read the next
     // lines as counts and a face of 7777777070 vertices, forever. Found in the 10-minute runs.
     {"off-header-line-counts-hang.off", "line 1: '0' after the OFF header"},
+    // "NOFF  BINARY OFF": OpenMesh reads binary only after exactly one blank, so it read this
+    // as ASCII (a face of 10000000000700 vertices, forever) while the check took it as binary.
+    {"off-binary-after-two-blanks-hang.off", "line 1: 'BINARY' after the OFF header must follow"},
     // Crafted (not found): counts that only ReadMesh::reserve sees (binary OFF, binary PLY).
     {"off-binary-vertex-count.off", "bytes can hold"},
     {"ply-vertex-count-exceeds-size.ply", "bytes can hold"},

@@ -387,6 +387,7 @@ TEST_F(MeshIoTest, AsciiOffErrorsNameTheLineAndTheProblem) {
           {h + v + "3 0 2 1\n3 0 1 3 9 9\n3 0 3 2\n3 1 2 3\n",
            "line 8: face 1: values after its 3 vertex indices"},
           {"OFF 4 4 0\n" + tet, "line 1: '4' after the OFF header"},
+          {"OFF  BINARY\n" + tet, "line 1: 'BINARY' after the OFF header must follow it"},
           {"OFF\n# a comment\n4 4 0\n" + tet, "line 2: bad OFF vertex and face counts"},
           {"OFF\n4 4\n" + tet, "line 11: truncated: 4 faces expected"},  // 0 read as edges
           {h + "0 0 0\n1 x 0\n0 1 0\n0 0 1\n", "line 4: vertex 1: 'x' is not a finite"},
