@@ -864,6 +864,56 @@ void check_ply(const std::string& path, const std::string& text) {
 // comments after the header. This check walks the text the same way, so that what it passes
 // is what OpenMesh reads (fuzz finding 12: counts on the header line let a face of 7777777070
 // vertices through to OpenMesh).
+// Binary OFF as OpenMesh reads it (checked by writing files it reads): little-endian int32
+// counts (vertices, faces, edges), float32 x y z per vertex, and per face an int32 count and that
+// many int32 indices. Its face count went unchecked into a loop (fuzz finding 15: a hang), so
+// every face is checked here: a triangle of existing vertices, all within the file. Binary OFF
+// with normals, colours or texture coordinates is refused (layouts not verified).
+void check_binary_off(const LineChecker& in, std::string_view header, const std::string& text) {
+  if (header != "OFF") {
+    in.fail("binary " + std::string(header) +
+            " is not supported (binary OFF is read without normals, colours or texture "
+            "coordinates; use ASCII OFF or PLY)");
+  }
+  std::size_t pos = in.position();
+  // Read as OpenMesh reads them: counts unsigned, indices signed.
+  const auto uint32 = [&](const char* what) {
+    if (text.size() - pos < 4) in.fail(std::string("binary OFF truncated in ") + what);
+    std::uint32_t u = 0;
+    for (int k = 0; k < 4; ++k)
+      u |= std::uint32_t(static_cast<unsigned char>(text[pos + k])) << (8 * k);
+    pos += 4;
+    return u;
+  };
+  const std::uint64_t nv = uint32("the counts"), nf = uint32("the counts");
+  uint32("the counts");
+  if (nv * 12 + nf * 16 > text.size() - pos) {
+    in.fail("binary OFF: " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+            " triangles need more bytes than the file has");
+  }
+  for (std::uint64_t v = 0; v < nv; ++v) {
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t bits = uint32("the vertices");
+      float x = 0;
+      std::memcpy(&x, &bits, 4);
+      if (!std::isfinite(x)) in.fail("binary OFF: vertex " + std::to_string(v) + " is not finite");
+    }
+  }
+  for (std::uint64_t f = 0; f < nf; ++f) {
+    const std::uint32_t n = uint32("the faces");
+    if (n != 3) {
+      in.fail("binary OFF: face " + std::to_string(f) + " has " + std::to_string(n) +
+              " vertices; only triangle meshes are supported");
+    }
+    for (int c = 0; c < 3; ++c) {
+      const auto idx = static_cast<std::int32_t>(uint32("the faces"));
+      if (idx < 0 || static_cast<std::uint64_t>(idx) >= nv) {
+        in.fail("binary OFF: face " + std::to_string(f) + " has a bad vertex index");
+      }
+    }
+  }
+}
+
 void check_off(const std::string& path, const std::string& text) {
   LineChecker in(path, text);
   Tokens t;
@@ -875,10 +925,13 @@ void check_off(const std::string& path, const std::string& text) {
             "' (expected [ST][C][N]OFF, 3D positions)");
   }
   // OpenMesh reads binary only after exactly one blank ("NOFF  BINARY" is read as ASCII: fuzz
-  // finding 14, a hang); the counts of binary files are checked by reserve().
+  // finding 14, a hang).
   const std::string_view line = in.last_line();
   const std::string_view rest = line.substr(line.find(header) + header.size());
-  if (rest.substr(0, 7) == " BINARY" && split_tokens(rest.substr(7)).empty()) return;
+  if (rest.substr(0, 7) == " BINARY" && split_tokens(rest.substr(7)).empty()) {
+    check_binary_off(in, header, text);
+    return;
+  }
   if (t.size() > 1 && t[1] == "BINARY") {
     in.fail(
         "'BINARY' after the OFF header must follow it after exactly one blank, alone (OpenMesh "

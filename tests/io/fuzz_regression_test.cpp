@@ -51,8 +51,12 @@ const std::vector<Kept> kKept = {
     // "NOFF  BINARY OFF": OpenMesh reads binary only after exactly one blank, so it read this
     // as ASCII (a face of 10000000000700 vertices, forever) while the check took it as binary.
     {"off-binary-after-two-blanks-hang.off", "line 1: 'BINARY' after the OFF header must follow"},
-    // Crafted (not found): counts that only ReadMesh::reserve sees (binary OFF, binary PLY).
-    {"off-binary-vertex-count.off", "bytes can hold"},
+    // "CNOFF BINARY" with a face of 0x49420000... vertices: OpenMesh's binary OFF reader looped
+    // on it; binary OFF is now checked face by face, and with colours/normals refused.
+    {"off-binary-face-count-hang.off", "binary CNOFF is not supported"},
+    // Crafted (not found): counts too large for the file (binary OFF: the binary check; binary
+    // PLY: ReadMesh::reserve).
+    {"off-binary-vertex-count.off", "need more bytes than the file has"},
     {"ply-vertex-count-exceeds-size.ply", "bytes can hold"},
     // fuzz_ply. Malformed headers: OpenMesh's PLY reader looped forever (can_u_read).
     {"ply-no-end-header-hang.ply", "line 5: bad PLY property line"},

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -395,6 +396,40 @@ TEST_F(MeshIoTest, AsciiOffErrorsNameTheLineAndTheProblem) {
           {h + v + "3 0 2 1\n3 0 1 4\n", "face 1 has a bad vertex"},
           {h + v + "3 0 2 1\n", "truncated: 4 faces expected"},
           {"NOFF\n1 0 0\n0 0 0 0 0\n", "truncated: 1 vertices expected"},  // 6 numbers with N
+      },
+      4);
+}
+
+// Binary OFF: little-endian int32 counts, float32 positions, int32 face counts and indices.
+std::string binary_off(const std::vector<std::int32_t>& head, const std::vector<float>& xyz,
+                       const std::vector<std::int32_t>& faces, const std::string& header = "OFF") {
+  std::string b = header + " BINARY\n";
+  const auto put = [&b](const void* p) { b.append(static_cast<const char*>(p), 4); };
+  for (const std::int32_t i : head) put(&i);
+  for (const float x : xyz) put(&x);
+  for (const std::int32_t i : faces) put(&i);
+  return b;
+}
+
+TEST_F(MeshIoTest, BinaryOffIsCheckedFaceByFace) {
+  const std::vector<float> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::vector<std::int32_t> faces = {3, 0, 2, 1, 3, 0, 1, 3, 3, 0, 3, 2, 3, 1, 2, 3};
+  std::vector<std::int32_t> quad = faces, out_of_range = faces;
+  quad[12] = 4;
+  out_of_range[15] = 4;
+  std::vector<float> nan_xyz = xyz;
+  nan_xyz[4] = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<std::int32_t> head = {4, 4, 0};
+  expect_read_cases(
+      file("b.off"),
+      {
+          {binary_off(head, xyz, faces), ""},
+          {binary_off(head, xyz, quad), "binary OFF: face 3 has 4 vertices"},
+          {binary_off(head, xyz, out_of_range), "binary OFF: face 3 has a bad vertex index"},
+          {binary_off(head, nan_xyz, faces), "binary OFF: vertex 1 is not finite"},
+          {binary_off({4, 5, 0}, xyz, faces), "need more bytes than the file has"},
+          {binary_off({4}, {}, {}), "binary OFF truncated in the counts"},
+          {binary_off(head, xyz, faces, "NOFF"), "binary NOFF is not supported"},
       },
       4);
 }
