@@ -26,8 +26,9 @@ struct FileCloser {
 
 // A gzip bomb (a megabyte that inflates to a gigabyte of zeros) must not take the machine's
 // memory: deflate's ratio tops out near 1032:1, real CFD exports (floats, ASCII numbers) compress
-// 2-10:1. So beyond a floor that any small file may fill, the content may grow to at most
-// kMaxGzipRatio times the compressed file.
+// a few to one (the bundled carotid file 1.5:1). So beyond a floor that any small file may fill,
+// the content may grow to at most kMaxGzipRatio times the compressed file. (A real file that is
+// mostly zeros beyond 64 MiB is refused too: decompress it first.)
 constexpr std::uint64_t kMaxGzipRatio = 256;
 constexpr std::uint64_t kGzipFloorBytes = std::uint64_t{64} << 20;
 
