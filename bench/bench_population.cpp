@@ -10,12 +10,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
-#include <random>
 #include <vector>
 
+#include "bench/random_cubes.h"
 #include "flow/analytic.h"
 #include "flow/grid_field.h"
-#include "flow/seeds.h"
 #include "flow/simulation.h"
 
 using namespace bubbles;
@@ -45,15 +44,7 @@ Timing run(const std::shared_ptr<const VectorField>& field, int threads, int bub
   o.dt = 0.01;
   o.threads = threads;
   Simulation sim(field, o);
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int b = 0; b < bubbles; ++b) {
-    const double r = 0.3 + 0.5 * u(rng), a = 6.283185307179586 * u(rng);
-    BoxSeed s;
-    s.centre = Vec3(r * std::cos(a), r * std::sin(a), -0.9 + 0.6 * u(rng));
-    s.size = Vec3::Constant(0.04);
-    sim.add_seed(seed_box(s), "b");
-  }
+  bench::add_random_cubes(sim, bubbles, {0.3, 0.5, -0.9, 0.6}, 0.04, 1, "b");
   geometry::SurfaceOptions so;
   so.depth = 2;
   std::vector<geometry::Surface> surfaces;

@@ -16,12 +16,11 @@
 #include <fstream>
 #include <memory>
 #include <new>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "bench/random_cubes.h"
 #include "flow/analytic.h"
-#include "flow/seeds.h"
 #include "flow/simulation.h"
 
 using namespace bubbles;
@@ -73,15 +72,7 @@ int main_soak(int argc, char** argv) {
   std::shared_ptr<const VectorField> field(
       make_analytic_field("vortical", {{"swirl_decay", 1.0}, {"stretch", 0.05}}));
   Simulation sim(field, o);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int b = 0; b < bubbles; ++b) {
-    const double r = 0.3 + 1.2 * u(rng), a = 6.283185307179586 * u(rng);
-    BoxSeed s;
-    s.centre = Vec3(r * std::cos(a), r * std::sin(a), -1 + 2 * u(rng));
-    s.size = Vec3::Constant(0.04);
-    sim.add_seed(seed_box(s), "s");
-  }
+  bench::add_random_cubes(sim, bubbles, {0.3, 1.2, -1, 2}, 0.04, 3, "s");
   geometry::SurfaceOptions so;
   so.depth = 2;
   std::vector<geometry::Surface> surfaces;

@@ -82,7 +82,7 @@ struct ReadTraits : public OpenMesh::DefaultTraits {
   using Point = OpenMesh::Vec3d;
   using Normal = OpenMesh::Vec3d;
   // Float colours: OpenMesh's conversion of float colours to unsigned char (color_cast) is
-  // undefined for values outside [0, 1], which OFF files may hold (found by fuzz/fuzz_off.cpp);
+  // undefined for values outside [0, 1], which OFF files may hold (found by the fuzz_off target);
   // read_mesh checks and clamps them itself.
   using Color = OpenMesh::Vec3f;
   VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Color);
@@ -90,7 +90,7 @@ struct ReadTraits : public OpenMesh::DefaultTraits {
 };
 // OpenMesh's readers reserve the element counts of a file's header before reading the elements
 // (its OFF reader: 40 million vertices for the 12-byte file "OFF\n40403939", 3.9 GB; found by
-// fuzz/fuzz_off.cpp). OpenMesh::IO::ImporterT calls the mesh type's reserve(), so this one
+// the fuzz_off target). OpenMesh::IO::ImporterT calls the mesh type's reserve(), so this one
 // checks the counts against the file's size first: every vertex takes at least 3 bytes (binary
 // PLY with uchar x y z) and every face at least 4 (a binary PLY triangle with uchar indices).
 struct ReadMesh : OpenMesh::PolyMesh_ArrayKernelT<ReadTraits> {
@@ -108,7 +108,7 @@ struct ReadMesh : OpenMesh::PolyMesh_ArrayKernelT<ReadTraits> {
   }
   // OpenMesh's OBJ reader sets normals (and colours) of vertices that a face names but the
   // file never defined, past the end of the property arrays (an assertion in debug builds, a
-  // heap overflow otherwise; found by fuzz/fuzz_obj.cpp). ImporterT calls these.
+  // heap overflow otherwise; found by the fuzz_obj target). ImporterT calls these.
   using OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::set_normal;
   using OpenMesh::PolyMesh_ArrayKernelT<ReadTraits>::set_color;
   void set_normal(OpenMesh::VertexHandle v, const Normal& n) {
@@ -590,7 +590,7 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
 
 namespace {
 
-// Debian's OpenMesh readers trust their input: found by fuzz/fuzz_{off,ply,obj}.cpp, its PLY
+// Debian's OpenMesh readers trust their input: found by the fuzz_{off,ply,obj} targets, its PLY
 // reader loops forever on a malformed header (and crashes on a property before any element), its
 // OFF reader reads a face of 1888832103 vertices at the end of the file forever, and its OBJ reader
 // aborts (an assertion) on a face without valid vertices and indexes past its arrays for references

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target for a while: scripts/fuzz.sh TARGET SECONDS
-#   TARGET: off, ply, obj, stl, vtk, plot3d or scene (the reader under test, fuzz/fuzz_TARGET.cpp)
+#   TARGET: off, ply, obj, stl, vtk, plot3d or scene (the reader under test: fuzz/fuzz_mesh.cpp for the
+#   four mesh formats, fuzz/fuzz_TARGET.cpp for the others)
 # Configures a clang build with ASan + UBSan + libFuzzer instrumentation in build-fuzz (or
 # $BUBBLES_FUZZ_BUILD), seeds the corpus from the bundled data (kept in build-fuzz/corpus/TARGET,
 # so later runs go on from it), runs one fuzzer process and prints the executions and findings.
