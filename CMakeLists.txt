@@ -12,6 +12,14 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(BUBBLES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BUBBLES_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(BUBBLES_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+# The optional layers on top of the core: AUTO builds them when their dependencies are found,
+# ON requires them, OFF skips them. The core library, CLI and viewer never need either.
+set(BUBBLES_PYTHON AUTO CACHE STRING "Build the Python module (pybind11): AUTO, ON or OFF")
+set_property(CACHE BUBBLES_PYTHON PROPERTY STRINGS AUTO ON OFF)
+set(BUBBLES_PARAVIEW AUTO CACHE STRING "Build the ParaView plugin: AUTO, ON or OFF")
+set_property(CACHE BUBBLES_PARAVIEW PROPERTY STRINGS AUTO ON OFF)
+# The static libraries are linked into the Python module and the ParaView plugin (shared objects).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Dependencies, all from Debian packages (see docs/dependencies.md).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -34,6 +42,12 @@ add_subdirectory(flow)
 add_subdirectory(io)
 add_subdirectory(viewer)
 add_subdirectory(apps)
+if(NOT BUBBLES_PYTHON STREQUAL "OFF" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()
+if(NOT BUBBLES_PARAVIEW STREQUAL "OFF" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/paraview/CMakeLists.txt)
+  add_subdirectory(paraview)
+endif()
 
 if(BUBBLES_BUILD_TESTS)
   enable_testing()

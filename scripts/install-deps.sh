@@ -1,21 +1,52 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages bubbles builds with (see docs/dependencies.md).
+# Installs the Debian 12 packages bubbles builds and tests with (see docs/dependencies.md), and
+# brings the security-updated libraries its clients read files with (libexpat1) to Debian's
+# current version, so that tests see what an up-to-date user sees.
+# BUBBLES_PARAVIEW=OFF skips ParaView's packages (the plugin is then not built).
 set -euo pipefail
-packages=(build-essential cmake libopenmesh-dev libcgal-dev libosd-dev libeigen3-dev
-          libgtest-dev libbenchmark-dev libgmp-dev libmpfr-dev zlib1g-dev
-          libtbb-dev nlohmann-json3-dev python3-vtk9
-          libglfw3-dev libimgui-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0
-          libgl1-mesa-dri libpng-dev xvfb xauth pkg-config)
+# The core library, CLI and viewer.
+core=(build-essential cmake libopenmesh-dev libcgal-dev libosd-dev libeigen3-dev
+      libgtest-dev libbenchmark-dev libgmp-dev libmpfr-dev zlib1g-dev
+      libtbb-dev nlohmann-json3-dev
+      libglfw3-dev libimgui-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0
+      libgl1-mesa-dri libpng-dev xvfb xauth pkg-config)
+# The clients that tests and scripts check files with, and the benchmarks' baselines.
+clients=(meshlab python3-numpy)
+# The Python module and its tests and worked example.
+python=(pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-meshio)
+# ParaView (the plugin; python3-paraview replaces python3-vtk9 and provides `import vtk`).
+paraview=(paraview paraview-dev python3-paraview)
+# Security-updated libraries that must be at Debian's current version (installed or not).
+current=(libexpat1)
+
+packages=("${core[@]}" "${clients[@]}" "${python[@]}")
+if [ "${BUBBLES_PARAVIEW:-AUTO}" != "OFF" ]; then
+  packages+=("${paraview[@]}")
+else
+  packages+=(python3-vtk9)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all packages present"
-  exit 0
-fi
 sudo=""
 [ "$(id -u)" -ne 0 ] && sudo="sudo"
-echo "install-deps: installing ${missing[*]}"
-$sudo apt-get update
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+updated=0
+if [ ${#missing[@]} -ne 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  $sudo apt-get update
+  updated=1
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+stale=()
+for p in "${current[@]}"; do
+  [ $updated -eq 1 ] || { $sudo apt-get update >/dev/null; updated=1; }
+  installed=$(dpkg-query -W -f='${Version}' "$p" 2>/dev/null || true)
+  candidate=$(apt-cache policy "$p" | awk '/Candidate:/ {print $2}')
+  [ -n "$candidate" ] && [ "$installed" != "$candidate" ] && stale+=("$p")
+done
+if [ ${#stale[@]} -ne 0 ]; then
+  echo "install-deps: upgrading ${stale[*]} to Debian's current version"
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${stale[@]}"
+fi
+echo "install-deps: all packages present ($(dpkg-query -W -f='${Package} ${Version}' libexpat1))"
