@@ -14,8 +14,10 @@ core=(build-essential cmake libopenmesh-dev libcgal-dev libosd-dev libeigen3-dev
 clients=(meshlab python3-numpy)
 # The Python module and its tests and worked example.
 python=(pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-meshio)
-# ParaView (the plugin; python3-paraview replaces python3-vtk9 and provides `import vtk`).
-paraview=(paraview paraview-dev python3-paraview)
+# ParaView (the plugin; python3-paraview replaces python3-vtk9 and provides `import vtk`), the
+# two -dev packages its CMake config needs for the plugin's components (MPI headers,
+# double-conversion) and mpirun for the parallel tests.
+paraview=(paraview paraview-dev python3-paraview libopenmpi-dev libdouble-conversion-dev openmpi-bin)
 # Security-updated libraries that must be at Debian's current version (installed or not).
 current=(libexpat1)
 

@@ -1,0 +1,334 @@
+#include "vtkStreamBubbles.h"
+
+#include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <vtkAppendFilter.h>
+#include <vtkCompositeDataIterator.h>
+#include <vtkCompositeDataSet.h>
+#include <vtkDataObject.h>
+#include <vtkDataSet.h>
+#include <vtkCellArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPointSet.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkUnstructuredGrid.h>
+
+#include "bubble_run.h"
+#include "geometry/exceptions.h"
+#include "vtk_inputs.h"
+#include "vtk_outputs.h"
+#include "vtk_vector_field.h"
+
+namespace bp = bubbles::paraview;
+
+namespace {
+
+// What a run depends on, besides the inputs' data: compared value by value, so that changing a
+// surface or trace property (or the time) never re-runs the simulation.
+struct RunKey {
+  std::vector<double> input, seeds, obstacles;
+  std::string array;
+  int method = 0, steps = 0, max_bubbles = 0, threads = 0, seed_type = 0, piece = 0, pieces = 1;
+  double dt = 0, erode_clearance = 0, split_clearance = 0, split_fraction = 0, break_size = 0,
+         break_ratio = 0, seed_size = 0;
+  bool erode = false, split = false, break_on = false, holes = false;
+  auto tie() const {
+    return std::tie(input, seeds, obstacles, array, method, steps, max_bubbles, threads, seed_type,
+                    piece, pieces, dt, erode_clearance, split_clearance, split_fraction,
+                    break_size, break_ratio, seed_size, erode, split, break_on, holes);
+  }
+  bool operator==(const RunKey& o) const { return tie() == o.tie(); }
+};
+
+// What identifies an input's content without reading it: per leaf the sizes, the bounds and the
+// modification times of the arrays that hold its points, cells and point data. Not the data
+// object's own MTime: ParaView hands filters a shallow copy of each output (its post filter)
+// that is made again for every time request, with a new MTime but the same arrays.
+std::vector<double> fingerprint(vtkDataObject* data) {
+  std::vector<double> f;
+  auto add_leaf = [&f](vtkDataSet* ds) {
+    f.push_back(ds->GetDataObjectType());
+    f.push_back(static_cast<double>(ds->GetNumberOfPoints()));
+    f.push_back(static_cast<double>(ds->GetNumberOfCells()));
+    double b[6];
+    ds->GetBounds(b);
+    f.insert(f.end(), b, b + 6);
+    if (auto* ps = vtkPointSet::SafeDownCast(ds))
+      if (ps->GetPoints()) f.push_back(static_cast<double>(ps->GetPoints()->GetData()->GetMTime()));
+    if (auto* ug = vtkUnstructuredGrid::SafeDownCast(ds))
+      if (ug->GetCells()) f.push_back(static_cast<double>(ug->GetCells()->GetMTime()));
+    if (auto* pd = vtkPolyData::SafeDownCast(ds))
+      for (vtkCellArray* c : {pd->GetVerts(), pd->GetLines(), pd->GetPolys(), pd->GetStrips()})
+        if (c) f.push_back(static_cast<double>(c->GetMTime()));
+    if (auto* img = vtkImageData::SafeDownCast(ds)) {
+      int e[6];
+      img->GetExtent(e);
+      f.insert(f.end(), e, e + 6);
+      f.insert(f.end(), img->GetSpacing(), img->GetSpacing() + 3);
+    }
+    vtkPointData* pd = ds->GetPointData();
+    for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+      if (vtkAbstractArray* array = pd->GetAbstractArray(a))
+        f.push_back(static_cast<double>(array->GetMTime()));
+  };
+  if (auto* ds = vtkDataSet::SafeDownCast(data)) {
+    add_leaf(ds);
+  } else if (auto* composite = vtkCompositeDataSet::SafeDownCast(data)) {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(composite->NewIterator());
+    for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+      if (auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject())) add_leaf(leaf);
+  }
+  return f;
+}
+
+// The Input as one dataset: a composite's leaves appended into one unstructured grid.
+vtkSmartPointer<vtkDataSet> flow_data(vtkDataObject* input) {
+  if (auto* ds = vtkDataSet::SafeDownCast(input)) {
+    vtkSmartPointer<vtkDataSet> copy;
+    copy.TakeReference(ds->NewInstance());
+    copy->ShallowCopy(ds);  // the field keeps it; the upstream may reuse its output object
+    return copy;
+  }
+  auto* composite = vtkCompositeDataSet::SafeDownCast(input);
+  if (!composite) return nullptr;
+  auto append = vtkSmartPointer<vtkAppendFilter>::New();
+  append->SetInputData(composite);
+  append->MergePointsOff();
+  append->Update();
+  return vtkSmartPointer<vtkDataSet>(append->GetOutput());
+}
+
+// The name of the active point vectors (of the first leaf of a composite), "" when none.
+std::string active_vectors(vtkDataObject* input) {
+  vtkDataSet* ds = vtkDataSet::SafeDownCast(input);
+  if (auto* composite = vtkCompositeDataSet::SafeDownCast(input)) {
+    vtkSmartPointer<vtkCompositeDataIterator> it;
+    it.TakeReference(composite->NewIterator());
+    for (it->InitTraversal(); !ds && !it->IsDoneWithTraversal(); it->GoToNextItem())
+      ds = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+  }
+  vtkDataArray* v = ds ? ds->GetPointData()->GetVectors() : nullptr;
+  return v && v->GetName() ? v->GetName() : "";
+}
+
+}  // namespace
+
+struct vtkStreamBubbles::Internals {
+  bool valid = false;
+  RunKey key;
+  std::shared_ptr<bp::VtkVectorField> field;
+  bp::RunRecord record;
+  std::string last_error;
+};
+
+vtkStandardNewMacro(vtkStreamBubbles);
+
+vtkStreamBubbles::vtkStreamBubbles() : Internal(new Internals) {
+  this->SetNumberOfInputPorts(3);
+  this->SetNumberOfOutputPorts(2);
+  this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS,
+                               vtkDataSetAttributes::VECTORS);
+}
+
+vtkStreamBubbles::~vtkStreamBubbles() = default;
+
+const char* vtkStreamBubbles::GetLastError() const { return this->Internal->last_error.c_str(); }
+
+int vtkStreamBubbles::FillInputPortInformation(int port, vtkInformation* info) {
+  info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+  if (port == 2) info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkStreamBubbles::RequestInformation(vtkInformation*, vtkInformationVector**,
+                                         vtkInformationVector* outputs) {
+  const int n = this->NumberOfSteps;
+  std::vector<double> times(n + 1);
+  for (int k = 0; k <= n; ++k) times[k] = k * this->TimeStepSize;
+  const double range[2] = {0, n * this->TimeStepSize};
+  for (int p = 0; p < 2; ++p) {
+    vtkInformation* out = outputs->GetInformationObject(p);
+    out->Set(vtkStreamingDemandDrivenPipeline::TIME_STEPS(), times.data(), n + 1);
+    out->Set(vtkStreamingDemandDrivenPipeline::TIME_RANGE(), range, 2);
+    out->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
+  }
+  return 1;
+}
+
+int vtkStreamBubbles::RequestUpdateExtent(vtkInformation*, vtkInformationVector** inputs,
+                                          vtkInformationVector*) {
+  // Every rank needs all of the flow, the seeds and the obstacles (docs/paraview.md), at the
+  // (steady) flow's own time: the bubbles' time is the filter's, not the data's.
+  for (int port = 0; port < 3; ++port)
+    for (int c = 0; c < inputs[port]->GetNumberOfInformationObjects(); ++c) {
+      vtkInformation* in = inputs[port]->GetInformationObject(c);
+      in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+      in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+      in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+      in->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+    }
+  return 1;
+}
+
+int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs,
+                                  vtkInformationVector* outputs) {
+  Internals& I = *this->Internal;
+  vtkInformation* out0 = outputs->GetInformationObject(0);
+  vtkPolyData* bubbles_out = vtkPolyData::GetData(outputs, 0);
+  vtkPolyData* traces_out = vtkPolyData::GetData(outputs, 1);
+  vtkDataObject* input = vtkDataObject::GetData(inputs[0], 0);
+  vtkDataObject* seeds = vtkDataObject::GetData(inputs[1], 0);
+  vtkDataObject* obstacles =
+      inputs[2]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputs[2], 0) : nullptr;
+
+  // The partition: the piece ParaView asks this rank for, when the pieces are the ranks.
+  int piece = out0->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
+  int pieces = out0->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool collective = controller && controller->GetNumberOfProcesses() == pieces &&
+                          controller->GetLocalProcessId() == piece && pieces > 1;
+  if (!collective) piece = 0, pieces = 1;
+
+  RunKey key;
+  key.input = fingerprint(input);
+  key.seeds = fingerprint(seeds);
+  key.obstacles = fingerprint(obstacles);
+  vtkInformation* array_info = this->GetInputArrayInformation(0);
+  if (array_info && array_info->Has(vtkDataObject::FIELD_NAME()))
+    key.array = array_info->Get(vtkDataObject::FIELD_NAME());
+  if (key.array.empty()) key.array = active_vectors(input);
+  key.method = this->IntegrationMethod;
+  key.steps = this->NumberOfSteps;
+  key.max_bubbles = this->MaxBubbles;
+  key.threads = this->NumberOfThreads;
+  key.seed_type = this->SeedType;
+  key.piece = piece;
+  key.pieces = pieces;
+  key.dt = this->TimeStepSize;
+  key.erode_clearance = this->ErodeClearance;
+  key.split_clearance = this->SplitClearance;
+  key.split_fraction = this->SplitMinChildFraction;
+  key.break_size = this->BreakMinSize;
+  key.break_ratio = this->BreakMaxAspectRatio;
+  key.seed_size = this->SeedSize;
+  key.erode = this->Erode;
+  key.split = this->Split;
+  key.break_on = this->Break;
+  key.holes = this->HolesAreWalls;
+
+  try {
+    if (!(I.valid && I.key == key)) {
+      I.valid = false;
+      I.record = {};
+      I.field.reset();
+      vtkSmartPointer<vtkDataSet> data = flow_data(input);
+      auto obstacle_list = bp::obstacles_from_vtk(obstacles);
+      bp::VtkFieldOptions field_options;
+      field_options.holes_are_walls = this->HolesAreWalls;
+      I.field = std::make_shared<bp::VtkVectorField>(data, key.array, obstacle_list, field_options);
+      bp::SeedOptions seed_options;
+      seed_options.mode = static_cast<bp::SeedMode>(this->SeedType);
+      seed_options.size = this->SeedSize;
+      const auto seed_cells = bp::seeds_from_vtk(seeds, seed_options);
+
+      bp::RunSettings settings;
+      auto& o = settings.simulation;
+      o.method = static_cast<bubbles::flow::Method>(this->IntegrationMethod);
+      o.dt = this->TimeStepSize;
+      o.erode = this->Erode;
+      o.erode_options.clearance = this->ErodeClearance;
+      o.split = this->Split;
+      o.split_options.clearance = this->SplitClearance;
+      o.split_options.min_child_fraction = this->SplitMinChildFraction;
+      o.break_enabled = this->Break;
+      o.break_options.min_size = this->BreakMinSize;
+      o.break_options.max_aspect_ratio = this->BreakMaxAspectRatio;
+      o.max_bubbles = this->MaxBubbles;
+      o.threads = this->NumberOfThreads;
+      settings.steps = this->NumberOfSteps;
+      bp::SumOverRanks sum = [&](std::vector<std::int64_t>& v) {
+        if (!collective) return;
+        std::vector<long long> send(v.begin(), v.end()), receive(v.size());
+        controller->AllReduce(send.data(), receive.data(), static_cast<vtkIdType>(v.size()),
+                              vtkCommunicator::SUM_OP);
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] = receive[i];
+      };
+      I.record = bp::run_bubbles(I.field, obstacle_list, seed_cells, settings, piece, pieces, sum);
+      I.key = key;
+      I.valid = true;
+      ++this->NumberOfRuns;
+    }
+
+    // The requested time's step (the nearest; times outside the run are clamped).
+    int step = 0;
+    if (out0->Has(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP())) {
+      const double t = out0->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
+      step = static_cast<int>(std::lround(t / I.record.dt));
+    }
+    step = std::max(0, std::min(step, static_cast<int>(I.record.steps.size()) - 1));
+
+    bubbles::geometry::SurfaceOptions surface;
+    surface.depth = this->SurfaceDepth;
+    surface.fairing = static_cast<bubbles::geometry::FairingOperator>(this->Fairing);
+    int must_break = 0;
+    auto surfaces = bp::bubble_surfaces(I.record.steps[step], surface, must_break);
+    if (must_break > 0)
+      vtkWarningMacro(<< must_break << " bubble(s) at step " << step
+                      << " cannot be faired (not star-shaped) and are shown unfaired; "
+                         "turn Break on to cut them");
+    if (this->InterpolateFlowArrays) {
+      vtkNew<vtkPointData> flow_arrays;
+      I.field->interpolate_point_data(surfaces->GetPoints(), flow_arrays);
+      for (int a = 0; a < flow_arrays->GetNumberOfArrays(); ++a) {
+        vtkAbstractArray* array = flow_arrays->GetAbstractArray(a);
+        if (!surfaces->GetPointData()->HasArray(array->GetName()))
+          surfaces->GetPointData()->AddArray(array);
+      }
+    }
+    bubbles_out->ShallowCopy(surfaces);
+    auto counts = vtkSmartPointer<vtkIdTypeArray>::New();
+    counts->SetName("event_counts");  // erode, split, break, extinguish, leave, seed (all ranks)
+    for (auto c : I.record.event_counts) counts->InsertNextValue(c);
+    bubbles_out->GetFieldData()->AddArray(counts);
+
+    bp::TraceSettings traces;
+    traces.streamlines = this->Streamlines;
+    traces.ribbon_edge = this->RibbonEdge;
+    traces.tube_face = this->TubeFace;
+    traces_out->ShallowCopy(bp::bubble_traces(I.record, step, traces));
+
+    const double t = step * I.record.dt;
+    bubbles_out->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), t);
+    traces_out->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), t);
+    I.last_error.clear();
+  } catch (const std::exception& e) {
+    I.valid = false;
+    I.last_error = e.what();
+    bubbles_out->Initialize();
+    traces_out->Initialize();
+    vtkErrorMacro(<< "Stream Bubbles: " << e.what());
+    return 1;  // the error is reported; the empty outputs keep downstream filters working
+  }
+  return 1;
+}
+
+void vtkStreamBubbles::PrintSelf(ostream& os, vtkIndent indent) {
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfSteps: " << this->NumberOfSteps << "\n"
+     << indent << "TimeStepSize: " << this->TimeStepSize << "\n"
+     << indent << "NumberOfRuns: " << this->NumberOfRuns << "\n";
+}

@@ -1,0 +1,36 @@
+#pragma once
+// The filter's outputs built from a cached run: the bubbles of one step as triangle meshes, and
+// the traces (streamlines, ribbons, tubes, flow/traces.h) of the bubbles up to that step.
+#include <vtkSmartPointer.h>
+
+#include "bubble_run.h"
+#include "geometry/surface.h"
+
+class vtkPolyData;
+
+namespace bubbles::paraview {
+
+/// The live bubbles of one step: vertex_count(depth) points and triangle_count(depth) triangles
+/// per bubble, in bubble order, with point arrays bubble_id, parent_id, erosions (int), volume,
+/// relative_volume, speed (double, the bubble's values on each of its vertices). Surfaces are
+/// built in parallel (oneTBB, one workspace per thread). `must_break` counts the bubbles whose
+/// surface is the unfaired control surface (SurfaceStatus::must_break). Throws what
+/// geometry::make_surface throws (InvalidInput for bad options).
+vtkSmartPointer<vtkPolyData> bubble_surfaces(const std::vector<BubbleState>& bubbles,
+                                             const geometry::SurfaceOptions& options,
+                                             int& must_break);
+
+struct TraceSettings {
+  bool streamlines = true;  ///< the 8 corner paths of every bubble
+  int ribbon_edge = -1;     ///< hex edge 0..11 (geometry::kHexEdges) of a ribbon; -1: none
+  int tube_face = -1;       ///< hex face 0..5 (geometry::kHexFaces) of a tube; -1: none
+};
+
+/// The traces of every bubble of this rank alive at some step <= `step`, from its birth to
+/// `step` (or its end): polylines and triangles, with point arrays bubble_id, trace (0
+/// streamline, 1 ribbon, 2 tube), time, speed, relative_volume. Throws InvalidInput for an edge
+/// or face out of range.
+vtkSmartPointer<vtkPolyData> bubble_traces(const RunRecord& record, int step,
+                                           const TraceSettings& settings);
+
+}  // namespace bubbles::paraview

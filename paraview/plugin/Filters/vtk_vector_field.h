@@ -1,0 +1,82 @@
+#pragma once
+// flow::VectorField over a vtkDataSet: image data, rectilinear, structured and unstructured grids
+// (tetrahedra, hexahedra, wedges, pyramids, mixed), with a point vector array. Points are located
+// with VTK's own machinery (vtkImageData's structured lookup, vtkStaticCellLocator for every
+// other dataset) and interpolated with the cell's own weights (vtkGenericCell), so the field is
+// exactly what ParaView's probe or stream tracer would see there.
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include <vtkDataSet.h>
+#include <vtkSmartPointer.h>
+
+#include "flow/field.h"
+#include "geometry/obstacle.h"
+
+class vtkAbstractCellLocator;
+class vtkGenericCell;
+class vtkPoints;
+class vtkPointData;
+
+namespace bubbles::paraview {
+
+struct VtkFieldOptions {
+  /// A point that no cell contains but that lies inside the data's bounds is in a hole of the
+  /// data (a solid the mesh was cut around): with `holes_are_walls` it is reported as
+  /// Validity::inside_obstacle, so bubbles erode against it instead of leaving the domain
+  /// (docs/paraview.md). Points outside the bounds are always outside_domain.
+  bool holes_are_walls = true;
+};
+
+class VtkVectorField final : public flow::VectorField {
+ public:
+  /// Keeps a reference to `data` (which must not be modified afterwards) and copies the vector
+  /// array. `obstacles`: a point outside every cell that is inside one of them is
+  /// inside_obstacle. Throws InvalidInput, naming the array, when the data has no cells, has no
+  /// point array `array_name` or the array does not have 3 components. Builds the cell locator
+  /// (serial, once).
+  VtkVectorField(vtkDataSet* data, const std::string& array_name,
+                 std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles,
+                 const VtkFieldOptions& options = {});
+  ~VtkVectorField() override;
+
+  /// Thread-safe for concurrent calls (one vtkGenericCell and weight buffer per calling thread,
+  /// created on the thread's first call and reused: no allocation per point or per call once
+  /// warm). A hint is the id of the cell the point was last found in.
+  void sample(const flow::Vec3* points, std::size_t n, flow::Vec3* velocity,
+              flow::Validity* validity, std::int64_t* hints = nullptr) const override;
+  flow::Bounds bounds() const override;
+  std::string describe() const override;
+
+  /// Interpolates every point array of the data at `points` into `out` (allocated here), the
+  /// way vtkProbeFilter does; points outside every cell get zeros and 0 in the char array
+  /// "vtkValidPointMask" (1 elsewhere). Not thread-safe (serial use from RequestData).
+  void interpolate_point_data(vtkPoints* points, vtkPointData* out) const;
+
+ private:
+  struct ThreadCache;
+  ThreadCache& cache() const;
+  /// The cell containing x (-1: none), with `cache`'s cell and weights set for it.
+  vtkIdType locate(const double x[3], std::int64_t hint, ThreadCache& cache) const;
+  flow::Validity classify_miss(const flow::Vec3& p) const;
+
+  vtkSmartPointer<vtkDataSet> data_;
+  vtkSmartPointer<vtkAbstractCellLocator> locator_;  // null for vtkImageData
+  std::vector<double> velocity_;                     // 3 per point
+  std::string array_name_;
+  std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles_;
+  VtkFieldOptions options_;
+  flow::Bounds bounds_;
+  double tolerance2_ = 0;
+  int max_cell_size_ = 8;
+  std::uint64_t instance_ = 0;  // distinguishes fields that reuse an address, for cache()
+  mutable std::mutex caches_mutex_;
+  mutable std::unordered_map<std::thread::id, std::unique_ptr<ThreadCache>> caches_;
+};
+
+}  // namespace bubbles::paraview

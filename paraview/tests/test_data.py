@@ -1,0 +1,139 @@
+"""Flow data for the plugin's pvbatch tests, written as VTK XML files so that ParaView's own
+readers (which every rank of an MPI run executes) load them: an analytic field sampled on an
+image, the same as tetrahedra, and a grid with a spherical hole."""
+import math
+import os
+
+from vtkmodules.vtkCommonCore import vtkDoubleArray
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkFiltersCore import vtkThreshold
+from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+from vtkmodules.vtkIOXML import vtkXMLImageDataWriter, vtkXMLUnstructuredGridWriter
+
+
+def rotation(x, y, z, omega=1.0):
+    """The 'rotation' analytic field of flow/analytic.h with its defaults (axis z through the
+    origin): v = omega * (-y, x, 0). Linear, so tetrahedral interpolation is exact."""
+    return (-omega * y, omega * x, 0.0)
+
+
+def image(field, lo, hi, n, name="velocity"):
+    """field sampled at the n[0] x n[1] x n[2] points of the box [lo, hi]."""
+    img = vtkImageData()
+    img.SetDimensions(*n)
+    img.SetOrigin(*lo)
+    img.SetSpacing(*[(hi[a] - lo[a]) / (n[a] - 1) for a in range(3)])
+    v = vtkDoubleArray()
+    v.SetName(name)
+    v.SetNumberOfComponents(3)
+    v.SetNumberOfTuples(img.GetNumberOfPoints())
+    for i in range(img.GetNumberOfPoints()):
+        v.SetTuple3(i, *field(*img.GetPoint(i)))
+    img.GetPointData().AddArray(v)
+    img.GetPointData().SetActiveVectors(name)
+    speed = vtkDoubleArray()
+    speed.SetName("speed_at_points")
+    speed.SetNumberOfTuples(img.GetNumberOfPoints())
+    for i in range(img.GetNumberOfPoints()):
+        speed.SetValue(i, math.sqrt(sum(c * c for c in v.GetTuple3(i))))
+    img.GetPointData().AddArray(speed)
+    return img
+
+
+def tetrahedra(dataset):
+    f = vtkDataSetTriangleFilter()
+    f.SetInputData(dataset)
+    f.TetrahedraOnlyOn()
+    f.Update()
+    return f.GetOutput()
+
+
+def with_spherical_hole(img, centre, radius):
+    """The image's cells whose 8 points are all outside the sphere, as an unstructured grid: a
+    mesh cut around a solid, the way CFD meshes are."""
+    d = vtkDoubleArray()
+    d.SetName("distance")
+    d.SetNumberOfTuples(img.GetNumberOfPoints())
+    for i in range(img.GetNumberOfPoints()):
+        p = img.GetPoint(i)
+        d.SetValue(i, math.dist(p, centre) - radius)
+    img.GetPointData().AddArray(d)
+    t = vtkThreshold()
+    t.SetInputData(img)
+    t.SetInputArrayToProcess(0, 0, 0, 0, "distance")
+    t.SetLowerThreshold(0.0)
+    t.SetThresholdFunction(vtkThreshold.THRESHOLD_UPPER)
+    t.AllScalarsOn()
+    t.Update()
+    return t.GetOutput()
+
+
+def write(dataset, path):
+    w = vtkXMLImageDataWriter() if dataset.IsA("vtkImageData") else vtkXMLUnstructuredGridWriter()
+    w.SetInputData(dataset)
+    # Inline base64, not VTK's default appended data: with Debian 12's current libexpat1
+    # (2.5.0-1+deb12u5) ParaView's readers fail on appended data (io/vtk_xml.h).
+    w.SetDataModeToBinary()
+    w.SetFileName(path)
+    if not w.Write():
+        raise RuntimeError("could not write " + path)
+    return path
+
+
+def plugin_path():
+    path = os.environ.get("BUBBLES_PARAVIEW_PLUGIN", "")
+    if not os.path.isfile(path):
+        raise SystemExit("BUBBLES_PARAVIEW_PLUGIN does not name the plugin: '%s'" % path)
+    return path
+
+
+def check(condition, message):
+    """An assertion that survives python -O and says what failed."""
+    if not condition:
+        raise SystemExit("FAILED: " + message)
+    print("ok:", message)
+
+
+def fetch(proxy, port=0, time=None, rank=None):
+    """The output of `proxy` at `time`, gathered from every rank onto this one, or only rank
+    `rank`'s (servermanager.Fetch does the same but cannot choose the time)."""
+    from paraview import servermanager
+    from paraview.simple import OutputPort
+    reducer = servermanager.filters.ReductionFilter(Input=OutputPort(proxy, port))
+    if rank is None:
+        reducer.PostGatherHelperName = "vtkAppendPolyData"
+    else:
+        reducer.PassThrough = rank
+    if time is None:
+        reducer.UpdatePipeline()
+    else:
+        reducer.UpdatePipeline(time)
+    data = reducer.GetClientSideObject().GetOutputDataObject(0).NewInstance()
+    data.ShallowCopy(reducer.GetClientSideObject().GetOutputDataObject(0))
+    servermanager.UnRegister(reducer)
+    return data
+
+
+def points_of(polydata):
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    return vtk_to_numpy(polydata.GetPoints().GetData())
+
+
+def point_array(polydata, name):
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    a = polydata.GetPointData().GetArray(name)
+    if a is None:
+        raise SystemExit("FAILED: no point array '%s'" % name)
+    return vtk_to_numpy(a)
+
+
+def last_error(proxy):
+    """The filter's LastError information property (empty after a successful update)."""
+    proxy.UpdatePropertyInformation()
+    return proxy.GetProperty("LastError").GetData() or ""
+
+
+def runs(proxy):
+    """How many times the filter has run its simulation."""
+    proxy.UpdatePropertyInformation()
+    return proxy.GetProperty("NumberOfRuns").GetData()
