@@ -50,5 +50,6 @@ paraview_plugin_build(
   DISABLE_XML_DOCUMENTATION ON)
 
 if(BUBBLES_BUILD_TESTS AND BUBBLES_PVBATCH)
+  enable_testing()  # the top level enables it after this folder is added
   add_subdirectory(tests)
 endif()
