@@ -9,7 +9,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   return()
 endif()
 
-foreach(target off ply obj stl vtk plot3d scene)
+foreach(target off ply obj stl vtk vtk_xml plot3d scene)
   if(target MATCHES "^(off|ply|obj|stl)$")
     # The four mesh readers share one source: only the file's extension differs.
     add_executable(fuzz_${target} fuzz_mesh.cpp)
@@ -22,5 +22,5 @@ foreach(target off ply obj stl vtk plot3d scene)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_compile_definitions(fuzz_${target} PRIVATE BUBBLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
-add_custom_target(fuzz_all DEPENDS fuzz_off fuzz_ply fuzz_obj fuzz_stl fuzz_vtk fuzz_plot3d
+add_custom_target(fuzz_all DEPENDS fuzz_off fuzz_ply fuzz_obj fuzz_stl fuzz_vtk fuzz_vtk_xml fuzz_plot3d
                                    fuzz_scene)

@@ -5,3 +5,9 @@ add_library(bubbles_io ${BUBBLES_IO_SOURCES})
 add_library(bubbles::io ALIAS bubbles_io)
 target_link_libraries(bubbles_io PUBLIC bubbles::flow bubbles::geometry OpenMeshCore
   PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json bubbles_warnings)
+# VTK XML field input (io/vtk_xml_reader.cpp): expat parses the XML, liblz4 (no CMake config in
+# Debian: pkg-config) and zlib decompress the data arrays.
+find_package(EXPAT REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+target_link_libraries(bubbles_io PRIVATE EXPAT::EXPAT PkgConfig::LZ4)

@@ -19,6 +19,7 @@
 #include "io/mesh_io.h"
 #include "io/scene_error.h"
 #include "io/vtk_legacy.h"
+#include "io/vtk_xml_reader.h"
 
 namespace bubbles::io {
 
@@ -1016,7 +1017,7 @@ SceneObjects build_scene(const Scene& scene) {
       case SceneField::Kind::vtk: {
         VtkReadOptions options;
         options.vectors = f.vectors;
-        out.field = make_grid_field(read_vtk_legacy(f.file.string(), options));
+        out.field = make_field(read_vtk_dataset(f.file.string(), options));  // legacy or XML
         break;
       }
       case SceneField::Kind::plot3d:

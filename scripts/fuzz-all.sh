@@ -8,7 +8,7 @@ export BUBBLES_FUZZ_WORKERS=${2:-2}
 root=$(cd "$(dirname "$0")/.." && pwd)
 failed=0
 summary=()
-for target in off ply obj stl vtk plot3d scene; do
+for target in off ply obj stl vtk vtk_xml plot3d scene; do
   start=$(date +%s)
   status=0
   out=$(bash "$root/scripts/fuzz.sh" "$target" "$seconds" 2>&1) || status=$?

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs one libFuzzer target for a while: scripts/fuzz.sh TARGET SECONDS
-#   TARGET: off, ply, obj, stl, vtk, plot3d or scene (the reader under test: fuzz/fuzz_mesh.cpp for the
+#   TARGET: off, ply, obj, stl, vtk, vtk_xml, plot3d or scene (the reader under test: fuzz/fuzz_mesh.cpp for the
 #   four mesh formats, fuzz/fuzz_TARGET.cpp for the others)
 # Configures a clang build with ASan + UBSan + libFuzzer instrumentation in build-fuzz (or
 # $BUBBLES_FUZZ_BUILD), seeds the corpus from the bundled data (kept in build-fuzz/corpus/TARGET,
@@ -9,8 +9,8 @@
 set -euo pipefail
 target=${1:?usage: scripts/fuzz.sh TARGET SECONDS}
 seconds=${2:?usage: scripts/fuzz.sh TARGET SECONDS}
-case $target in off | ply | obj | stl | vtk | plot3d | scene) ;; *)
-  echo "unknown target '$target' (off, ply, obj, stl, vtk, plot3d, scene)" >&2
+case $target in off | ply | obj | stl | vtk | vtk_xml | plot3d | scene) ;; *)
+  echo "unknown target '$target' (off, ply, obj, stl, vtk, vtk_xml, plot3d, scene)" >&2
   exit 2
   ;;
 esac
@@ -66,6 +66,11 @@ if [[ -z $(ls -A "$corpus") ]]; then
       printf '# vtk DataFile Version 3.0\nt\nASCII\nDATASET RECTILINEAR_GRID\nDIMENSIONS 2 1 1\nX_COORDINATES 2 float\n0 1\nY_COORDINATES 1 float\n0\nZ_COORDINATES 1 float\n0\nPOINT_DATA 2\nFIELD f 1\nvel 3 2 double\n1 0 0 1 0 0\n' >"$corpus/rect.vtk"
       printf '# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_GRID\nDIMENSIONS 2 1 1\nPOINTS 2 float\n0 0 0 1 0 0\nPOINT_DATA 2\nVECTORS v float\n1 0 0 1 0 0\n' >"$corpus/curv.vtk"
       printf '# vtk DataFile Version 3.0\nt\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 1 1\nPOINT_DATA 2\nVECTORS v float\n\x3f\x80\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x3f\x80\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\n' >"$corpus/binary.vtk"
+      ;;
+    vtk_xml)
+      # The VTK-written fixtures: every grid kind, ascii, binary, appended raw and base64, zlib,
+      # lz4, UInt64 headers, big-endian, and a .vtm (its block files do not resolve from /tmp).
+      cp "$root"/tests/io/fixtures/vtk_xml/*.vt? "$corpus/"
       ;;
     plot3d)
       # Input = 4-byte little-endian grid length, the grid, the solution (fuzz/fuzz_plot3d.cpp).

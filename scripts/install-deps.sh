@@ -9,7 +9,7 @@ core=(build-essential cmake libopenmesh-dev libcgal-dev libosd-dev libeigen3-dev
       libgtest-dev libbenchmark-dev libgmp-dev libmpfr-dev zlib1g-dev
       libtbb-dev nlohmann-json3-dev
       libglfw3-dev libimgui-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0
-      libgl1-mesa-dri libpng-dev xvfb xauth pkg-config)
+      libgl1-mesa-dri libpng-dev xvfb xauth pkg-config libexpat1-dev liblz4-dev)
 # The clients that tests and scripts check files with, and the benchmarks' baselines.
 clients=(meshlab python3-numpy)
 # The Python module and its tests and worked example.

@@ -49,3 +49,17 @@ if(BUBBLES_PYTHON3 AND NOT _bubbles_vtk_missing)
 else()
   message(STATUS "io.vtk_readers not registered: /usr/bin/python3 with VTK (python3-vtk9) not found")
 endif()
+
+# io.vtk_xml_readers: VTK's own XML writers (python3-vtk9 or python3-paraview) write image,
+# rectilinear and structured grids in every mode, pieces and a .vtm; io::read_vtk_dataset (through
+# dump_vtk_xml) must read the values VTK wrote, and VTK's readers read where they can
+# (tests/io/vtk_xml_with_vtk.py). The script exits 77, a ctest SKIP, only when /usr/bin/python3
+# has no VTK.
+add_executable(dump_vtk_xml io/fixtures/vtk_xml/dump_vtk_xml.cpp)
+target_link_libraries(dump_vtk_xml PRIVATE bubbles::io nlohmann_json::nlohmann_json bubbles_warnings)
+if(BUBBLES_PYTHON3)
+  add_test(NAME io.vtk_xml_readers
+           COMMAND ${BUBBLES_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_xml_with_vtk.py
+                   --reader $<TARGET_FILE:dump_vtk_xml>)
+  set_tests_properties(io.vtk_xml_readers PROPERTIES SKIP_RETURN_CODE 77)
+endif()
