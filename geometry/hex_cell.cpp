@@ -1,6 +1,7 @@
 #include "geometry/hex_cell.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -90,16 +91,27 @@ std::string_view to_string(CellKind kind) {
       return "thin";
     case CellKind::twisted:
       return "twisted";
+    case CellKind::needle:
+      return "needle";
+    case CellKind::sheared:
+      return "sheared";
+    case CellKind::reflex:
+      return "reflex";
+    case CellKind::slab:
+      return "slab";
+    case CellKind::concave_two:
+      return "concave-two";
   }
   return "?";
 }
 
 CellKind parse_cell_kind(std::string_view name) {
-  for (CellKind k : {CellKind::convex, CellKind::concave, CellKind::thin, CellKind::twisted}) {
+  for (CellKind k : kCellKinds) {
     if (name == to_string(k)) return k;
   }
-  throw InvalidInput("unknown cell kind '" + std::string(name) +
-                     "': expected convex, concave, thin or twisted");
+  std::string names;
+  for (CellKind k : kCellKinds) names += (names.empty() ? "" : ", ") + std::string(to_string(k));
+  throw InvalidInput("unknown cell kind '" + std::string(name) + "': expected one of " + names);
 }
 
 HexCell random_cell(CellKind kind, std::uint64_t seed) {
@@ -141,6 +153,71 @@ HexCell random_cell(CellKind kind, std::uint64_t seed) {
       const double angle = rng.uniform(25, 70) * M_PI / 180 * (rng.uniform() < 0.5 ? -1 : 1);
       twist_top(c, angle);
       for (Vec3& p : c.corners) p += rng.jitter(0.05);
+      break;
+    }
+    case CellKind::needle: {
+      Vec3 size(1, 1, 1);
+      size[rng.index(3)] = rng.uniform(20, 50);
+      c = centred_box(size);
+      for (Vec3& p : c.corners) p += rng.jitter(0.05);
+      break;
+    }
+    case CellKind::sheared: {
+      c = centred_box(Vec3(1, 1, 1));
+      const double shear = std::tan(rng.uniform(30, 60) * M_PI / 180);
+      const double dir = rng.uniform(0, 2 * M_PI);
+      for (Vec3& p : c.corners) {
+        p.x() += shear * std::cos(dir) * p.z();
+        p.y() += shear * std::sin(dir) * p.z();
+        p += rng.jitter(0.05);
+      }
+      break;
+    }
+    case CellKind::reflex: {
+      // Both corners of one hex edge move along minus the sum of its two faces' outward normals
+      // until they pass the plane through the neighbouring edges: a dart cross-section whose
+      // interior angle at the edge is `angle` (> 180 degrees).
+      c = centred_box(Vec3(1, 1, 1));
+      const int e = rng.index(12);
+      const double angle = rng.uniform(190, 210) * M_PI / 180;
+      const int a = kHexEdges[e][0], b = kHexEdges[e][1];
+      Vec3 inward = Vec3::Zero();
+      for (const auto& f : kHexFaces) {
+        const bool has_a = std::find(f.begin(), f.end(), a) != f.end();
+        const bool has_b = std::find(f.begin(), f.end(), b) != f.end();
+        if (!has_a || !has_b) continue;
+        Vec3 centre = Vec3::Zero();
+        for (int i : f) centre += c.corners[i];
+        inward -= 2 * centre / 4.0;  // the unit outward normal of the box face
+      }
+      // The corner sits at distance sqrt(1/2) from the diagonal plane through its neighbours;
+      // past it by t, the interior angle is 360 - 2 atan(sqrt(1/2) / t).
+      const double half_diagonal = std::sqrt(0.5);
+      const double t = half_diagonal / std::tan(M_PI - angle / 2);
+      for (int i : {a, b}) c.corners[i] += (half_diagonal + t) * inward.normalized();
+      for (Vec3& p : c.corners) p += rng.jitter(0.03);
+      break;
+    }
+    case CellKind::slab: {
+      const double t = rng.uniform(0.01, 0.05);
+      Vec3 size(1, 1, 1);
+      const int axis = rng.index(3);
+      size[axis] = t;
+      c = centred_box(size);
+      for (Vec3& p : c.corners) {
+        Vec3 j = rng.jitter(0.1);
+        j[axis] *= 2 * t;
+        p += j;
+      }
+      break;
+    }
+    case CellKind::concave_two: {
+      c = centred_box(Vec3(1, 1, 1));
+      for (Vec3& p : c.corners) p += rng.jitter(0.05);
+      const Vec3 m = centre_of(c);
+      const int first = rng.index(8);
+      const int second = (first + 1 + rng.index(7)) % 8;
+      for (int i : {first, second}) c.corners[i] += rng.uniform(0.2, 0.6) * (m - c.corners[i]);
       break;
     }
   }

@@ -69,15 +69,28 @@ HexCell unit_cube();
 /// Maps (u,v,w) in [0,1]^3 through the cell's trilinear map.
 Vec3 trilinear(const HexCell& cell, double u, double v, double w);
 
-/// Kinds of random cell used by tests and the fairing study.
+/// Kinds of random cell used by tests and the fairing study. The values are part of the seed
+/// (same seed and kind, same cell), so new kinds are appended.
 enum class CellKind : std::uint8_t {
-  convex,   ///< unit cube, corners jittered by up to 0.15, random rotation and scale
-  concave,  ///< jittered cube with one or two corners pushed 25-45% toward the centre
-  thin,     ///< jittered box flattened to 3-10% thickness along one axis
-  twisted,  ///< top face rotated by 25-70 degrees about the cell axis (valid, strongly non-planar)
+  convex = 0,   ///< unit cube, corners jittered by up to 0.15, random rotation and scale
+  concave = 1,  ///< jittered cube with one or two corners pushed 25-45% toward the centre
+  thin = 2,     ///< jittered box flattened to 3-10% thickness along one axis
+  twisted = 3,  ///< top face rotated by 25-70 degrees about the cell axis (valid, strongly non-planar)
+  needle = 4,   ///< jittered box 20-50 times longer than it is wide along one axis
+  sheared = 5,  ///< parallelepiped: top face slid by 30-60 degrees of shear in a random direction
+  reflex = 6,   ///< one hex edge pushed past the diagonal: a valley edge whose interior dihedral is
+                ///< 190-210 degrees (the cross-section is a dart; past about 215 degrees the
+                ///< face centres leave their faces and the cell has no kernel)
+  slab = 7,     ///< jittered box flattened to 1-5% thickness along one axis
+  concave_two = 8,  ///< jittered cube with exactly two corners pushed 20-60% toward the centre
 };
+/// Every kind, in enum order.
+inline constexpr std::array<CellKind, 9> kCellKinds = {
+    CellKind::convex, CellKind::concave, CellKind::thin,  CellKind::twisted,    CellKind::needle,
+    CellKind::sheared, CellKind::reflex,  CellKind::slab, CellKind::concave_two};
+/// "convex", "concave", "thin", "twisted", "needle", "sheared", "reflex", "slab", "concave-two".
 std::string_view to_string(CellKind kind);
-/// Parses "convex", "concave", "thin" or "twisted"; throws InvalidInput otherwise.
+/// Parses a name of `to_string`; throws InvalidInput otherwise.
 CellKind parse_cell_kind(std::string_view name);
 
 /// A random cell of the given kind, reproducible from `seed` (same seed, same cell, any platform).

@@ -4,8 +4,71 @@
 
 #include "geometry/exceptions.h"
 #include "geometry/metrics.h"
+#include "geometry/surface.h"
 
 using namespace bubbles::geometry;
+
+namespace {
+
+// Principal extents of the cell's bounding volume, longest first.
+std::array<double, 3> extents_of(const HexCell& c) {
+  return principal_axes(refined_control_positions(c, 0), surface_topology(0).levels[0].triangles)
+      .extents;
+}
+
+double angle_deg(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / M_PI;
+}
+
+Vec3 face_centre(const HexCell& c, int f) {
+  Vec3 m = Vec3::Zero();
+  for (int i : kHexFaces[f]) m += c.corners[i] / 4.0;
+  return m;
+}
+
+// Outward (Newell) normal of hex face f.
+Vec3 face_normal(const HexCell& c, int f) {
+  Vec3 n = Vec3::Zero();
+  for (int k = 0; k < 4; ++k) {
+    n += c.corners[kHexFaces[f][k]].cross(c.corners[kHexFaces[f][(k + 1) % 4]]);
+  }
+  return n.normalized();
+}
+
+// Interior dihedral angle of the cell at hex edge e, measured between its two faces through
+// their centres (above 180 degrees: a reflex, valley edge).
+double interior_dihedral_deg(const HexCell& c, int e) {
+  const int a = kHexEdges[e][0], b = kHexEdges[e][1];
+  int faces[2], n = 0;
+  for (int f = 0; f < 6; ++f) {
+    const auto& q = kHexFaces[f];
+    if (std::count(q.begin(), q.end(), a) && std::count(q.begin(), q.end(), b)) faces[n++] = f;
+  }
+  const Vec3 m = 0.5 * (c.corners[a] + c.corners[b]);
+  const Vec3 axis = (c.corners[b] - c.corners[a]).normalized();
+  const auto across = [&](int f) {
+    const Vec3 d = face_centre(c, f) - m;
+    return Vec3(d - d.dot(axis) * axis);
+  };
+  const double phi = angle_deg(across(faces[0]), across(faces[1]));
+  const bool reflex = (face_centre(c, faces[1]) - m).dot(face_normal(c, faces[0])) > 0;
+  return reflex ? 360 - phi : phi;
+}
+
+// Distances of the 8 corners to their centroid, divided by the median one, ascending: a corner
+// pushed toward the centre is nearer than the others.
+std::array<double, 8> corner_distance_ratios(const HexCell& c) {
+  Vec3 m = Vec3::Zero();
+  for (const Vec3& q : c.corners) m += q / 8.0;
+  std::array<double, 8> d;
+  for (int i = 0; i < 8; ++i) d[i] = (c.corners[i] - m).norm();
+  std::sort(d.begin(), d.end());
+  const double median = 0.5 * (d[3] + d[4]);
+  for (double& x : d) x /= median;
+  return d;
+}
+
+}  // namespace
 
 TEST(HexCell, UnitCubeIsValidWithVolumeOne) {
   const CellCheck c = check_cell(unit_cube());
@@ -50,8 +113,8 @@ TEST(HexCell, DefectsAreDetectedAndNamed) {
 }
 
 TEST(HexCell, RandomCellsOfEveryKindAreValidAndReproducible) {
-  for (CellKind k : {CellKind::convex, CellKind::concave, CellKind::thin, CellKind::twisted}) {
-    for (std::uint64_t s = 0; s < 200; ++s) {
+  for (CellKind k : kCellKinds) {
+    for (std::uint64_t s = 0; s < 500; ++s) {
       const HexCell a = random_cell(k, s), b = random_cell(k, s);
       for (int i = 0; i < 8; ++i) ASSERT_EQ(a.corners[i], b.corners[i]);
       const CellCheck c = check_cell(a);
@@ -90,4 +153,108 @@ TEST(HexCell, TrilinearMapHitsTheCorners) {
   for (int i = 0; i < 8; ++i) {
     EXPECT_LT((trilinear(c, uvw[i][0], uvw[i][1], uvw[i][2]) - c.corners[i]).norm(), 1e-14);
   }
+}
+
+TEST(HexCell, KindNamesRoundTrip) {
+  for (CellKind k : kCellKinds) EXPECT_EQ(parse_cell_kind(to_string(k)), k);
+  try {
+    parse_cell_kind("blob");
+    FAIL();
+  } catch (const bubbles::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("'blob'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("concave-two"), std::string::npos);
+  }
+}
+
+// Each kind has the property its name claims, measured on 500 cells.
+TEST(HexCell, NeedlesAre20To50TimesLongerThanWide) {
+  double lo = 1e9, hi = 0;
+  for (std::uint64_t s = 0; s < 500; ++s) {
+    const auto x = extents_of(random_cell(CellKind::needle, s));
+    lo = std::min(lo, x[0] / x[1]);
+    hi = std::max(hi, x[0] / x[1]);
+    EXPECT_LT(x[1] / x[2], 1.3) << "seed " << s << ": the cross-section is square";
+  }
+  EXPECT_GT(lo, 18);
+  EXPECT_LT(lo, 21);
+  EXPECT_GT(hi, 48);
+  EXPECT_LT(hi, 53);
+}
+
+TEST(HexCell, SlabsAreOneToFivePercentThickAndThinCellsThreeToTen) {
+  const auto range = [](CellKind k) {
+    double lo = 1e9, hi = 0;
+    for (std::uint64_t s = 0; s < 500; ++s) {
+      const auto x = extents_of(random_cell(k, s));
+      lo = std::min(lo, x[2] / x[1]);
+      hi = std::max(hi, x[2] / x[1]);
+    }
+    return std::pair<double, double>(lo, hi);
+  };
+  const auto [slab_lo, slab_hi] = range(CellKind::slab);
+  // Thickness over width of the solid; the in-plane jitter moves it by up to about 30%.
+  EXPECT_GT(slab_lo, 0.007);
+  EXPECT_LT(slab_lo, 0.012);
+  EXPECT_GT(slab_hi, 0.045);
+  EXPECT_LT(slab_hi, 0.065);
+  const auto [thin_lo, thin_hi] = range(CellKind::thin);
+  EXPECT_GT(thin_lo, 0.025);
+  EXPECT_LT(thin_hi, 0.14);
+}
+
+TEST(HexCell, ShearedCellsLeanBy30To60Degrees) {
+  double lo = 180, hi = 0;
+  for (std::uint64_t s = 0; s < 500; ++s) {
+    const HexCell c = random_cell(CellKind::sheared, s);
+    Vec3 up = Vec3::Zero();
+    for (int i = 0; i < 4; ++i) up += c.corners[i + 4] - c.corners[i];
+    const double lean = angle_deg(up, -face_normal(c, 4));  // face 4 is the bottom, outward down
+    lo = std::min(lo, lean);
+    hi = std::max(hi, lean);
+  }
+  EXPECT_GT(lo, 25);
+  EXPECT_LT(lo, 34);
+  EXPECT_GT(hi, 56);
+  EXPECT_LT(hi, 65);
+}
+
+TEST(HexCell, ReflexCellsHaveExactlyOneValleyEdge) {
+  double lo = 360, hi = 0;
+  for (std::uint64_t s = 0; s < 500; ++s) {
+    const HexCell c = random_cell(CellKind::reflex, s);
+    int valleys = 0;
+    for (int e = 0; e < 12; ++e) {
+      const double a = interior_dihedral_deg(c, e);
+      if (a > 180) {
+        ++valleys;
+        lo = std::min(lo, a);
+        hi = std::max(hi, a);
+      }
+    }
+    EXPECT_EQ(valleys, 1) << "seed " << s;
+  }
+  EXPECT_GT(lo, 182);  // 190 before the corners' jitter
+  EXPECT_LT(hi, 218);
+  // A box has none.
+  for (int e = 0; e < 12; ++e) EXPECT_NEAR(interior_dihedral_deg(unit_cube(), e), 90, 1e-9);
+}
+
+TEST(HexCell, ConcaveTwoCellsHaveTwoCornersPulledIn) {
+  // Means over 500 cells: the jitter blurs single cells, the means separate clearly.
+  const auto means = [](CellKind k) {
+    double two_nearest = 0, third = 0;
+    for (std::uint64_t s = 0; s < 500; ++s) {
+      const auto d = corner_distance_ratios(random_cell(k, s));
+      two_nearest += (d[0] + d[1]) / 1000;
+      third += d[2] / 500;
+      if (k == CellKind::concave_two) EXPECT_LT(d[1], 0.95) << "seed " << s;
+    }
+    return std::pair<double, double>(two_nearest, third);
+  };
+  const auto [pushed, rest] = means(CellKind::concave_two);
+  EXPECT_LT(pushed, 0.72);
+  EXPECT_GT(rest, 0.9);
+  const auto [cube_two, cube_rest] = means(CellKind::convex);
+  EXPECT_GT(cube_two, 0.85);
+  EXPECT_GT(cube_rest, 0.9);
 }
