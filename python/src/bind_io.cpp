@@ -1,0 +1,237 @@
+// Files (io/): mesh reading (OFF, PLY, OBJ, STL) and writing (OFF, PLY), field files (VTK
+// legacy, PLOT3D) and scenes (io/scene.h: load, build, make a simulation, run). Kept apart from
+// the other bindings because io/ changes more often than geometry/ and flow/.
+#include <pybind11/stl.h>
+
+#include "io/grid_fields.h"
+#include "io/mesh_io.h"
+#include "io/plot3d.h"
+#include "io/scene.h"
+#include "io/vtk_legacy.h"
+#include "python/src/arrays.h"
+#include "python/src/bindings.h"
+#include "python/src/field_types.h"
+#include "python/src/simulation_handle.h"
+#include "python/src/surface_args.h"
+
+namespace bubbles::python {
+
+using namespace pybind11::literals;
+
+namespace {
+
+io::ExportOptions export_options(bool binary, bool normals, bool tex_coords, py::object scalar,
+                                 double scalar_min, double scalar_max,
+                                 const std::string& colour_map) {
+  io::ExportOptions o;
+  o.binary = binary;
+  o.normals = normals;
+  o.tex_coords = tex_coords;
+  if (!scalar.is_none()) {
+    auto a = DoubleArray::ensure(scalar);
+    if (!a || a.ndim() != 1) throw InvalidInput("scalar: expected one value per vertex");
+    o.scalar.assign(a.data(), a.data() + a.size());
+  }
+  o.scalar_min = scalar_min;
+  o.scalar_max = scalar_max;
+  o.colour_map = colour_map;
+  return o;
+}
+
+const io::ExportOptions kExportDefaults{};
+
+/// The surface options as the keyword arguments of surface() / Simulation.surfaces().
+py::dict surface_kwargs(const geometry::SurfaceOptions& o) {
+  return py::dict("depth"_a = o.depth, "fairing"_a = std::string(geometry::to_string(o.fairing)),
+                  "iterations_per_level"_a = o.iterations_per_level,
+                  "final_iterations"_a = o.final_iterations, "lambda_"_a = o.lambda,
+                  "hibernate_face_centres"_a = o.hibernate_face_centres,
+                  "hard_rule"_a = hard_rule_name(o.hard_rule),
+                  "containment_margin"_a = o.containment_margin);
+}
+
+std::shared_ptr<SimulationHandle> simulation_of(const io::SceneObjects& objects) {
+  auto h = std::make_shared<SimulationHandle>();
+  h->field = mutable_field(objects.field);
+  py::gil_scoped_release release;
+  h->sim = io::make_simulation(objects);
+  return h;
+}
+
+void bind_meshes(py::module_& m) {
+  m.def(
+      "read_mesh",
+      [](const std::string& path) {
+        io::MeshData d;
+        {
+          py::gil_scoped_release release;
+          d = io::read_mesh(path);
+        }
+        py::array_t<std::int32_t> tris = triangles_array(d.triangles);
+        return py::dict("vertices"_a = owned_points(std::move(d.positions)), "triangles"_a = tris,
+                        "colours"_a = owned_points(std::move(d.colours)),
+                        "normals"_a = owned_points(std::move(d.normals)));
+      },
+      "path"_a,
+      "Reads OFF, PLY, OBJ or STL: a dict of vertices (n, 3), triangles (m, 3) int32, colours "
+      "and normals ((n, 3), or (0, 3) when the file has none). Raises IoError naming the file "
+      "when it cannot be read, is not a mesh, is empty or has non-triangle faces.");
+  m.def(
+      "write_surface",
+      [](const std::string& path, const DoubleArray& vertices, bool binary, bool normals,
+         bool tex_coords, py::object scalar, double scalar_min, double scalar_max,
+         const std::string& colour_map) {
+        const std::vector<Vec3> p = to_points(vertices, "vertices");
+        int depth = -1;
+        for (int d = 0; d <= geometry::kMaxDepth; ++d)
+          if (static_cast<std::size_t>(geometry::vertex_count(d)) == p.size()) depth = d;
+        if (depth < 0)
+          throw InvalidInput("vertices: " + std::to_string(p.size()) +
+                             " vertices match no bubble depth (2 + 24 * 4^depth)");
+        const io::ExportOptions o = export_options(binary, normals, tex_coords, std::move(scalar),
+                                                   scalar_min, scalar_max, colour_map);
+        py::gil_scoped_release release;
+        io::write_surface(path, geometry::surface_topology(depth), p, o);
+      },
+      "path"_a, "vertices"_a, "binary"_a = kExportDefaults.binary,
+      "normals"_a = kExportDefaults.normals, "tex_coords"_a = kExportDefaults.tex_coords,
+      "scalar"_a = py::none(), "scalar_min"_a = kExportDefaults.scalar_min,
+      "scalar_max"_a = kExportDefaults.scalar_max, "colour_map"_a = kExportDefaults.colour_map,
+      "Writes a bubble surface (vertices indexed like topology(depth)) to .off or .ply, "
+      "atomically. Raises IoError naming the file on failure (leaving no partial file) and "
+      "InvalidInput for bad arguments.");
+  m.def(
+      "write_mesh",
+      [](const std::string& path, const DoubleArray& vertices, const IntArray& triangles,
+         bool binary, bool normals, py::object scalar, double scalar_min, double scalar_max,
+         const std::string& colour_map) {
+        const std::vector<Vec3> p = to_points(vertices, "vertices");
+        const std::vector<Tri> t = to_triangles(triangles, "triangles");
+        const io::ExportOptions o = export_options(binary, normals, false, std::move(scalar),
+                                                   scalar_min, scalar_max, colour_map);
+        py::gil_scoped_release release;
+        io::write_mesh(path, p, t, o);
+      },
+      "path"_a, "vertices"_a, "triangles"_a, "binary"_a = kExportDefaults.binary,
+      "normals"_a = kExportDefaults.normals, "scalar"_a = py::none(),
+      "scalar_min"_a = kExportDefaults.scalar_min, "scalar_max"_a = kExportDefaults.scalar_max,
+      "colour_map"_a = kExportDefaults.colour_map,
+      "Writes an arbitrary triangle mesh (no texture coordinates) to .off or .ply, atomically.");
+}
+
+void bind_field_files(py::module_& m) {
+  m.def(
+      "read_vtk_field",
+      [](const std::string& path, const std::string& vectors, double wall_speed_fraction,
+         const std::vector<std::string>& wall_sides) -> FieldPtr {
+        const flow::WallOptions walls = wall_options(wall_speed_fraction, wall_sides);
+        io::VtkReadOptions options;
+        options.vectors = vectors;
+        py::gil_scoped_release release;
+        return FieldPtr(io::make_field(io::read_vtk_legacy(path, options), walls));
+      },
+      "path"_a, "vectors"_a = "", "wall_speed_fraction"_a = flow::WallOptions{}.wall_speed_fraction,
+      "wall_sides"_a = std::vector<std::string>{},
+      "The grid field of a VTK legacy file (gzip-compressed or not): structured points, "
+      "rectilinear or structured grid; `vectors` names the point array (empty: the first). "
+      "Raises IoError naming the file, the place and what is wrong.");
+  m.def(
+      "read_plot3d_field",
+      [](const std::string& grid, const std::string& solution, double wall_speed_fraction,
+         const std::vector<std::string>& wall_sides) -> FieldPtr {
+        const flow::WallOptions walls = wall_options(wall_speed_fraction, wall_sides);
+        py::gil_scoped_release release;
+        return FieldPtr(io::make_field(io::read_plot3d(grid, solution), walls));
+      },
+      "grid"_a, "solution"_a, "wall_speed_fraction"_a = flow::WallOptions{}.wall_speed_fraction,
+      "wall_sides"_a = std::vector<std::string>{},
+      "The field (velocity = momentum / density) of a PLOT3D grid and Q file, formats detected; "
+      "several blocks make a multi-block field. Raises IoError naming the file.");
+}
+
+void bind_scenes(py::module_& m) {
+  py::class_<io::Scene, std::shared_ptr<io::Scene>>(
+      m, "Scene", "A parsed and validated scene file (io/scene.h, docs/scenes.md).")
+      .def_property_readonly("source", [](const io::Scene& s) { return s.source.string(); })
+      .def_property_readonly("directory", [](const io::Scene& s) { return s.directory.string(); })
+      .def_readonly("description", &io::Scene::description)
+      .def_readonly("steps", &io::Scene::steps)
+      .def_property_readonly("surface_options",
+                             [](const io::Scene& s) { return surface_kwargs(s.surface); },
+                             "The scene's surface keywords, for surface() or Simulation.surfaces().")
+      .def("__repr__", [](const io::Scene& s) { return "Scene('" + s.source.string() + "')"; });
+
+  py::class_<io::SceneObjects, std::shared_ptr<io::SceneObjects>>(
+      m, "SceneObjects", "The field, obstacles and seed cells of a scene, built (build_scene).")
+      .def_property_readonly("field", [](const io::SceneObjects& o) { return mutable_field(o.field); })
+      .def_property_readonly(
+          "obstacles",
+          [](const io::SceneObjects& o) {
+            std::vector<std::shared_ptr<geometry::Obstacle>> out;
+            for (const auto& ob : o.obstacles)
+              out.push_back(std::const_pointer_cast<geometry::Obstacle>(ob));
+            return out;
+          })
+      .def_property_readonly(
+          "seeds",
+          [](const io::SceneObjects& o) {
+            py::list out;
+            for (const io::SceneSeedCell& s : o.seeds)
+              out.append(py::make_tuple(s.name, cell_array(s.cell)));
+            return out;
+          },
+          "(name, cell) per seed bubble.")
+      .def_readonly("steps", &io::SceneObjects::steps)
+      .def_property_readonly("surface_options",
+                             [](const io::SceneObjects& o) { return surface_kwargs(o.surface); });
+
+  m.def(
+      "load_scene",
+      [](const std::string& path) {
+        py::gil_scoped_release release;
+        return std::make_shared<io::Scene>(io::load_scene(path));
+      },
+      "path"_a,
+      "Reads and validates a scene file (reads no data file). Raises IoError or InvalidInput "
+      "whose message starts \"scene '<file>': \" and names the key path.");
+  m.def(
+      "build_scene",
+      [](const io::Scene& scene) {
+        py::gil_scoped_release release;
+        return std::make_shared<io::SceneObjects>(io::build_scene(scene));
+      },
+      "scene"_a, "Reads the data files and builds the field, the obstacles and the seed cells.");
+  m.def("make_simulation", &simulation_of, "objects"_a,
+        "A Simulation with the scene's field, options, obstacles and seeds.");
+  m.def(
+      "run_scene",
+      [](const std::string& path, py::object steps) {
+        std::shared_ptr<io::SceneObjects> objects;
+        {
+          py::gil_scoped_release release;
+          objects = std::make_shared<io::SceneObjects>(io::build_scene(io::load_scene(path)));
+        }
+        const int n = steps.is_none() ? objects->steps : steps.cast<int>();
+        if (n < 0) throw InvalidInput("run_scene: steps must be >= 0, got " + std::to_string(n));
+        std::shared_ptr<SimulationHandle> h = simulation_of(*objects);
+        {
+          py::gil_scoped_release release;
+          std::lock_guard<std::mutex> held(h->mutex);
+          h->sim->run(n);
+        }
+        return h;
+      },
+      "path"_a, "steps"_a = py::none(),
+      "Loads, builds and runs a scene file for `steps` steps (default: the scene's) and returns "
+      "the Simulation (no files written).");
+}
+
+}  // namespace
+
+void bind_io(py::module_& m) {
+  bind_meshes(m);
+  bind_field_files(m);
+  bind_scenes(m);
+}
+
+}  // namespace bubbles::python

@@ -1,0 +1,289 @@
+// The Simulation (flow/simulation.h): seeds, obstacles, step/run, the bubbles as arrays, the
+// events as dicts and the surfaces of the live bubbles in batch.
+//
+// The bubble arrays are copies (a snapshot): a view into the simulation's storage would dangle
+// at the next step, which may reallocate it. Calls on one Simulation from several Python threads
+// are serialised by a lock taken with the GIL released; step/run/surfaces release the GIL.
+// SimulationOptions::record_history and history() are not bound (being replaced by a recording
+// object in the library).
+#include <pybind11/stl.h>
+
+#include <mutex>
+
+#include "flow/simulation.h"
+#include "python/src/arrays.h"
+#include "python/src/bindings.h"
+#include "python/src/field_types.h"
+#include "python/src/simulation_handle.h"
+#include "python/src/surface_args.h"
+
+namespace bubbles::python {
+
+using namespace flow;
+using namespace pybind11::literals;
+
+namespace {
+
+const SimulationOptions kSimulationDefaults{};
+
+/// Locks the simulation without holding the GIL while waiting (a run may hold the lock for long,
+/// and it does not need the GIL).
+std::unique_lock<std::mutex> lock(SimulationHandle& s) {
+  py::gil_scoped_release release;
+  return std::unique_lock<std::mutex>(s.mutex);
+}
+
+template <class T, class Get>
+py::array_t<T> per_bubble(const Simulation& sim, Get get) {
+  const std::vector<Bubble>& b = sim.bubbles();
+  py::array_t<T> a(static_cast<py::ssize_t>(b.size()));
+  for (std::size_t i = 0; i < b.size(); ++i) a.mutable_data()[i] = get(b[i]);
+  return a;
+}
+
+py::dict event_dict(const Event& e) {
+  return py::dict("kind"_a = to_string(e.kind), "step"_a = e.step, "time"_a = e.time,
+                  "bubble"_a = e.bubble, "children"_a = py::make_tuple(e.children[0], e.children[1]),
+                  "place"_a = vec3_array(e.place), "detail"_a = e.detail);
+}
+
+/// Surfaces of the live bubbles: arrays the caller owns (copied out of the C++ surfaces).
+struct SurfaceBatch {
+  int depth = 0;
+  py::object ids, vertices, status, kernel_points;
+};
+
+SurfaceBatch build_batch(SimulationHandle& s, const geometry::SurfaceOptions& options) {
+  std::vector<geometry::Surface> surfaces;
+  std::vector<std::int64_t> ids;
+  {
+    auto held = lock(s);
+    py::gil_scoped_release release;
+    s.sim->build_surfaces(options, surfaces);
+    ids = s.sim->alive();
+  }
+  const auto k = static_cast<py::ssize_t>(surfaces.size());
+  const auto n = static_cast<py::ssize_t>(geometry::vertex_count(options.depth));
+  py::array_t<double> vertices({k, n, py::ssize_t{3}});
+  py::array_t<double> kernels({k, py::ssize_t{3}});
+  py::array_t<std::uint8_t> status(k);
+  for (py::ssize_t b = 0; b < k; ++b) {
+    const geometry::Surface& sf = surfaces[b];
+    std::copy(sf.positions.data()->data(), sf.positions.data()->data() + 3 * n,
+              vertices.mutable_data() + 3 * n * b);
+    for (int c = 0; c < 3; ++c) kernels.mutable_data()[3 * b + c] = sf.kernel_point[c];
+    status.mutable_data()[b] = static_cast<std::uint8_t>(sf.status);
+  }
+  SurfaceBatch out;
+  out.depth = options.depth;
+  out.ids = owned_array(std::move(ids), {k});
+  out.vertices = vertices;
+  out.status = status;
+  out.kernel_points = kernels;
+  return out;
+}
+
+}  // namespace
+
+SimulationOptions simulation_options(const std::string& method, double dt, bool erode,
+                                     double erode_clearance, int erode_max_iterations, bool split,
+                                     double split_clearance, double split_min_child_fraction,
+                                     bool break_enabled, double break_min_size,
+                                     double break_max_aspect_ratio, int max_bubbles, int threads) {
+  SimulationOptions o;
+  o.method = parse_method(method);
+  o.dt = dt;
+  o.erode = erode;
+  o.erode_options.clearance = erode_clearance;
+  o.erode_options.max_iterations = erode_max_iterations;
+  o.split = split;
+  o.split_options.clearance = split_clearance;
+  o.split_options.min_child_fraction = split_min_child_fraction;
+  o.break_enabled = break_enabled;
+  o.break_options.min_size = break_min_size;
+  o.break_options.max_aspect_ratio = break_max_aspect_ratio;
+  o.max_bubbles = max_bubbles;
+  o.threads = threads;
+  return o;
+}
+
+void bind_simulation(py::module_& m) {
+  py::class_<SurfaceBatch>(m, "SurfaceBatch",
+                           "Surfaces of the live bubbles (arrays owned by the caller).")
+      .def_readonly("depth", &SurfaceBatch::depth)
+      .def_readonly("ids", &SurfaceBatch::ids, "(k,) int64 bubble ids, in alive order.")
+      .def_readonly("vertices", &SurfaceBatch::vertices, "(k, n, 3) float64.")
+      .def_readonly("status", &SurfaceBatch::status, "(k,) uint8: 0 ok, 1 must_break.")
+      .def_readonly("kernel_points", &SurfaceBatch::kernel_points, "(k, 3) float64.")
+      .def_property_readonly(
+          "triangles",
+          [](const SurfaceBatch& b) {
+            const auto& tris = geometry::surface_topology(b.depth).finest().triangles;
+            return readonly_view(tris.data()->data(), {static_cast<py::ssize_t>(tris.size()), 3},
+                                 static_owner());
+          },
+          "(m, 3) int32 triangles shared by every surface (read-only view).")
+      .def("__len__", [](const SurfaceBatch& b) { return py::len(b.ids); });
+
+  const SimulationOptions& d = kSimulationDefaults;
+  py::class_<SimulationHandle, std::shared_ptr<SimulationHandle>>(
+      m, "Simulation",
+      "A population of stream bubbles advected in lock-step through a steady field, with erosion, "
+      "split, break, retirement and extinction (flow/simulation.h, docs/lifecycle.md). "
+      "Deterministic: any thread count gives identical ids, events and positions.")
+      .def(py::init([](FieldPtr field, const std::string& method, double dt, bool erode,
+                       double erode_clearance, int erode_max_iterations, bool split,
+                       double split_clearance, double split_min_child_fraction, bool break_enabled,
+                       double break_min_size, double break_max_aspect_ratio, int max_bubbles,
+                       int threads) {
+             if (!field) throw InvalidInput("Simulation: field must not be None");
+             auto h = std::make_shared<SimulationHandle>();
+             h->field = field;
+             h->sim = std::make_unique<Simulation>(
+                 field, simulation_options(method, dt, erode, erode_clearance, erode_max_iterations,
+                                           split, split_clearance, split_min_child_fraction,
+                                           break_enabled, break_min_size, break_max_aspect_ratio,
+                                           max_bubbles, threads));
+             return h;
+           }),
+           "field"_a, "method"_a = std::string(to_string(d.method)), "dt"_a = d.dt,
+           "erode"_a = d.erode, "erode_clearance"_a = d.erode_options.clearance,
+           "erode_max_iterations"_a = d.erode_options.max_iterations, "split"_a = d.split,
+           "split_clearance"_a = d.split_options.clearance,
+           "split_min_child_fraction"_a = d.split_options.min_child_fraction,
+           "break_enabled"_a = d.break_enabled, "break_min_size"_a = d.break_options.min_size,
+           "break_max_aspect_ratio"_a = d.break_options.max_aspect_ratio,
+           "max_bubbles"_a = d.max_bubbles, "threads"_a = d.threads,
+           "One keyword per SimulationOptions field (nested erode/split/break options "
+           "flattened), with the C++ defaults. Raises InvalidInput for bad options, naming it.")
+      .def_property_readonly("field", [](const SimulationHandle& s) { return s.field; })
+      .def(
+          "add_obstacle",
+          [](SimulationHandle& s, std::shared_ptr<geometry::Obstacle> obstacle) {
+            if (!obstacle) throw InvalidInput("add_obstacle: obstacle must not be None");
+            auto held = lock(s);
+            s.sim->add_obstacle(std::move(obstacle));
+          },
+          "obstacle"_a, "Adds an obstacle mesh (before the first step).")
+      .def(
+          "add_seed",
+          [](SimulationHandle& s, const DoubleArray& cell, const std::string& name) {
+            const HexCell c = to_cell(cell);
+            auto held = lock(s);
+            return s.sim->add_seed(c, name);
+          },
+          "cell"_a, "name"_a = "seed",
+          "Adds a seed bubble at the current step and returns its id. Raises InvalidInput, naming "
+          "the seed, for a bad cell, a corner outside the domain or inside an obstacle.")
+      .def(
+          "step",
+          [](SimulationHandle& s) {
+            auto held = lock(s);
+            py::gil_scoped_release release;
+            s.sim->step();
+          },
+          "Advances every live bubble by one dt, then applies the life cycle. Releases the GIL.")
+      .def(
+          "run",
+          [](SimulationHandle& s, int n) {
+            if (n < 0) throw InvalidInput("run: n must be >= 0, got " + std::to_string(n));
+            auto held = lock(s);
+            py::gil_scoped_release release;
+            s.sim->run(n);
+          },
+          "n"_a, "step() n times. Releases the GIL.")
+      .def_property_readonly("step_index", [](SimulationHandle& s) { auto h = lock(s); return s.sim->step_index(); })
+      .def_property_readonly("time", [](SimulationHandle& s) { auto h = lock(s); return s.sim->time(); })
+      .def_property_readonly("total_volume",
+                             [](SimulationHandle& s) { auto h = lock(s); return s.sim->total_volume(); })
+      .def_property_readonly(
+          "alive",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            std::vector<std::int64_t> ids = s.sim->alive();
+            const auto n = static_cast<py::ssize_t>(ids.size());
+            return owned_array(std::move(ids), {n});
+          },
+          "(k,) int64 ids of the live bubbles, ascending.")
+      .def("__len__", [](SimulationHandle& s) { auto h = lock(s); return s.sim->bubbles().size(); },
+           "Bubbles ever, alive or ended.")
+      .def_property_readonly(
+          "ids", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int64_t>(*s.sim, [](const Bubble& b) { return b.id; }); },
+          "(n,) int64, every bubble ever (the index).")
+      .def_property_readonly(
+          "parents", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int64_t>(*s.sim, [](const Bubble& b) { return b.parent; }); },
+          "(n,) int64 parent ids, -1 for seeds.")
+      .def_property_readonly(
+          "birth_steps", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int32_t>(*s.sim, [](const Bubble& b) { return b.birth_step; }); })
+      .def_property_readonly(
+          "end_steps", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int32_t>(*s.sim, [](const Bubble& b) { return b.end_step; }); },
+          "(n,) int32, -1 while alive.")
+      .def_property_readonly(
+          "alive_mask", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<bool>(*s.sim, [](const Bubble& b) { return b.alive(); }); })
+      .def_property_readonly(
+          "volumes", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.volume; }); },
+          "(n,) float64 bounding volumes of the current (or last) cells.")
+      .def_property_readonly(
+          "initial_volumes", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.initial_volume; }); },
+          "(n,) reference volumes V0 (continuous across splits and breaks).")
+      .def_property_readonly(
+          "relative_volumes", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.relative_volume(); }); })
+      .def_property_readonly(
+          "speeds", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.speed; }); },
+          "(n,) mean corner speeds (NaN when no corner is valid).")
+      .def_property_readonly(
+          "corners",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            const std::vector<Bubble>& b = s.sim->bubbles();
+            py::array_t<double> a({static_cast<py::ssize_t>(b.size()), py::ssize_t{8}, py::ssize_t{3}});
+            for (std::size_t i = 0; i < b.size(); ++i)
+              for (int c = 0; c < 8; ++c)
+                for (int k = 0; k < 3; ++k) a.mutable_data()[24 * i + 3 * c + k] = b[i].cell.corners[c][k];
+            return a;
+          },
+          "(n, 8, 3) float64 current (or last) corners of every bubble, VTK order.")
+      .def_property_readonly(
+          "names",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            py::list out;
+            for (const Bubble& b : s.sim->bubbles()) out.append(b.name);
+            return out;
+          })
+      .def_property_readonly(
+          "end_reasons",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            py::list out;
+            for (const Bubble& b : s.sim->bubbles()) out.append(to_string(b.end_reason));
+            return out;
+          },
+          "Per bubble: alive, split, broken, extinguished, left_domain or collapsed.")
+      .def_property_readonly(
+          "events",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            py::list out;
+            for (const Event& e : s.sim->events()) out.append(event_dict(e));
+            return out;
+          },
+          "Every event so far as dicts: kind (seed, erode, split, break, extinguish, leave), step, "
+          "time, bubble, children, place, detail.")
+      .def(
+          "surfaces",
+          [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
+             int final_iterations, double lambda, bool hibernate, const std::string& hard_rule,
+             double margin, py::object observer) {
+            if (!observer.is_none())
+              throw InvalidInput("surfaces: observer is not supported (surfaces are built in parallel)");
+            return build_batch(s, surface_options(depth, fairing, iterations_per_level,
+                                                  final_iterations, lambda, hibernate, hard_rule,
+                                                  margin, py::none()));
+          },
+          BUBBLES_SURFACE_KWARGS,
+          "The surfaces of the live bubbles, in alive order, built in parallel (surface()'s "
+          "keywords). Releases the GIL.");
+}
+
+}  // namespace bubbles::python

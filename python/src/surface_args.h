@@ -1,0 +1,42 @@
+#pragma once
+// The keyword arguments of geometry::SurfaceOptions, shared by bubbles.surface() and
+// Simulation.surfaces(): one keyword per field, with the C++ default (from a default-constructed
+// SurfaceOptions, so the two can never drift apart). `lambda` is a Python keyword, hence lambda_.
+#include <pybind11/pybind11.h>
+
+#include <string>
+
+#include "geometry/surface.h"
+
+namespace bubbles::python {
+
+/// "reflex-hex-edges", "concave-skeleton", "none".
+std::string hard_rule_name(geometry::HardRule rule);
+geometry::HardRule parse_hard_rule(const std::string& name);
+
+/// Builds the options; `observer` is None or a callable(level, pass, positions) that is called
+/// with the GIL held and a copy of the level's live positions.
+geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
+                                         int iterations_per_level, int final_iterations,
+                                         double lambda, bool hibernate_face_centres,
+                                         const std::string& hard_rule, double containment_margin,
+                                         pybind11::object observer);
+
+inline const geometry::SurfaceOptions kSurfaceDefaults{};
+
+}  // namespace bubbles::python
+
+// The keyword list in SurfaceOptions order (after the positional arguments of each function).
+#define BUBBLES_SURFACE_KWARGS                                                                  \
+  pybind11::arg("depth") = ::bubbles::python::kSurfaceDefaults.depth,                          \
+  pybind11::arg("fairing") =                                                                   \
+      std::string(::bubbles::geometry::to_string(::bubbles::python::kSurfaceDefaults.fairing)), \
+  pybind11::arg("iterations_per_level") = ::bubbles::python::kSurfaceDefaults.iterations_per_level, \
+  pybind11::arg("final_iterations") = ::bubbles::python::kSurfaceDefaults.final_iterations,    \
+  pybind11::arg("lambda_") = ::bubbles::python::kSurfaceDefaults.lambda,                       \
+  pybind11::arg("hibernate_face_centres") =                                                    \
+      ::bubbles::python::kSurfaceDefaults.hibernate_face_centres,                              \
+  pybind11::arg("hard_rule") =                                                                 \
+      ::bubbles::python::hard_rule_name(::bubbles::python::kSurfaceDefaults.hard_rule),        \
+  pybind11::arg("containment_margin") = ::bubbles::python::kSurfaceDefaults.containment_margin, \
+  pybind11::arg("observer") = pybind11::none()

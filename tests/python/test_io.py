@@ -1,0 +1,89 @@
+"""Mesh files, field files and scenes through the bindings, against the C++ results."""
+import json
+
+import numpy as np
+import pytest
+
+import bubbles
+from conftest import same_bits
+
+
+def test_surface_round_trip_through_ply_and_off(tmp_path):
+    cell = bubbles.random_cell("concave", 5)
+    s = bubbles.surface(cell)
+    for name in ("b.ply", "b.off"):
+        path = str(tmp_path / name)
+        bubbles.write_surface(path, s.vertices, tex_coords=False)
+        m = bubbles.read_mesh(path)
+        assert m["vertices"].shape == (386, 3) and np.array_equal(m["triangles"], s.triangles)
+        # float32 or float64 positions, depending on the writer: within float rounding.
+        assert np.abs(m["vertices"] - s.vertices).max() <= 1e-6 * np.abs(s.vertices).max()
+        assert bubbles.verify(m["vertices"], m["triangles"], cell).contained
+    bubbles.write_mesh(str(tmp_path / "m.off"), s.vertices, s.triangles)
+    assert bubbles.read_mesh(str(tmp_path / "m.off"))["triangles"].shape == (768, 3)
+    bubbles.write_surface(str(tmp_path / "c.ply"), s.vertices, scalar=s.vertices[:, 0],
+                          scalar_min=-1, scalar_max=1, tex_coords=False)
+    assert bubbles.read_mesh(str(tmp_path / "c.ply"))["colours"].shape[1] == 3
+
+
+def test_mesh_errors(tmp_path):
+    missing = str(tmp_path / "none.ply")
+    with pytest.raises(bubbles.IoError) as e:
+        bubbles.read_mesh(missing)
+    assert isinstance(e.value, OSError) and missing in str(e.value)
+    with pytest.raises(bubbles.InvalidInput, match="match no bubble depth"):
+        bubbles.write_surface(str(tmp_path / "x.ply"), np.zeros((10, 3)))
+    with pytest.raises(bubbles.Error):
+        bubbles.write_surface(str(tmp_path / "no-such-dir" / "x.ply"), bubbles.surface(
+            bubbles.unit_cube()).vertices)
+
+
+def test_vtk_field_file(tmp_path):
+    # A 3 x 2 x 2 STRUCTURED_POINTS file of v = (x, 2y, -z).
+    lines = ["# vtk DataFile Version 3.0", "linear", "ASCII", "DATASET STRUCTURED_POINTS",
+             "DIMENSIONS 3 2 2", "ORIGIN 0 0 0", "SPACING 1 1 1", "POINT_DATA 12",
+             "VECTORS v double"]
+    for k in range(2):
+        for j in range(2):
+            for i in range(3):
+                lines.append(f"{i} {2 * j} {-k}")
+    path = tmp_path / "f.vtk"
+    path.write_text("\n".join(lines) + "\n")
+    field = bubbles.read_vtk_field(str(path))
+    assert isinstance(field, bubbles.GridField) and field.dims == [3, 2, 2]
+    v, ok = field.sample(np.array([[1.5, 0.5, 0.25]]))
+    assert not ok.any() and np.allclose(v, [[1.5, 1.0, -0.25]], atol=1e-14)
+    path.write_text("# vtk DataFile Version 3.0\nbad\nASCII\nDATASET NOTHING\n")
+    with pytest.raises(bubbles.IoError, match="f.vtk"):
+        bubbles.read_vtk_field(str(path))
+
+
+def test_scene_runs_as_in_cpp(reference, source_dir):
+    scene_file = str(source_dir / "data/scenes/fig07-split.json")
+    scene = bubbles.load_scene(scene_file)
+    assert scene.steps == 200 and scene.surface_options["depth"] == 2
+    objects = bubbles.build_scene(scene)
+    assert [o.name for o in objects.obstacles] == ["post"] and objects.seeds[0][0] == "split"
+    sim = bubbles.make_simulation(objects)
+    sim.run(100)
+    ref = reference("scene", scene_file, 100)
+    assert same_bits(sim.corners, ref["corners"]) and len(sim.events) == ref["events"][0]
+    assert "split" in {e["kind"] for e in sim.events}
+    again = bubbles.run_scene(scene_file, steps=100)
+    assert same_bits(again.corners, sim.corners)
+    batch = again.surfaces(**scene.surface_options)
+    assert batch.vertices.shape[0] == len(again.alive)
+
+
+def test_scene_errors_carry_the_cpp_message(reference, tmp_path):
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps({"field": {"type": "analytic", "name": "uniform"},
+                                "seeds": [{"type": "box", "centre": [0, 0, 0], "size": [1, -1, 1]}]}))
+    with pytest.raises(bubbles.InvalidInput) as e:
+        bubbles.load_scene(str(path))
+    assert str(e.value) == reference.error("scene", str(path), 1)
+    assert str(e.value).startswith(f"scene '{path}'")
+    path.write_text("{ not json")
+    with pytest.raises(bubbles.IoError) as e:
+        bubbles.load_scene(str(path))
+    assert str(e.value) == reference.error("scene", str(path), 1)
