@@ -8,6 +8,9 @@
 //   bubbles_python_reference sample FIELD X Y Z            (analytic field, default parameters)
 //   bubbles_python_reference simulation STEPS               (the fixed population below)
 //   bubbles_python_reference scene FILE STEPS
+//   bubbles_python_reference extras KIND SEED          (check_cell, control mesh, roles, ...)
+//   bubbles_python_reference obstacle X Y Z            (an icosphere's queries at a point)
+//   bubbles_python_reference vtk FILE X Y Z            (a VTK legacy field sampled at a point)
 //
 // Output: one "name value value ..." line per quantity.
 #include <cstdio>
@@ -24,7 +27,10 @@
 #include "geometry/obstacle_shapes.h"
 #include "geometry/surface.h"
 #include "geometry/verify.h"
+#include "geometry/spline_bubble.h"
+#include "io/grid_fields.h"
 #include "io/scene.h"
+#include "io/vtk_legacy.h"
 
 using namespace bubbles;
 using geometry::Vec3;
@@ -45,6 +51,11 @@ void print_points(const char* name, const std::vector<Vec3>& points) {
 
 void print_cell(const char* name, const geometry::HexCell& cell) {
   print_points(name, std::vector<Vec3>(cell.corners.begin(), cell.corners.end()));
+}
+
+Vec3 point_arg(char** argv) {
+  return Vec3(std::strtod(argv[0], nullptr), std::strtod(argv[1], nullptr),
+              std::strtod(argv[2], nullptr));
 }
 
 geometry::HexCell cell_arg(char** argv) {
@@ -128,6 +139,36 @@ int run(int argc, char** argv) {
     const auto field = flow::make_analytic_field(argv[2]);
     const Vec3 p(std::strtod(argv[3], nullptr), std::strtod(argv[4], nullptr),
                  std::strtod(argv[5], nullptr));
+    Vec3 v;
+    flow::Validity validity;
+    field->sample(&p, 1, &v, &validity);
+    print_points("velocity", {v});
+    print("validity", {static_cast<double>(validity)});
+  } else if (what == "extras" && argc == 4) {
+    const geometry::HexCell cell = cell_arg(argv + 2);
+    print("check", {geometry::check_cell(cell).volume, double(geometry::check_cell(cell).defect)});
+    print_points("control", geometry::refined_control_positions(cell, 2));
+    std::vector<double> roles;
+    for (std::uint8_t r : geometry::vertex_roles(cell, geometry::SurfaceOptions{})) roles.push_back(r);
+    print("roles", roles);
+    const geometry::SplineBubble spline = geometry::spline_bubble(cell, 2);
+    print_points("spline", spline.positions);
+    print_points("trilinear", {geometry::trilinear(cell, 0.25, 0.5, 0.75)});
+    flow::BoxSeed box;
+    box.centre = cell.corners[0];
+    box.size = Vec3(0.3, 0.2, 0.1);
+    print_cell("box", flow::seed_box(box));
+  } else if (what == "obstacle" && argc == 5) {
+    const geometry::ShapeMesh ball = geometry::icosphere(Vec3(0.1, 0, 0), 0.5, 2);
+    const geometry::Obstacle o("ball", ball.positions, ball.triangles);
+    const Vec3 p = point_arg(argv + 2);
+    const geometry::ClosestPoint c = o.closest(p);
+    print("signed_distance", {o.signed_distance(p), o.distance(p), double(o.inside(p))});
+    print_points("closest", {c.point, c.normal});
+    print("triangle", {double(c.triangle)});
+  } else if (what == "vtk" && argc == 6) {
+    const auto field = io::make_field(io::read_vtk_legacy(argv[2]));
+    const Vec3 p = point_arg(argv + 3);
     Vec3 v;
     flow::Validity validity;
     field->sample(&p, 1, &v, &validity);

@@ -67,3 +67,17 @@ def test_bad_cell_shapes_are_clear_errors():
         bubbles.bounding_volume(np.zeros(24))
     with pytest.raises(TypeError):
         bubbles.check_cell("not a cell")
+
+
+@pytest.mark.parametrize("kind,seed", [("concave", 5), ("twisted", 2), ("thin", 4)])
+def test_cell_helpers_are_bit_identical_to_cpp(reference, kind, seed):
+    cell = bubbles.random_cell(kind, seed)
+    ref = reference("extras", kind, seed)
+    check = bubbles.check_cell(cell)
+    assert same_bits([check.volume, int(check.defect)], ref["check"])
+    assert same_bits(bubbles.refined_control_positions(cell, 2), ref["control"])
+    roles = bubbles.vertex_roles(cell)
+    assert roles.dtype == np.uint8 and np.array_equal(roles, ref["roles"])
+    assert same_bits(bubbles.spline_bubble(cell, 2)[0], ref["spline"])
+    assert same_bits(bubbles.trilinear(cell, 0.25, 0.5, 0.75), ref["trilinear"])
+    assert same_bits(bubbles.seed_box(cell[0], (0.3, 0.2, 0.1)), ref["box"])

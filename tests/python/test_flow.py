@@ -116,6 +116,18 @@ def test_seeds_and_obstacles():
                            bubbles.analytic_field("uniform"), ball, "inside")
 
 
+@pytest.mark.parametrize("point", [(0.9, 0.2, -0.1), (0.3, 0.1, 0.05), (0.1, 0.0, -0.5)])
+def test_obstacle_queries_are_bit_identical_to_cpp(reference, point):
+    ball = bubbles.Obstacle("ball", *bubbles.icosphere((0.1, 0, 0), 0.5, 2))
+    ref = reference("obstacle", *(float(x).hex() for x in point))
+    p = np.array([point])
+    assert same_bits([ball.signed_distance(p)[0], ball.distance(p)[0], float(ball.inside(p)[0])],
+                     ref["signed_distance"])
+    c = ball.closest(p)
+    assert same_bits(np.concatenate([c["point"], c["normal"]]), ref["closest"])
+    assert c["triangle"][0] == ref["triangle"][0]
+
+
 def population(threads=0):
     """The population of the reference program's 'simulation' command."""
     sim = bubbles.Simulation(bubbles.analytic_field("potential_sphere"), dt=0.05, threads=threads)
@@ -208,3 +220,15 @@ def test_simulation_errors():
     sim.add_obstacle(bubbles.Obstacle("ball", v, t))
     with pytest.raises(bubbles.InvalidInput, match="ball"):
         sim.add_seed(bubbles.seed_box((0, 3, 0), (0.1, 0.1, 0.1)), "in-ball")
+
+
+def test_a_field_view_outlives_its_simulation_and_field():
+    _, vec, _ = linear_grid()
+    sim = bubbles.Simulation(bubbles.uniform_grid_field(vec, (-1.0, 0.0, 2.0), (0.5, 0.25, 1.0)))
+    sim.add_seed(bubbles.seed_box((0.0, 0.4, 3.0), (0.1, 0.1, 0.1)), "grid")
+    sim.run(3)
+    view = sim.field.vectors
+    assert isinstance(sim.field, bubbles.GridField)
+    del sim
+    gc.collect()
+    assert np.array_equal(view, vec.reshape(-1, 3)) and not view.flags.writeable

@@ -38,7 +38,7 @@ def test_mesh_errors(tmp_path):
             bubbles.unit_cube()).vertices)
 
 
-def test_vtk_field_file(tmp_path):
+def test_vtk_field_file(reference, tmp_path):
     # A 3 x 2 x 2 STRUCTURED_POINTS file of v = (x, 2y, -z).
     lines = ["# vtk DataFile Version 3.0", "linear", "ASCII", "DATASET STRUCTURED_POINTS",
              "DIMENSIONS 3 2 2", "ORIGIN 0 0 0", "SPACING 1 1 1", "POINT_DATA 12",
@@ -53,6 +53,10 @@ def test_vtk_field_file(tmp_path):
     assert isinstance(field, bubbles.GridField) and field.dims == [3, 2, 2]
     v, ok = field.sample(np.array([[1.5, 0.5, 0.25]]))
     assert not ok.any() and np.allclose(v, [[1.5, 1.0, -0.25]], atol=1e-14)
+    for q in ([1.5, 0.5, 0.25], [0.1, 0.9, 0.7], [2.5, 0.0, 2.0]):
+        ref = reference("vtk", str(path), *(float(x).hex() for x in q))
+        v, ok = field.sample(np.array([q]))
+        assert same_bits(v, ref["velocity"]) and ok[0] == ref["validity"][0]
     path.write_text("# vtk DataFile Version 3.0\nbad\nASCII\nDATASET NOTHING\n")
     with pytest.raises(bubbles.IoError, match="f.vtk"):
         bubbles.read_vtk_field(str(path))
