@@ -1,5 +1,5 @@
 // Files (io/): mesh reading (OFF, PLY, OBJ, STL) and writing (OFF, PLY), field files (VTK
-// legacy, PLOT3D) and scenes (io/scene.h: load, build, make a simulation, run). Kept apart from
+// legacy and XML, PLOT3D) and scenes (io/scene.h: load, build, make a simulation, run). Kept apart from
 // the other bindings because io/ changes more often than geometry/ and flow/.
 #include <pybind11/stl.h>
 
@@ -8,6 +8,7 @@
 #include "io/plot3d.h"
 #include "io/scene.h"
 #include "io/vtk_legacy.h"
+#include "io/vtk_xml_reader.h"
 #include "python/src/arrays.h"
 #include "python/src/bindings.h"
 #include "python/src/field_types.h"
@@ -128,13 +129,14 @@ void bind_field_files(py::module_& m) {
         io::VtkReadOptions options;
         options.vectors = vectors;
         py::gil_scoped_release release;
-        return FieldPtr(io::make_field(io::read_vtk_legacy(path, options), walls));
+        return FieldPtr(io::make_field(io::read_vtk_dataset(path, options), walls));
       },
       "path"_a, "vectors"_a = "", "wall_speed_fraction"_a = flow::WallOptions{}.wall_speed_fraction,
       "wall_sides"_a = std::vector<std::string>{},
-      "The grid field of a VTK legacy file (gzip-compressed or not): structured points, "
-      "rectilinear or structured grid; `vectors` names the point array (empty: the first). "
-      "Raises IoError naming the file, the place and what is wrong.");
+      "The field of a VTK file, legacy (gzip-compressed or not: structured points, rectilinear "
+      "or structured grid) or XML (.vti, .vtr, .vts, .vtm multi-block), told apart by content; "
+      "`vectors` names the point array (empty: the first). Raises IoError naming the file, the "
+      "place and what is wrong.");
   m.def(
       "read_plot3d_field",
       [](const std::string& grid, const std::string& solution, double wall_speed_fraction,

@@ -10,7 +10,7 @@
 //   bubbles_python_reference scene FILE STEPS
 //   bubbles_python_reference extras KIND SEED          (check_cell, control mesh, roles, ...)
 //   bubbles_python_reference obstacle X Y Z            (an icosphere's queries at a point)
-//   bubbles_python_reference vtk FILE X Y Z            (a VTK legacy field sampled at a point)
+//   bubbles_python_reference vtk FILE X Y Z            (a VTK field file sampled at a point)
 //
 // Output: one "name value value ..." line per quantity.
 #include <cstdio>
@@ -30,7 +30,7 @@
 #include "geometry/spline_bubble.h"
 #include "io/grid_fields.h"
 #include "io/scene.h"
-#include "io/vtk_legacy.h"
+#include "io/vtk_xml_reader.h"
 
 using namespace bubbles;
 using geometry::Vec3;
@@ -167,7 +167,7 @@ int run(int argc, char** argv) {
     print_points("closest", {c.point, c.normal});
     print("triangle", {double(c.triangle)});
   } else if (what == "vtk" && argc == 6) {
-    const auto field = io::make_field(io::read_vtk_legacy(argv[2]));
+    const auto field = io::make_field(io::read_vtk_dataset(argv[2]));
     const Vec3 p = point_arg(argv + 3);
     Vec3 v;
     flow::Validity validity;

@@ -91,3 +91,15 @@ def test_scene_errors_carry_the_cpp_message(reference, tmp_path):
     with pytest.raises(bubbles.IoError) as e:
         bubbles.load_scene(str(path))
     assert str(e.value) == reference.error("scene", str(path), 1)
+
+
+@pytest.mark.parametrize("name", ["image-appended-raw-zlib.vti", "struct-ascii.vts", "two.vtm"])
+def test_vtk_xml_field_files_sample_as_in_cpp(reference, source_dir, name):
+    path = str(source_dir / "tests/io/fixtures/vtk_xml" / name)
+    field = bubbles.read_vtk_field(path)
+    lo, hi = field.bounds
+    rng = np.random.default_rng(5)
+    for q in rng.uniform(lo, hi, size=(4, 3)):
+        ref = reference("vtk", path, *(float(x).hex() for x in q))
+        v, ok = field.sample(np.array([q]))
+        assert same_bits(v, ref["velocity"]) and ok[0] == ref["validity"][0]
