@@ -11,6 +11,7 @@
 //   bubbles_python_reference extras KIND SEED          (check_cell, control mesh, roles, ...)
 //   bubbles_python_reference obstacle X Y Z            (an icosphere's queries at a point)
 //   bubbles_python_reference vtk FILE X Y Z            (a VTK field file sampled at a point)
+//   bubbles_python_reference plot3d GRID Q X Y Z       (a PLOT3D field sampled at a point)
 //
 // Output: one "name value value ..." line per quantity.
 #include <cstdio>
@@ -30,6 +31,7 @@
 #include "geometry/spline_bubble.h"
 #include "io/grid_fields.h"
 #include "io/scene.h"
+#include "io/plot3d.h"
 #include "io/vtk_xml_reader.h"
 
 using namespace bubbles;
@@ -169,6 +171,14 @@ int run(int argc, char** argv) {
   } else if (what == "vtk" && argc == 6) {
     const auto field = io::make_field(io::read_vtk_dataset(argv[2]));
     const Vec3 p = point_arg(argv + 3);
+    Vec3 v;
+    flow::Validity validity;
+    field->sample(&p, 1, &v, &validity);
+    print_points("velocity", {v});
+    print("validity", {static_cast<double>(validity)});
+  } else if (what == "plot3d" && argc == 7) {
+    const auto field = io::make_field(io::read_plot3d(argv[2], argv[3]));
+    const Vec3 p = point_arg(argv + 4);
     Vec3 v;
     flow::Validity validity;
     field->sample(&p, 1, &v, &validity);

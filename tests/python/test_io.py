@@ -103,3 +103,20 @@ def test_vtk_xml_field_files_sample_as_in_cpp(reference, source_dir, name):
         ref = reference("vtk", path, *(float(x).hex() for x in q))
         v, ok = field.sample(np.array([q]))
         assert same_bits(v, ref["velocity"]) and ok[0] == ref["validity"][0]
+
+
+def test_plot3d_field_samples_as_in_cpp(reference, source_dir):
+    grid, q = (str(source_dir / "data/real" / n) for n in ("combxyz.bin", "combq.bin"))
+    field = bubbles.read_plot3d_field(grid, q)
+    assert isinstance(field, bubbles.GridField) and len(field.dims) == 3
+    lo, hi = field.bounds
+    points = lo + (hi - lo) * np.array([[0.5, 0.5, 0.5], [0.3, 0.6, 0.4], [0.9, 0.1, 0.2]])
+    velocity, validity = field.sample(points)
+    assert (validity == 0).any()
+    for p, v, ok in zip(points, velocity, validity):
+        ref = reference("plot3d", grid, q, *(float(x).hex() for x in p))
+        assert same_bits(v, ref["velocity"]) and ok == ref["validity"][0]
+    cell = bubbles.seed_grid_cell(field, 3, 4, 5)
+    assert bubbles.check_cell(cell).ok
+    with pytest.raises(bubbles.IoError, match="nothing.bin"):
+        bubbles.read_plot3d_field(str(source_dir / "nothing.bin"), q)
