@@ -14,3 +14,24 @@ function(bubbles_pvbatch_test name script)
 endfunction()
 
 bubbles_pvbatch_test(load_and_time test_load_and_time.py)
+bubbles_pvbatch_test(obstacle_hole test_obstacle_hole.py)
+bubbles_pvbatch_test(bad_inputs test_bad_inputs.py)
+
+# -np 2 equals -np 1: two MPI runs write their gathered outputs, a third run compares them.
+if(BUBBLES_MPIEXEC)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/parallel)
+  file(MAKE_DIRECTORY ${dir})
+  foreach(n 1 2)
+    add_test(NAME paraview.parallel_np${n}
+             COMMAND ${BUBBLES_MPIEXEC} --allow-run-as-root --oversubscribe -np ${n}
+                     ${BUBBLES_PVBATCH} ${_scripts}/test_parallel.py ${dir}/bubbles_np${n}.vtp ${n}
+             WORKING_DIRECTORY ${dir})
+    set_tests_properties(paraview.parallel_np${n} PROPERTIES
+      ENVIRONMENT "BUBBLES_PARAVIEW_PLUGIN=$<TARGET_FILE:BubblesPlugin>;PYTHONPATH=${_scripts}"
+      PASS_REGULAR_EXPRESSION "PASSED" FAIL_REGULAR_EXPRESSION "FAILED|Traceback|Segmentation"
+      FIXTURES_SETUP bubbles_parallel_outputs RESOURCE_LOCK bubbles_parallel TIMEOUT 600)
+  endforeach()
+  bubbles_pvbatch_test(parallel_equal compare_outputs.py ${dir}/bubbles_np1.vtp
+                       ${dir}/bubbles_np2.vtp)
+  set_tests_properties(paraview.parallel_equal PROPERTIES FIXTURES_REQUIRED bubbles_parallel_outputs)
+endif()

@@ -61,7 +61,7 @@ def with_spherical_hole(img, centre, radius):
     t = vtkThreshold()
     t.SetInputData(img)
     t.SetInputArrayToProcess(0, 0, 0, 0, "distance")
-    t.SetLowerThreshold(0.0)
+    t.SetUpperThreshold(0.0)  # THRESHOLD_UPPER keeps values >= the upper threshold
     t.SetThresholdFunction(vtkThreshold.THRESHOLD_UPPER)
     t.AllScalarsOn()
     t.Update()
@@ -110,7 +110,8 @@ def fetch(proxy, port=0, time=None, rank=None):
         reducer.UpdatePipeline(time)
     data = reducer.GetClientSideObject().GetOutputDataObject(0).NewInstance()
     data.ShallowCopy(reducer.GetClientSideObject().GetOutputDataObject(0))
-    servermanager.UnRegister(reducer)
+    from paraview.simple import Delete
+    Delete(reducer)
     return data
 
 

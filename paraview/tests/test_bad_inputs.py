@@ -1,0 +1,68 @@
+"""paraview.bad_inputs: no vector array, a cell vector array, seeds that are not hexahedra, seeds
+outside the data and an open obstacle each give a ParaView error naming the problem and empty
+outputs, never a crash; the filter works again once the input is fixed."""
+import os
+
+from paraview.simple import *
+from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
+
+import test_data as td
+
+LoadPlugin(td.plugin_path(), ns=globals())
+work = os.getcwd()
+img = td.image(td.rotation, (-2, -2, -1), (2, 2, 1), (11, 11, 6))
+good = td.write(img, os.path.join(work, "good.vti"))
+tets = td.write(td.tetrahedra(img), os.path.join(work, "tets.vtu"))
+img.GetPointData().RemoveArray("velocity")
+novec = td.write(img, os.path.join(work, "novectors.vti"))
+
+# ParaView's errors go to the output window; it is swapped for a string window around each
+# update to check their text too (pvbatch prints Python's output through the window as well).
+
+console = vtkOutputWindow.GetInstance()
+
+good_reader = XMLImageDataReader(FileName=[good])
+point_seed = PointSource(Center=[1, 0, 0], NumberOfPoints=1, Radius=0)
+cases = [
+    ("no vector array", dict(Input=XMLImageDataReader(FileName=[novec]), Seeds=point_seed),
+     "no vector array is selected"),
+    ("a named array that is missing",
+     dict(Input=good_reader, Seeds=point_seed, Vectors=["POINTS", "nothing"]),
+     "there is no point array 'nothing'"),
+    ("a scalar array as vectors",
+     dict(Input=good_reader, Seeds=point_seed, Vectors=["POINTS", "speed_at_points"]),
+     "has 1 components"),
+    ("seeds that are not hexahedra",
+     dict(Input=good_reader, Seeds=XMLUnstructuredGridReader(FileName=[tets])),
+     "is a vtkTetra, not a hexahedron"),
+    ("a seed outside the data",
+     dict(Input=good_reader, Seeds=PointSource(Center=[5, 0, 0], NumberOfPoints=1, Radius=0)),
+     "is outside the domain"),
+    ("a seed cell larger than the data",
+     dict(Input=good_reader, Seeds=point_seed, SeedSize=10.0), "is outside the domain"),
+    ("an open obstacle",
+     dict(Input=good_reader, Seeds=point_seed, Obstacles=Plane()), "not closed"),
+    ("a zero seed size", dict(Input=good_reader, Seeds=point_seed, SeedSize=0.0),
+     "Seed Size must be finite and > 0"),
+]
+for name, props, expected in cases:
+    log = vtkStringOutputWindow()
+    sb = StreamBubbles(**props)
+    sb.NumberOfSteps = 5
+    vtkOutputWindow.SetInstance(log)
+    sb.UpdatePipeline(0.0)
+    vtkOutputWindow.SetInstance(console)
+    algo = sb.GetClientSideObject()
+    error = td.last_error(sb)
+    td.check(expected in error, "%s: error '%s'" % (name, error))
+    td.check(expected in log.GetOutput(), "%s: the message is in ParaView's output window" % name)
+    td.check(algo.GetOutputDataObject(0).GetNumberOfPoints() == 0 and
+             algo.GetOutputDataObject(1).GetNumberOfPoints() == 0,
+             "%s: outputs are empty" % name)
+    if name == "a seed outside the data":
+        sb.Seeds = point_seed
+        sb.UpdatePipeline(0.0)
+        td.check(td.last_error(sb) == "" and algo.GetOutputDataObject(0).GetNumberOfPoints() == 386,
+                 "after fixing the seeds the same filter works")
+    Delete(sb)
+print("PASSED")

@@ -1,0 +1,56 @@
+"""paraview.parallel_np*: the filter under `mpirun -np N pvbatch` (ABC flow on image data, which
+the reader partitions, eight seeds along a line, break on, down to the seed size): every rank advances its share of
+the seeds; the bubbles of the last step, gathered to rank 0, are written to the file named by the
+argument for compare_outputs.py. Arguments: output file, expected number of ranks."""
+import math
+import os
+import sys
+
+import numpy as np
+from paraview import servermanager
+from paraview.simple import *
+from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+import test_data as td
+
+out_path, ranks = sys.argv[1], int(sys.argv[2])
+LoadPlugin(td.plugin_path(), ns=globals())
+pm = servermanager.vtkProcessModule.GetProcessModule()
+td.check(pm.GetNumberOfLocalPartitions() == ranks,
+         "pvbatch runs on %d rank(s)" % pm.GetNumberOfLocalPartitions())
+
+
+def abc(x, y, z, A=math.sqrt(3), B=math.sqrt(2), C=1.0):
+    return (A * math.sin(z) + C * math.cos(y), B * math.sin(x) + A * math.cos(z),
+            C * math.sin(y) + B * math.cos(x))
+
+
+path = os.path.join(os.getcwd(), "abc_np%d.vti" % ranks)
+td.write(td.image(abc, (0, 0, 0), (4, 4, 4), (33, 33, 33)), path)
+reader = XMLImageDataReader(FileName=[path])
+reader.UpdatePipeline()
+td.check(reader.GetDataInformation().GetNumberOfPoints() >= 33 ** 3,
+         "the reader's output is partitioned over the ranks (%d points in all)"
+         % reader.GetDataInformation().GetNumberOfPoints())
+seeds = Line(Point1=[1, 1, 1], Point2=[3, 3, 3], Resolution=7)
+# ABC flow stretches bubbles fast: breaking stops at the seed size (Break Min Size), or the
+# population would grow to ~1e5 by step 60.
+sb = StreamBubbles(Input=reader, Seeds=seeds, SeedSize=0.3, NumberOfSteps=30, TimeStepSize=0.02,
+                   Break=1, BreakMinSize=0.3, RibbonEdge=0, TubeFace=5)
+sb.Vectors = ["POINTS", "velocity"]
+t = 30 * 0.02
+bubbles = td.fetch(sb, 0, t)
+traces = td.fetch(sb, 1, t)
+ids = td.point_array(bubbles, "bubble_id")
+td.check(len(set(ids)) > 8, "bubbles broke: %d bubbles alive from 8 seeds" % len(set(ids)))
+if ranks > 1:
+    share = [td.fetch(sb, 0, t, rank=r).GetNumberOfPoints() for r in range(ranks)]
+    td.check(all(s > 0 for s in share) and sum(share) == bubbles.GetNumberOfPoints(),
+             "every rank holds a share of the bubbles (%s vertices)" % share)
+for data, suffix in ((bubbles, ""), (traces, "_traces")):
+    w = vtkXMLPolyDataWriter()
+    w.SetInputData(data)
+    w.SetDataModeToBinary()
+    w.SetFileName(out_path.replace(".vtp", suffix + ".vtp"))
+    td.check(w.Write() == 1, "wrote " + w.GetFileName())
+print("PASSED")
