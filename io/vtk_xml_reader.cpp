@@ -32,6 +32,16 @@ constexpr std::int64_t kMaxComponents = 1 << 16;
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
+// An array name or index as it may appear in a message: the file's identifiers name the place,
+// but a message never carries more than 64 of their characters, nor unprintable ones.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (const char c : s.substr(0, 64)) {
+    out.push_back(std::isprint(static_cast<unsigned char>(c)) != 0 ? c : '?');
+  }
+  return s.size() > 64 ? out + "..." : out;
+}
+
 // FIFOs and devices would block or never end; a missing file is reported by the reader.
 void require_regular_file(const std::string& path, const std::string& what) {
   std::error_code ec;
@@ -284,7 +294,7 @@ void FileReader::read_point_data(int piece_index, StructuredBlock& block) const 
     const XmlElement& a = element(i);
     const std::string* name_attr = a.attribute("Name");
     const std::string name = name_attr != nullptr ? *name_attr : std::string();
-    const std::string label = "point-data DataArray '" + name + "'";
+    const std::string label = "point-data DataArray '" + printable(name) + "'";
     const std::string* type = a.attribute("type");
     if (type != nullptr && *type == "String") continue;  // names, not numbers
     const std::int64_t comps = components(a, context_, label);
@@ -555,7 +565,7 @@ StructuredDataset FileReader::read_multiblock(const XmlElement& root) const {
       out.blocks.push_back(std::move(d.blocks[0]));
     } catch (const IoError& err) {
       throw IoError("cannot read VTK multiblock file '" + path_ + "': " + e.place() +
-                    ": DataSet" + (id != nullptr ? " index " + *id : std::string()) + ": " +
+                    ": DataSet" + (id != nullptr ? " index " + printable(*id) : std::string()) + ": " +
                     err.what());
     }
   }

@@ -73,7 +73,7 @@ void expect_fixture_values(const StructuredBlock& b, const std::string& what) {
   }
 }
 
-TEST(VtkXmlFixtures, ImageDataAppendedRawZlibAndLz4) {
+TEST(VtkXmlReaderFixtures, ImageDataAppendedRawZlibAndLz4) {
   for (const char* name : {"image-appended-raw-zlib.vti", "image-appended-raw-lz4.vti"}) {
     const StructuredDataset d = read_vtk_xml(kFixtures + name);
     ASSERT_EQ(d.blocks.size(), 1u);
@@ -87,7 +87,7 @@ TEST(VtkXmlFixtures, ImageDataAppendedRawZlibAndLz4) {
   }
 }
 
-TEST(VtkXmlFixtures, RectilinearBinaryLz4BigEndianUInt64) {
+TEST(VtkXmlReaderFixtures, RectilinearBinaryLz4BigEndianUInt64) {
   const StructuredBlock b = read_vtk_xml(kFixtures + "rect-binary-lz4-u64-be.vtr").blocks[0];
   EXPECT_EQ(b.kind, Kind::rectilinear);
   EXPECT_EQ(b.x_coords, (std::vector<double>{0.0, 0.25, 1.0}));
@@ -96,7 +96,7 @@ TEST(VtkXmlFixtures, RectilinearBinaryLz4BigEndianUInt64) {
   expect_fixture_values(b, "vtr");
 }
 
-TEST(VtkXmlFixtures, StructuredGridAsciiAndAppendedBase64AgreeExactly) {
+TEST(VtkXmlReaderFixtures, StructuredGridAsciiAndAppendedBase64AgreeExactly) {
   const StructuredBlock a = read_vtk_xml(kFixtures + "struct-ascii.vts").blocks[0];
   const StructuredBlock b = read_vtk_xml(kFixtures + "struct-appended-base64.vts").blocks[0];
   EXPECT_EQ(a.kind, Kind::curvilinear);
@@ -108,7 +108,7 @@ TEST(VtkXmlFixtures, StructuredGridAsciiAndAppendedBase64AgreeExactly) {
   expect_fixture_values(a, "vts ascii");
 }
 
-TEST(VtkXmlFixtures, MultiBlockReadsBothBlocksIntoOneField) {
+TEST(VtkXmlReaderFixtures, MultiBlockReadsBothBlocksIntoOneField) {
   const StructuredDataset d = read_vtk_xml(kFixtures + "two.vtm");
   ASSERT_EQ(d.blocks.size(), 2u);
   EXPECT_EQ(d.blocks[0].kind, Kind::uniform);
@@ -129,7 +129,7 @@ TEST(VtkXmlFixtures, MultiBlockReadsBothBlocksIntoOneField) {
   EXPECT_LT((v - fixture_v(p)).norm(), 1e-12) << v.transpose();
 }
 
-TEST(VtkXmlFixtures, ReadVtkDatasetDispatchesLegacyFiles) {
+TEST(VtkXmlReaderFixtures, ReadVtkDatasetDispatchesLegacyFiles) {
   const StructuredDataset d =
       read_vtk_dataset(std::string(BUBBLES_SOURCE_DIR) + "/data/real/carotid.vtk.gz");
   ASSERT_EQ(d.blocks.size(), 1u);
@@ -259,7 +259,7 @@ std::string pieces(const std::string& extent0, const std::string& extent1) {
          "</ImageData></VTKFile>";
 }
 
-class VtkXmlTest : public bubbles::testing::TempDirTest {
+class VtkXmlReaderTest : public bubbles::testing::TempDirTest {
  protected:
   std::string write(const std::string& name, const std::string& content) const {
     const std::string path = file(name);
@@ -269,7 +269,7 @@ class VtkXmlTest : public bubbles::testing::TempDirTest {
   }
 };
 
-TEST_F(VtkXmlTest, EveryLayoutReadsBackExactly) {
+TEST_F(VtkXmlReaderTest, EveryLayoutReadsBackExactly) {
   int n = 0;
   for (const std::string format : {"ascii", "binary", "appended"}) {
     for (const bool b64 : {false, true}) {
@@ -295,7 +295,7 @@ TEST_F(VtkXmlTest, EveryLayoutReadsBackExactly) {
   EXPECT_EQ(n, 32);  // 8 each: ascii, binary, appended raw, appended base64
 }
 
-TEST_F(VtkXmlTest, VectorsChosenByNameThenAttributeThenFirst) {
+TEST_F(VtkXmlReaderTest, VectorsChosenByNameThenAttributeThenFirst) {
   const std::string three =
       "<VTKFile type=\"ImageData\"><ImageData WholeExtent=\"0 0 0 0 0 0\"><Piece Extent=\"0 0 0 0 "
       "0 0\"><PointData ACTIVE><DataArray type=\"Float32\" Name=\"a\" NumberOfComponents=\"3\" "
@@ -322,7 +322,7 @@ TEST_F(VtkXmlTest, VectorsChosenByNameThenAttributeThenFirst) {
             std::string::npos);
 }
 
-TEST_F(VtkXmlTest, ErrorsNameFilePlaceAndProblem) {
+TEST_F(VtkXmlReaderTest, ErrorsNameFilePlaceAndProblem) {
   struct Case {
     std::string text, expect1, expect2;
   };
@@ -421,7 +421,7 @@ TEST_F(VtkXmlTest, ErrorsNameFilePlaceAndProblem) {
   }
 }
 
-TEST_F(VtkXmlTest, PiecesAreAssembledIntoTheWholeExtent) {
+TEST_F(VtkXmlReaderTest, PiecesAreAssembledIntoTheWholeExtent) {
   // Pieces (0..1, 0) and (1, 0..1) share the point (1, 0); (0, 1) is in neither.
   std::string msg = io_error([&] { read_vtk_xml(write("p.vti", pieces("0 1 0 0 0 0", "1 1 0 1 0 0"))); });
   EXPECT_NE(msg.find("point (0, 1, 0)"), std::string::npos) << msg;
@@ -434,7 +434,7 @@ TEST_F(VtkXmlTest, PiecesAreAssembledIntoTheWholeExtent) {
   EXPECT_EQ(b.scalars.at("s"), (std::vector<double>{0, 10, 1, 11}));
 }
 
-TEST_F(VtkXmlTest, NonFiniteCanBeAllowed) {
+TEST_F(VtkXmlReaderTest, NonFiniteCanBeAllowed) {
   Layout l{"ascii"};
   std::string text = image_file(l);
   text.replace(text.find("0.125"), 5, "nan");
@@ -444,7 +444,7 @@ TEST_F(VtkXmlTest, NonFiniteCanBeAllowed) {
   EXPECT_TRUE(std::isnan(read_vtk_xml(path, options).blocks[0].vectors[3].x()));
 }
 
-TEST_F(VtkXmlTest, MissingDirectoryFifoAndBadBlocksAreRefused) {
+TEST_F(VtkXmlReaderTest, MissingDirectoryFifoAndBadBlocksAreRefused) {
   const std::string missing = file("missing.vti");
   std::string msg = io_error([&] { read_vtk_dataset(missing); });
   EXPECT_NE(msg.find(missing), std::string::npos) << msg;
@@ -481,7 +481,7 @@ TEST_F(VtkXmlTest, MissingDirectoryFifoAndBadBlocksAreRefused) {
 
 // Every prefix of the fixtures and many random corruptions: an IoError or a result, never a
 // crash, a hang or another exception (the fuzz target goes further: fuzz/fuzz_vtk_xml.cpp).
-TEST_F(VtkXmlTest, GarbageNeverCrashes) {
+TEST_F(VtkXmlReaderTest, GarbageNeverCrashes) {
   std::mt19937 rng(11);
   int results = 0, errors = 0;
   for (const char* name : {"image-appended-raw-zlib.vti", "image-appended-raw-lz4.vti",
