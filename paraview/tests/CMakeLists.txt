@@ -14,6 +14,7 @@ function(bubbles_pvbatch_test name script)
 endfunction()
 
 bubbles_pvbatch_test(load_and_time test_load_and_time.py)
+bubbles_pvbatch_test(matches_cli test_matches_cli.py $<TARGET_FILE:bubbles>)
 bubbles_pvbatch_test(obstacle_hole test_obstacle_hole.py)
 bubbles_pvbatch_test(bad_inputs test_bad_inputs.py)
 
