@@ -44,9 +44,10 @@ except ImportError as e:  # only VTK's python being absent skips the test
 
 
 def velocity(p):
-    """The analytic field the vectors sample."""
-    x, y, z = p[:, 0], p[:, 1], p[:, 2]
-    return np.stack([np.sin(x) + y * z, x * x - z, 0.5 * x * y + np.cos(z)], axis=1)
+    """The analytic field the vectors sample, point by point through libm (numpy's vectorised
+    sin and cos may round the last bit differently from one call to the next, by alignment)."""
+    return np.array([[math.sin(x) + y * z, x * x - z, 0.5 * x * y + math.cos(z)]
+                     for x, y, z in np.asarray(p, dtype=np.float64)], dtype=np.float64)
 
 
 INT_TYPES = [np.int8, np.uint8, np.int16, np.uint16, np.int32, np.uint32, np.int64, np.uint64]
