@@ -59,7 +59,9 @@ WallOptions wall_options(double wall_speed_fraction, const std::vector<std::stri
   return w;
 }
 
-void bind_field(py::module_& m) {
+namespace {
+
+void bind_field_classes(py::module_& m) {
   m.attr("VALIDITY") = py::make_tuple("valid", "outside_domain", "inside_obstacle", "blanked");
 
   py::class_<VectorField, FieldPtr>(
@@ -151,7 +153,9 @@ void bind_field(py::module_& m) {
       "Builds analytic field `name` with keyword parameters (others keep their defaults), e.g. "
       "analytic_field('rankine', core_radius=0.5). Raises InvalidInput naming an unknown field "
       "or parameter, or one out of range.");
+}
 
+void bind_grid_fields(py::module_& m) {
   m.def(
       "uniform_grid_field",
       [](const DoubleArray& vectors, const DoubleArray& origin, const DoubleArray& spacing,
@@ -203,6 +207,9 @@ void bind_field(py::module_& m) {
       "wall_sides"_a = std::vector<std::string>{},
       "A curvilinear grid: one position per point, arrays as for uniform_grid_field.");
 
+}
+
+void bind_seeds(py::module_& m) {
   m.def(
       "seed_box",
       [](const DoubleArray& centre, const DoubleArray& size, py::object orientation) {
@@ -254,6 +261,14 @@ void bind_field(py::module_& m) {
       "cell"_a, "field"_a, "obstacle"_a = nullptr, "name"_a = "seed",
       "Raises InvalidInput, starting \"seed '<name>'\", when the cell cannot start a bubble: a "
       "bad cell, a corner without valid field data, or a corner inside the obstacle.");
+}
+
+}  // namespace
+
+void bind_field(py::module_& m) {
+  bind_field_classes(m);
+  bind_grid_fields(m);
+  bind_seeds(m);
 }
 
 }  // namespace bubbles::python

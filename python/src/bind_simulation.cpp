@@ -107,7 +107,11 @@ SimulationOptions simulation_options(const std::string& method, double dt, bool 
   return o;
 }
 
-void bind_simulation(py::module_& m) {
+namespace {
+
+using SimulationClass = py::class_<SimulationHandle, std::shared_ptr<SimulationHandle>>;
+
+void bind_surface_batch(py::module_& m) {
   py::class_<SurfaceBatch>(m, "SurfaceBatch",
                            "Surfaces of the live bubbles (arrays owned by the caller).")
       .def_readonly("depth", &SurfaceBatch::depth)
@@ -124,13 +128,12 @@ void bind_simulation(py::module_& m) {
           },
           "(m, 3) int32 triangles shared by every surface (read-only view).")
       .def("__len__", [](const SurfaceBatch& b) { return py::len(b.ids); });
+}
 
+/// Construction, obstacles, seeds, stepping and the surfaces.
+void bind_simulation_steps(SimulationClass& cls) {
   const SimulationOptions& d = kSimulationDefaults;
-  py::class_<SimulationHandle, std::shared_ptr<SimulationHandle>>(
-      m, "Simulation",
-      "A population of stream bubbles advected in lock-step through a steady field, with erosion, "
-      "split, break, retirement and extinction (flow/simulation.h, docs/lifecycle.md). "
-      "Deterministic: any thread count gives identical ids, events and positions.")
+  cls
       .def(py::init([](FieldPtr field, const std::string& method, double dt, bool erode,
                        double erode_clearance, int erode_max_iterations, bool split,
                        double split_clearance, double split_min_child_fraction, bool break_enabled,
@@ -204,8 +207,12 @@ void bind_simulation(py::module_& m) {
             const auto n = static_cast<py::ssize_t>(ids.size());
             return owned_array(std::move(ids), {n});
           },
-          "(k,) int64 ids of the live bubbles, ascending.")
-      .def("__len__", [](SimulationHandle& s) { auto h = lock(s); return s.sim->bubbles().size(); },
+          "(k,) int64 ids of the live bubbles, ascending.");
+}
+
+/// The bubbles' state as arrays (copies) and the events as dicts.
+void bind_simulation_state(SimulationClass& cls) {
+  cls.def("__len__", [](SimulationHandle& s) { auto h = lock(s); return s.sim->bubbles().size(); },
            "Bubbles ever, alive or ended.")
       .def_property_readonly(
           "ids", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int64_t>(*s.sim, [](const Bubble& b) { return b.id; }); },
@@ -269,8 +276,11 @@ void bind_simulation(py::module_& m) {
             return out;
           },
           "Every event so far as dicts: kind (seed, erode, split, break, extinguish, leave), step, "
-          "time, bubble, children, place, detail.")
-      .def(
+          "time, bubble, children, place, detail.");
+}
+
+void bind_simulation_surfaces(SimulationClass& cls) {
+  cls.def(
           "surfaces",
           [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
              int final_iterations, double lambda, bool hibernate, const std::string& hard_rule,
@@ -284,6 +294,20 @@ void bind_simulation(py::module_& m) {
           BUBBLES_SURFACE_KWARGS,
           "The surfaces of the live bubbles, in alive order, built in parallel (surface()'s "
           "keywords). Releases the GIL.");
+}
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  bind_surface_batch(m);
+  SimulationClass cls(
+      m, "Simulation",
+      "A population of stream bubbles advected in lock-step through a steady field, with erosion, "
+      "split, break, retirement and extinction (flow/simulation.h, docs/lifecycle.md). "
+      "Deterministic: any thread count gives identical ids, events and positions.");
+  bind_simulation_steps(cls);
+  bind_simulation_state(cls);
+  bind_simulation_surfaces(cls);
 }
 
 }  // namespace bubbles::python
