@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "geometry/exceptions.h"
+#include "flow/multiblock_field.h"
 #include "io/grid_fields.h"
+#include "io/scene.h"
 #include "io/vtk_xml_reader.h"
 #include "tests/support/temp_dir_test.h"
 
@@ -127,6 +129,24 @@ TEST(VtkXmlReaderFixtures, MultiBlockReadsBothBlocksIntoOneField) {
   field->sample(&p, 1, &v, &valid);
   EXPECT_EQ(valid, flow::Validity::valid);
   EXPECT_LT((v - fixture_v(p)).norm(), 1e-12) << v.transpose();
+}
+
+TEST(VtkXmlReaderFixtures, SceneVtkFieldTakesAMultiBlockFile) {
+  const Scene scene = parse_scene(
+      R"({"field": {"type": "vtk", "file": "two.vtm", "vectors": "v"},
+          "seeds": [{"type": "box", "name": "b", "centre": [1.5, 0.5, 0], "size": [0.2, 0.2, 0.2]}]})",
+      "inline.json", kFixtures);
+  const SceneObjects objects = build_scene(scene);
+  const auto* multi = dynamic_cast<const flow::MultiBlockField*>(objects.field.get());
+  ASSERT_NE(multi, nullptr);
+  EXPECT_EQ(multi->block_count(), 2u);
+  ASSERT_EQ(objects.seeds.size(), 1u);
+  const Vec3 p(1.5, 0.5, 0.25);
+  Vec3 v = Vec3::Zero();
+  flow::Validity valid = flow::Validity::outside_domain;
+  objects.field->sample(&p, 1, &v, &valid);
+  EXPECT_EQ(valid, flow::Validity::valid);
+  EXPECT_LT((v - fixture_v(p)).norm(), 1e-12);
 }
 
 TEST(VtkXmlReaderFixtures, ReadVtkDatasetDispatchesLegacyFiles) {
