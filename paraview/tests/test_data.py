@@ -40,6 +40,49 @@ def image(field, lo, hi, n, name="velocity"):
     return img
 
 
+def structured(img):
+    """The image as a vtkStructuredGrid (explicit points, hexahedral cells)."""
+    from vtkmodules.vtkFiltersGeneral import vtkImageDataToPointSet
+    f = vtkImageDataToPointSet()
+    f.SetInputData(img)
+    f.Update()
+    return f.GetOutput()
+
+
+def rectilinear(img):
+    """The image as a vtkRectilinearGrid (the same coordinates along each axis)."""
+    from vtkmodules.vtkCommonDataModel import vtkRectilinearGrid
+    r = vtkRectilinearGrid()
+    dims = img.GetDimensions()
+    r.SetDimensions(*dims)
+    for axis, setter in enumerate((r.SetXCoordinates, r.SetYCoordinates, r.SetZCoordinates)):
+        c = vtkDoubleArray()
+        for i in range(dims[axis]):
+            c.InsertNextValue(img.GetOrigin()[axis] + i * img.GetSpacing()[axis])
+        setter(c)
+    r.GetPointData().ShallowCopy(img.GetPointData())
+    return r
+
+
+def hexahedra(img):
+    """The image's voxels as VTK_HEXAHEDRON cells of an unstructured grid."""
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid, vtkHexahedron
+    g = vtkUnstructuredGrid()
+    g.SetPoints(structured(img).GetPoints())
+    nx, ny, nz = img.GetDimensions()
+    pid = lambda i, j, k: i + nx * (j + ny * k)
+    for k in range(nz - 1):
+        for j in range(ny - 1):
+            for i in range(nx - 1):
+                h = vtkHexahedron()
+                for c, (di, dj, dk) in enumerate(((0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0),
+                                                  (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1))):
+                    h.GetPointIds().SetId(c, pid(i + di, j + dj, k + dk))
+                g.InsertNextCell(h.GetCellType(), h.GetPointIds())
+    g.GetPointData().ShallowCopy(img.GetPointData())
+    return g
+
+
 def tetrahedra(dataset):
     f = vtkDataSetTriangleFilter()
     f.SetInputData(dataset)
@@ -69,7 +112,10 @@ def with_spherical_hole(img, centre, radius):
 
 
 def write(dataset, path):
-    w = vtkXMLImageDataWriter() if dataset.IsA("vtkImageData") else vtkXMLUnstructuredGridWriter()
+    from vtkmodules.vtkIOXML import vtkXMLRectilinearGridWriter, vtkXMLStructuredGridWriter
+    w = {"vtkImageData": vtkXMLImageDataWriter, "vtkRectilinearGrid": vtkXMLRectilinearGridWriter,
+         "vtkStructuredGrid": vtkXMLStructuredGridWriter}.get(dataset.GetClassName(),
+                                                              vtkXMLUnstructuredGridWriter)()
     w.SetInputData(dataset)
     # Inline base64, not VTK's default appended data: with Debian 12's current libexpat1
     # (2.5.0-1+deb12u5) ParaView's readers fail on appended data (io/vtk_xml.h).

@@ -1,5 +1,5 @@
-"""paraview.load_and_time: the plugin loads in pvbatch; the filter runs on image data and on
-tetrahedra, advertises its steps as TIME_STEPS, caches the run (a time request or a surface
+"""paraview.load_and_time: the plugin loads in pvbatch; the filter runs on image data, on
+tetrahedra, hexahedra, a rectilinear and a structured grid and a multiblock of the image, advertises its steps as TIME_STEPS, caches the run (a time request or a surface
 property does not re-simulate, a simulation property does) and every step is a different state."""
 import os
 import sys
@@ -16,10 +16,19 @@ work = os.getcwd()
 img = td.image(td.rotation, (-2, -2, -1), (2, 2, 1), (21, 21, 11))
 td.write(img, os.path.join(work, "rotation.vti"))
 td.write(td.tetrahedra(img), os.path.join(work, "rotation_tets.vtu"))
-
-for name, reader in (("image", XMLImageDataReader(FileName=[os.path.join(work, "rotation.vti")])),
-                     ("tetrahedra",
-                      XMLUnstructuredGridReader(FileName=[os.path.join(work, "rotation_tets.vtu")]))):
+td.write(td.hexahedra(img), os.path.join(work, "rotation_hexes.vtu"))
+td.write(td.rectilinear(img), os.path.join(work, "rotation.vtr"))
+td.write(td.structured(img), os.path.join(work, "rotation.vts"))
+image_reader = XMLImageDataReader(FileName=[os.path.join(work, "rotation.vti")])
+inputs = [
+    ("image", image_reader),
+    ("tetrahedra", XMLUnstructuredGridReader(FileName=[os.path.join(work, "rotation_tets.vtu")])),
+    ("hexahedra", XMLUnstructuredGridReader(FileName=[os.path.join(work, "rotation_hexes.vtu")])),
+    ("rectilinear", XMLRectilinearGridReader(FileName=[os.path.join(work, "rotation.vtr")])),
+    ("structured", XMLStructuredGridReader(FileName=[os.path.join(work, "rotation.vts")])),
+    ("multiblock", GroupDatasets(Input=[image_reader])),
+]
+for name, reader in inputs:
     seeds = PointSource(Center=[1, 0, 0], NumberOfPoints=1, Radius=0)
     sb = StreamBubbles(Input=reader, Seeds=seeds)
     sb.Vectors = ["POINTS", "velocity"]
@@ -83,4 +92,25 @@ for name, reader in (("image", XMLImageDataReader(FileName=[os.path.join(work, "
     td.check(td.runs(sb) == 2, "%s: a new step count re-runs (runs %d)"
              % (name, td.runs(sb)))
     Delete(sb)
+
+# Seed cells: a hexahedron, a voxel (an image's cell) and a point with Seed Size, all the same
+# cube, seed the same bubble, bit for bit.
+cube = td.image(td.rotation, (0.9, -0.1, -0.1), (1.1, 0.1, 0.1), (2, 2, 2))
+td.write(td.hexahedra(cube), os.path.join(work, "seed_hex.vtu"))
+td.write(cube, os.path.join(work, "seed_voxel.vti"))
+results = {}
+for name, seeds in (("point", PointSource(Center=[1, 0, 0], NumberOfPoints=1, Radius=0)),
+                    ("hexahedron", XMLUnstructuredGridReader(
+                        FileName=[os.path.join(work, "seed_hex.vtu")])),
+                    ("voxel", XMLImageDataReader(FileName=[os.path.join(work, "seed_voxel.vti")]))):
+    sb = StreamBubbles(Input=image_reader, Seeds=seeds, SeedSize=0.2, NumberOfSteps=10,
+                       TimeStepSize=0.05)
+    sb.Vectors = ["POINTS", "velocity"]
+    sb.UpdatePipeline(0.5)
+    results[name] = td.points_of(sb.GetClientSideObject().GetOutputDataObject(0)).copy()
+    Delete(sb)
+td.check(results["point"].shape == (386, 3) and
+         np.array_equal(results["point"], results["hexahedron"]) and
+         np.array_equal(results["point"], results["voxel"]),
+         "a hexahedron, a voxel and a point seed of the same cube give the same bubble, bitwise")
 print("PASSED")

@@ -104,7 +104,12 @@ vtkSmartPointer<vtkDataSet> flow_data(vtkDataObject* input) {
   auto* composite = vtkCompositeDataSet::SafeDownCast(input);
   if (!composite) return nullptr;
   auto append = vtkSmartPointer<vtkAppendFilter>::New();
-  append->SetInputData(composite);
+  vtkSmartPointer<vtkCompositeDataIterator> it;
+  it.TakeReference(composite->NewIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+    if (auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
+      if (leaf->GetNumberOfCells() > 0) append->AddInputData(leaf);
+  if (append->GetNumberOfInputConnections(0) == 0) return nullptr;
   append->MergePointsOff();
   append->Update();
   return vtkSmartPointer<vtkDataSet>(append->GetOutput());

@@ -7,6 +7,7 @@
 
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
+#include <vtkCellTypes.h>
 #include <vtkCleanPolyData.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
@@ -39,7 +40,7 @@ std::vector<vtkDataSet*> leaves(vtkDataObject* data) {
 
 bool has_3d_cells(vtkDataSet* ds) {
   for (vtkIdType c = 0; c < ds->GetNumberOfCells(); ++c)
-    if (ds->GetCellType(c) != VTK_EMPTY_CELL && ds->GetCell(c)->GetCellDimension() == 3)
+    if (vtkCellTypes::GetDimension(static_cast<unsigned char>(ds->GetCellType(c))) == 3)
       return true;
   return false;
 }
