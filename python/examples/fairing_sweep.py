@@ -76,7 +76,8 @@ def write_figure(rows, kinds, out):
     import matplotlib.pyplot as plt
 
     labels = [label for label, _ in CONFIGS]
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 3 + 0.35 * len(labels) * max(1, len(kinds) / 4)),
+                             sharey=True)
     y = np.arange(len(labels))
     height = 0.8 / len(kinds)
     for k, kind in enumerate(kinds):
@@ -88,13 +89,13 @@ def write_figure(rows, kinds, out):
     axes[0].invert_yaxis()
     axes[0].set_xlabel("max neighbour angle (deg), mean over cells: lower is smoother")
     axes[1].set_xlabel("volume ratio (bubble / bounding volume), mean over cells")
-    axes[1].set_xlim(0.5, 1.0)
+    axes[1].set_xlim(min(0.5, min(r["volume_ratio"] for r in rows) - 0.05), 1.0)
     valid = min(r["valid"] for r in rows)
     fig.suptitle(f"Fairing sweep, depth-2 bubbles, {rows[0]['cells']} random cells per kind "
                  f"(every bubble verified exactly; lowest valid fraction {100 * valid:.0f}%)")
     handles, names = axes[0].get_legend_handles_labels()
-    fig.legend(handles, names, title="cell kind", ncol=len(kinds), loc="lower center")
-    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.legend(handles, names, title="cell kind", ncol=min(len(kinds), 9), loc="lower center")
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     fig.savefig(out / "fairing-sweep.png", dpi=110)
     plt.close(fig)
 
@@ -104,8 +105,8 @@ def main():
     parser.add_argument("--out", default="out/fairing-sweep", help="output folder")
     parser.add_argument("--cells", type=int, default=12, help="random cells per kind")
     parser.add_argument("--depth", type=int, default=2)
-    parser.add_argument("--kinds", default="convex,concave,thin,twisted",
-                        help="comma-separated cell kinds (bubbles.CELL_KINDS)")
+    parser.add_argument("--kinds", default=",".join(bubbles.CELL_KINDS),
+                        help="comma-separated cell kinds (default: all of bubbles.CELL_KINDS)")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     args = parser.parse_args()
     out = pathlib.Path(args.out)
