@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 
 #include "geometry/exceptions.h"
 
@@ -57,20 +58,46 @@ class ByteReader {
       pos_ += n;
       return out;
     }
-    scratch_.clear();
-    scratch_.reserve(n);
-    while (scratch_.size() < n) {
-      if (pending_pos_ == pending_.size() && !decode_group(what)) {
-        fail(context_, "truncated at " + where() + ": " + what + " needs " + std::to_string(n) +
-                           " bytes but the base64 data ends after " +
-                           std::to_string(scratch_.size()));
+    // A 256-entry table of base64_value, built once (thread-safe static initialisation).
+    static const std::array<signed char, 256> kValue = [] {
+      std::array<signed char, 256> t{};
+      for (int c = 0; c < 256; ++c) t[static_cast<std::size_t>(c)] = static_cast<signed char>(base64_value(static_cast<char>(c)));
+      return t;
+    }();
+    scratch_.resize(n);
+    char* out = scratch_.data();
+    const char* text = data_.bytes.data();
+    const std::size_t size = data_.bytes.size();
+    std::size_t got = 0;
+    while (got < n) {
+      if (pending_pos_ < pending_.size()) {
+        const std::size_t k = std::min<std::size_t>(pending_.size() - pending_pos_, n - got);
+        std::memcpy(out + got, pending_.data() + pending_pos_, k);
+        got += k;
+        pending_pos_ += k;
+        continue;
       }
-      const std::size_t k = std::min<std::size_t>(pending_.size() - pending_pos_,
-                                                  n - scratch_.size());
-      scratch_.append(pending_, pending_pos_, k);
-      pending_pos_ += k;
+      // Fast path: whole groups of 4 plain characters; whitespace, padding and bad characters
+      // (and the group that ends the request inside itself) go through decode_group.
+      while (n - got >= 3 && pos_ + 4 <= size) {
+        const auto value = [&](std::size_t i) {
+          return static_cast<int>(kValue[static_cast<unsigned char>(text[pos_ + i])]);
+        };
+        const int a = value(0), b = value(1), c = value(2), d = value(3);
+        if ((a | b | c | d) < 0) break;
+        const auto bits = static_cast<std::uint32_t>(a << 18 | b << 12 | c << 6 | d);
+        out[got++] = static_cast<char>((bits >> 16) & 0xff);
+        out[got++] = static_cast<char>((bits >> 8) & 0xff);
+        out[got++] = static_cast<char>(bits & 0xff);
+        pos_ += 4;
+      }
+      if (got == n) break;
+      if (!decode_group(what)) {
+        fail(context_, "truncated at " + where() + ": " + what + " needs " + std::to_string(n) +
+                           " bytes but the base64 data ends after " + std::to_string(got));
+      }
     }
-    return scratch_;
+    return std::string_view(scratch_.data(), n);
   }
 
   std::string where() const {
@@ -327,14 +354,15 @@ std::vector<double> decode_binary(const EncodedData& data, const BinaryLayout& l
     mismatch("inflates to " + std::to_string(expected) + " bytes, beyond the limit of " +
              std::to_string(layout.max_bytes));
   }
-  std::vector<unsigned char> raw(expected);
+  // Not zero-filled: every byte is written by its block's decompression, which must give all.
+  std::unique_ptr<unsigned char[]> raw(new unsigned char[expected]);
   for (std::uint64_t b = 0; b < blocks; ++b) {
     const std::uint64_t size = b + 1 == blocks && last_size != 0 ? last_size : block_size;
     const std::string what = "block " + std::to_string(b) + " at " + in.where();
     const std::string_view z = in.take(sizes[b], what);
-    inflate_block(layout.compressor, z, raw.data() + b * block_size, size, context, what);
+    inflate_block(layout.compressor, z, raw.get() + b * block_size, size, context, what);
   }
-  return to_doubles(raw.data(), count, type, layout.big_endian);
+  return to_doubles(raw.get(), count, type, layout.big_endian);
 }
 
 std::vector<double> decode_ascii(std::string_view text, ScalarType type, std::uint64_t count,
