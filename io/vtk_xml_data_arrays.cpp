@@ -64,8 +64,11 @@ class ByteReader {
       for (int c = 0; c < 256; ++c) t[static_cast<std::size_t>(c)] = static_cast<signed char>(base64_value(static_cast<char>(c)));
       return t;
     }();
-    scratch_.resize(n);
-    char* out = scratch_.data();
+    if (n > scratch_size_) {  // grown, never zero-filled: every byte below n is written
+      scratch_.reset(new char[n]);
+      scratch_size_ = n;
+    }
+    char* out = scratch_.get();
     const char* text = data_.bytes.data();
     const std::size_t size = data_.bytes.size();
     std::size_t got = 0;
@@ -97,7 +100,7 @@ class ByteReader {
                            " bytes but the base64 data ends after " + std::to_string(got));
       }
     }
-    return std::string_view(scratch_.data(), n);
+    return std::string_view(scratch_.get(), n);
   }
 
   std::string where() const {
@@ -160,7 +163,8 @@ class ByteReader {
   std::size_t pos_ = 0;  // into data_.bytes
   std::string pending_;  // decoded bytes of the current base64 group
   std::size_t pending_pos_ = 0;
-  std::string scratch_;
+  std::unique_ptr<char[]> scratch_;
+  std::size_t scratch_size_ = 0;
 };
 
 std::uint64_t load_uint(const unsigned char* p, int bytes, bool big_endian) {
