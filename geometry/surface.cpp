@@ -283,6 +283,18 @@ void validate(const SurfaceOptions& o) {
     throw InvalidInput("umbrella damping lambda " + std::to_string(o.lambda) +
                        " must lie in (0, 1)");
   }
+  if (o.finishing_pairs < 0 || o.finishing_pairs > 1000) {
+    throw InvalidInput("finishing_pairs " + std::to_string(o.finishing_pairs) +
+                       " is out of range 0..1000");
+  }
+  if (!(o.finishing_lambda > 0 && o.finishing_lambda < 1)) {
+    throw InvalidInput("finishing_lambda " + std::to_string(o.finishing_lambda) +
+                       " must lie in (0, 1)");
+  }
+  if (!(o.finishing_mu > -1 && o.finishing_mu < -o.finishing_lambda)) {
+    throw InvalidInput("finishing_mu " + std::to_string(o.finishing_mu) +
+                       " must lie in (-1, -finishing_lambda)");
+  }
   if (!(o.containment_margin >= 0 && o.containment_margin <= 0.1)) {
     throw InvalidInput("containment_margin " + std::to_string(o.containment_margin) +
                        " must lie in [0, 0.1]");
@@ -343,14 +355,16 @@ const DepthPlan& depth_plan(int depth) {
 
 // One Jacobi pass over level `level`: proposals from the operator, projection into each vertex's
 // cone, then the orientation guard. `d` is the paper's depth in gamma (levels still to come).
+// A nonzero `finishing_step` replaces the operator by the scale-dependent umbrella with that
+// step (the finishing passes).
 // With `project_frozen` (the last pass at the finest level, standing in for the final
 // margin pass) frozen vertices do not move but are projected too, and vertices the guard
 // shortens are projected again: the final pass's result, without its own sweep.
 // The loops work on raw pointers (the vectors are sized once per bubble) so that the compiler
 // keeps them in registers.
 void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, int d, bool finest,
-               bool move_nothing, bool project_frozen, const Frame& f, const SurfaceOptions& o,
-               SurfaceWorkspace& w, Surface& out) {
+               bool move_nothing, bool project_frozen, double finishing_step, const Frame& f,
+               const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
   const TopologyLevel& L = topo.levels[level];
   const LevelPlan& lp = plan.levels[level];
   const int n = L.n_vertices;
@@ -402,6 +416,44 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, int level, in
   int moves = 0;
   if (move_nothing) {
     for (int v = 0; v < n; ++v) place(v, pp + 3 * v, false);
+  } else if (finishing_step != 0) {
+    // Scale-dependent umbrella (Fujiwara's weights 1/|e|, as in Desbrun et al. 1999): the move
+    // is a weighted mean of unit edge vectors, so it scales with the vertex's short edges. The
+    // plain umbrella moves a vertex by a fraction of its long edges, which on a needle's end
+    // or a slab's rim is several times the cell's thickness.
+    double* __restrict inv_len = w.kedge.data();
+    for (int e = 0; e < ne; ++e) {
+      const double* a = pp + 3 * edges[e][0];
+      const double* b = pp + 3 * edges[e][1];
+      const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+      const double len2 = (dx * dx + dy * dy) + dz * dz;
+      inv_len[e] = len2 > 0 ? 1.0 / std::sqrt(len2) : 0.0;
+    }
+    const int* __restrict edge_off = lp.edge_offsets.data();
+    const int* __restrict vedges = lp.vertex_edges.data();
+    const int* __restrict other = lp.edge_other.data();
+    for (int v = 0; v < n; ++v) {
+      if (role[v] & frozen_mask) {
+        keep(v);
+        continue;
+      }
+      ++moves;
+      const double* q = pp + 3 * v;
+      double ws = 0, x = 0, y = 0, z = 0;
+      for (int i = edge_off[v]; i < edge_off[v + 1]; ++i) {
+        const double k = inv_len[vedges[i]];
+        const double* u = pp + 3 * other[i];
+        ws += k;
+        x += k * (u[0] - q[0]);
+        y += k * (u[1] - q[1]);
+        z += k * (u[2] - q[2]);
+      }
+      const double s = ws > 0 ? finishing_step / ws : 0.0;
+      proposed[v] = Vec3(q[0] + s * x, q[1] + s * y, q[2] + s * z);
+    }
+    for (int v = 0; v < n; ++v) {
+      if (!(role[v] & frozen_mask)) place(v, proposed[v].data(), true);
+    }
   } else if (o.fairing == FairingOperator::curvature_weighted) {
     double* __restrict fn = w.face_normals.data()->data();
     double* __restrict nrm = w.normals.data()->data();
@@ -689,7 +741,9 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
 
   const DepthPlan& plan = depth_plan(o.depth);
   const bool fair = o.fairing != FairingOperator::none;
-  const bool merge_final = fair && o.depth > 0 && o.iterations_per_level + o.final_iterations > 0;
+  const bool finishing = fair && o.depth > 0 && o.finishing_pairs > 0;
+  const int finest_passes = o.iterations_per_level + o.final_iterations;
+  const bool merge_final = fair && o.depth > 0 && finest_passes > 0 && !finishing;
   for (int l = 1; l <= o.depth; ++l) {
     split_positions(topo.levels[l - 1], out.positions);
     if (!fair) continue;
@@ -697,15 +751,26 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
     const int passes = o.iterations_per_level + (finest ? o.final_iterations : 0);
     for (int it = 0; it < passes; ++it) {
       const bool last = finest && it == passes - 1;
-      fair_pass(topo, plan, l, o.depth - l, finest, false, last && merge_final, frame, o, w, out);
+      fair_pass(topo, plan, l, o.depth - l, finest, false, last && merge_final, 0.0, frame, o, w,
+                out);
       if (o.observer) o.observer(l, it, out.positions);
+    }
+  }
+  if (finishing) {
+    for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
+      const bool last = i == 2 * o.finishing_pairs - 1;
+      const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
+      fair_pass(topo, plan, o.depth, 0, true, false, last, step, frame, o, w, out);
+      if (o.observer) o.observer(o.depth, finest_passes + i, out.positions);
     }
   }
   // Final projection of every vertex into its cone with the margin, so that vertices left on
   // the control surface (hard ones, flat regions) end strictly inside. The last fairing pass
   // does it when there is one (so the observer sees the margin applied in that pass);
   // otherwise it is a pass of its own that moves nothing.
-  if (!merge_final) fair_pass(topo, plan, o.depth, 0, true, true, false, frame, o, w, out);
+  if (!merge_final && !finishing) {
+    fair_pass(topo, plan, o.depth, 0, true, true, false, 0.0, frame, o, w, out);
+  }
 }
 
 Surface make_surface(const HexCell& cell, const SurfaceOptions& options) {

@@ -36,6 +36,14 @@ struct SurfaceOptions {
   int iterations_per_level = 2;
   /// Extra passes at the finest level, where the paper's gamma = k-bar moves little.
   int final_iterations = 0;
+  /// Finishing at the finest level after the passes above (not in the paper, docs/fairing.md):
+  /// this many pairs of scale-dependent umbrella passes (neighbours weighted by 1 / edge length),
+  /// one shrinking by finishing_lambda and one inflating by finishing_mu, Taubin's lambda|mu
+  /// smoothing. It removes the creases the coarse levels leave without shrinking the bubble.
+  /// 0 gives the paper's schedule alone. Same cones and guard as every pass.
+  int finishing_pairs = 5;
+  double finishing_lambda = 0.5;  ///< 0 < lambda < 1
+  double finishing_mu = -0.53;    ///< -1 < mu < -lambda (Taubin's condition for no shrinkage)
   /// Damping lambda of the umbrella operator (eq. 2), 0 < lambda < 1.
   double lambda = 0.5;
   /// Face centres (hibernate vertices) join only the passes of the finest level.

@@ -60,6 +60,31 @@ INSTANTIATE_TEST_SUITE_P(KindsAndOperators, Containment,
                                             ::testing::Values(FairingOperator::curvature_weighted,
                                                               FairingOperator::umbrella)));
 
+TEST(Containment, Depth2NewKindsAndThePapersSchedule) {
+  // The kinds added for the smoothness work (needles, sheared, reflex edges, 1% slabs, two
+  // pushed corners), at the defaults and without the finishing: 4,000 bubbles.
+  for (CellKind k : {CellKind::needle, CellKind::sheared, CellKind::reflex, CellKind::slab,
+                     CellKind::concave_two}) {
+    SurfaceOptions o;
+    const Tally t = verify_many(k, 500, 300, o);
+    EXPECT_EQ(t.ok, 500) << to_string(k);
+    o.finishing_pairs = 0;
+    const Tally u = verify_many(k, 300, 300, o);
+    EXPECT_EQ(u.ok, 300) << to_string(k) << " without finishing";
+  }
+}
+
+TEST(Containment, LongFinishingStillContained) {
+  // Many inflating lambda|mu pairs press the bubble against the bounding volume.
+  SurfaceOptions o;
+  o.finishing_pairs = 60;
+  o.finishing_mu = -0.9;
+  for (CellKind k : {CellKind::concave, CellKind::slab, CellKind::reflex}) {
+    const Tally t = verify_many(k, 100, 11, o);
+    EXPECT_EQ(t.ok, 100) << to_string(k);
+  }
+}
+
 TEST(Containment, Depth3Sample) {
   SurfaceOptions o;
   o.depth = 3;

@@ -88,6 +88,7 @@ TEST(Fairing, FlatRegionsDoNotDrift) {
   o.iterations_per_level = 1;
   o.containment_margin = 0;
   o.hibernate_face_centres = false;
+  o.finishing_pairs = 0;  // exactly one pass of each operator (the finishing would add ten)
   const auto before = refined_control_positions(unit_cube(), 1);
   const SurfaceTopology& t = surface_topology(1);
   const Surface cw = make_surface(unit_cube(), o);
@@ -159,9 +160,11 @@ TEST(Fairing, HardVerticesNeverMove) {
   }
   int observed = 0;
   o.observer = [&](int level, int pass, const std::vector<Vec3>& p) {
-    // The last pass of the finest level also applies the containment margin (1e-6 of the
-    // distance to the kernel point); before it, hard vertices are exactly where they started.
-    const bool last = level == o.depth && pass == o.iterations_per_level - 1;
+    // The last pass of the finest level (the last finishing pass) also applies the containment
+    // margin (1e-6 of the distance to the kernel point); before it, hard vertices are exactly
+    // where they started.
+    const bool last =
+        level == o.depth && pass == o.iterations_per_level + 2 * o.finishing_pairs - 1;
     for (int v : hard) {
       if (v < t.levels[level].n_vertices) {
         if (last) {
@@ -228,6 +231,17 @@ TEST(SurfaceOptionsErrors, AreClear) {
   o = {};
   o.iterations_per_level = -1;
   EXPECT_THROW(make_surface(unit_cube(), o), bubbles::InvalidInput);
+  o = {};
+  o.finishing_pairs = -1;
+  EXPECT_THROW(make_surface(unit_cube(), o), bubbles::InvalidInput);
+  o = {};
+  o.finishing_mu = -0.4;  // weaker than lambda = 0.5: Taubin's pairs would shrink
+  try {
+    make_surface(unit_cube(), o);
+    FAIL();
+  } catch (const bubbles::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("finishing_mu"), std::string::npos);
+  }
   EXPECT_THROW(parse_fairing_operator("loop"), bubbles::InvalidInput);
   EXPECT_EQ(parse_fairing_operator("curvature-weighted"), FairingOperator::curvature_weighted);
 }
