@@ -23,8 +23,8 @@ namespace bubbles::io {
 /// taken from the content (the VTKFile `type`), not the name. Several <Piece>s are assembled
 /// into the WholeExtent (refused if they leave a point uncovered or disagree on the arrays they
 /// hold). `options` as for read_vtk_legacy: `vectors` chooses the point array by name (an error
-/// if a block has none of that name), `allow_non_finite`, `max_bytes` (the file, and each
-/// decompressed array).
+/// if a block has none of that name), `allow_non_finite`, `max_bytes` (the file, each
+/// decompressed array, and each array's values once decoded, at 8 bytes a value).
 ///
 /// Throws IoError naming the file, the place (line and column of the element in the XML;
 /// byte offset in appended data), the element or attribute and what is wrong, never quoting the
