@@ -4,7 +4,8 @@
 //   BM_Loop_OpenMesh_LoopT          OpenMesh mesh filled per bubble + Uniform::LoopT
 //   BM_Loop_Project                 the project's composed stencils (loop_positions)
 //   BM_Loop_Project_Limit           the same for the limit positions (loop_limit_positions)
-//   BM_Surface_Faired               the faired bubble (make_surface, reused workspace)
+//   BM_Surface_Faired               the faired bubble (make_surface, reused workspace), with
+//                                   and without the finishing (second argument, pairs)
 // The argument is the depth. Each iteration is one bubble of a jittered cube (64 cells in turn).
 #include <benchmark/benchmark.h>
 #include <opensubdiv/far/primvarRefiner.h>
@@ -171,6 +172,7 @@ void BM_Loop_Project_Limit(benchmark::State& state) {
 void BM_Surface_Faired(benchmark::State& state) {
   SurfaceOptions options;
   options.depth = static_cast<int>(state.range(0));
+  options.finishing_pairs = static_cast<int>(state.range(1));
   const auto& cells = jittered_cubes();
   SurfaceWorkspace work;
   Surface out;
@@ -187,6 +189,13 @@ BENCHMARK(BM_Loop_OpenSubdiv_CachedStencil)->Arg(2)->Arg(3)->Unit(benchmark::kMi
 BENCHMARK(BM_Loop_OpenMesh_LoopT)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project_Limit)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Surface_Faired)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+// Second argument: finishing pairs (5 is the default, 0 the paper's schedule alone).
+BENCHMARK(BM_Surface_Faired)
+    ->ArgNames({"depth", "finishing"})
+    ->Args({2, 5})
+    ->Args({2, 0})
+    ->Args({3, 5})
+    ->Args({3, 0})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
