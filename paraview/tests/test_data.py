@@ -184,3 +184,32 @@ def runs(proxy):
     """How many times the filter has run its simulation."""
     proxy.UpdatePropertyInformation()
     return proxy.GetProperty("NumberOfRuns").GetData()
+
+
+def vtp_points(path):
+    """The points of a .vtp file as an (n, 3) float64 array: through vtkXMLPolyDataReader, or,
+    for appended raw data, on which VTK's reader fails with Debian 12's current libexpat1 (see
+    io/vtk_xml.h), from the appended block directly (header_type UInt64)."""
+    import re
+    import numpy as np
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    raw = open(path, "rb").read()
+    if b'<AppendedData encoding="raw"' not in raw:
+        r = vtkXMLPolyDataReader()
+        r.SetFileName(path)
+        r.Update()
+        if r.GetOutput().GetPoints() is None:
+            raise SystemExit("FAILED: VTK cannot read the points of " + path)
+        return points_of(r.GetOutput()).astype(float)
+    head = raw[:raw.index(b"<AppendedData")].decode("latin-1")
+    points = re.search(r"<Points>\s*<DataArray([^>]*)>", head).group(1)
+    kind = re.search(r'type="(Float32|Float64)"', points).group(1)
+    if 'format="appended"' not in points or 'header_type="UInt64"' not in head:
+        raise SystemExit("FAILED: %s: points neither readable by VTK nor appended" % path)
+    offset = int(re.search(r'offset="(\d+)"', points).group(1))
+    start = raw.index(b"_", raw.index(b"<AppendedData")) + 1 + offset
+    nbytes = int(np.frombuffer(raw, dtype="<u8", count=1, offset=start)[0])
+    dtype = "<f4" if kind == "Float32" else "<f8"
+    values = np.frombuffer(raw, dtype=dtype, count=nbytes // np.dtype(dtype).itemsize,
+                           offset=start + 8)
+    return values.astype(float).reshape(-1, 3)

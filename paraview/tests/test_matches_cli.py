@@ -11,7 +11,6 @@ import sys
 
 import numpy as np
 from paraview.simple import *
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 
 import test_data as td
 
@@ -48,10 +47,7 @@ for name, field, (lo, hi, n), centre, size, dt, steps, tolerance in cases:
     out_dir = os.path.join(work, name + "_cli")
     subprocess.run([cli, "run", scene_path, "--out", out_dir], check=True,
                    stdout=subprocess.DEVNULL)
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(os.path.join(out_dir, "bubbles_%05d.vtp" % steps))
-    r.Update()
-    expected = td.points_of(r.GetOutput()).astype(float)
+    expected = td.vtp_points(os.path.join(out_dir, "bubbles_%05d.vtp" % steps))
 
     reader = XMLUnstructuredGridReader(FileName=[path])
     seeds = PointSource(Center=list(centre), NumberOfPoints=1, Radius=0)
