@@ -92,11 +92,14 @@ class Surface:
     stats: Dict[str, int]
 
 def surface(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted",
-            iterations_per_level: int = 2, final_iterations: int = 0, lambda_: float = 0.5,
+            iterations_per_level: int = 2, final_iterations: int = 0, finishing_pairs: int = 5,
+            finishing_lambda: float = 0.5, finishing_mu: float = -0.53, lambda_: float = 0.5,
             hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
             containment_margin: float = 1e-6, observer: Optional[Observer] = None) -> Surface: ...
 def vertex_roles(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted",
-                 iterations_per_level: int = 2, final_iterations: int = 0, lambda_: float = 0.5,
+                 iterations_per_level: int = 2, final_iterations: int = 0,
+                 finishing_pairs: int = 5, finishing_lambda: float = 0.5,
+                 finishing_mu: float = -0.53, lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
                  containment_margin: float = 1e-6,
                  observer: Optional[Observer] = None) -> npt.NDArray[np.uint8]: ...
@@ -256,7 +259,9 @@ class Simulation:
     def step(self) -> None: ...
     def run(self, n: int) -> None: ...
     def surfaces(self, depth: int = 2, fairing: str = "curvature-weighted",
-                 iterations_per_level: int = 2, final_iterations: int = 0, lambda_: float = 0.5,
+                 iterations_per_level: int = 2, final_iterations: int = 0,
+                 finishing_pairs: int = 5, finishing_lambda: float = 0.5,
+                 finishing_mu: float = -0.53, lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
                  containment_margin: float = 1e-6, observer: None = None) -> SurfaceBatch: ...
     def __len__(self) -> int: ...

@@ -16,17 +16,20 @@ import numpy as np
 
 import bubbles
 
-# (label, surface() keywords): the operator and the parameter that is varied.
+# (label, surface() keywords): the operator and the parameter that is varied. finishing_pairs=0
+# is the paper's schedule alone; the library's default adds 5 Taubin lambda|mu pairs at the
+# finest level (docs/fairing.md).
 CONFIGS = [
-    ("none (control mesh)", dict(fairing="none")),
-    ("umbrella lambda=0.25", dict(fairing="umbrella", lambda_=0.25)),
-    ("umbrella lambda=0.5", dict(fairing="umbrella", lambda_=0.5)),
-    ("umbrella lambda=0.75", dict(fairing="umbrella", lambda_=0.75)),
-    ("curvature-weighted 1/level", dict(fairing="curvature-weighted", iterations_per_level=1)),
-    ("curvature-weighted 2/level", dict(fairing="curvature-weighted", iterations_per_level=2)),
-    ("curvature-weighted 2/level + 6 final",
-     dict(fairing="curvature-weighted", iterations_per_level=2, final_iterations=6)),
-    ("curvature-weighted 4/level", dict(fairing="curvature-weighted", iterations_per_level=4)),
+    ("none (control mesh)", dict(fairing="none", finishing_pairs=0)),
+    ("umbrella lambda=0.25", dict(fairing="umbrella", lambda_=0.25, finishing_pairs=0)),
+    ("umbrella lambda=0.5", dict(fairing="umbrella", lambda_=0.5, finishing_pairs=0)),
+    ("umbrella lambda=0.75", dict(fairing="umbrella", lambda_=0.75, finishing_pairs=0)),
+    ("curvature-weighted 1/level", dict(iterations_per_level=1, finishing_pairs=0)),
+    ("curvature-weighted 2/level (paper)", dict(iterations_per_level=2, finishing_pairs=0)),
+    ("curvature-weighted 2/level + 6 final", dict(final_iterations=6, finishing_pairs=0)),
+    ("curvature-weighted 4/level", dict(iterations_per_level=4, finishing_pairs=0)),
+    ("c-w 2/level + 5 finishing pairs (default)", dict()),
+    ("c-w 2/level + 10 finishing pairs", dict(finishing_pairs=10)),
 ]
 
 

@@ -45,7 +45,9 @@ const io::ExportOptions kExportDefaults{};
 py::dict surface_kwargs(const geometry::SurfaceOptions& o) {
   return py::dict("depth"_a = o.depth, "fairing"_a = std::string(geometry::to_string(o.fairing)),
                   "iterations_per_level"_a = o.iterations_per_level,
-                  "final_iterations"_a = o.final_iterations, "lambda_"_a = o.lambda,
+                  "final_iterations"_a = o.final_iterations,
+                  "finishing_pairs"_a = o.finishing_pairs, "finishing_lambda"_a = o.finishing_lambda,
+                  "finishing_mu"_a = o.finishing_mu, "lambda_"_a = o.lambda,
                   "hibernate_face_centres"_a = o.hibernate_face_centres,
                   "hard_rule"_a = hard_rule_name(o.hard_rule),
                   "containment_margin"_a = o.containment_margin);

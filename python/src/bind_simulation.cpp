@@ -283,12 +283,14 @@ void bind_simulation_surfaces(SimulationClass& cls) {
   cls.def(
           "surfaces",
           [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
-             int final_iterations, double lambda, bool hibernate, const std::string& hard_rule,
+             int final_iterations, int finishing_pairs, double finishing_lambda,
+             double finishing_mu, double lambda, bool hibernate, const std::string& hard_rule,
              double margin, py::object observer) {
             if (!observer.is_none())
               throw InvalidInput("surfaces: observer is not supported (surfaces are built in parallel)");
             return build_batch(s, surface_options(depth, fairing, iterations_per_level,
-                                                  final_iterations, lambda, hibernate, hard_rule,
+                                                  final_iterations, finishing_pairs,
+                                                  finishing_lambda, finishing_mu, lambda, hibernate, hard_rule,
                                                   margin, py::none()));
           },
           BUBBLES_SURFACE_KWARGS,

@@ -35,7 +35,8 @@ HardRule parse_hard_rule(const std::string& name) {
 }
 
 SurfaceOptions surface_options(int depth, const std::string& fairing, int iterations_per_level,
-                               int final_iterations, double lambda, bool hibernate_face_centres,
+                               int final_iterations, int finishing_pairs, double finishing_lambda,
+                               double finishing_mu, double lambda, bool hibernate_face_centres,
                                const std::string& hard_rule, double containment_margin,
                                py::object observer) {
   SurfaceOptions o;
@@ -43,6 +44,9 @@ SurfaceOptions surface_options(int depth, const std::string& fairing, int iterat
   o.fairing = parse_fairing_operator(fairing);
   o.iterations_per_level = iterations_per_level;
   o.final_iterations = final_iterations;
+  o.finishing_pairs = finishing_pairs;
+  o.finishing_lambda = finishing_lambda;
+  o.finishing_mu = finishing_mu;
   o.lambda = lambda;
   o.hibernate_face_centres = hibernate_face_centres;
   o.hard_rule = parse_hard_rule(hard_rule);
@@ -240,12 +244,14 @@ void bind_surface(py::module_& m) {
   m.def(
       "surface",
       [](const DoubleArray& cell, int depth, const std::string& fairing, int iterations_per_level,
-         int final_iterations, double lambda, bool hibernate, const std::string& hard_rule,
+         int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
+         double lambda, bool hibernate, const std::string& hard_rule,
          double margin, py::object observer) {
         auto result = std::make_shared<SurfaceResult>();
         result->cell = to_cell(cell);
         const SurfaceOptions options =
-            surface_options(depth, fairing, iterations_per_level, final_iterations, lambda,
+            surface_options(depth, fairing, iterations_per_level, final_iterations,
+                            finishing_pairs, finishing_lambda, finishing_mu, lambda,
                             hibernate, hard_rule, margin, std::move(observer));
         {
           py::gil_scoped_release release;
@@ -273,10 +279,12 @@ void bind_surface(py::module_& m) {
   m.def(
       "vertex_roles",
       [](const DoubleArray& cell, int depth, const std::string& fairing, int iterations_per_level,
-         int final_iterations, double lambda, bool hibernate, const std::string& hard_rule,
+         int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
+         double lambda, bool hibernate, const std::string& hard_rule,
          double margin, py::object observer) {
         const SurfaceOptions options =
-            surface_options(depth, fairing, iterations_per_level, final_iterations, lambda,
+            surface_options(depth, fairing, iterations_per_level, final_iterations,
+                            finishing_pairs, finishing_lambda, finishing_mu, lambda,
                             hibernate, hard_rule, margin, std::move(observer));
         std::vector<std::uint8_t> roles = vertex_roles(to_cell(cell), options);
         const auto n = static_cast<py::ssize_t>(roles.size());

@@ -18,7 +18,8 @@ geometry::HardRule parse_hard_rule(const std::string& name);
 /// with the GIL held and a copy of the level's live positions.
 geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
                                          int iterations_per_level, int final_iterations,
-                                         double lambda, bool hibernate_face_centres,
+                                         int finishing_pairs, double finishing_lambda,
+                                         double finishing_mu, double lambda, bool hibernate_face_centres,
                                          const std::string& hard_rule, double containment_margin,
                                          pybind11::object observer);
 
@@ -33,6 +34,9 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
       std::string(::bubbles::geometry::to_string(::bubbles::python::kSurfaceDefaults.fairing)), \
   pybind11::arg("iterations_per_level") = ::bubbles::python::kSurfaceDefaults.iterations_per_level, \
   pybind11::arg("final_iterations") = ::bubbles::python::kSurfaceDefaults.final_iterations,    \
+  pybind11::arg("finishing_pairs") = ::bubbles::python::kSurfaceDefaults.finishing_pairs,      \
+  pybind11::arg("finishing_lambda") = ::bubbles::python::kSurfaceDefaults.finishing_lambda,    \
+  pybind11::arg("finishing_mu") = ::bubbles::python::kSurfaceDefaults.finishing_mu,            \
   pybind11::arg("lambda_") = ::bubbles::python::kSurfaceDefaults.lambda,                       \
   pybind11::arg("hibernate_face_centres") =                                                    \
       ::bubbles::python::kSurfaceDefaults.hibernate_face_centres,                              \

@@ -2,7 +2,7 @@
 // hex floats (exact), for pytest to compare with the bindings bit for bit.
 //
 //   bubbles_python_reference cell KIND SEED
-//   bubbles_python_reference surface KIND SEED DEPTH FAIRING ITERATIONS FINAL
+//   bubbles_python_reference surface KIND SEED DEPTH FAIRING ITERATIONS FINAL [FINISHING_PAIRS]
 //   bubbles_python_reference metrics KIND SEED DEPTH
 //   bubbles_python_reference loop KIND SEED DEPTH
 //   bubbles_python_reference sample FIELD X Y Z            (analytic field, default parameters)
@@ -103,12 +103,13 @@ int run(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "";
   if (what == "cell" && argc == 4) {
     print_cell("cell", cell_arg(argv + 2));
-  } else if (what == "surface" && argc == 8) {
+  } else if (what == "surface" && (argc == 8 || argc == 9)) {
     geometry::SurfaceOptions o;
     o.depth = std::atoi(argv[4]);
     o.fairing = geometry::parse_fairing_operator(argv[5]);
     o.iterations_per_level = std::atoi(argv[6]);
     o.final_iterations = std::atoi(argv[7]);
+    if (argc == 9) o.finishing_pairs = std::atoi(argv[8]);
     const geometry::Surface s = geometry::make_surface(cell_arg(argv + 2), o);
     print_points("vertices", s.positions);
     print_points("kernel_point", {s.kernel_point});

@@ -29,12 +29,18 @@ def test_surface_is_bit_identical_to_cpp(reference, kind, seed, depth, fairing, 
 def test_surface_defaults_are_the_cpp_defaults(reference):
     cell = bubbles.random_cell("concave", 5)
     explicit = bubbles.surface(cell, depth=2, fairing="curvature-weighted", iterations_per_level=2,
-                               final_iterations=0, lambda_=0.5, hibernate_face_centres=True,
+                               final_iterations=0, finishing_pairs=5, finishing_lambda=0.5,
+                               finishing_mu=-0.53, lambda_=0.5, hibernate_face_centres=True,
                                hard_rule="reflex-hex-edges", containment_margin=1e-6)
     assert same_bits(bubbles.surface(cell).vertices, explicit.vertices)
     assert same_bits(explicit.vertices,
                      reference("surface", "concave", 5, 2, "curvature-weighted", 2, 0)["vertices"])
-    # The options matter: another margin or rule gives another surface.
+    # The options matter: another margin, finishing or operator gives another surface.
+    paper = bubbles.surface(cell, finishing_pairs=0)
+    assert not same_bits(paper.vertices, explicit.vertices)
+    assert same_bits(paper.vertices, reference("surface", "concave", 5, 2, "curvature-weighted", 2, 0,
+                                               0)["vertices"])
+    assert not same_bits(bubbles.surface(cell, finishing_mu=-0.6).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, containment_margin=0.05).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, lambda_=0.2, fairing="umbrella").vertices,
                          bubbles.surface(cell, fairing="umbrella").vertices)
