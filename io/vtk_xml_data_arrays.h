@@ -3,7 +3,7 @@
 // its format (ascii; binary = base64 inline; appended = raw or base64 bytes at an offset), header
 // type, byte order and compressor (vtkZLibDataCompressor, vtkLZ4DataCompressor).
 //
-// Binary layouts, as vtkXMLWriter writes them (checked against VTK 9.1's writers):
+// Binary layouts, as vtkXMLWriter writes them (checked against ParaView 5.11's VTK 9.2):
 // - uncompressed: one header integer (the byte count) then the values; inline, header and
 //   values are base64-encoded together;
 // - compressed: header integers [number of blocks, block size, size of the last block (0: a

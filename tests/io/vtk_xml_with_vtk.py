@@ -165,7 +165,7 @@ def as_array(values):
 def compare_block(name, ours, ds, analytic=True):
     """ours: one block of dump_vtk_xml's output; ds: the dataset VTK wrote, or VTK's reading."""
     n = ds.GetNumberOfPoints()
-    with warnings.catch_warnings():  # the 0-argument form is deprecated in VTK 9.3, not in 9.1
+    with warnings.catch_warnings():  # this VTK marks the 0-argument form deprecated
         warnings.simplefilter("ignore", DeprecationWarning)
         dims = list(ds.GetDimensions())
     assert ours["dims"] == dims, f"{name}: dims {ours['dims']} != VTK's {dims}"
