@@ -49,6 +49,8 @@ if(NOT BUBBLES_PARAVIEW STREQUAL "OFF" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pa
   add_subdirectory(paraview)
 endif()
 
+include(cmake/install.cmake)
+
 if(BUBBLES_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,4 +1,5 @@
-// bubbles: command-line front end. Subcommands: surface, verify, fairing-study.
+// bubbles: command-line front end. Subcommands: surface, verify, fairing-study, run, render,
+// view; `bubbles help [COMMAND]` and `bubbles --version`.
 // Exit codes: 0 success, 1 bad input (message names the argument or file), 2 the result failed
 // verification or the run failed.
 #include <cstdio>
@@ -22,14 +23,29 @@ const char* kUsage =
     "  render         render steps of a scene to PNG without a display (EGL)\n"
     "  view           open a scene in the interactive viewer (playback, seeding, events)\n"
     "\n"
-    "`bubbles <command> --help` describes each command's options.\n";
+    "  help [COMMAND] this text, or the options of COMMAND\n"
+    "\n"
+    "`bubbles <command> --help` describes each command's options; `bubbles --version` prints\n"
+    "the version.\n";
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int dispatch(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 1 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version") || !std::strcmp(argv[1], "version")) {
+    std::printf("bubbles %s\n", BUBBLES_VERSION);
+    return 0;
+  }
+  if (!std::strcmp(argv[1], "help")) {
+    if (argc < 3) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    // `bubbles help COMMAND` is `bubbles COMMAND --help`.
+    char help_flag[] = "--help";
+    char* forwarded[] = {argv[0], argv[2], help_flag, nullptr};
+    return dispatch(3, forwarded);
   }
   const std::string cmd = argv[1];
   bubbles::apps::Args args;
@@ -54,3 +70,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return dispatch(argc, argv); }

@@ -18,3 +18,9 @@ target_link_libraries(bench_population PRIVATE bubbles::flow bubbles::geometry b
 # soak: 10,000 bubbles for 1000 steps with break on; time, live count and memory every 100 steps.
 add_executable(soak soak.cpp)
 target_link_libraries(soak PRIVATE bubbles::flow bubbles::geometry bubbles_warnings)
+
+# bench_vtp: one Fig. 15 step as .vtp, inline base64 (io::to_vtp) against the raw appended
+# encoding written before, in the same run.
+add_executable(bench_vtp bench_vtp.cpp)
+target_link_libraries(bench_vtp PRIVATE bubbles::io bubbles::flow bubbles::geometry bubbles_warnings)
+target_compile_definitions(bench_vtp PRIVATE BUBBLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

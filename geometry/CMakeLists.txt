@@ -15,7 +15,8 @@ set_target_properties(bubbles_geometry_cgal PROPERTIES POSITION_INDEPENDENT_CODE
 
 add_library(bubbles_geometry ${BUBBLES_GEOMETRY_SOURCES} $<TARGET_OBJECTS:bubbles_geometry_cgal>)
 add_library(bubbles::geometry ALIAS bubbles_geometry)
-target_include_directories(bubbles_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(bubbles_geometry PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/bubbles>)
 target_link_libraries(bubbles_geometry
   PUBLIC Eigen3::Eigen OpenMeshCore
   PRIVATE $<LINK_ONLY:CGAL::CGAL> OpenSubdiv::osdCPU OpenMeshTools bubbles_warnings)

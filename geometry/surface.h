@@ -50,9 +50,9 @@ struct SurfaceOptions {
   bool hibernate_face_centres = true;
   HardRule hard_rule = HardRule::reflex_hex_edges;
   /// Relative margin kept from the bounding volume's boundary: every vertex ends strictly
-  /// inside, by at least this fraction of its distance to the kernel point. 1e-6 is above the
-  /// rounding of float32 file formats (OpenMesh writes OFF/PLY positions as floats), so exported
-  /// bubbles still verify as contained.
+  /// inside, by at least this fraction of its distance to the kernel point. Files hold float64
+  /// positions (io/mesh_io.h), so exported bubbles verify as contained; a float32 file needs the
+  /// larger margin of geometry::float32_margin (geometry/float_margin.h).
   double containment_margin = 1e-6;
   /// Called after every fairing pass with the level, the pass index and the positions (the
   /// first levels[level].n_vertices are live). For studies and tests; empty by default.

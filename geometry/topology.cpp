@@ -1,4 +1,5 @@
 #include "geometry/topology.h"
+#include "geometry/openmesh_mesh.h"
 
 #include <memory>
 #include <mutex>

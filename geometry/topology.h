@@ -15,7 +15,7 @@
 // vertex per edge of level l (index V_l + edge index). Triangle t = (a, b, c) of level l with
 // edge vertices ab, bc, ca has children 4t..4t+3 = (a,ab,ca), (ab,b,bc), (ca,bc,c), (bc,ca,ab),
 // the same child order as OpenSubdiv's Far::TopologyRefiner for triangles.
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -87,26 +87,6 @@ inline int vertex_count(int depth) {
 inline int triangle_count(int depth) {
   return 48 * (1 << (2 * depth));
 }
-
-/// Double-precision OpenMesh triangle mesh with halfedge texture coordinates and normals.
-struct MeshTraits : public OpenMesh::DefaultTraits {
-  using Point = OpenMesh::Vec3d;
-  using Normal = OpenMesh::Vec3d;
-  using TexCoord2D = OpenMesh::Vec2d;
-  VertexAttributes(OpenMesh::Attributes::Normal | OpenMesh::Attributes::Color);
-  HalfedgeAttributes(OpenMesh::Attributes::TexCoord2D | OpenMesh::Attributes::PrevHalfedge);
-  FaceAttributes(OpenMesh::Attributes::Normal);
-};
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
-
-/// Name of the per-vertex VertexClass property ("v:bubble_class", stored as int) that
-/// `to_openmesh` attaches.
-inline constexpr const char* kVertexClassProperty = "v:bubble_class";
-
-/// Builds an OpenMesh mesh of level `level` of `topology` with the given positions (at least
-/// levels[level].n_vertices of them): halfedge texture coordinates, vertex and face normals and
-/// the vertex class property. Not for the hot path.
-TriMesh to_openmesh(const SurfaceTopology& topology, int level, const std::vector<Vec3>& positions);
 
 /// Positions of the 26 control vertices of a cell: corners, edge midpoints, face centres.
 void control_positions(const std::array<Vec3, 8>& corners, Vec3* out26);

@@ -1,5 +1,6 @@
-# bubbles::io: mesh export (OFF/PLY through OpenMesh IO), atomic file writes, and the field
-# readers (VTK legacy, PLOT3D; gzip input through zlib).
+# bubbles::io: scenes, mesh export (the project's own OFF/PLY writers) and import (PLY its own,
+# OFF/OBJ/STL through OpenMesh IO), the run's series writer and output directory, atomic file
+# writes, and the field readers (VTK legacy and XML, PLOT3D; gzip input through zlib).
 file(GLOB BUBBLES_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bubbles_io ${BUBBLES_IO_SOURCES})
 add_library(bubbles::io ALIAS bubbles_io)

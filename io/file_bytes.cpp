@@ -79,6 +79,10 @@ std::string read_file_bytes(const std::string& path, std::uint64_t max_bytes) {
   if (std::filesystem::is_directory(path, ec)) {
     throw IoError("cannot read '" + path + "': it is a directory");
   }
+  // A FIFO, socket or device would be read forever (or block): only regular files are input.
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw IoError("cannot read '" + path + "': not a regular file (a FIFO, socket or device)");
+  }
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
   unsigned char magic[2] = {0, 0};

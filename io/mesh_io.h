@@ -1,7 +1,7 @@
 #pragma once
-// Mesh export and import through OpenMesh IO: OFF and PLY (ASCII or binary), OBJ and STL read;
-// many bubbles in one PLY with per-vertex bubble id and scalar properties.
-// Writes are atomic: the file is written under a temporary name in the same folder and renamed.
+// Mesh export (OFF and PLY, ASCII or binary: the project's own writers, io/mesh_write.cpp) and
+// import (OFF, PLY, OBJ and STL through OpenMesh IO, io/mesh_io.cpp); many bubbles in one PLY
+// with per-vertex bubble id and scalar properties. Writes are atomic (io/atomic_file.h).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,31 +15,44 @@ using geometry::Tri;
 using geometry::Vec2;
 using geometry::Vec3;
 
-/// A colour map for scalars: "viridis" (default), "coolwarm" or "grey".
-Vec3 colour_map(double t, const std::string& name = "viridis");  // t in [0,1], RGB in [0,1]
+
+/// How positions are stored in a written file.
+enum class PositionPrecision : std::uint8_t {
+  float64,  ///< PLY `double`, OFF with 17 significant digits: the file holds the exact doubles
+  float32,  ///< PLY `float`, OFF with 9 digits: half the size, each coordinate rounded to float
+};
 
 struct ExportOptions {
   bool binary = true;   ///< PLY only; OFF is always ASCII
-  bool normals = true;  ///< per-vertex normals
-  /// Texture coordinates of the atlas (write_surface only). OpenMesh writes them per vertex
-  /// (PLY "s t", OFF "ST"), so vertices on chart seams are written once per chart: the file
-  /// then has more vertices than the topology and is open along the seams. Off: watertight
-  /// and indexed exactly like the topology.
+  bool normals = true;  ///< per-vertex normals (PLY only: `float nx ny nz`)
+  /// Texture coordinates of the atlas (write_surface / write_bubbles, PLY only), per face corner
+  /// as `property list uchar float texcoord` (6 values per triangle, MeshLab's wedge texture
+  /// coordinates): one vertex per surface point, so the file is closed and indexed exactly like
+  /// the topology. OFF has per-vertex coordinates only and gets none.
   bool tex_coords = true;
+  /// float64 by default. A float32 file verifies as contained only when the surface kept a
+  /// margin above float32's spacing of its coordinates (geometry::SurfaceOptions::absolute_margin,
+  /// geometry::float32_margin); check what will be written with as_written().
+  PositionPrecision precision = PositionPrecision::float64;
   std::vector<double> scalar;  ///< optional per-vertex scalar, written as colour through the map
   double scalar_min = 0, scalar_max = 1;
   std::string colour_map = "viridis";
 };
 
+/// The positions as a file of `precision` stores them (a copy; rounded to float for float32), so
+/// that a caller can verify exactly what a reader will get. Thread-safe.
+std::vector<Vec3> as_written(const std::vector<Vec3>& positions, PositionPrecision precision);
+
 /// Writes the level of the bubble topology whose vertex count equals positions.size() (the
-/// finest for a Surface) to `path` (.off or .ply). Positions and normals are stored as floats.
+/// finest for a Surface) to `path` (.off or .ply): one vertex per topology vertex, positions in
+/// options.precision, normals as float.
 /// Throws IoError naming the file on failure (never leaving a partial or temporary file) and
 /// InvalidInput for bad arguments (no matching level, non-finite positions, bad scalar).
 void write_surface(const std::string& path, const geometry::SurfaceTopology& topology,
                    const std::vector<Vec3>& positions, const ExportOptions& options = {});
 
-/// Writes an arbitrary triangle mesh (no texture coordinates). Triangles OpenMesh cannot attach
-/// (non-manifold) get their own copies of their vertices, appended after the given ones.
+/// Writes an arbitrary triangle mesh (no texture coordinates), vertices and triangles as given
+/// (a non-manifold mesh is written as it is).
 void write_mesh(const std::string& path, const std::vector<Vec3>& positions,
                 const std::vector<Tri>& triangles, const ExportOptions& options = {});
 
@@ -65,11 +78,10 @@ struct BubbleMeshes {
 };
 
 /// Writes all bubbles to one mesh file: .ply with the standard vertex properties MeshLab reads
-/// (x y z, nx ny nz, s t, red green blue, as for write_surface; the order is OpenMesh's) and
-/// then `int bubble_id` and one `float` per scalar; faces as `list uchar int vertex_indices`.
-/// Bubble b's vertices follow bubble b-1's (seam copies of texture coordinates stay inside
-/// their bubble, see ExportOptions::tex_coords). .off gets the same mesh without the bubble
-/// properties (OFF cannot hold them). options.scalar must be empty (use colour_by). Atomic;
+/// (x y z, nx ny nz, red green blue) and then `int bubble_id` and one `float` per scalar; faces
+/// as `list uchar int vertex_indices` and, with tex_coords, `list uchar float texcoord`.
+/// Bubble b's vertices follow bubble b-1's; every bubble is one closed surface. .off gets the
+/// same mesh without the bubble properties (OFF cannot hold them). options.scalar must be empty (use colour_by). Atomic;
 /// throws IoError naming the file on failure and InvalidInput for bad arguments (sizes, null
 /// positions, no matching level, bad or duplicate or reserved property names, ids outside
 /// int32, an unknown colour_by).

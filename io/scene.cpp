@@ -67,17 +67,6 @@ const char* to_string(SceneSeed::Kind kind) {
   return "?";
 }
 
-const char* to_string(ColourScalar scalar) {
-  switch (scalar) {
-    case ColourScalar::volume:
-      return "volume";
-    case ColourScalar::relative_volume:
-      return "relative_volume";
-    case ColourScalar::speed:
-      return "speed";
-  }
-  return "?";
-}
 
 namespace {
 
@@ -246,6 +235,9 @@ fs::path file_path(const Ctx& c, const json& j, const std::string& path) {
   std::error_code ec;
   if (!fs::exists(p, ec)) fail_io(c, path, "file not found: '" + p.string() + "'");
   if (fs::is_directory(p, ec)) fail_io(c, path, "'" + p.string() + "' is a directory, not a file");
+  if (!fs::is_regular_file(p, ec)) {
+    fail_io(c, path, "'" + p.string() + "' is not a regular file (a FIFO, socket or device)");
+  }
   return p;
 }
 
@@ -908,6 +900,10 @@ Scene parse_scene(const std::string& text_in, const fs::path& source, const fs::
     std::string what = e.what();
     const std::size_t colon = what.find(": ");  // drop the library's own position prefix
     if (colon != std::string::npos) what = what.substr(colon + 2);
+    // The library quotes what it last read ("last read: '...'"): not repeated, a message names
+    // the place but never shows a file's contents.
+    const std::size_t quoted = what.find("; last read:");
+    if (quoted != std::string::npos) what = what.substr(0, quoted);
     throw IoError("scene '" + c.file + "': JSON syntax error at line " + std::to_string(line) +
                   ", column " + std::to_string(column) + ": " + what);
   } catch (const json::exception& e) {
@@ -952,6 +948,9 @@ Scene load_scene(const fs::path& path) {
   if (!fs::exists(path, ec)) throw IoError("scene '" + path.string() + "': file not found");
   if (fs::is_directory(path, ec))
     throw IoError("scene '" + path.string() + "': is a directory, not a scene file");
+  if (!fs::is_regular_file(path, ec)) {
+    throw IoError("scene '" + path.string() + "': not a regular file (a FIFO, socket or device)");
+  }
   std::ifstream in(path, std::ios::binary);
   std::ostringstream content;
   content << in.rdbuf();

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "flow/colour.h"
 #include "flow/field.h"
 #include "flow/panel_flow.h"
 #include "flow/seeds.h"
@@ -97,13 +98,13 @@ struct SceneSeed {
 };
 const char* to_string(SceneSeed::Kind kind);
 
-/// What the bubbles are coloured by (flow/scalars.h).
-enum class ColourScalar : std::uint8_t { volume, relative_volume, speed };
-const char* to_string(ColourScalar scalar);
+/// What the bubbles are coloured by (flow/colour.h: one scalar, one range rule, one set of maps).
+using flow::ColourScalar;
+using flow::to_string;
 
 struct SceneColour {
   ColourScalar scalar = ColourScalar::relative_volume;
-  std::string map = "viridis";          ///< io::colour_map name: viridis, coolwarm, grey
+  std::string map = "viridis";          ///< flow::colour_map name: viridis, coolwarm, grey
   bool auto_range = true;               ///< range from the data of each output step
   double range_min = 0, range_max = 1;  ///< used when !auto_range; range_min < range_max
   bool checker = false;                 ///< checker texture (texture coordinates in the PLY)

@@ -513,9 +513,7 @@ StructuredDataset Parser::parse() {
   // Line 1: the identification; line 2: the title (may be empty); line 3: ASCII or BINARY.
   const std::string_view first = raw_line();
   if (lower(first).rfind("# vtk datafile version", 0) != 0) {
-    fail_at("line 1", "not a VTK legacy file (the first line is '" +
-                          std::string(first.substr(0, 60)) +
-                          "', expected '# vtk DataFile Version x.y')");
+    fail_at("line 1", "not a VTK legacy file (the first line is not '# vtk DataFile Version x.y')");
   }
   if (at_end()) fail_at("line 2", "truncated: the file ends after the first line");
   raw_line();

@@ -111,7 +111,7 @@ void append_values(std::string& out, std::size_t count, Get get) {
   }
 }
 
-// One appended block: UInt64 byte count, then `count` values of `type` produced by get(i).
+// One binary block: UInt64 byte count, then `count` values of `type` produced by get(i).
 template <typename Get>
 void append_block(std::string& out, VtkType type, std::size_t count, Get get) {
   append_raw<std::uint64_t>(out, static_cast<std::uint64_t>(count * type_size(type)));
@@ -232,19 +232,50 @@ void check_poly_data(const PolyData& d, const VtpOptions& options) {
   }
 }
 
-// Writes the DataArray element (header) and its appended block.
+// Base64 (RFC 4648, with padding) of `n` bytes appended to `out`.
+void append_base64(std::string& out, const unsigned char* in, std::size_t n) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const std::size_t at = out.size();
+  out.resize(at + 4 * ((n + 2) / 3));
+  char* dst = out.data() + at;
+  std::size_t i = 0;
+  for (; i + 3 <= n; i += 3, dst += 4) {
+    const std::uint32_t v = (std::uint32_t{in[i]} << 16) | (std::uint32_t{in[i + 1]} << 8) | in[i + 2];
+    dst[0] = kAlphabet[(v >> 18) & 63];
+    dst[1] = kAlphabet[(v >> 12) & 63];
+    dst[2] = kAlphabet[(v >> 6) & 63];
+    dst[3] = kAlphabet[v & 63];
+  }
+  if (i < n) {
+    const bool two = i + 1 < n;
+    const std::uint32_t v = (std::uint32_t{in[i]} << 16) | (two ? std::uint32_t{in[i + 1]} << 8 : 0);
+    dst[0] = kAlphabet[(v >> 18) & 63];
+    dst[1] = kAlphabet[(v >> 12) & 63];
+    dst[2] = two ? kAlphabet[(v >> 6) & 63] : '=';
+    dst[3] = '=';
+  }
+}
+
+// Writes each DataArray inline as VTK's `format="binary"`: one base64 stream of the UInt64 byte
+// count followed by the values (uncompressed). Inline rather than appended raw because current
+// libexpat1 (Debian 12's 2.5.0-1+deb12u5) makes VTK's readers fail on the raw bytes of an
+// appended section, and appended base64 fails the same way (docs/architecture.md, "VTK XML").
 class VtpEncoder {
  public:
-  VtpEncoder(std::string& xml, std::string& appended) : xml_(xml), appended_(appended) {}
+  VtpEncoder(std::string& xml, std::string& block) : xml_(xml), block_(block) {}
 
   template <typename Get>
   void array(const std::string& indent, const std::string& name, VtkType type, int components,
              std::size_t tuples, Get get) {
     xml_ += indent + "<DataArray type=\"" + vtk_type_name(type) + "\"";
     if (!name.empty()) xml_ += " Name=\"" + xml_escape(name) + "\"";
-    xml_ += " NumberOfComponents=\"" + std::to_string(components) +
-            "\" format=\"appended\" offset=\"" + std::to_string(appended_.size()) + "\"/>\n";
-    append_block(appended_, type, tuples * static_cast<std::size_t>(components), get);
+    xml_ += " NumberOfComponents=\"" + std::to_string(components) + "\" format=\"binary\">\n";
+    xml_ += indent + "  ";
+    block_.clear();
+    append_block(block_, type, tuples * static_cast<std::size_t>(components), get);
+    append_base64(xml_, reinterpret_cast<const unsigned char*>(block_.data()), block_.size());
+    xml_ += "\n" + indent + "</DataArray>\n";
   }
 
   void data_array(const std::string& indent, const DataArray& a) {
@@ -283,7 +314,7 @@ class VtpEncoder {
 
  private:
   std::string& xml_;
-  std::string& appended_;
+  std::string& block_;
 };
 
 void require_same_length(const char* fn, const std::string& what, std::size_t n, std::size_t time,
@@ -407,8 +438,8 @@ void PolyData::clear() {
 
 std::string to_vtp(const PolyData& d, const VtpOptions& options) {
   check_poly_data(d, options);
-  std::string xml, appended;
-  // The exact size of the appended section: a UInt64 count per block plus the values.
+  std::string xml, block;
+  // The size of the file: base64 of a UInt64 count plus the values per array, and the markup.
   std::size_t bytes = 9 * 8 + type_size(options.points) * 3 * d.points.size();
   for (const auto* section : {&d.point_data, &d.cell_data}) {
     for (const auto& a : *section) {
@@ -419,8 +450,8 @@ std::string to_vtp(const PolyData& d, const VtpOptions& options) {
     for (const auto& c : *cells) bytes += 8 * (c.size() + 1);
   }
   bytes += 8 * 4 * d.triangles.size();
-  appended.reserve(bytes);
-  VtpEncoder enc(xml, appended);
+  xml.reserve(bytes / 3 * 4 + 64 * (d.point_data.size() + d.cell_data.size() + 16));
+  VtpEncoder enc(xml, block);
 
   xml += "<?xml version=\"1.0\"?>\n";
   xml += std::string("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"") +
@@ -445,11 +476,7 @@ std::string to_vtp(const PolyData& d, const VtpOptions& options) {
   enc.cells("Lines", d.lines);
   enc.cells("Strips", d.strips);
   enc.cells("Polys", d.triangles);
-  xml += "    </Piece>\n  </PolyData>\n";
-  xml += "  <AppendedData encoding=\"raw\">\n   _";
-  xml += appended;
-  xml += "\n  </AppendedData>\n</VTKFile>\n";
-  assert(appended.size() == bytes);
+  xml += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
   return xml;
 }
 
@@ -460,7 +487,15 @@ void write_vtp(const std::string& path, const PolyData& data, const VtpOptions& 
 // ---- bubbles ----
 
 namespace {
-enum BubbleArray : std::size_t { kId, kVolume, kRelativeVolume, kSpeed, kNormals, kArrays };
+enum BubbleArray : std::size_t {
+  kId,
+  kVolume,
+  kRelativeVolume,
+  kSpeed,
+  kSurfaceVolume,
+  kNormals,
+  kArrays
+};
 }
 
 BubblePolyDataBuilder::BubblePolyDataBuilder() {
@@ -469,6 +504,7 @@ BubblePolyDataBuilder::BubblePolyDataBuilder() {
   data_.point_data[kVolume] = real_array("volume", {});
   data_.point_data[kRelativeVolume] = real_array("relative_volume", {});
   data_.point_data[kSpeed] = real_array("speed", {});
+  data_.point_data[kSurfaceVolume] = real_array("surface_volume", {});
   data_.point_data[kNormals] = real_array("Normals", {}, 3, VtkType::float32);
   data_.active_normals = "Normals";
 }
@@ -489,7 +525,7 @@ void BubblePolyDataBuilder::reserve(std::size_t bubbles, std::size_t vertices,
   data_.points.reserve(nv);
   data_.triangles.reserve(bubbles * triangles);
   data_.point_data[kId].integers.reserve(nv);
-  for (std::size_t k : {kVolume, kRelativeVolume, kSpeed}) data_.point_data[k].reals.reserve(nv);
+  for (std::size_t k : {kVolume, kRelativeVolume, kSpeed, kSurfaceVolume}) data_.point_data[k].reals.reserve(nv);
   data_.point_data[kNormals].reals.reserve(3 * nv);
 }
 
@@ -525,6 +561,8 @@ void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
   rel.insert(rel.end(), n, values.relative_volume);
   auto& speed = data_.point_data[kSpeed].reals;
   speed.insert(speed.end(), n, values.speed);
+  auto& surface_volume = data_.point_data[kSurfaceVolume].reals;
+  surface_volume.insert(surface_volume.end(), n, values.surface_volume);
   // Area-weighted normals: the sum of the (unnormalised) triangle normals at each vertex.
   auto& normals = data_.point_data[kNormals].reals;
   normals.resize(normals.size() + 3 * n, 0.0);
@@ -586,16 +624,27 @@ PolyData traces_poly_data(const flow::TraceMesh& mesh) {
 
 // ---- .pvd ----
 
-std::string to_pvd(const std::vector<PvdEntry>& entries) {
+namespace {
+constexpr std::string_view kPvdClosing = "  </Collection>\n</VTKFile>\n";
+
+std::string pvd_opening() {
   std::string xml = "<?xml version=\"1.0\"?>\n";
   xml += "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"";
   xml += host_is_little_endian() ? "LittleEndian" : "BigEndian";
   xml += "\">\n  <Collection>\n";
-  for (const auto& e : entries) {
-    xml += "    <DataSet timestep=\"" + format_double(e.time) + "\" group=\"\" part=\"" +
-           std::to_string(e.part) + "\" file=\"" + xml_escape(e.file) + "\"/>\n";
-  }
-  xml += "  </Collection>\n</VTKFile>\n";
+  return xml;
+}
+
+std::string pvd_entry(const PvdEntry& e) {
+  return "    <DataSet timestep=\"" + format_double(e.time) + "\" group=\"\" part=\"" +
+         std::to_string(e.part) + "\" file=\"" + xml_escape(e.file) + "\"/>\n";
+}
+}  // namespace
+
+std::string to_pvd(const std::vector<PvdEntry>& entries) {
+  std::string xml = pvd_opening();
+  for (const auto& e : entries) xml += pvd_entry(e);
+  xml += kPvdClosing;
   return xml;
 }
 
@@ -655,9 +704,8 @@ std::vector<PvdEntry> read_pvd(const std::string& path) {
   return entries;
 }
 
-PvdSeries::PvdSeries(std::string path) : path_(std::move(path)) {
-  write_file_atomically(path_, to_pvd(entries_));
-}
+PvdSeries::PvdSeries(std::string path)
+    : path_(std::move(path)), file_(path_, to_pvd({})), entries_end_(pvd_opening().size()) {}
 
 void PvdSeries::add(double time, const std::string& file, int part) {
   if (!std::isfinite(time)) {
@@ -672,13 +720,20 @@ void PvdSeries::add(double time, const std::string& file, int part) {
     throw IoError("PvdSeries::add '" + path_ + "': '" + target.string() +
                   "' is not a written file (add an entry only after its file is complete)");
   }
-  entries_.push_back({time, file, part});
+  const PvdEntry entry{time, file, part};
+  const std::string line = pvd_entry(entry);
   try {
-    write_file_atomically(path_, to_pvd(entries_));
+    file_.rewrite_from(entries_end_, line + std::string(kPvdClosing));
   } catch (...) {
-    entries_.pop_back();
+    // Put the closing tags back where they were, best effort (the entry is not listed).
+    try {
+      file_.rewrite_from(entries_end_, kPvdClosing);
+    } catch (...) {
+    }
     throw;
   }
+  entries_.push_back(entry);
+  entries_end_ += line.size();
 }
 
 }  // namespace bubbles::io

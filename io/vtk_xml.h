@@ -1,14 +1,14 @@
 #pragma once
 // VTK XML PolyData (.vtp) output and ParaView .pvd collections (issue 4, "bubbles run" outputs).
 //
-// Encoding: binary *appended raw* data (`<AppendedData encoding="raw">`), header_type UInt64,
-// the host's byte order declared in `byte_order` (LittleEndian on x86-64). This is the default
-// of VTK's own vtkXMLPolyDataWriter, so vtkXMLPolyDataReader and ParaView read it without any
-// conversion; it is smaller and faster than inline base64 and needs no zlib. Each array is one
-// block in the appended section: a UInt64 byte count followed by the values; the `offset` of a
-// DataArray counts bytes from the first byte after the `_` marker. File format version 1.0:
-// cell `offsets` arrays hold the end offset of each cell (no leading zero); connectivity and
-// offsets are Int64.
+// Encoding: every DataArray inline as `format="binary"` (base64 of a UInt64 byte count followed
+// by the values, uncompressed), header_type UInt64, the host's byte order in `byte_order`
+// (LittleEndian on x86-64). Not appended raw data (VTK's writer default): with Debian 12's
+// current libexpat1 (2.5.0-1+deb12u5) VTK 9.1 and ParaView 5.11's VTK 9.2 fail on the raw bytes
+// ("not well-formed (invalid token)") and on appended base64 too; inline base64 reads with the
+// old and the new libexpat1 (tests/io/read_with_vtk.py). File format version 1.0: cell
+// `offsets` arrays hold the end offset of each cell (no leading zero); connectivity and offsets
+// are Int64.
 //
 // Every file is written through io/atomic_file.h (temporary name, then rename), so a reader
 // sees either the previous file or the whole new one.
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "geometry/topology.h"
+#include "io/atomic_file.h"
 #include "geometry/types.h"
 
 namespace bubbles::flow {
@@ -99,11 +100,13 @@ struct BubbleValues {
   double volume = 0;
   double relative_volume = 1;  ///< V / V0
   double speed = 0;            ///< mean corner speed; NaN allowed (no valid sample)
+  double surface_volume = 0;   ///< the volume the bubble's surface encloses (below `volume`)
 };
 
 /// Appends many bubble surfaces into one PolyData (one .vtp per output step): the triangles of
-/// each bubble's topology level, with point arrays `bubble_id` (Int64), `volume`,
-/// `relative_volume`, `speed` (Float64, the bubble's value at each of its points) and `Normals`
+/// each bubble's topology level, with point arrays `bubble_id` (Int64), `volume` (the cell's
+/// volume), `relative_volume`, `speed`, `surface_volume` (Float64, the bubble's value at each of
+/// its points) and `Normals`
 /// (Float32, area-weighted vertex normals of the bubble's triangles, unit length, zero where a
 /// vertex has only degenerate triangles; the active normals). Stateful because the PolyData's
 /// memory is reused: after the first steps, clear() + add() do not allocate.
@@ -152,8 +155,9 @@ std::string to_pvd(const std::vector<PvdEntry>& entries);
 /// a bad timestep.
 std::vector<PvdEntry> read_pvd(const std::string& path);
 
-/// A time series for ParaView: the .pvd is rewritten whole and atomically every time an entry
-/// is added, so after an interruption at any point it lists exactly the entries added so far.
+/// A time series for ParaView: the .pvd is created atomically, then each add() writes its entry
+/// and the closing tags in place over the old closing tags (one write, time linear in the run),
+/// so after an interruption between adds it lists exactly the entries added so far.
 /// Protocol: write the step's .vtp (write_vtp renames it into place when complete), then add()
 /// it; the .pvd then only ever names complete files.
 class PvdSeries {
@@ -172,6 +176,8 @@ class PvdSeries {
  private:
   std::string path_;
   std::vector<PvdEntry> entries_;
+  GrowingFile file_;
+  std::size_t entries_end_ = 0;  ///< byte offset of the closing tags
 };
 
 }  // namespace bubbles::io

@@ -13,7 +13,7 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DBUBBLES_BUILD_BENCH=OFF >/dev/null
+  -DBUBBLES_BUILD_BENCH=OFF -DBUBBLES_PYTHON=OFF -DBUBBLES_PARAVIEW=OFF >/dev/null
 cmake --build "$build" -j"${JOBS:-2}"
 built=$(date +%s)
 echo "sanitizer build: $((built - start)) s"

@@ -45,7 +45,8 @@ endif()
 if(BUBBLES_PYTHON3 AND NOT _bubbles_vtk_missing)
   add_test(NAME io.vtk_readers
            COMMAND ${BUBBLES_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/io/read_with_vtk.py
-                   --writer $<TARGET_FILE:write_vtk_fixtures>)
+                   --writer $<TARGET_FILE:write_vtk_fixtures> --bubbles $<TARGET_FILE:bubbles>
+                   --scenes ${PROJECT_SOURCE_DIR}/data/scenes)
 else()
   message(STATUS "io.vtk_readers not registered: /usr/bin/python3 with VTK (python3-vtk9) not found")
 endif()
@@ -62,4 +63,26 @@ if(BUBBLES_PYTHON3)
            COMMAND ${BUBBLES_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/io/vtk_xml_with_vtk.py
                    --reader $<TARGET_FILE:dump_vtk_xml>)
   set_tests_properties(io.vtk_xml_readers PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# clients.meshlab: MeshLab itself (meshlabserver under xvfb-run) measures every kind of bubble
+# file (tests/clients/meshlab_check.py): two-manifold, no hole, one component per bubble, its
+# volume equal to the project's. Exits 77, a ctest SKIP, only when MeshLab is not installed.
+if(BUBBLES_PYTHON3)
+  add_test(NAME clients.meshlab
+           COMMAND ${BUBBLES_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/clients/meshlab_check.py
+                   --bubbles $<TARGET_FILE:bubbles> --scenes ${PROJECT_SOURCE_DIR}/data/scenes)
+  set_tests_properties(clients.meshlab PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
+
+# install.find_package: `cmake --install` into a fresh prefix, then an outside project finds the
+# package with find_package(bubbles), builds against it and runs (tests/install/).
+# Not in a sanitizer build: the outside project would need the sanitizers' runtime flags too.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  message(STATUS "install.find_package not registered in a sanitizer build")
+else()
+  add_test(NAME install.find_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install.find_package PROPERTIES TIMEOUT 900)
 endif()

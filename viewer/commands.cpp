@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "geometry/exceptions.h"
-#include "io/mesh_io.h"
+#include "flow/colour.h"
 #include "viewer/headless.h"
 #include "viewer/window.h"
 
@@ -165,7 +165,7 @@ CommandOptions parse_command_options(const std::string& command,
       o.scalar = parse_colour_scalar(value());
     } else if (name == "colour-map" || name == "color-map") {
       o.colour_map = value();
-      io::colour_map(0.0, *o.colour_map);
+      flow::colour_map(0.0, *o.colour_map);
     } else if (name == "range") {
       const auto v = numbers(name, value(), ',', 2, 2);
       if (!(v[1] > v[0])) throw InvalidInput("--range: hi must exceed lo");
@@ -227,6 +227,11 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
   ViewerScene scene = load(o.scene);
   apply_overrides(o, scene);
   const bool frames = !o.frames_dir.empty();
+  if (!frames && o.step > scene.steps) {
+    throw InvalidInput("--step " + std::to_string(o.step) + " is beyond the run's last step " +
+                       std::to_string(scene.steps) +
+                       " (the scene's integration.steps; --steps N runs longer)");
+  }
   const int last = frames ? scene.steps : o.step;
   Run run(scene);
   run.advance_to(last);

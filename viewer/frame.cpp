@@ -12,13 +12,14 @@
 #include "geometry/spline_bubble.h"
 #include "geometry/topology.h"
 #include "geometry/verify.h"
-#include "io/mesh_io.h"
+#include "flow/colour.h"
 
 namespace bubbles::viewer {
 namespace {
 
 // The finest level of a depth split along the texture atlas's chart seams: GPU vertices carry
-// one uv each, so a topology vertex on a seam appears once per chart (as io::write_surface does).
+// one uv each, so a topology vertex on a seam appears once per chart (files instead keep one
+// vertex per surface point with per-corner coordinates, docs/architecture.md).
 struct Layout {
   std::vector<int> source;  // topology vertex of each render vertex
   std::vector<geometry::Vec2> uv;
@@ -190,31 +191,12 @@ const char* to_string(SurfaceKind k) {
   return k == SurfaceKind::spline ? "spline" : "bubble";
 }
 
-ColourScalar parse_colour_scalar(const std::string& name) {
-  if (name == "volume") return ColourScalar::volume;
-  if (name == "relative_volume" || name == "relative-volume") return ColourScalar::relative_volume;
-  if (name == "speed") return ColourScalar::speed;
-  throw InvalidInput("colour scalar '" + name +
-                     "' is unknown (expected volume, relative_volume or speed)");
-}
-
 double bubble_scalar(const BubbleState& b, ColourScalar s) {
-  switch (s) {
-    case ColourScalar::volume:
-      return b.volume;
-    case ColourScalar::relative_volume:
-      return b.relative_volume();
-    case ColourScalar::speed:
-      return b.speed;
-  }
-  return NAN;
+  return flow::scalar_value(s, b.volume, b.initial_volume, b.speed);
 }
 
 Vec3 frame_colour(const Frame& frame, double value) {
-  if (!std::isfinite(value))
-    return Vec3::Constant(0.5);  // no data (e.g. speed with no valid corner)
-  return io::colour_map((value - frame.scalar_min) / (frame.scalar_max - frame.scalar_min),
-                        frame.colour_map);
+  return flow::colour_of(value, {frame.scalar_min, frame.scalar_max}, frame.colour_map);
 }
 
 int pick_bubble(const Frame& frame, const Vec3& origin, const Vec3& direction, double* distance) {
@@ -372,7 +354,7 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
   if (options.tube_face < 0 || options.tube_face > 5) {
     throw InvalidInput("tube face " + std::to_string(options.tube_face) + " is not in 0..5");
   }
-  io::colour_map(0.0, options.colour_map);  // rejects an unknown map before any work
+  flow::colour_map(0.0, options.colour_map);  // rejects an unknown map before any work
   const Snapshot& snap = history[static_cast<std::size_t>(step)];
   out.step = snap.step;
   out.time = snap.time;
@@ -451,22 +433,14 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
   // Colour range.
   out.scalar = options.scalar;
   out.colour_map = options.colour_map;
-  double lo = options.scalar_min, hi = options.scalar_max;
-  if (std::isnan(lo) || std::isnan(hi)) {
-    double a = INFINITY, z = -INFINITY;
-    for (const BubbleState& b : drawn) {
-      const double v = bubble_scalar(b, options.scalar);
-      if (std::isfinite(v)) a = std::min(a, v), z = std::max(z, v);
-    }
-    if (!(a <= z)) a = z = options.scalar == ColourScalar::relative_volume ? 1.0 : 0.0;
-    if (std::isnan(lo)) lo = a;
-    if (std::isnan(hi)) hi = z;
+  double a = INFINITY, z = -INFINITY;
+  for (const BubbleState& b : drawn) {
+    const double v = bubble_scalar(b, options.scalar);
+    if (std::isfinite(v)) a = std::min(a, v), z = std::max(z, v);
   }
-  if (!(hi > lo)) {
-    const double mid = 0.5 * (lo + hi), h = std::max(0.05 * std::abs(mid), 1e-9);
-    lo = mid - h;
-    hi = mid + h;
-  }
+  const flow::ColourRange range =
+      flow::colour_range(options.scalar_min, options.scalar_max, a, z, options.scalar);
+  const double lo = range.min, hi = range.max;
   out.scalar_min = lo;
   out.scalar_max = hi;
 

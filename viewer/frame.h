@@ -13,7 +13,7 @@
 
 #include "flow/simulation.h"
 #include "geometry/surface.h"
-#include "io/scene.h"
+#include "flow/colour.h"
 #include "viewer/camera.h"
 
 namespace bubbles::viewer {
@@ -37,11 +37,10 @@ struct Snapshot {
 };
 Snapshot take_snapshot(const flow::Simulation& sim);
 
-/// The scene's colour scalar (io/scene.h): one enum for scenes, runs and the viewer.
-using io::ColourScalar;
-using io::to_string;
-/// Parses "volume", "relative_volume" (or "relative-volume") and "speed"; InvalidInput otherwise.
-ColourScalar parse_colour_scalar(const std::string& name);
+/// The colour scalar (flow/colour.h): one enum for scenes, runs and the viewer.
+using flow::ColourScalar;
+using flow::parse_colour_scalar;
+using flow::to_string;
 
 /// Which surface stands for a bubble. `spline` is the bicubic B-spline (Catmull-Clark limit)
 /// surface through the same 8 corners (geometry/spline_bubble.h), the paper's Fig. 1 reference:
@@ -57,7 +56,7 @@ inline constexpr float kOutsideColour[3] = {1.0f, 0.0f, 0.0f};
 
 struct FrameOptions {
   ColourScalar scalar = ColourScalar::relative_volume;
-  std::string colour_map = "viridis";  ///< io::colour_map name
+  std::string colour_map = "viridis";  ///< flow::colour_map name
   /// Colour range; NaN takes the range of the step's drawn bubbles. When all of them have the
   /// same value v the range is v -/+ max(0.05 |v|, 1e-9), so v sits in the middle of the bar.
   double scalar_min = NAN, scalar_max = NAN;
@@ -124,7 +123,7 @@ struct Frame {
   Box bounds;                             ///< of everything in the frame
 };
 
-/// The colour of `value` on the frame's bar (io::colour_map over [scalar_min, scalar_max]).
+/// The colour of `value` on the frame's bar (flow::colour_map over [scalar_min, scalar_max]).
 Vec3 frame_colour(const Frame& frame, double value);
 /// The scalar of a bubble that FrameOptions::scalar names.
 double bubble_scalar(const BubbleState& b, ColourScalar s);

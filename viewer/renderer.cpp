@@ -6,7 +6,7 @@
 #include <string>
 
 #include "geometry/exceptions.h"
-#include "io/mesh_io.h"
+#include "flow/colour.h"
 
 namespace bubbles::viewer {
 namespace {
@@ -223,7 +223,7 @@ struct Renderer::Impl {
     const float x0 = 0.86f, x1 = 0.90f, y0 = -0.7f, y1 = 0.7f;
     for (int i = 0; i <= kSegments; ++i) {
       const double t = double(i) / kSegments;
-      const Vec3 c = io::colour_map(t, frame.colour_map);
+      const Vec3 c = flow::colour_map(t, frame.colour_map);
       const float y = static_cast<float>(y0 + (y1 - y0) * t);
       for (const float x : {x0, x1}) {
         MeshVertex v{};

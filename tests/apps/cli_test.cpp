@@ -62,7 +62,7 @@ TEST(Cli, SurfaceOfTheBundledConcaveCellVerifiesAndRoundTrips) {
   std::stringstream js;
   js << json.rdbuf();
   EXPECT_TRUE(contains(js.str(), "\"valid\": true")) << js.str();
-  // The exported file verifies too (float32 positions, seams merged back).
+  // The exported file verifies too (float64 positions, one vertex per surface point).
   const Result v = run("verify " + (d / "b.ply").string() + " --cell-file " + cell);
   EXPECT_EQ(v.code, 0) << v.out;
   EXPECT_TRUE(contains(v.out, "386 vertices, 768 triangles")) << v.out;
@@ -154,6 +154,6 @@ TEST(Cli, FairingStudyWritesATableForEveryOperatorDepthAndKind) {
     for (int i = 0; i < 5; ++i) std::getline(ss, cell, ',');
     EXPECT_EQ(cell, "1") << line;
   }
-  EXPECT_EQ(rows, 2 * 2 * 4);
+  EXPECT_EQ(rows, 3 * 2 * 9);  // 3 configurations, 2 depths, 9 kinds
   EXPECT_TRUE(fs::exists(d / "t.md"));
 }

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/base64.h"
 #include "tests/support/run_cli.h"
 
 namespace fs = std::filesystem;
@@ -118,7 +119,7 @@ std::string check_ply(const fs::path& p, long* vertices = nullptr) {
   if (data.rfind("ply\n", 0) != 0 || end == std::string::npos) return "no PLY header";
   std::istringstream header(data.substr(0, end));
   std::string line, element;
-  long nv = -1, nf = -1, vertex_bytes = 0;
+  long nv = -1, nf = -1, vertex_bytes = 0, face_bytes = 1 + 3 * 4;  // uchar + 3 int
   bool binary = false;
   while (std::getline(header, line)) {
     std::istringstream w(line);
@@ -131,12 +132,14 @@ std::string check_ply(const fs::path& p, long* vertices = nullptr) {
     }
     if (a == "property" && element == "vertex" && b != "list")
       vertex_bytes += (b == "uchar" || b == "char") ? 1 : (b == "double" ? 8 : 4);
+    if (a == "property" && element == "face" && b == "list" && line.find("texcoord") != std::string::npos)
+      face_bytes += 1 + 6 * 4;  // uchar count + 6 float wedge coordinates
   }
   if (vertices) *vertices = nv;
   if (nv <= 0 || nf <= 0) return "no vertices or faces in the header";
   const long body = static_cast<long>(data.size() - end - std::strlen("end_header\n"));
   if (binary) {
-    const long expected = nv * vertex_bytes + nf * (1 + 3 * 4);  // triangles: uchar + 3 int
+    const long expected = nv * vertex_bytes + nf * face_bytes;
     if (body != expected)
       return "binary body of " + std::to_string(body) + " bytes, header says " +
              std::to_string(expected);
@@ -149,40 +152,40 @@ std::string check_ply(const fs::path& p, long* vertices = nullptr) {
   return "";
 }
 
-// A .vtp with raw appended data is complete: every appended array's byte count (UInt64 header)
-// leads exactly to the next array's offset, the last one to "</AppendedData>", the file ends
-// with "</VTKFile>", and the Points array holds 3 doubles per NumberOfPoints.
+// A .vtp with inline base64 arrays is complete: every array's text is exactly as long as its
+// UInt64 byte count says, the Points array holds 3 doubles per NumberOfPoints, and the file ends
+// with "</VTKFile>".
 std::string check_vtp(const fs::path& p) {
   const std::string data = read(p);
-  const std::size_t appended = data.find("<AppendedData encoding=\"raw\">");
-  if (data.rfind("<?xml", 0) != 0 || appended == std::string::npos) return "no VTK XML header";
-  const std::string header = data.substr(0, appended);
+  if (data.rfind("<?xml", 0) != 0) return "no VTK XML header";
   std::smatch m;
-  if (!std::regex_search(header, m, std::regex("NumberOfPoints=\"(\\d+)\"")))
-    return "no NumberOfPoints";
+  if (!std::regex_search(data, m, std::regex("NumberOfPoints=\"(\\d+)\""))) return "no NumberOfPoints";
   const long points = std::stol(m[1]);
-  std::vector<std::pair<long, std::string>> arrays;  // offset, name
-  const std::regex array("<DataArray[^>]*Name=\"([^\"]+)\"[^>]*offset=\"(\\d+)\"");
-  for (auto it = std::sregex_iterator(header.begin(), header.end(), array);
-       it != std::sregex_iterator(); ++it)
-    arrays.push_back({std::stol((*it)[2]), (*it)[1]});
-  std::sort(arrays.begin(), arrays.end());
-  const std::size_t start = data.find('_', appended) + 1;
-  long at = 0;
-  for (const auto& [offset, name] : arrays) {
-    if (offset != at) return "array " + name + " at offset " + std::to_string(offset);
-    if (start + at + 8 > data.size()) return "file ends inside array " + name;
+  int arrays = 0;
+  // Found by hand: std::regex recurses per character and overflows the stack on long arrays.
+  for (std::size_t at = data.find("<DataArray"); at != std::string::npos;
+       at = data.find("<DataArray", at + 1)) {
+    const std::size_t open_end = data.find('>', at);
+    const std::size_t close = data.find("</DataArray>", at);
+    if (open_end == std::string::npos || close == std::string::npos) return "an array is cut short";
+    const std::string tag = data.substr(at, open_end - at);
+    const std::size_t name_at = tag.find("Name=\"");
+    const std::string name =
+        name_at == std::string::npos ? "?" : tag.substr(name_at + 6, tag.find('"', name_at + 6) - name_at - 6);
+    std::string text;
+    for (std::size_t i = open_end + 1; i < close; ++i) {
+      if (data[i] != ' ' && data[i] != '\n') text += data[i];
+    }
+    if (text.size() < 12 || text.size() % 4 != 0) return "array " + name + " is cut short";
     std::uint64_t n = 0;
-    std::memcpy(&n, data.data() + start + at, 8);
+    std::memcpy(&n, bubbles::testing::decode_base64(text.substr(0, 12)).data(), 8);
+    if (text.size() != 4 * ((8 + n + 2) / 3)) return "array " + name + " does not hold its byte count";
     if (name == "Points" && static_cast<long>(n) != 24 * points)
       return "Points array of " + std::to_string(n) + " bytes for " + std::to_string(points);
-    at += 8 + static_cast<long>(n);
+    ++arrays;
   }
-  if (start + at > data.size()) return "file ends inside the appended data";
-  const std::string tail = data.substr(start + at);
-  if (tail.find("</AppendedData>") == std::string::npos ||
-      tail.find("</VTKFile>") == std::string::npos)
-    return "no </AppendedData></VTKFile> after the arrays";
+  if (arrays == 0) return "no complete array";
+  if (data.size() < 11 || data.compare(data.size() - 11, 11, "</VTKFile>\n") != 0) return "no </VTKFile> at the end";
   return "";
 }
 
@@ -191,7 +194,7 @@ std::string check_vtp(const fs::path& p) {
 void expect_complete_outputs(const fs::path& d) {
   for (const auto& e : fs::directory_iterator(d)) {
     const std::string f = e.path().filename().string();
-    EXPECT_EQ(f.find(".tmp-"), std::string::npos) << "temporary left: " << f;
+    EXPECT_EQ(f.find("bubbles-tmp-"), std::string::npos) << "temporary left: " << f;
     if (e.path().extension() == ".vtp") {
       EXPECT_EQ(check_vtp(e.path()), "") << f;
     }
@@ -236,7 +239,9 @@ TEST(Scenes, Fig03TexturedBubbleHasTextureCoordinatesAndKeepsItsVolume) {
   EXPECT_EQ(count_files(d, "bubbles_", ".ply"), 3);
   EXPECT_EQ(count_files(d, "bubbles_", ".vtp"), 3);
   const std::string ply = read(d / "bubbles_00040.ply");
-  EXPECT_NE(ply.find("property float s\nproperty float t\n"), std::string::npos);
+  // The checker's coordinates per face corner: the bubble stays one closed surface.
+  EXPECT_NE(ply.find("property list uchar float texcoord\n"), std::string::npos);
+  EXPECT_NE(ply.find("element vertex 386\n"), std::string::npos);
   // trace(A) = 0: the volume is conserved (RK4, dt 0.02).
   EXPECT_NEAR(last_summary(d)["total_volume"], 0.125, 1e-6);
   EXPECT_TRUE(fs::exists(d / "tube_4_0.ply"));
@@ -325,8 +330,13 @@ TEST(Scenes, RealDataScenesRun) {
   }
 }
 
-TEST(Scenes, InterruptLeavesOnlyCompleteFilesAndAMatchingPvd) {
-  const fs::path d = temp_dir("sigint");
+// SIGINT, SIGTERM and SIGHUP alike: the run stops between steps with exit 128 + the signal,
+// every file left is complete, the .pvd lists exactly the .vtp files, and no temporary is left.
+class SceneStopSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(SceneStopSignal, LeavesOnlyCompleteFilesAndAMatchingPvd) {
+  const int signal = GetParam();
+  const fs::path d = temp_dir("signal" + std::to_string(signal));
   const std::string scene_file = scene("fig15-vortical-break");
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -340,15 +350,15 @@ TEST(Scenes, InterruptLeavesOnlyCompleteFilesAndAMatchingPvd) {
           "100000", "--every", "5", "--threads", "1", nullptr);
     _exit(127);
   }
-  // Wait until a few steps are written (and the bubbles have started breaking), then interrupt.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  // Wait until a few steps are written (and the bubbles have started breaking), then stop it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline && count_files(d, "bubbles_", ".vtp") < 40)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(kill(pid, SIGINT), 0);
+  ASSERT_EQ(kill(pid, signal), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + signal);
   const int vtp = count_files(d, "bubbles_", ".vtp");
   EXPECT_GE(vtp, 40);
   EXPECT_EQ(count_files(d, "bubbles_", ".ply"), vtp);
@@ -358,12 +368,18 @@ TEST(Scenes, InterruptLeavesOnlyCompleteFilesAndAMatchingPvd) {
   int rows = -1;  // the header
   for (std::string line; std::getline(csv, line);) rows += !line.empty();
   EXPECT_EQ(rows, vtp);
+  if (signal != SIGINT) return;
 
   // The completeness checks themselves catch a file cut short.
-  for (const char* f : {"bubbles_00010.vtp", "bubbles_00010.ply"}) {
+  for (const char* f : {"bubbles_000010.vtp", "bubbles_000010.ply"}) {  // 100000 steps: 6 digits
     const std::string whole = read(d / f);
     const fs::path cut = d / (std::string("cut_") + f);
     std::ofstream(cut, std::ios::binary) << whole.substr(0, whole.size() - 100);
     EXPECT_NE(fs::path(f).extension() == ".vtp" ? check_vtp(cut) : check_ply(cut), "") << f;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Signals, SceneStopSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return i.param == SIGINT ? "SIGINT" : i.param == SIGTERM ? "SIGTERM" : "SIGHUP";
+                         });

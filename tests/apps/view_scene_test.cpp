@@ -108,7 +108,7 @@ TEST_F(ViewSceneTest, SaveWritesAMovedSeedAndTheEditedOptions) {
   EXPECT_EQ(s.steps, 80);
   EXPECT_EQ(s.surface.depth, 3);
   EXPECT_EQ(s.surface.fairing, geometry::FairingOperator::umbrella);
-  EXPECT_EQ(s.colour.scalar, io::ColourScalar::speed);
+  EXPECT_EQ(s.colour.scalar, flow::ColourScalar::speed);
   EXPECT_EQ(s.colour.map, "coolwarm");
   EXPECT_FALSE(s.colour.auto_range);
   EXPECT_EQ(s.colour.range_min, 0.5);

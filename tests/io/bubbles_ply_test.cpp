@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "flow/colour.h"
 #include "geometry/exceptions.h"
 #include "geometry/hex_cell.h"
 #include "geometry/surface.h"
@@ -42,6 +43,8 @@ struct PlyFile {
   std::string face_property;                  // the face list line
   std::vector<std::vector<double>> vertices;  // values per vertex, in property order
   std::vector<std::vector<int>> faces;
+  bool has_texcoords = false;              // a `list uchar float texcoord` face property
+  std::vector<std::vector<float>> face_uv;  // per face, when has_texcoords
   int column(const std::string& name) const {
     for (std::size_t i = 0; i < vertex_props.size(); ++i) {
       if (vertex_props[i].name == name) return static_cast<int>(i);
@@ -94,7 +97,13 @@ PlyFile parse_ply(const std::string& path) {
       ls >> p.type >> p.name;
       ply.vertex_props.push_back(p);
     }
-    if (word == "property" && element == "face") ply.face_property = line;
+    if (word == "property" && element == "face") {
+      if (line.find("texcoord") != std::string::npos) {
+        ply.has_texcoords = line == "property list uchar float texcoord";
+      } else {
+        ply.face_property = line;
+      }
+    }
   }
   const bool binary = ply.format == "binary_little_endian";
   for (std::size_t v = 0; v < ply.n_vertices; ++v) {
@@ -107,6 +116,12 @@ PlyFile parse_ply(const std::string& path) {
     std::vector<int> face;
     for (int k = 0; k < n; ++k) face.push_back(static_cast<int>(read_value(in, "int", binary)));
     ply.faces.push_back(face);
+    if (ply.has_texcoords) {
+      const int m = static_cast<int>(read_value(in, "uchar", binary));
+      std::vector<float> uv;
+      for (int k = 0; k < m; ++k) uv.push_back(static_cast<float>(read_value(in, "float", binary)));
+      ply.face_uv.push_back(uv);
+    }
   }
   EXPECT_TRUE(in.good()) << path << " is truncated";
   if (binary) {
@@ -160,7 +175,7 @@ TEST_F(BubblesPlyTest, WeldedFileKeepsTheOrderIdsScalarsAndColours) {
   std::vector<std::string> names;
   for (const auto& p : ply.vertex_props) names.push_back(p.type + " " + p.name);
   EXPECT_EQ(names,
-            (std::vector<std::string>{"float x", "float y", "float z", "float nx", "float ny",
+            (std::vector<std::string>{"double x", "double y", "double z", "float nx", "float ny",
                                       "float nz", "uchar red", "uchar green", "uchar blue",
                                       "int bubble_id", "float volume", "float speed"}));
   EXPECT_EQ(ply.face_property, "property list uchar int vertex_indices");
@@ -173,7 +188,7 @@ TEST_F(BubblesPlyTest, WeldedFileKeepsTheOrderIdsScalarsAndColours) {
   const int id = ply.column("bubble_id"), vol = ply.column("volume"), sp = ply.column("speed");
   std::size_t v = 0;
   for (int b = 0; b < 3; ++b) {
-    const Vec3 rgb = colour_map((volume[b] - 1.0) / 2.5, "viridis");
+    const Vec3 rgb = flow::colour_map((volume[b] - 1.0) / 2.5, "viridis");
     for (const Vec3& p : *pos[b]) {
       const auto& row = ply.vertices[v++];
       for (int k = 0; k < 3; ++k) EXPECT_EQ(row[k], static_cast<float>(p[k]));
@@ -201,7 +216,7 @@ TEST_F(BubblesPlyTest, WeldedFileKeepsTheOrderIdsScalarsAndColours) {
   }
 }
 
-TEST_F(BubblesPlyTest, TextureCoordinatesSplitSeamsWithinEachBubble) {
+TEST_F(BubblesPlyTest, TextureCoordinatesArePerFaceCornerAndEachBubbleStaysClosed) {
   const auto& topo = geometry::surface_topology(1);
   const Fixture fx;
   for (const bool binary : {true, false}) {
@@ -211,9 +226,21 @@ TEST_F(BubblesPlyTest, TextureCoordinatesSplitSeamsWithinEachBubble) {
     write_bubbles(path, topo, fx.meshes(), o);
     const PlyFile ply = parse_ply(path);
     EXPECT_EQ(ply.format, binary ? "binary_little_endian" : "ascii");
-    ASSERT_GE(ply.column("s"), 0);
-    ASSERT_GE(ply.column("t"), 0);
-    ASSERT_GT(ply.n_vertices, fx.a.size() + fx.b.size() + fx.c.size());
+    EXPECT_LT(ply.column("s"), 0);  // no per-vertex coordinates: no seam copies
+    ASSERT_TRUE(ply.has_texcoords);
+    ASSERT_EQ(ply.n_vertices, fx.a.size() + fx.b.size() + fx.c.size());
+    ASSERT_EQ(ply.face_uv.size(), ply.n_faces);
+    // Bubble by bubble, the faces' corner coordinates are the atlas of its topology level.
+    std::size_t t = 0;
+    for (const auto* level : {&topo.levels[1], &topo.levels[1], &topo.levels[0]}) {
+      for (std::size_t k = 0; k < level->triangles.size(); ++k, ++t) {
+        ASSERT_EQ(ply.face_uv[t].size(), 6u);
+        for (int c = 0; c < 3; ++c) {
+          EXPECT_EQ(ply.face_uv[t][2 * c], static_cast<float>(level->tex_coords[k][c].x()));
+          EXPECT_EQ(ply.face_uv[t][2 * c + 1], static_cast<float>(level->tex_coords[k][c].y()));
+        }
+      }
+    }
     const int id = ply.column("bubble_id"), vol = ply.column("volume");
     const std::int64_t ids[3] = {7, 1234567, -3};
     const double volume[3] = {1.0, 2.0, 3.5};
@@ -231,7 +258,7 @@ TEST_F(BubblesPlyTest, TextureCoordinatesSplitSeamsWithinEachBubble) {
       EXPECT_EQ(ply.vertices[f[0]][id], ply.vertices[f[1]][id]);
       EXPECT_EQ(ply.vertices[f[0]][id], ply.vertices[f[2]][id]);
     }
-    // The existing reader (OpenMesh, standard properties only) still opens it.
+    // read_mesh opens it (standard properties only).
     const MeshData data = read_mesh(path);
     EXPECT_EQ(data.positions.size(), ply.n_vertices);
     EXPECT_EQ(data.triangles.size(), ply.n_faces);
@@ -241,16 +268,20 @@ TEST_F(BubblesPlyTest, TextureCoordinatesSplitSeamsWithinEachBubble) {
     ASSERT_GE(x, 0);
     for (std::size_t v = 0; v < ply.n_vertices; ++v) {
       for (int k = 0; k < 3; ++k) {
-        EXPECT_EQ(data.positions[v][k], static_cast<float>(ply.vertices[v][x + k])) << v;
+        EXPECT_EQ(data.positions[v][k], ply.vertices[v][x + k]) << v;
       }
     }
   }
 }
 
+// Without texture coordinates (OpenMesh's PLY reader misreads face lists other than the indices,
+// io/ply_read.cpp), OpenMesh, a client of its own, reads the custom properties by name.
 TEST_F(BubblesPlyTest, OpenMeshReadsTheCustomPropertiesBackByName) {
   const auto& topo = geometry::surface_topology(1);
   const Fixture fx;
-  write_bubbles(file("b.ply"), topo, fx.meshes(), colour_options());
+  ExportOptions o = colour_options();
+  o.tex_coords = false;
+  write_bubbles(file("b.ply"), topo, fx.meshes(), o);
   OpenMesh::TriMesh_ArrayKernelT<> mesh;
   OpenMesh::IO::Options opt = OpenMesh::IO::Options::Custom;
   ASSERT_TRUE(OpenMesh::IO::read_mesh(mesh, file("b.ply"), opt));

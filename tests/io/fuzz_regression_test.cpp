@@ -57,7 +57,7 @@ const std::vector<Kept> kKept = {
     // Crafted (not found): counts too large for the file (binary OFF: the binary check; binary
     // PLY: ReadMesh::reserve).
     {"off-binary-vertex-count.off", "need more bytes than the file has"},
-    {"ply-vertex-count-exceeds-size.ply", "bytes can hold"},
+    {"ply-vertex-count-exceeds-size.ply", "entries cannot fit in the file"},
     // fuzz_ply. Malformed headers: OpenMesh's PLY reader looped forever (can_u_read).
     {"ply-no-end-header-hang.ply", "line 5: bad PLY property line"},
     {"ply-bad-element-line-hang.ply", "line 3: bad PLY element line"},
@@ -66,10 +66,10 @@ const std::vector<Kept> kKept = {
     {"ply-property-before-element-segv.ply", "line 4: a PLY property line before any element"},
     // An ASCII face whose count "0822...2" (130 digits) overflows its uchar: OpenMesh's
     // read_ascii read forever; now the body check refuses it.
-    {"ply-ascii-face-count-hang.ply", "line 16: PLY face 0: '0822222222"},
+    {"ply-ascii-face-count-hang.ply", "line 16: face 0 property vertex_indices count is not a uchar"},
     // A header whose end_header is the file's last byte (no newline): the body check started past
     // the end of the text (std::out_of_range, uncaught). Found in the 10-minute runs.
-    {"ply-end-header-at-eof-out-of-range.ply", "truncated: 1 "},
+    {"ply-end-header-at-eof-out-of-range.ply", "truncated: the file ends in vert"},
     // fuzz_obj. "f 1/1/1 4/1/1 3/1/1" with 3 vertices: OpenMesh's OBJ reader set the normal of
     // vertex 3 past the end of the normals (assertion; heap overflow without assertions).
     {"obj-normal-of-missing-vertex.obj", "names an undefined vertex"},

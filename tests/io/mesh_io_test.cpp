@@ -17,6 +17,7 @@
 #include <tuple>
 #include <vector>
 
+#include "flow/colour.h"
 #include "geometry/exceptions.h"
 #include "geometry/topology.h"
 #include "tests/support/temp_dir_test.h"
@@ -73,7 +74,7 @@ std::vector<double> test_scalar(int n) {
 
 // The 8-bit colour the writer should store for scalar s.
 std::array<int, 3> expected_colour(double s, const ExportOptions& o) {
-  const Vec3 c = colour_map((s - o.scalar_min) / (o.scalar_max - o.scalar_min), o.colour_map);
+  const Vec3 c = flow::colour_map((s - o.scalar_min) / (o.scalar_max - o.scalar_min), o.colour_map);
   return {static_cast<int>(std::lround(c.x() * 255)), static_cast<int>(std::lround(c.y() * 255)),
           static_cast<int>(std::lround(c.z() * 255))};
 }
@@ -100,12 +101,6 @@ void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-// Float precision: |a - b| <= 1e-6 * max(1, |b|) per component.
-void expect_close(const Vec3& a, const Vec3& b, const std::string& what) {
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(a[k], b[k], 1e-6 * std::max(1.0, std::abs(b[k]))) << what << " component " << k;
-  }
-}
 
 struct Format {
   const char* name;
@@ -129,15 +124,17 @@ TEST_P(RoundTrip, DepthTwoBubbleKeepsPositionsConnectivityColoursAndNormals) {
 
   const MeshData m = read_mesh(path);
   ASSERT_EQ(m.positions.size(), pos.size());
-  for (std::size_t v = 0; v < pos.size(); ++v) {
-    expect_close(m.positions[v], pos[v], "vertex " + std::to_string(v));
-  }
+  EXPECT_EQ(m.positions, pos);  // float64: the exact doubles
   ASSERT_EQ(m.triangles.size(), topo.finest().triangles.size());
   EXPECT_EQ(m.triangles, topo.finest().triangles);
 
   ASSERT_EQ(m.colours.size(), pos.size());
   for (std::size_t v = 0; v < pos.size(); ++v) {
     EXPECT_EQ(to_bytes(m.colours[v]), expected_colour(o.scalar[v], o)) << "vertex " << v;
+  }
+  if (std::string(GetParam().extension) == "off") {
+    EXPECT_TRUE(m.normals.empty());  // OFF gets positions and colours only
+    return;
   }
   ASSERT_EQ(m.normals.size(), pos.size());
   const Vec3 centre = Vec3(0.5, 0.5, 0.5) + Vec3(0.1, -0.2, 0.3);
@@ -153,51 +150,55 @@ INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip,
                                            Format{"ply_binary", "ply", true}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-TEST_F(MeshIoTest, BinaryPlyStoresFloatsExactly) {
-  // OpenMesh 9 writes 32-bit floats: the read-back value is the double rounded to float.
+TEST_F(MeshIoTest, Float32FilesHoldTheRoundedPositions) {
   const SurfaceTopology& topo = geometry::surface_topology(1);
   const std::vector<Vec3> pos = bubble_positions(topo);
-  ExportOptions o;
-  o.tex_coords = false;
-  const std::string path = file("b.ply");
-  write_surface(path, topo, pos, o);
-  EXPECT_NE(header_of(path).find("format binary_little_endian 1.0"), std::string::npos);
-  const MeshData m = read_mesh(path);
-  ASSERT_EQ(m.positions.size(), pos.size());
-  for (std::size_t v = 0; v < pos.size(); ++v) {
-    for (int k = 0; k < 3; ++k) {
-      EXPECT_EQ(m.positions[v][k], static_cast<double>(static_cast<float>(pos[v][k])));
-    }
-  }
-}
-
-TEST_F(MeshIoTest, AsciiFilesRoundTripFloatsExactly) {
-  const SurfaceTopology& topo = geometry::surface_topology(1);
-  const std::vector<Vec3> pos = bubble_positions(topo);
-  ExportOptions o;
-  o.tex_coords = false;
-  o.binary = false;
-  for (const char* name : {"a.ply", "a.off"}) {
+  const std::vector<Vec3> rounded = as_written(pos, PositionPrecision::float32);
+  for (const auto& [name, binary] : {std::pair<const char*, bool>{"b.ply", true},
+                                     std::pair<const char*, bool>{"a.ply", false},
+                                     std::pair<const char*, bool>{"a.off", false}}) {
+    ExportOptions o;
+    o.binary = binary;
+    o.precision = PositionPrecision::float32;
     write_surface(file(name), topo, pos, o);
-    const MeshData m = read_mesh(file(name));
-    ASSERT_EQ(m.positions.size(), pos.size());
-    for (std::size_t v = 0; v < pos.size(); ++v) {
-      for (int k = 0; k < 3; ++k) {
-        EXPECT_EQ(static_cast<float>(m.positions[v][k]), static_cast<float>(pos[v][k])) << name;
-      }
+    if (std::string(name).find("ply") != std::string::npos) {
+      EXPECT_NE(header_of(file(name)).find("property float x\n"), std::string::npos) << name;
     }
+    const MeshData m = read_mesh(file(name));
+    if (std::string(name) == "a.off") {
+      // OFF has no types: its 9-digit decimals read back as the floats they stand for.
+      for (std::size_t v = 0; v < pos.size(); ++v) {
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(static_cast<float>(m.positions[v][k]), rounded[v][k]);
+      }
+    } else {
+      EXPECT_EQ(m.positions, rounded) << name;
+    }
+    EXPECT_NE(m.positions, pos) << name;  // the rounding is real for these positions
   }
 }
 
-// Texture coordinates are per vertex in both formats, so vertices on the chart seams (the hex
-// skeleton) are written once per chart they belong to.
-TEST_F(MeshIoTest, TextureCoordinatesSplitVerticesAlongChartSeams) {
+TEST_F(MeshIoTest, Float64FilesHoldTheExactDoublesInEveryFormat) {
+  const SurfaceTopology& topo = geometry::surface_topology(1);
+  std::vector<Vec3> pos = bubble_positions(topo);
+  for (Vec3& p : pos) p = p * (1.0 / 3.0) + Vec3::Constant(1e6 + 1.0 / 7.0);  // no short decimal
+  for (const auto& [name, binary] : {std::pair<const char*, bool>{"b.ply", true},
+                                     std::pair<const char*, bool>{"a.ply", false},
+                                     std::pair<const char*, bool>{"a.off", false}}) {
+    ExportOptions o;
+    o.binary = binary;
+    write_surface(file(name), topo, pos, o);
+    EXPECT_EQ(read_mesh(file(name)).positions, pos) << name;
+  }
+  EXPECT_NE(header_of(file("b.ply")).find("property double x\n"), std::string::npos);
+}
+
+// Texture coordinates go per face corner (MeshLab's wedge coordinates): one vertex per surface
+// point, so the file is closed and indexed exactly like the topology; OFF gets none.
+TEST_F(MeshIoTest, TextureCoordinatesArePerFaceCornerAndTheSurfaceStaysClosed) {
   const SurfaceTopology& topo = geometry::surface_topology(2);
   const auto& level = topo.finest();
   const std::vector<Vec3> pos = bubble_positions(topo);
-  const std::size_t corners = distinct_corners(level);
-  ASSERT_GT(corners, pos.size());  // the atlas does have seams
-
+  ASSERT_GT(distinct_corners(level), pos.size());  // the atlas does have seams
   for (const auto& [name, binary] :
        {std::pair<const char*, bool>{"t.ply", true}, std::pair<const char*, bool>{"ta.ply", false},
         std::pair<const char*, bool>{"t.off", false}}) {
@@ -207,27 +208,35 @@ TEST_F(MeshIoTest, TextureCoordinatesSplitVerticesAlongChartSeams) {
     o.scalar = test_scalar(static_cast<int>(pos.size()));
     write_surface(file(name), topo, pos, o);
     const std::string header = header_of(file(name));
-    if (std::string(name).find(".ply") != std::string::npos) {
-      EXPECT_NE(header.find("property float s\nproperty float t\n"), std::string::npos) << header;
+    const bool ply = std::string(name).find(".ply") != std::string::npos;
+    if (ply) {
+      EXPECT_NE(header.find("property list uchar float texcoord\n"), std::string::npos) << header;
+      EXPECT_EQ(header.find("property float s\n"), std::string::npos) << header;
     } else {
-      EXPECT_EQ(header.rfind("STCNOFF", 0), 0u) << header;
+      EXPECT_EQ(header.rfind("COFF", 0), 0u) << header;
     }
     const MeshData m = read_mesh(file(name));
-    ASSERT_EQ(m.positions.size(), corners);
-    ASSERT_EQ(m.triangles.size(), level.triangles.size());
-    // The first V vertices are the topology's, in order; copies repeat their data.
-    for (std::size_t v = 0; v < pos.size(); ++v) expect_close(m.positions[v], pos[v], "vertex");
-    ASSERT_EQ(m.colours.size(), m.positions.size());
-    ASSERT_EQ(m.normals.size(), m.positions.size());
-    for (std::size_t t = 0; t < level.triangles.size(); ++t) {
-      for (int k = 0; k < 3; ++k) {
-        const int original = level.triangles[t][k];
-        const int written = m.triangles[t][k];
-        expect_close(m.positions[written], pos[original],
-                     "corner of triangle " + std::to_string(t));
-        EXPECT_EQ(to_bytes(m.colours[written]), expected_colour(o.scalar[original], o));
-        expect_close(m.normals[written], m.normals[original], "normal");
-      }
+    EXPECT_EQ(m.positions, pos);
+    EXPECT_EQ(m.triangles, level.triangles);
+  }
+  // The ASCII file's face lines carry the atlas coordinates of each corner, as floats.
+  std::ifstream in(file("ta.ply"));
+  std::string line;
+  while (std::getline(in, line) && line != "end_header") {
+  }
+  for (std::size_t v = 0; v < pos.size(); ++v) std::getline(in, line);
+  for (std::size_t t = 0; t < level.triangles.size(); ++t) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::istringstream w(line);
+    int n = 0, a = 0, b = 0, c = 0, k = 0;
+    w >> n >> a >> b >> c >> k;
+    ASSERT_EQ(n, 3);
+    ASSERT_EQ(k, 6) << "triangle " << t;
+    for (int corner = 0; corner < 3; ++corner) {
+      float s = 0, u = 0;
+      w >> s >> u;
+      EXPECT_EQ(s, static_cast<float>(level.tex_coords[t][corner].x())) << "triangle " << t;
+      EXPECT_EQ(u, static_cast<float>(level.tex_coords[t][corner].y())) << "triangle " << t;
     }
   }
 }
@@ -247,17 +256,14 @@ TEST_F(MeshIoTest, WithoutScalarOrNormalsNoColoursOrNormalsAreWritten) {
   }
 }
 
-TEST_F(MeshIoTest, WriteMeshKeepsNonManifoldInputByDuplicatingVertices) {
-  // Three triangles on one edge: OpenMesh cannot hold the third one on shared vertices.
+TEST_F(MeshIoTest, WriteMeshWritesNonManifoldInputAsGiven) {
+  // Three triangles on one edge: written as they are, read back as they are.
   const std::vector<Vec3> pos = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
   const std::vector<Tri> tris = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
   write_mesh(file("nm.ply"), pos, tris);
   const MeshData m = read_mesh(file("nm.ply"));
-  ASSERT_EQ(m.triangles.size(), 3u);
-  ASSERT_EQ(m.positions.size(), 8u);
-  for (int t = 0; t < 3; ++t) {
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(m.positions[m.triangles[t][k]], pos[tris[t][k]]);
-  }
+  EXPECT_EQ(m.triangles, tris);
+  EXPECT_EQ(m.positions, pos);
 }
 
 TEST_F(MeshIoTest, ReadMeshGivesTheFilesTrianglesWhereTheMeshIsNonManifold) {
@@ -284,7 +290,7 @@ TEST_F(MeshIoTest, ReplacesAnExistingFileAndLeavesNoTemporary) {
   const std::string path = file("x.ply");
   write_text(path, "old content");
   write_surface(path, topo, pos);
-  EXPECT_EQ(read_mesh(path).positions.size(), distinct_corners(topo.finest()));
+  EXPECT_EQ(read_mesh(path).positions, pos);  // one vertex per surface point, also textured
   EXPECT_EQ(entries(), std::set<std::string>{"x.ply"});
 }
 
@@ -363,13 +369,13 @@ TEST_F(MeshIoTest, AsciiPlyBodyErrorsNameTheLineAndTheEntry) {
       {
           {vertices + "3 0 1 2\n", ""},  // the valid file
           {h + "0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n",
-           "line 11: PLY vertex 1: 'zero' is not a finite"},
-          {h + "0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n", "line 11: PLY vertex 1: 'nan' is not a finite"},
-          {vertices + "256 0 1 2\n", "line 13: PLY face 0: '256' is not a uchar"},
+           "line 11: vertex 1 property z is not a finite float"},
+          {h + "0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n", "line 11: vertex 1 property z is not a finite float"},
+          {vertices + "256 0 1 2\n", "line 13: face 0 property vertex_indices count is not a uchar"},
           {vertices + "4 0 1 2 0\n", "line 13: face 0 has 4 vertices; only triangle meshes"},
           {vertices + "3 0 1 3\n", "line 13: face 0 has vertex index 3, not one of the 3"},
-          {vertices + "3 0 1\n", "truncated: 1 face entries expected"},
-          {h + "0 0 0\n1 0 0\n", "truncated: 3 vertex entries expected"},
+          {vertices + "3 0 1\n", "truncated: the file ends in face 0"},
+          {h + "0 0 0\n1 0 0\n", "truncated: the file ends in vertex 2"},
       },
       1);
 }
@@ -485,7 +491,7 @@ TEST_F(MeshIoTest, WritingIntoAMissingDirectoryIsAnIoErrorAndLeavesNothing) {
     FAIL() << "no exception";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(path));
   EXPECT_TRUE(entries().empty());
@@ -561,39 +567,7 @@ TEST_F(MeshIoTest, ConcurrentWritesAndReads) {
   EXPECT_EQ(entries().size(), 8u);
 }
 
-TEST(ColourMap, EndpointsClampingAndNames) {
-  EXPECT_TRUE(colour_map(0.0, "grey").isApprox(Vec3(0, 0, 0)));
-  EXPECT_TRUE(colour_map(0.25, "grey").isApprox(Vec3(0.25, 0.25, 0.25)));
-  EXPECT_TRUE(colour_map(2.0, "grey").isApprox(Vec3(1, 1, 1)));
-  EXPECT_TRUE(colour_map(-1.0).isApprox(colour_map(0.0)));
-  EXPECT_NEAR(colour_map(0.0).x(), 0.267, 1e-3);              // viridis: dark purple ...
-  EXPECT_NEAR(colour_map(1.0).y(), 0.906, 1e-3);              // ... to yellow
-  EXPECT_NEAR(colour_map(0.5, "coolwarm").x(), 0.865, 1e-3);  // grey middle
-  EXPECT_GT(colour_map(0.0, "coolwarm").z(), 0.7);            // blue
-  EXPECT_GT(colour_map(1.0, "coolwarm").x(), 0.7);            // red
-  EXPECT_THROW(colour_map(0.5, "jet"), InvalidInput);
-  EXPECT_THROW(colour_map(std::nan(""), "grey"), InvalidInput);
-}
 
-TEST(ColourMap, ViridisTableAgreesWithAPolynomialFit) {
-  // An independent 6th-order polynomial fit of viridis (a few hundredths from the true map).
-  const double c[7][3] = {{0.2777273272234177, 0.005407344544966578, 0.3340998053353061},
-                          {0.1050930431085774, 1.404613529898575, 1.384590162594685},
-                          {-0.3308618287255563, 0.214847559468213, 0.09509516302823659},
-                          {-4.634230498983486, -5.799100973351585, -19.33244095627987},
-                          {6.228269936347081, 14.17993336680509, 56.69055260068105},
-                          {4.776384997670288, -13.74514537774601, -65.35303263337234},
-                          {-5.435455855934631, 4.645852612178535, 26.3124352495832}};
-  for (int i = 0; i <= 32; ++i) {
-    const double t = i / 32.0;
-    const Vec3 v = colour_map(t);
-    for (int k = 0; k < 3; ++k) {
-      double p = 0;
-      for (int j = 6; j >= 0; --j) p = p * t + c[j][k];
-      EXPECT_NEAR(v[k], p, 0.03) << "t = " << t << " channel " << k;
-    }
-  }
-}
 
 }  // namespace
 }  // namespace bubbles::io

@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Reads the .vtp / .pvd / .ply outputs of bubbles::io with VTK's own readers (python3-vtk9)
-and checks them against expectations.json written next to them by write_vtk_fixtures.
+"""Reads the .vtp / .pvd / .ply outputs of bubbles::io with VTK's own readers (python3-vtk9, or
+ParaView's VTK 9.2 from python3-paraview) and checks them against expectations.json written next to them by write_vtk_fixtures.
 
 Usage:
   read_with_vtk.py --writer PATH/write_vtk_fixtures   # writes fixtures to a temp dir, checks
+  read_with_vtk.py --writer W --bubbles PATH/bubbles --scenes DIR   # and every file of two runs
   read_with_vtk.py DIR                                # checks an existing fixture folder
 
 Plain VTK has no vtkPVDReader (that is ParaView's) and VTK 9.1's python has no
@@ -177,9 +178,21 @@ def check_pvd(folder, exp, vtp_by_file):
 
 def check_ply(folder, exp):
     path = os.path.join(folder, exp["file"])
+    # By default vtkPLYReader turns the per-corner texture coordinates into point TCoords by
+    # duplicating the points on chart seams (its DuplicatePointsForFaceTexture): it must see
+    # them. Without that, it must read exactly the file's vertices.
+    seams = vtkPLYReader()
+    seams.SetFileName(path)
+    seams.Update()
+    check(seams.GetOutput().GetPointData().GetTCoords() is not None,
+          f"{exp['file']}: VTK found no texture coordinates")
+    check(seams.GetOutput().GetNumberOfPoints() > exp["n_points"],
+          f"{exp['file']}: VTK did not split the chart seams")
+    vtk_messages()
     reader = vtkPLYReader()
     check(reader.CanReadFile(path) == 1, f"{path}: vtkPLYReader cannot read it")
     reader.SetFileName(path)
+    reader.SetDuplicatePointsForFaceTexture(False)
     reader.Update()
     out = reader.GetOutput()
     messages = vtk_messages()
@@ -193,9 +206,11 @@ def check_ply(folder, exp):
     # The header names the bubble properties (vtkPLYReader skips them, as MeshLab may).
     with open(path, "rb") as f:
         header = f.read(4096).split(b"end_header")[0].decode("ascii")
-    # Texture coordinates are "s t", the names MeshLab reads; vtkPLYReader 9.1 only knows
-    # "u v" / "texture_u texture_v", so they are checked in the header.
-    check("property float s\nproperty float t\n" in header, f"{exp['file']}: no s t properties")
+    # Positions are float64; texture coordinates are per face corner (MeshLab's wedge
+    # coordinates), which vtkPLYReader skips, so they are checked in the header.
+    check("property double x\nproperty double y\nproperty double z\n" in header,
+          f"{exp['file']}: positions are not double")
+    check("property list uchar float texcoord\n" in header, f"{exp['file']}: no texcoord list")
     check("property int bubble_id\n" in header, f"{exp['file']}: no bubble_id property")
     for name in exp["scalars"]:
         check(f"property float {name}\n" in header, f"{exp['file']}: no float {name} property")
@@ -212,7 +227,7 @@ def check_folder(folder):
     for exp in expect["ply"]:
         check_ply(folder, exp)
     # Atomic writes leave no temporary files, also not from the interrupted series.
-    leftovers = [n for n in os.listdir(folder) if ".tmp-" in n]
+    leftovers = [n for n in os.listdir(folder) if "bubbles-tmp-" in n]
     check(not leftovers, f"temporary files left: {leftovers}")
     # The interrupted series lists exactly the cut_*.vtp files that exist.
     cut = sorted(n for n in os.listdir(folder) if n.startswith("cut_"))
@@ -223,8 +238,54 @@ def check_folder(folder):
     return checked
 
 
+def check_run_outputs(bubbles, scenes):
+    """Every file `bubbles run` writes for scenes with every kind of output, read by VTK."""
+    checked = 0
+    for scene, extra in (("fig03-textured", ["--steps", "40"]), ("fig10-traces", ["--steps", "80"])):
+        folder = tempfile.mkdtemp(prefix="bubbles_vtk_run_")
+        try:
+            subprocess.run([bubbles, "run", os.path.join(scenes, scene + ".json"), "--out", folder,
+                            "--quiet", *extra], check=True)
+            kinds = set()
+            for name in sorted(os.listdir(folder)):
+                path = os.path.join(folder, name)
+                if name.endswith(".vtp"):
+                    reader = vtkXMLPolyDataReader()
+                elif name.endswith(".ply"):
+                    reader = vtkPLYReader()
+                elif name.endswith(".pvd"):
+                    root = ET.parse(path).getroot()
+                    listed = [d.get("file") for d in root.iter("DataSet")]
+                    on_disk = sorted(n for n in os.listdir(folder) if n.startswith("bubbles_") and n.endswith(".vtp"))
+                    check(sorted(listed) == on_disk, f"{scene}: {name} lists {len(listed)} of {len(on_disk)} files")
+                    kinds.add("pvd")
+                    checked += 1
+                    continue
+                else:
+                    continue
+                reader.SetFileName(path)
+                reader.Update()
+                messages = vtk_messages()
+                out = reader.GetOutput()
+                check(not messages, f"{scene}: {name}: VTK said: {messages[:300]}")
+                check(out.GetNumberOfPoints() > 0, f"{scene}: {name}: VTK read no points")
+                kinds.add(name.split("_")[0] + os.path.splitext(name)[1])
+                checked += 1
+            print(f"{scene}: VTK read {sorted(kinds)}")
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+    return checked
+
+
 def main(argv):
-    if len(argv) == 3 and argv[1] == "--writer":
+    if len(argv) == 7 and argv[1] == "--writer" and argv[3] == "--bubbles" and argv[5] == "--scenes":
+        folder = tempfile.mkdtemp(prefix="bubbles_vtk_readers_")
+        try:
+            subprocess.run([argv[2], folder], check=True)
+            checked = check_folder(folder) + check_run_outputs(argv[4], argv[6])
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
+    elif len(argv) == 3 and argv[1] == "--writer":
         folder = tempfile.mkdtemp(prefix="bubbles_vtk_readers_")
         try:
             subprocess.run([argv[2], folder], check=True)

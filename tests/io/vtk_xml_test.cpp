@@ -1,10 +1,11 @@
-// Tests of io/vtk_xml: .vtp structure and values parsed back from the XML header and the raw
-// appended block, the bubble and trace builders, .pvd series and atomic behaviour. VTK's own
+// Tests of io/vtk_xml: .vtp structure and values parsed back from the XML and the base64 inline
+// blocks, the bubble and trace builders, .pvd series and atomic behaviour. VTK's own
 // readers check the same files in tests/io/read_with_vtk.py (ctest io.vtk_readers).
 #include "io/vtk_xml.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -23,6 +24,7 @@
 #include "geometry/surface.h"
 #include "geometry/topology.h"
 #include "io/atomic_file.h"
+#include "tests/support/base64.h"
 #include "tests/support/temp_dir_test.h"
 
 namespace bubbles::io {
@@ -75,18 +77,14 @@ T read_raw(const std::string& bytes, std::size_t at) {
   return v;
 }
 
-// A reader for exactly what to_vtp writes: the header's elements by regular expression, the
-// appended blocks by offset. Checks that the blocks tile the appended section exactly.
+// A reader for exactly what to_vtp writes: the elements by regular expression, each DataArray's
+// inline base64 block (a UInt64 byte count, then exactly that many bytes of values).
 ParsedVtp parse_vtp(const std::string& text) {
   ParsedVtp p;
-  const std::string marker = "<AppendedData encoding=\"raw\">";
-  const std::size_t appended_tag = text.find(marker);
-  EXPECT_NE(appended_tag, std::string::npos);
-  const std::size_t base = text.find('_', appended_tag) + 1;
-  const std::string header = text.substr(0, appended_tag);
+  EXPECT_EQ(text.find("AppendedData"), std::string::npos);
   static const std::regex tag(R"re(<(\w+)([^>]*)>)re");
   std::string section;
-  for (auto it = std::sregex_iterator(header.begin(), header.end(), tag);
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), tag);
        it != std::sregex_iterator(); ++it) {
     const std::string name = (*it)[1];
     const Attributes a = attributes_of((*it)[2]);
@@ -101,29 +99,29 @@ ParsedVtp parse_vtp(const std::string& text) {
       ParsedArray arr;
       arr.section = section;
       arr.attrs = a;
-      const std::size_t at = base + std::stoull(a.at("offset"));
-      const auto bytes = read_raw<std::uint64_t>(text, at);
+      EXPECT_EQ(a.at("format"), "binary");
+      const std::size_t start = static_cast<std::size_t>(it->position(0) + it->length(0));
+      const std::size_t end = text.find("</DataArray>", start);
+      bool well_formed = false;
+      const std::string bytes_text =
+          bubbles::testing::decode_base64(text.substr(start, end - start), &well_formed);
+      EXPECT_TRUE(well_formed) << "array " << a.at("Name");
+      const auto bytes = read_raw<std::uint64_t>(bytes_text, 0);
       const std::string& type = a.at("type");
       const std::size_t size = (type == "Float32" || type == "Int32") ? 4 : 8;
       EXPECT_EQ(bytes % size, 0u);
-      for (std::size_t i = 0; i < bytes / size; ++i) {
-        const std::size_t q = at + 8 + i * size;
-        if (type == "Float32") arr.reals.push_back(read_raw<float>(text, q));
-        if (type == "Float64") arr.reals.push_back(read_raw<double>(text, q));
-        if (type == "Int32") arr.integers.push_back(read_raw<std::int32_t>(text, q));
-        if (type == "Int64") arr.integers.push_back(read_raw<std::int64_t>(text, q));
+      EXPECT_EQ(bytes_text.size(), 8 + bytes) << "block size of " << type;
+      for (std::size_t i = 0; i < bytes / size && 8 + (i + 1) * size <= bytes_text.size(); ++i) {
+        const std::size_t q = 8 + i * size;
+        if (type == "Float32") arr.reals.push_back(read_raw<float>(bytes_text, q));
+        if (type == "Float64") arr.reals.push_back(read_raw<double>(bytes_text, q));
+        if (type == "Int32") arr.integers.push_back(read_raw<std::int32_t>(bytes_text, q));
+        if (type == "Int64") arr.integers.push_back(read_raw<std::int64_t>(bytes_text, q));
       }
       p.arrays.push_back(std::move(arr));
     }
   }
-  // Blocks are contiguous in header order and end right before the closing tag.
-  std::size_t expected = 0;
-  for (const auto& a : p.arrays) {
-    EXPECT_EQ(std::stoull(a.attrs.at("offset")), expected) << a.attrs.at("type");
-    const std::string& type = a.attrs.at("type");
-    expected += 8 + a.values() * ((type == "Float32" || type == "Int32") ? 4 : 8);
-  }
-  EXPECT_EQ(text.compare(base + expected, 40, "\n  </AppendedData>\n</VTKFile>\n"), 0);
+  EXPECT_EQ(text.compare(text.size() - 11, 11, "</VTKFile>\n"), 0);
   return p;
 }
 
@@ -380,14 +378,14 @@ TEST(BubblePolyData, ClearReusesMemoryAndBadInputLeavesItUnchanged) {
   builder.reserve(3, a.positions.size(), geometry::triangle_count(1));
   for (int i = 0; i < 3; ++i) builder.add(topo, a.positions, {i, 1, 1, 1});
   const Vec3* points = builder.poly_data().points.data();
-  const double* normals = builder.poly_data().point_data[4].reals.data();
+  const double* normals = builder.poly_data().point_data[5].reals.data();
   builder.clear();
   EXPECT_EQ(builder.bubbles(), 0u);
   EXPECT_TRUE(builder.poly_data().points.empty());
-  EXPECT_EQ(builder.poly_data().point_data.size(), 5u);
+  EXPECT_EQ(builder.poly_data().point_data.size(), 6u);
   for (int i = 0; i < 3; ++i) builder.add(topo, a.positions, {i, 1, 1, 1});
   EXPECT_EQ(builder.poly_data().points.data(), points);  // no reallocation
-  EXPECT_EQ(builder.poly_data().point_data[4].reals.data(), normals);
+  EXPECT_EQ(builder.poly_data().point_data[5].reals.data(), normals);
 
   std::vector<Vec3> wrong(a.positions.begin(), a.positions.end() - 1);
   EXPECT_THROW(builder.add(topo, wrong, {9, 1, 1, 1}), InvalidInput);

@@ -116,7 +116,7 @@ TEST(ViewerFrame, OneBufferForAllBubblesWithTheirColourMapColours) {
   // Automatic range: the small cube is the bottom of the map, the large one the top.
   EXPECT_NEAR(f.scalar_min, 0.216, 1e-9);
   EXPECT_NEAR(f.scalar_max, 1.0, 1e-9);
-  const Vec3 lo = io::colour_map(0.0), hi = io::colour_map(1.0);
+  const Vec3 lo = flow::colour_map(0.0), hi = flow::colour_map(1.0);
   const std::size_t half = f.bubbles.vertices.size() / 2;
   for (int k = 0; k < 3; ++k) {
     EXPECT_FLOAT_EQ(f.bubbles.vertices[0].colour[k], static_cast<float>(lo[k]));
@@ -252,7 +252,7 @@ TEST(ViewerHeadless, ShowsEachBubblesColourWhereItsCentroidProjects) {
   for (int b = 0; b < 2; ++b) {
     const auto q = project(cam, w, h, centroid(f.bubble_states[b].cell));
     ASSERT_TRUE(q);
-    const Vec3 want = io::colour_map(b == 0 ? 0.0 : 1.0);
+    const Vec3 want = flow::colour_map(b == 0 ? 0.0 : 1.0);
     const Vec3 got = pixel_rgb(im, static_cast<int>(q->x()), static_cast<int>(q->y()));
     EXPECT_LT((got - want).lpNorm<Eigen::Infinity>(), 0.03)
         << "bubble " << b << ": got " << got.transpose() << ", want " << want.transpose();
@@ -267,7 +267,7 @@ TEST(ViewerHeadless, TexturedBubbleShowsBothCheckerColours) {
   scene.seeds.resize(1);  // the small cube alone: colour at the middle of the bar
   FrameBuilder builder;
   const Frame f = frame_of(scene, 0, builder);
-  const Vec3 colour = io::colour_map(0.5);
+  const Vec3 colour = flow::colour_map(0.5);
   const int w = 240, h = 240;
   HeadlessRenderer r(w, h, 0);  // no multisampling: every pixel one of the two colours
   RenderOptions opt;

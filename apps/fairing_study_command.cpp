@@ -1,0 +1,176 @@
+// `bubbles fairing-study`: fairing operators compared over many random cells of every kind.
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+
+#include "apps/cell_options.h"
+#include "apps/commands.h"
+#include "geometry/exceptions.h"
+#include "geometry/topology.h"
+#include <chrono>
+#include <cstdlib>
+#include <sstream>
+
+#include "geometry/loop_reference.h"
+#include "io/atomic_file.h"
+
+namespace bubbles::apps {
+namespace g = bubbles::geometry;
+
+int run_fairing_study(Args& a) {
+  if (a.flag("help")) {
+    std::cout
+        << "usage: bubbles fairing-study [--cells N] [--seed S] [--depths 2,3] --out table.csv "
+           "[--summary FILE.md]\n\n"
+           "For each fairing operator and depth (umbrella and curvature-weighted on the paper's "
+           "schedule,\nand the default: curvature-weighted and the finishing), over N random cells "
+           "of each kind\n(geometry::kCellKinds): containment and self-intersection rates (exact), "
+           "volume ratio,\nsmoothness (medians of each bubble's largest and 95th-percentile "
+           "neighbour angle),\nHausdorff distance to the Loop limit surface (relative to the "
+           "cell's diagonal), how often the\nLoop surface leaves the bounding volume, and time "
+           "per bubble. Writes CSV and a Markdown\nsummary (default: the CSV path with .md).\n";
+    return 0;
+  }
+  const int n = a.integer("cells", 100, 1, 1000000);
+  const int seed = a.integer("seed", 1, 0, 2000000000);
+  const std::string out = a.str("out", "");
+  std::string summary = a.str("summary", "");
+  const std::string depths_text = a.str("depths", "2,3");
+  a.reject_unknown("fairing-study");
+  if (out.empty()) throw InvalidInput("fairing-study needs --out table.csv");
+  if (summary.empty()) {
+    summary = out.size() > 4 && out.substr(out.size() - 4) == ".csv"
+                  ? out.substr(0, out.size() - 4) + ".md"
+                  : out + ".md";
+  }
+  std::vector<int> depths;
+  {
+    std::stringstream ss(depths_text);
+    for (std::string t; std::getline(ss, t, ',');) {
+      char* end = nullptr;
+      const long d = std::strtol(t.c_str(), &end, 10);
+      if (end == t.c_str() || *end || d < 0 || d > 4) {
+        throw InvalidInput("--depths '" + depths_text +
+                           "': expected depths 0..4 separated by commas");
+      }
+      depths.push_back(static_cast<int>(d));
+    }
+  }
+  // The paper's two operators on its schedule (no finishing), then the default settings.
+  struct Config {
+    const char* name;
+    g::FairingOperator op;
+    int finishing_pairs;
+  };
+  constexpr int kConfigs = 3;
+  const Config configs[kConfigs] = {
+      {"umbrella", g::FairingOperator::umbrella, 0},
+      {"curvature-weighted", g::FairingOperator::curvature_weighted, 0},
+      {"default", g::SurfaceOptions{}.fairing, g::SurfaceOptions{}.finishing_pairs}};
+  const auto& kinds = g::kCellKinds;
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  struct Row {
+    std::string op, kind;
+    int depth = 0, cells = 0, contained = 0, self_free = 0, must_break = 0, loop_leaves = 0;
+    double volume_ratio = 0, mean_dihedral = 0, max_dihedral = 0, willmore = 0, loop_dist = 0,
+           max_loop_dist = 0, micros = 0;
+    std::vector<double> maxes, p95s, ratios;  // per bubble, for the medians
+  };
+  std::vector<Row> rows;
+  for (int depth : depths) {
+    const auto& tris = g::surface_topology(depth).finest().triangles;
+    for (g::CellKind kind : kinds) {
+      Row r_ops[kConfigs];
+      for (int k = 0; k < kConfigs; ++k) {
+        r_ops[k].op = configs[k].name;
+        r_ops[k].kind = std::string(g::to_string(kind));
+        r_ops[k].depth = depth;
+      }
+      int loop_leaves = 0;
+      g::SurfaceWorkspace w;
+      g::Surface s;
+      for (int i = 0; i < n; ++i) {
+        const g::HexCell cell =
+            g::random_cell(kind, static_cast<std::uint64_t>(seed) * 1000003u + i);
+        g::Vec3 lo = cell.corners[0], hi = cell.corners[0];
+        for (const auto& p : cell.corners) {
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+        const double diag = (hi - lo).norm();
+        const auto limit = g::loop_limit_positions(cell, depth);
+        if (!g::verify_surface(limit, tris, cell, {0, false}).contained()) ++loop_leaves;
+        for (int k = 0; k < kConfigs; ++k) {
+          g::SurfaceOptions o;
+          o.depth = depth;
+          o.fairing = configs[k].op;
+          o.finishing_pairs = configs[k].finishing_pairs;
+          const auto t0 = std::chrono::steady_clock::now();
+          g::make_surface(cell, o, w, s);
+          const auto t1 = std::chrono::steady_clock::now();
+          Row& r = r_ops[k];
+          r.micros += std::chrono::duration<double, std::micro>(t1 - t0).count();
+          ++r.cells;
+          if (s.status != g::SurfaceStatus::ok) ++r.must_break;
+          const g::VerifyReport rep = g::verify_surface(s.positions, tris, cell);
+          r.contained += rep.contained();
+          r.self_free += rep.self_intersecting_pairs == 0;
+          const g::SurfaceMetrics m = g::surface_metrics(s.positions, tris, cell);
+          r.volume_ratio += m.volume_ratio;
+          r.mean_dihedral += m.smooth.mean_dihedral_deg;
+          r.max_dihedral = std::max(r.max_dihedral, m.smooth.max_dihedral_deg);
+          r.willmore += m.smooth.willmore;
+          r.maxes.push_back(m.smooth.max_dihedral_deg);
+          r.p95s.push_back(m.smooth.p95_dihedral_deg);
+          r.ratios.push_back(m.volume_ratio);
+          const double hd = g::hausdorff_distance(s.positions, tris, limit, tris) / diag;
+          r.loop_dist += hd;
+          r.max_loop_dist = std::max(r.max_loop_dist, hd);
+        }
+      }
+      for (Row& r : r_ops) {
+        r.loop_leaves = loop_leaves;
+        rows.push_back(r);
+      }
+      std::cerr << "fairing-study: depth " << depth << " " << g::to_string(kind) << " done\n";
+    }
+  }
+  std::ostringstream csv, md;
+  csv << "operator,depth,kind,cells,containment_rate,self_intersection_rate,must_break_rate,"
+         "volume_ratio,mean_dihedral_deg,max_dihedral_deg,willmore,hausdorff_to_loop_limit,"
+         "max_hausdorff_to_loop_limit,loop_leaves_rate,us_per_bubble,median_max_dihedral_deg,"
+         "median_p95_dihedral_deg,median_volume_ratio\n";
+  md << "| operator | depth | kind | cells | contained | self-intersecting | volume ratio | "
+        "median volume ratio | median max angle (deg) | median p95 angle (deg) | mean "
+        "dihedral (deg) | max dihedral (deg) | Willmore | Hausdorff to Loop limit / diag | Loop "
+        "leaves volume | us/bubble |\n|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:"
+        "|---:|---:|---:|---:|\n";
+  csv << std::setprecision(6);
+  md << std::fixed;
+  for (const Row& r : rows) {
+    const double c = r.cells;
+    csv << r.op << "," << r.depth << "," << r.kind << "," << r.cells << "," << r.contained / c
+        << "," << (r.cells - r.self_free) / c << "," << r.must_break / c << ","
+        << r.volume_ratio / c << "," << r.mean_dihedral / c << "," << r.max_dihedral << ","
+        << r.willmore / c << "," << r.loop_dist / c << "," << r.max_loop_dist << ","
+        << r.loop_leaves / c << "," << r.micros / c << "," << median(r.maxes) << ","
+        << median(r.p95s) << "," << median(r.ratios) << "\n";
+    md << "| " << r.op << " | " << r.depth << " | " << r.kind << " | " << r.cells << " | "
+       << std::setprecision(1) << 100.0 * r.contained / c << "% | "
+       << 100.0 * (r.cells - r.self_free) / c << "% | " << std::setprecision(3)
+       << r.volume_ratio / c << " | " << median(r.ratios) << " | " << std::setprecision(1)
+       << median(r.maxes) << " | " << median(r.p95s) << " | " << r.mean_dihedral / c << " | "
+       << r.max_dihedral << " | " << r.willmore / c << " | " << std::setprecision(4)
+       << r.loop_dist / c << " | " << std::setprecision(1) << 100.0 * r.loop_leaves / c << "% | "
+       << r.micros / c << " |\n";
+  }
+  io::write_file_atomically(out, csv.str());
+  io::write_file_atomically(summary, md.str());
+  std::cout << md.str() << "wrote " << out << " and " << summary << "\n";
+  return 0;
+}
+
+}  // namespace bubbles::apps

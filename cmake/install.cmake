@@ -1,0 +1,32 @@
+# `cmake --install`: the libraries bubbles::geometry, bubbles::flow and bubbles::io with their
+# headers under include/bubbles/ (so `#include <bubbles/geometry/surface.h>` and the headers'
+# own `#include "geometry/..."` both resolve), the `bubbles` program, and a CMake package
+# (lib/cmake/bubbles) that another project uses with find_package(bubbles) and links as
+# bubbles::geometry etc.; the package finds the libraries' dependencies itself.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set_target_properties(bubbles_geometry PROPERTIES EXPORT_NAME geometry)
+set_target_properties(bubbles_flow PROPERTIES EXPORT_NAME flow)
+set_target_properties(bubbles_io PROPERTIES EXPORT_NAME io)
+set_target_properties(bubbles_warnings PROPERTIES EXPORT_NAME warnings)
+install(TARGETS bubbles_geometry bubbles_flow bubbles_io bubbles_warnings
+        EXPORT bubblesTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS bubbles RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(folder geometry flow io)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bubbles/${folder}
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+set(BUBBLES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/bubbles)
+install(EXPORT bubblesTargets NAMESPACE bubbles:: DESTINATION ${BUBBLES_CMAKE_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/bubblesConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/bubblesConfig.cmake INSTALL_DESTINATION ${BUBBLES_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/bubblesConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/bubblesConfig.cmake
+              ${PROJECT_BINARY_DIR}/bubblesConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindOpenSubdiv.cmake
+        DESTINATION ${BUBBLES_CMAKE_DIR})

@@ -1,0 +1,72 @@
+#pragma once
+// The files of a run (docs/architecture.md, "One path"): per output step the bubbles as PLY / OFF
+// (io/mesh_io.h) and .vtp listed in bubbles.pvd (io/vtk_xml.h), summary.csv and events.jsonl
+// (grown in place, time linear in the run), the spline reference of Fig. 1-2, and at the end the
+// traces. Every file goes through the run's RunDirectory, so the manifest lists it before it
+// exists and the next run removes it. `bubbles run`, the Python module and the ParaView filter
+// write through this one writer.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flow/simulation.h"
+#include "geometry/surface.h"
+#include "io/atomic_file.h"
+#include "io/run_directory.h"
+#include "io/scene.h"
+#include "io/vtk_xml.h"
+
+namespace bubbles::io {
+
+/// `<stem>_<step>.<ext>` with the step zero-padded to `digits` (at least 5).
+std::string step_file_name(const std::string& stem, int step, const std::string& ext, int digits);
+/// Digits of the zero padding that every step of a run of `steps` steps fits (at least 5).
+int step_digits(int steps);
+/// One life-cycle event as the JSON object of events.jsonl (one line, with its newline).
+std::string event_json(const flow::Simulation& sim, const flow::Event& e);
+
+/// What write_step() saw that the caller may want to report.
+struct StepReport {
+  int surface_warnings = 0;  ///< live bubbles without a valid surface (status must_break)
+  std::vector<std::int64_t> newly_unfairable;  ///< of those, bubbles for the first time
+};
+
+/// Writes one run's files. Stateful: the series' .pvd, the summary and the events so far.
+/// Not thread-safe.
+class SeriesWriter {
+ public:
+  /// Starts the series in `dir` for `scene` (its output, surface and colour sections) of
+  /// `total_steps` steps: creates summary.csv, events.jsonl and (with .vtp output) bubbles.pvd.
+  /// Throws IoError naming the file.
+  SeriesWriter(RunDirectory& dir, const Scene& scene, int total_steps);
+  /// Builds the live bubbles' surfaces and writes the step's files, then appends the summary
+  /// row and the new events. Throws IoError (naming the file and the reason) or InvalidInput
+  /// (a non-finite position); files of the step written before the failure are complete.
+  StepReport write_step(const flow::Simulation& sim);
+  /// The corner traces the scene asks for (streamlines, ribbons, tubes), from the simulation's
+  /// history. Throws like write_step.
+  void write_traces(const flow::Simulation& sim);
+  /// Spline reference counts at the last output step (output.spline_reference).
+  int spline_outside() const { return spline_outside_; }
+  int spline_vertices() const { return spline_vertices_; }
+
+ private:
+  void write_spline(const flow::Simulation& sim, int step);
+  void write_logs(const flow::Simulation& sim, int surface_warnings);
+  std::string step_file(const char* stem, int step, const char* ext);
+
+  RunDirectory& dir_;
+  const Scene& scene_;
+  int digits_;
+  std::optional<PvdSeries> pvd_;
+  GrowingFile summary_, events_;
+  std::size_t events_written_ = 0;
+  std::vector<geometry::Surface> surfaces_;
+  BubblePolyDataBuilder vtp_;
+  std::vector<std::uint8_t> warned_;
+  std::optional<GrowingFile> spline_csv_;
+  int spline_outside_ = 0, spline_vertices_ = 0;
+};
+
+}  // namespace bubbles::io

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the build tree into a fresh prefix, then configures, builds and runs an outside
+# project (tests/install/consumer) that finds it with find_package(bubbles).
+# Usage: check_install.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1
+source=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+test -f "$work/prefix/include/bubbles/geometry/surface.h"
+test -x "$work/prefix/bin/bubbles"
+"$work/prefix/bin/bubbles" --version
+cmake -S "$source/tests/install/consumer" -B "$work/consumer" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/consumer" -j2 >/dev/null
+"$work/consumer/consumer" "$work/consumer.ply"
+echo "install check: 1 passed, 0 failed"
