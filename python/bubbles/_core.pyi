@@ -269,11 +269,13 @@ class Simulation:
 # ---- files and scenes --------------------------------------------------------------------------
 def read_mesh(path: str) -> Dict[str, np.ndarray]: ...
 def write_surface(path: str, vertices: ArrayLike, binary: bool = True, normals: bool = True,
-                  tex_coords: bool = True, scalar: Optional[ArrayLike] = None,
+                  tex_coords: bool = True, precision: str = "float64",
+                  scalar: Optional[ArrayLike] = None,
                   scalar_min: float = 0.0, scalar_max: float = 1.0,
                   colour_map: str = "viridis") -> None: ...
 def write_mesh(path: str, vertices: ArrayLike, triangles: ArrayLike, binary: bool = True,
-               normals: bool = True, scalar: Optional[ArrayLike] = None, scalar_min: float = 0.0,
+               normals: bool = True, precision: str = "float64",
+               scalar: Optional[ArrayLike] = None, scalar_min: float = 0.0,
                scalar_max: float = 1.0, colour_map: str = "viridis") -> None: ...
 def read_vtk_field(path: str, vectors: str = "", wall_speed_fraction: float = 1e-3,
                    wall_sides: Sequence[str] = ()) -> GridField: ...

@@ -21,10 +21,18 @@ using namespace pybind11::literals;
 
 namespace {
 
-io::ExportOptions export_options(bool binary, bool normals, bool tex_coords, py::object scalar,
+io::PositionPrecision parse_precision(const std::string& name) {
+  if (name == "float64") return io::PositionPrecision::float64;
+  if (name == "float32") return io::PositionPrecision::float32;
+  throw InvalidInput("precision: unknown '" + name + "' (expected float64 or float32)");
+}
+
+io::ExportOptions export_options(bool binary, bool normals, bool tex_coords,
+                                 const std::string& precision, py::object scalar,
                                  double scalar_min, double scalar_max,
                                  const std::string& colour_map) {
   io::ExportOptions o;
+  o.precision = parse_precision(precision);
   o.binary = binary;
   o.normals = normals;
   o.tex_coords = tex_coords;
@@ -40,6 +48,10 @@ io::ExportOptions export_options(bool binary, bool normals, bool tex_coords, py:
 }
 
 const io::ExportOptions kExportDefaults{};
+
+std::string precision_name(io::PositionPrecision p) {
+  return p == io::PositionPrecision::float64 ? "float64" : "float32";
+}
 
 /// The surface options as the keyword arguments of surface() / Simulation.surfaces().
 py::dict surface_kwargs(const geometry::SurfaceOptions& o) {
@@ -82,8 +94,8 @@ void bind_meshes(py::module_& m) {
   m.def(
       "write_surface",
       [](const std::string& path, const DoubleArray& vertices, bool binary, bool normals,
-         bool tex_coords, py::object scalar, double scalar_min, double scalar_max,
-         const std::string& colour_map) {
+         bool tex_coords, const std::string& precision, py::object scalar, double scalar_min,
+         double scalar_max, const std::string& colour_map) {
         const std::vector<Vec3> p = to_points(vertices, "vertices");
         int depth = -1;
         for (int d = 0; d <= geometry::kMaxDepth; ++d)
@@ -91,14 +103,15 @@ void bind_meshes(py::module_& m) {
         if (depth < 0)
           throw InvalidInput("vertices: " + std::to_string(p.size()) +
                              " vertices match no bubble depth (2 + 24 * 4^depth)");
-        const io::ExportOptions o = export_options(binary, normals, tex_coords, std::move(scalar),
-                                                   scalar_min, scalar_max, colour_map);
+        const io::ExportOptions o = export_options(binary, normals, tex_coords, precision,
+                                                   std::move(scalar), scalar_min, scalar_max,
+                                                   colour_map);
         py::gil_scoped_release release;
         io::write_surface(path, geometry::surface_topology(depth), p, o);
       },
       "path"_a, "vertices"_a, "binary"_a = kExportDefaults.binary,
       "normals"_a = kExportDefaults.normals, "tex_coords"_a = kExportDefaults.tex_coords,
-      "scalar"_a = py::none(), "scalar_min"_a = kExportDefaults.scalar_min,
+      "precision"_a = precision_name(kExportDefaults.precision), "scalar"_a = py::none(), "scalar_min"_a = kExportDefaults.scalar_min,
       "scalar_max"_a = kExportDefaults.scalar_max, "colour_map"_a = kExportDefaults.colour_map,
       "Writes a bubble surface (vertices indexed like topology(depth)) to .off or .ply, "
       "atomically. Raises IoError naming the file on failure (leaving no partial file) and "
@@ -106,17 +119,19 @@ void bind_meshes(py::module_& m) {
   m.def(
       "write_mesh",
       [](const std::string& path, const DoubleArray& vertices, const IntArray& triangles,
-         bool binary, bool normals, py::object scalar, double scalar_min, double scalar_max,
-         const std::string& colour_map) {
+         bool binary, bool normals, const std::string& precision, py::object scalar,
+         double scalar_min, double scalar_max, const std::string& colour_map) {
         const std::vector<Vec3> p = to_points(vertices, "vertices");
         const std::vector<Tri> t = to_triangles(triangles, "triangles");
-        const io::ExportOptions o = export_options(binary, normals, false, std::move(scalar),
-                                                   scalar_min, scalar_max, colour_map);
+        const io::ExportOptions o = export_options(binary, normals, false, precision,
+                                                   std::move(scalar), scalar_min, scalar_max,
+                                                   colour_map);
         py::gil_scoped_release release;
         io::write_mesh(path, p, t, o);
       },
       "path"_a, "vertices"_a, "triangles"_a, "binary"_a = kExportDefaults.binary,
-      "normals"_a = kExportDefaults.normals, "scalar"_a = py::none(),
+      "normals"_a = kExportDefaults.normals,
+      "precision"_a = precision_name(kExportDefaults.precision), "scalar"_a = py::none(),
       "scalar_min"_a = kExportDefaults.scalar_min, "scalar_max"_a = kExportDefaults.scalar_max,
       "colour_map"_a = kExportDefaults.colour_map,
       "Writes an arbitrary triangle mesh (no texture coordinates) to .off or .ply, atomically.");

@@ -26,6 +26,23 @@ def test_surface_round_trip_through_ply_and_off(tmp_path):
     assert bubbles.read_mesh(str(tmp_path / "c.ply"))["colours"].shape[1] == 3
 
 
+@pytest.mark.parametrize("name", ["b.ply", "b.off"])
+def test_float64_files_hold_the_exact_surface(tmp_path, name):
+    cell = bubbles.random_cell("concave-two", 3)
+    s = bubbles.surface(cell)
+    path = str(tmp_path / name)
+    bubbles.write_surface(path, s.vertices)  # defaults: float64, texture coordinates (PLY)
+    m = bubbles.read_mesh(path)
+    assert same_bits(m["vertices"], s.vertices) and np.array_equal(m["triangles"], s.triangles)
+    bubbles.write_surface(path, s.vertices, precision="float32")
+    m = bubbles.read_mesh(path)
+    # Each coordinate is the float nearest the double (OFF keeps 9 digits, which round-trip it).
+    assert np.array_equal(m["vertices"].astype(np.float32), s.vertices.astype(np.float32))
+    assert not same_bits(m["vertices"], s.vertices)
+    with pytest.raises(bubbles.InvalidInput, match="precision"):
+        bubbles.write_surface(path, s.vertices, precision="float16")
+
+
 def test_mesh_errors(tmp_path):
     missing = str(tmp_path / "none.ply")
     with pytest.raises(bubbles.IoError) as e:
