@@ -8,8 +8,8 @@
 
 namespace bubbles::apps {
 namespace {
-const std::set<std::string> kFlags = {"help", "ascii", "no-hibernate", "quiet", "float32",
-                                      "overwrite"};
+const std::set<std::string> kFlags = {"help",  "ascii",   "no-hibernate",
+                                      "quiet", "float32", "overwrite"};
 }  // namespace
 
 Args Args::parse(int argc, char** argv) {

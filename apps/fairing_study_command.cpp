@@ -1,17 +1,16 @@
 // `bubbles fairing-study`: fairing operators compared over many random cells of every kind.
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "apps/cell_options.h"
 #include "apps/commands.h"
 #include "geometry/exceptions.h"
-#include "geometry/topology.h"
-#include <chrono>
-#include <cstdlib>
-#include <sstream>
-
 #include "geometry/loop_reference.h"
+#include "geometry/topology.h"
 #include "io/atomic_file.h"
 
 namespace bubbles::apps {

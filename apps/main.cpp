@@ -73,4 +73,6 @@ int dispatch(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return dispatch(argc, argv); }
+int main(int argc, char** argv) {
+  return dispatch(argc, argv);
+}

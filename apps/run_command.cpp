@@ -26,7 +26,9 @@ namespace fs = std::filesystem;
 
 // The signal that asked the run to stop (SIGINT, SIGTERM or SIGHUP), 0 while none did.
 std::atomic<int> g_stop_signal{0};
-extern "C" void on_stop_signal(int signal) { g_stop_signal = signal; }
+extern "C" void on_stop_signal(int signal) {
+  g_stop_signal = signal;
+}
 
 constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
@@ -38,16 +40,18 @@ class StopSignals {
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
-    for (std::size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &sa, &old_[i]);
+    for (std::size_t i = 0; i < std::size(kStopSignals); ++i)
+      sigaction(kStopSignals[i], &sa, &old_[i]);
   }
   ~StopSignals() {
-    for (std::size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &old_[i], nullptr);
+    for (std::size_t i = 0; i < std::size(kStopSignals); ++i)
+      sigaction(kStopSignals[i], &old_[i], nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
 
  private:
-  struct sigaction old_[std::size(kStopSignals)] {};
+  struct sigaction old_[std::size(kStopSignals)]{};
 };
 
 // Bytes in the largest binary unit that keeps the number at least 1 (KiB, MiB or GiB).
@@ -86,7 +90,8 @@ const char* kRunHelp =
     "  bubbles_NNNNN.ply    every output step: all bubbles, binary PLY (float64 positions, one\n"
     "                       closed surface per bubble) with colours, normals, bubble_id and the\n"
     "                       scalars volume (the cell's), relative_volume, speed, surface_volume\n"
-    "                       (the surface's own), colour_value; per-corner texcoord with the checker\n"
+    "                       (the surface's own), colour_value; per-corner texcoord with the "
+    "checker\n"
     "  bubbles_NNNNN.off    the same as OFF, when the scene asks for it\n"
     "  bubbles_NNNNN.vtp    VTK XML PolyData with bubble_id, volume, relative_volume, speed,\n"
     "                       surface_volume, Normals\n"
@@ -107,7 +112,8 @@ const char* kRunHelp =
     "  --threads N     worker threads (default: the scene's, 0 = all cores)\n"
     "  --quiet         no progress output\n"
     "\n"
-    "The run stops early when no bubble is left. Step numbers are zero-padded to the digits of the\n"
+    "The run stops early when no bubble is left. Step numbers are zero-padded to the digits of "
+    "the\n"
     "last step (at least 5).\n"
     "\n"
     "exit status: 0 done, 1 bad input (or the directory is in use), 2 failure during the run\n"
@@ -185,11 +191,13 @@ int run_run(Args& a) {
     throw InvalidInput("out of memory: the " + std::to_string(sim->alive().size()) +
                        " seeds' surfaces at depth " + std::to_string(scene.surface.depth) +
                        " need about " + bytes_text(need.memory_bytes) + " and " +
-                       bytes_text(need.memory_available) + " are available (lower the depth or the seeds)");
+                       bytes_text(need.memory_available) +
+                       " are available (lower the depth or the seeds)");
   }
   if (need.disk_available > 0 && need.disk_bytes > need.disk_available) {
-    throw InvalidInput("out of disk space: the run's files need about " + bytes_text(need.disk_bytes) +
-                       " and " + bytes_text(need.disk_available) + " are free in '" + out.string() +
+    throw InvalidInput("out of disk space: the run's files need about " +
+                       bytes_text(need.disk_bytes) + " and " + bytes_text(need.disk_available) +
+                       " are free in '" + out.string() +
                        "' (raise output.every, lower the depth or the steps)");
   }
 

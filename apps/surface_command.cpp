@@ -2,14 +2,13 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "apps/cell_options.h"
 #include "apps/commands.h"
 #include "geometry/exceptions.h"
-#include "geometry/topology.h"
-#include <sstream>
-
 #include "geometry/float_margin.h"
+#include "geometry/topology.h"
 #include "io/atomic_file.h"
 #include "io/mesh_io.h"
 

@@ -2,13 +2,12 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <map>
 
 #include "apps/cell_options.h"
 #include "apps/commands.h"
 #include "geometry/exceptions.h"
 #include "geometry/topology.h"
-#include <map>
-
 #include "io/mesh_io.h"
 
 namespace bubbles::apps {
@@ -16,8 +15,8 @@ namespace g = bubbles::geometry;
 
 namespace {
 
-// Merges vertices with bit-identical positions (files of other tools often repeat them along texture seams)
-// so the verifier sees one closed surface. Returns how many were merged.
+// Merges vertices with bit-identical positions (files of other tools often repeat them along
+// texture seams) so the verifier sees one closed surface. Returns how many were merged.
 int weld_identical_vertices(io::MeshData& mesh) {
   std::map<std::array<double, 3>, int> index;
   std::vector<int> remap(mesh.positions.size());

@@ -32,10 +32,11 @@ void put(std::string& out, T v) {
 
 // The baseline: the raw appended layout (UInt64 count, then the values) of every array.
 std::string raw_appended_vtp(const io::PolyData& d) {
-  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
-                    "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n<Piece NumberOfPoints=\"" +
-                    std::to_string(d.points.size()) + "\" NumberOfPolys=\"" +
-                    std::to_string(d.triangles.size()) + "\">\n";
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<PolyData>\n<Piece NumberOfPoints=\"" +
+      std::to_string(d.points.size()) + "\" NumberOfPolys=\"" + std::to_string(d.triangles.size()) +
+      "\">\n";
   std::string raw;
   auto header = [&](const std::string& name, const char* type, int comps) {
     xml += "<DataArray type=\"" + std::string(type) + "\" Name=\"" + name +
@@ -50,9 +51,12 @@ std::string raw_appended_vtp(const io::PolyData& d) {
     const std::size_t n = real ? a.reals.size() : a.integers.size();
     put<std::uint64_t>(raw, n * (f32 || a.type == io::VtkType::int32 ? 4 : 8));
     for (std::size_t i = 0; i < n; ++i) {
-      if (f32) put<float>(raw, static_cast<float>(a.reals[i]));
-      else if (real) put<double>(raw, a.reals[i]);
-      else put<std::int64_t>(raw, a.integers[i]);
+      if (f32)
+        put<float>(raw, static_cast<float>(a.reals[i]));
+      else if (real)
+        put<double>(raw, a.reals[i]);
+      else
+        put<std::int64_t>(raw, a.integers[i]);
     }
   }
   xml += "</PointData>\n<Points>\n";
@@ -66,7 +70,8 @@ std::string raw_appended_vtp(const io::PolyData& d) {
     for (int k = 0; k < 3; ++k) put<std::int64_t>(raw, t[k]);
   header("offsets", "Int64", 1);
   put<std::uint64_t>(raw, 8 * d.triangles.size());
-  for (std::size_t t = 0; t < d.triangles.size(); ++t) put<std::int64_t>(raw, 3 * static_cast<std::int64_t>(t + 1));
+  for (std::size_t t = 0; t < d.triangles.size(); ++t)
+    put<std::int64_t>(raw, 3 * static_cast<std::int64_t>(t + 1));
   xml += "</Polys>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
   xml += raw;
   xml += "\n</AppendedData>\n</VTKFile>\n";
@@ -86,7 +91,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--steps")) steps = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
   }
-  const io::Scene scene = io::load_scene(std::string(BUBBLES_SOURCE_DIR) + "/data/scenes/fig15-vortical-break.json");
+  const io::Scene scene =
+      io::load_scene(std::string(BUBBLES_SOURCE_DIR) + "/data/scenes/fig15-vortical-break.json");
   const io::SceneObjects objects = io::build_scene(scene);
   auto sim = io::make_simulation(objects);
   sim->run(steps);
@@ -119,7 +125,8 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(dir);
   std::printf("fig15 step %d: %zu bubbles, %zu points, %zu triangles\n", steps, surfaces.size(),
               d.points.size(), d.triangles.size());
-  std::printf("inline base64 (io::to_vtp): %.2f ms, %zu bytes\n", median_ms(inline_ms), inline_bytes);
+  std::printf("inline base64 (io::to_vtp): %.2f ms, %zu bytes\n", median_ms(inline_ms),
+              inline_bytes);
   std::printf("raw appended (baseline):    %.2f ms, %zu bytes\n", median_ms(raw_ms), raw_bytes);
   std::printf("ratio: %.2fx the time, %.2fx the bytes (medians of %d, fsync included)\n",
               median_ms(inline_ms) / median_ms(raw_ms), double(inline_bytes) / raw_bytes, repeat);

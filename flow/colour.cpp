@@ -9,7 +9,6 @@
 namespace bubbles::flow {
 namespace {
 
-
 // Piecewise-linear colour tables: stops (t, r, g, b) with increasing t from 0 to 1.
 using Stop = std::array<double, 4>;
 // viridis (matplotlib / R) at t = 0, 1/8, ..., 1 plus t = 240/255 for the dip of blue.

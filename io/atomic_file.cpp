@@ -18,7 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string reason(int error) { return std::strerror(error); }
+std::string reason(int error) {
+  return std::strerror(error);
+}
 
 // Closes the descriptor and removes the temporary file unless released.
 class TemporaryFile {
@@ -129,7 +131,9 @@ GrowingFile::~GrowingFile() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void GrowingFile::append(std::string_view text) { rewrite_from(size_, text); }
+void GrowingFile::append(std::string_view text) {
+  rewrite_from(size_, text);
+}
 
 void GrowingFile::rewrite_from(std::size_t offset, std::string_view text) {
   if (offset > size_) throw InvalidInput("GrowingFile '" + path_ + "': offset past the end");

@@ -12,7 +12,9 @@
 
 namespace bubbles::io::detail {
 
-inline std::string quoted(const std::string& path) { return "'" + path + "'"; }
+inline std::string quoted(const std::string& path) {
+  return "'" + path + "'";
+}
 
 using Tokens = std::vector<std::string_view>;
 

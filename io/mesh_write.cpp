@@ -29,7 +29,9 @@ namespace {
 namespace fs = std::filesystem;
 using flow::colour_map;
 
-std::string quoted(const std::string& path) { return "'" + path + "'"; }
+std::string quoted(const std::string& path) {
+  return "'" + path + "'";
+}
 
 // "off" or "ply" from the path's extension, else IoError.
 std::string write_format(const std::string& path) {
@@ -55,10 +57,10 @@ std::array<unsigned char, 3> to_rgb8(const Vec3& c) {
 struct MeshToWrite {
   const std::vector<Vec3>* positions = nullptr;
   const std::vector<Tri>* triangles = nullptr;
-  std::vector<Vec3> normals;                           // empty: none
-  std::vector<std::array<unsigned char, 3>> colours;   // empty: none
-  std::vector<std::array<Vec2, 3>> corner_uv;          // per triangle corner; empty: none
-  std::vector<std::int32_t> bubble_id;                 // empty: none
+  std::vector<Vec3> normals;                          // empty: none
+  std::vector<std::array<unsigned char, 3>> colours;  // empty: none
+  std::vector<std::array<Vec2, 3>> corner_uv;         // per triangle corner; empty: none
+  std::vector<std::int32_t> bubble_id;                // empty: none
   std::vector<std::pair<std::string, std::vector<float>>> scalars;  // per vertex
 };
 
@@ -98,7 +100,9 @@ class Bytes {
 };
 
 // %.17g round-trips every double, %.9g every float.
-const char* real_format(PositionPrecision p) { return p == PositionPrecision::float64 ? "%.17g" : "%.9g"; }
+const char* real_format(PositionPrecision p) {
+  return p == PositionPrecision::float64 ? "%.17g" : "%.9g";
+}
 
 std::string ply_text(const MeshToWrite& m, const ExportOptions& o) {
   const auto& pos = *m.positions;
@@ -124,7 +128,10 @@ std::string ply_text(const MeshToWrite& m, const ExportOptions& o) {
   for (std::size_t v = 0; v < pos.size(); ++v) {
     if (o.binary) {
       for (int k = 0; k < 3; ++k) {
-        if (f64) b.put<double>(pos[v][k]); else b.put<float>(static_cast<float>(pos[v][k]));
+        if (f64)
+          b.put<double>(pos[v][k]);
+        else
+          b.put<float>(static_cast<float>(pos[v][k]));
       }
       if (!m.normals.empty()) {
         for (int k = 0; k < 3; ++k) b.put<float>(static_cast<float>(m.normals[v][k]));
@@ -140,13 +147,19 @@ std::string ply_text(const MeshToWrite& m, const ExportOptions& o) {
         b.text(fmt, f64 ? pos[v][k] : static_cast<double>(static_cast<float>(pos[v][k])));
       }
       if (!m.normals.empty()) {
-        for (int k = 0; k < 3; ++k) { b.add(' '); b.text("%.9g", static_cast<float>(m.normals[v][k])); }
+        for (int k = 0; k < 3; ++k) {
+          b.add(' ');
+          b.text("%.9g", static_cast<float>(m.normals[v][k]));
+        }
       }
       if (!m.colours.empty()) {
         for (int k = 0; k < 3; ++k) b.add(" " + std::to_string(m.colours[v][k]));
       }
       if (!m.bubble_id.empty()) b.add(" " + std::to_string(m.bubble_id[v]));
-      for (const auto& s : m.scalars) { b.add(' '); b.text("%.9g", s.second[v]); }
+      for (const auto& s : m.scalars) {
+        b.add(' ');
+        b.text("%.9g", s.second[v]);
+      }
       b.add('\n');
     }
   }
@@ -167,7 +180,10 @@ std::string ply_text(const MeshToWrite& m, const ExportOptions& o) {
       if (!m.corner_uv.empty()) {
         b.add(" 6");
         for (int k = 0; k < 3; ++k) {
-          for (int c = 0; c < 2; ++c) { b.add(' '); b.text("%.9g", static_cast<float>(m.corner_uv[t][k][c])); }
+          for (int c = 0; c < 2; ++c) {
+            b.add(' ');
+            b.text("%.9g", static_cast<float>(m.corner_uv[t][k][c]));
+          }
         }
       }
       b.add('\n');
@@ -200,7 +216,8 @@ std::string off_text(const MeshToWrite& m, const ExportOptions& o) {
     b.add('\n');
   }
   for (const Tri& t : tris) {
-    b.add("3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n");
+    b.add("3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) +
+          "\n");
   }
   return out;
 }
@@ -239,8 +256,8 @@ void check_inputs(const std::string& fn, const std::vector<Vec3>& positions,
   }
   if (!options.scalar.empty()) {
     if (options.scalar.size() != positions.size()) {
-      throw InvalidInput(fn + ": " + std::to_string(options.scalar.size()) +
-                         " scalars given for " + std::to_string(n) + " vertices");
+      throw InvalidInput(fn + ": " + std::to_string(options.scalar.size()) + " scalars given for " +
+                         std::to_string(n) + " vertices");
     }
     if (!(options.scalar_max > options.scalar_min)) {
       throw InvalidInput(fn + ": scalar_max (" + std::to_string(options.scalar_max) +
@@ -278,7 +295,8 @@ std::vector<Vec3> as_written(const std::vector<Vec3>& positions, PositionPrecisi
   if (precision == PositionPrecision::float64) return positions;
   std::vector<Vec3> out(positions.size());
   for (std::size_t v = 0; v < positions.size(); ++v) {
-    for (int k = 0; k < 3; ++k) out[v][k] = static_cast<double>(static_cast<float>(positions[v][k]));
+    for (int k = 0; k < 3; ++k)
+      out[v][k] = static_cast<double>(static_cast<float>(positions[v][k]));
   }
   return out;
 }
@@ -330,15 +348,27 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
   if (!options.scalar.empty()) {
     throw InvalidInput(fn + ": options.scalar must be empty (colour by a bubble scalar instead)");
   }
-  static const char* const kReserved[] = {"x",   "y",     "z",    "nx",       "ny",
-                                          "nz",  "red",   "green", "blue",    "s",
-                                          "t",   "texcoord", "vertex_indices", "bubble_id"};
+  static const char* const kReserved[] = {"x",
+                                          "y",
+                                          "z",
+                                          "nx",
+                                          "ny",
+                                          "nz",
+                                          "red",
+                                          "green",
+                                          "blue",
+                                          "s",
+                                          "t",
+                                          "texcoord",
+                                          "vertex_indices",
+                                          "bubble_id"};
   const BubbleScalar* colour = nullptr;
   for (std::size_t k = 0; k < bubbles.scalars.size(); ++k) {
     const BubbleScalar& sc = bubbles.scalars[k];
     const std::string what = fn + ": scalar '" + sc.name + "'";
     bool valid = !sc.name.empty() && !std::isdigit(static_cast<unsigned char>(sc.name[0]));
-    for (char c : sc.name) valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    for (char c : sc.name)
+      valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
     if (!valid) throw InvalidInput(what + " is not a valid PLY property name");
     for (const char* r : kReserved) {
       if (sc.name == r) throw InvalidInput(what + " clashes with a standard PLY property");
@@ -363,7 +393,8 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
   ExportOptions opts = options;
   for (std::size_t b = 0; b < nb; ++b) {
     const std::vector<Vec3>* p = bubbles.positions[b];
-    if (p == nullptr) throw InvalidInput(fn + ": positions of bubble " + std::to_string(b) + " are null");
+    if (p == nullptr)
+      throw InvalidInput(fn + ": positions of bubble " + std::to_string(b) + " are null");
     if (bubbles.ids[b] < std::numeric_limits<std::int32_t>::min() ||
         bubbles.ids[b] > std::numeric_limits<std::int32_t>::max()) {
       throw InvalidInput(fn + ": id " + std::to_string(bubbles.ids[b]) + " of bubble " +
@@ -371,14 +402,16 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
     }
     const geometry::TopologyLevel* level = level_with(topology, p->size());
     if (level == nullptr) {
-      throw InvalidInput(fn + ": bubble " + std::to_string(b) + " has " + std::to_string(p->size()) +
+      throw InvalidInput(fn + ": bubble " + std::to_string(b) + " has " +
+                         std::to_string(p->size()) +
                          " positions, which match no level of the depth-" +
                          std::to_string(topology.depth) + " topology");
     }
     const int offset = static_cast<int>(positions.size());
     positions.insert(positions.end(), p->begin(), p->end());
     vertex_bubble.insert(vertex_bubble.end(), p->size(), static_cast<int>(b));
-    for (const Tri& t : level->triangles) triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    for (const Tri& t : level->triangles)
+      triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
     if (options.tex_coords && format == "ply") {
       m.corner_uv.insert(m.corner_uv.end(), level->tex_coords.begin(), level->tex_coords.end());
     }

@@ -154,7 +154,11 @@ double binary_value(const char* p, std::string_view type, bool big_endian) {
 class PlyBody {
  public:
   PlyBody(const std::string& path, const std::string& text, const PlyHeader& h)
-      : path_(path), text_(text), ascii_(h.ascii), big_(h.big_endian), pos_(h.body_offset),
+      : path_(path),
+        text_(text),
+        ascii_(h.ascii),
+        big_(h.big_endian),
+        pos_(h.body_offset),
         tokens_(path, text, h.body_offset, h.body_line + 1) {}
 
   // The next number of `type`; `what` names it for messages. Integers must lie in their range;
@@ -183,7 +187,8 @@ class PlyBody {
     if (!token.empty() && token[0] == '+') token.remove_prefix(1);
     double x = 0;
     const auto r = std::from_chars(token.data(), token.data() + token.size(), x);
-    if (r.ec != std::errc() || r.ptr != token.data() + token.size() || (finite && !std::isfinite(x))) {
+    if (r.ec != std::errc() || r.ptr != token.data() + token.size() ||
+        (finite && !std::isfinite(x))) {
       fail(what + " is not a " + (finite ? "finite " : "") + std::string(type));
     }
     // A float property holds a float: its decimal is read as the float it stands for.
@@ -221,10 +226,11 @@ MeshData read_ply(const std::string& path, const std::string& text) {
   // Smallest bytes an entry takes: a binary number or an ASCII digit and blank.
   for (const PlyElement& e : header.elements) {
     std::size_t least = 0;
-    for (const PlyProperty& p : e.properties) least += header.ascii ? 2 : ply_type_size(p.list ? p.count_type : p.type);
+    for (const PlyProperty& p : e.properties)
+      least += header.ascii ? 2 : ply_type_size(p.list ? p.count_type : p.type);
     if (least > 0 && static_cast<std::uint64_t>(e.count) > body.left() / least + 1) {
-      body.fail("the header's " + std::to_string(e.count) + " " + std::string(e.name.substr(0, 40)) +
-                " entries cannot fit in the file");
+      body.fail("the header's " + std::to_string(e.count) + " " +
+                std::string(e.name.substr(0, 40)) + " entries cannot fit in the file");
     }
   }
   for (const PlyElement& e : header.elements) {
@@ -257,7 +263,8 @@ MeshData read_ply(const std::string& path, const std::string& text) {
         if (count < 0) body.fail(what + ": a negative list length");
         const bool indices = face && (p.name == "vertex_indices" || p.name == "vertex_index");
         if (indices && count != 3) {
-          body.fail("face " + std::to_string(i) + " has " + std::to_string(static_cast<long long>(count)) +
+          body.fail("face " + std::to_string(i) + " has " +
+                    std::to_string(static_cast<long long>(count)) +
                     " vertices; only triangle meshes are supported");
         }
         Tri t{};
@@ -293,7 +300,8 @@ MeshData read_ply(const std::string& path, const std::string& text) {
     }
   }
   if (n_vertices < 0) body.fail("no vertex element");
-  if (data.triangles.empty()) throw IoError("cannot read " + quoted(path) + ": the mesh has no faces");
+  if (data.triangles.empty())
+    throw IoError("cannot read " + quoted(path) + ": the mesh has no faces");
   return data;
 }
 

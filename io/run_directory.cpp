@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 
 constexpr const char* kLockName = ".bubbles-lock";
 constexpr const char* kManifestName = ".bubbles-manifest";
-constexpr const char* kManifestHeader = "# files written by a bubbles run; removed by the next run\n";
+constexpr const char* kManifestHeader =
+    "# files written by a bubbles run; removed by the next run\n";
 
 bool plain_name(const std::string& name) {
   return !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos &&

@@ -67,7 +67,6 @@ std::string event_json_impl(const flow::Simulation& sim, const flow::Event& e) {
   return s.str();
 }
 
-
 double scalar_of(const flow::Bubble& b, flow::ColourScalar s) {
   return flow::scalar_value(s, b.volume, b.initial_volume, b.speed);
 }
@@ -133,9 +132,9 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
     }
   }
   const bool automatic = scene_.colour.auto_range;
-  const flow::ColourRange range = flow::colour_range(
-      automatic ? NAN : scene_.colour.range_min, automatic ? NAN : scene_.colour.range_max,
-      seen_lo, seen_hi, scene_.colour.scalar);
+  const flow::ColourRange range = flow::colour_range(automatic ? NAN : scene_.colour.range_min,
+                                                     automatic ? NAN : scene_.colour.range_max,
+                                                     seen_lo, seen_hi, scene_.colour.scalar);
 
   if (!alive.empty() && (scene_.output.ply || scene_.output.off)) {
     BubbleMeshes meshes;
@@ -204,16 +203,19 @@ void SeriesWriter::write_spline(const flow::Simulation& sim, int step) {
   for (const std::int64_t id : sim.alive()) {
     const flow::Bubble& b = sim.bubbles()[id];
     const geometry::SplineBubble sb = geometry::spline_bubble(b.cell, depth);
-    const geometry::VerifyReport r = geometry::verify_surface(sb.positions, sb.triangles, b.cell, vo);
+    const geometry::VerifyReport r =
+        geometry::verify_surface(sb.positions, sb.triangles, b.cell, vo);
     const int base = static_cast<int>(positions.size());
     positions.insert(positions.end(), sb.positions.begin(), sb.positions.end());
-    for (const geometry::Tri& t : sb.triangles) triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    for (const geometry::Tri& t : sb.triangles)
+      triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
     outside.resize(positions.size(), 0.0);
     for (const int v : r.outside_vertices) outside[base + v] = 1.0;
     spline_outside_ += r.vertices_outside;
     spline_vertices_ += r.vertices;
     csv << step << "," << id << "," << json_string(b.name) << "," << r.vertices << ","
-        << r.vertices_outside << "," << r.vertices_on_boundary << "," << r.triangles_crossing << "\n";
+        << r.vertices_outside << "," << r.vertices_on_boundary << "," << r.triangles_crossing
+        << "\n";
   }
   if (!positions.empty()) {
     ExportOptions eo;
@@ -276,7 +278,8 @@ void SeriesWriter::write_traces(const flow::Simulation& sim) {
       write_mesh_trace(flow::stream_ribbon(h, r[0], r[1]),
                        "ribbon_" + std::to_string(r[0]) + "_" + std::to_string(r[1]));
     }
-    for (const int f : o.tubes) write_mesh_trace(flow::stream_tube(h, f), "tube_" + std::to_string(f));
+    for (const int f : o.tubes)
+      write_mesh_trace(flow::stream_tube(h, f), "tube_" + std::to_string(f));
   }
 }
 

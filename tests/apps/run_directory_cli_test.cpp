@@ -29,7 +29,8 @@ std::string scene(const std::string& name) {
 }
 
 fs::path fresh(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("bubbles_rundir_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = fs::path(::testing::TempDir()) /
+                     ("bubbles_rundir_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -48,7 +49,9 @@ int count(const fs::path& d, const std::string& prefix, const std::string& ext) 
   return n;
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 pid_t start_long_run(const fs::path& out) {
   const std::string s = scene("fig15-vortical-break");
@@ -70,33 +73,53 @@ pid_t start_long_run(const fs::path& out) {
   return pid;
 }
 
+// Kills and reaps a child that a failed assertion would otherwise leave running (it would write
+// step files until the disk is full).
+struct ChildGuard {
+  pid_t pid;
+  bool reaped = false;
+  ~ChildGuard() {
+    if (pid > 0 && !reaped) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+};
+
 TEST(RunDirectory, ASecondRunIntoABusyDirectoryRefusesNamingTheHolder) {
   const fs::path d = fresh("busy");
   const pid_t first = start_long_run(d / "out");
+  ChildGuard guard{first};
   ASSERT_GT(first, 0);
-  const auto second = run_cli("run " + scene("fig03-textured") + " --out " + (d / "out").string() + " --quiet");
+  const auto second =
+      run_cli("run " + scene("fig03-textured") + " --out " + (d / "out").string() + " --quiet");
   EXPECT_EQ(second.code, 1) << second.out;
-  EXPECT_TRUE(contains(second.out, "in use by another bubbles run (pid " + std::to_string(first) + ")"))
+  EXPECT_TRUE(
+      contains(second.out, "in use by another bubbles run (pid " + std::to_string(first) + ")"))
       << second.out;
   ASSERT_EQ(kill(first, SIGTERM), 0);
   int status = 0;
   ASSERT_EQ(waitpid(first, &status, 0), first);
+  guard.reaped = true;
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGTERM);
   // Once the first has ended (by a signal here), the directory is free again.
   const auto third = run_cli("run " + scene("fig03-textured") + " --out " + (d / "out").string() +
                              " --quiet --steps 20");
   EXPECT_EQ(third.code, 0) << third.out;
+  fs::remove_all(d);
 }
 
 TEST(RunDirectory, ARerunRemovesExactlyTheEarlierRunsFilesAlsoAfterAnotherScene) {
   const fs::path d = fresh("rerun");
   const fs::path out = d / "out";
-  auto r = run_cli("run " + scene("fig10-traces") + " --out " + out.string() + " --quiet --steps 80 --every 10");
+  auto r = run_cli("run " + scene("fig10-traces") + " --out " + out.string() +
+                   " --quiet --steps 80 --every 10");
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_EQ(count(out, "bubbles_", ".ply"), 9);
   ASSERT_GT(count(out, "streamlines_", ".vtp"), 0);
   std::ofstream(out / "my_notes.txt") << "a user's file";
-  r = run_cli("run " + scene("fig03-textured") + " --out " + out.string() + " --quiet --steps 20 --every 10");
+  r = run_cli("run " + scene("fig03-textured") + " --out " + out.string() +
+              " --quiet --steps 20 --every 10");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(count(out, "bubbles_", ".ply"), 3);
   EXPECT_EQ(count(out, "bubbles_", ".vtp"), 3);
@@ -120,12 +143,12 @@ TEST(RunDirectory, TheRunStopsWhenNoBubbleIsLeft) {
   const fs::path d = fresh("extinct");
   // A uniform stream along +x through a 3x3x3 grid: the bubble leaves through x = 2.
   std::ofstream grid(d / "grid.vtk");
-  grid << "# vtk DataFile Version 3.0\nuniform\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 3 3 3\n"
-          "ORIGIN 0 0 0\nSPACING 1 1 1\nPOINT_DATA 27\nVECTORS v double\n";
+  grid
+      << "# vtk DataFile Version 3.0\nuniform\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONS 3 3 3\n"
+         "ORIGIN 0 0 0\nSPACING 1 1 1\nPOINT_DATA 27\nVECTORS v double\n";
   for (int i = 0; i < 27; ++i) grid << "1 0 0\n";
   grid.close();
-  std::ofstream(d / "leave.json")
-      << R"({"field": {"type": "vtk", "file": "grid.vtk"},
+  std::ofstream(d / "leave.json") << R"({"field": {"type": "vtk", "file": "grid.vtk"},
              "seeds": [{"type": "box", "name": "b", "centre": [1.5, 1, 1], "size": [0.2, 0.2, 0.2]}],
              "integration": {"method": "rk4", "dt": 0.01, "steps": 5000},
              "output": {"formats": ["vtp"], "every": 1}})";
@@ -143,8 +166,8 @@ TEST(RunDirectory, AFullDiskIsRefusedBeforeTheRunWithTheSizes) {
   const fs::path mnt = d / "small";
   fs::create_directories(mnt);
   if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=256k") != 0) GTEST_SKIP() << "no tmpfs";
-  const auto r = run_cli("run " + scene("fig15-vortical-break") + " --out " + (mnt / "out").string() +
-                         " --quiet --every 1");
+  const auto r = run_cli("run " + scene("fig15-vortical-break") + " --out " +
+                         (mnt / "out").string() + " --quiet --every 1");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(contains(r.out, "out of disk space")) << r.out;
   EXPECT_TRUE(contains(r.out, "KiB are free")) << r.out;  // the sizes, in readable units
@@ -167,7 +190,8 @@ TEST(Cli, VersionHelpAndRenderPastTheEnd) {
   EXPECT_EQ(hr.code, 0);
   EXPECT_TRUE(contains(hr.out, "usage: bubbles run")) << hr.out;
   const fs::path d = fresh("render");
-  const auto r = run_cli("render " + scene("fig03-textured") + " --step 100000 --out " + (d / "x.png").string());
+  const auto r = run_cli("render " + scene("fig03-textured") + " --step 100000 --out " +
+                         (d / "x.png").string());
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(contains(r.out, "beyond the run's last step 300")) << r.out;
   EXPECT_FALSE(fs::exists(d / "x.png"));

@@ -350,6 +350,17 @@ TEST_P(SceneStopSignal, LeavesOnlyCompleteFilesAndAMatchingPvd) {
           "100000", "--every", "5", "--threads", "1", nullptr);
     _exit(127);
   }
+  // A failed assertion must not leave the run writing step files until the disk is full.
+  struct Reap {
+    pid_t pid;
+    bool done = false;
+    ~Reap() {
+      if (!done) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+    }
+  } reap{pid};
   // Wait until a few steps are written (and the bubbles have started breaking), then stop it.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline && count_files(d, "bubbles_", ".vtp") < 40)
@@ -357,6 +368,7 @@ TEST_P(SceneStopSignal, LeavesOnlyCompleteFilesAndAMatchingPvd) {
   ASSERT_EQ(kill(pid, signal), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  reap.done = true;
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + signal);
   const int vtp = count_files(d, "bubbles_", ".vtp");

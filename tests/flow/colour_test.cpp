@@ -52,7 +52,8 @@ TEST(ColourMap, RejectsUnknownNamesAndNaN) {
 }
 
 TEST(ColourScalars, NamesRoundTripAndValues) {
-  for (const ColourScalar s : {ColourScalar::volume, ColourScalar::relative_volume, ColourScalar::speed}) {
+  for (const ColourScalar s :
+       {ColourScalar::volume, ColourScalar::relative_volume, ColourScalar::speed}) {
     EXPECT_EQ(parse_colour_scalar(to_string(s)), s);
   }
   EXPECT_EQ(parse_colour_scalar("relative-volume"), ColourScalar::relative_volume);
@@ -77,7 +78,8 @@ TEST(ColourRange, RequestedEndsWinObservedFillTheRestEmptyRangesWiden) {
   EXPECT_DOUBLE_EQ(one.min, 1.9);
   EXPECT_DOUBLE_EQ(one.max, 2.1);
   // Nothing observed: relative volume centres on 1, the others on 0 (then widened by 1e-9).
-  const ColourRange none = colour_range(NAN, NAN, INFINITY, -INFINITY, ColourScalar::relative_volume);
+  const ColourRange none =
+      colour_range(NAN, NAN, INFINITY, -INFINITY, ColourScalar::relative_volume);
   EXPECT_DOUBLE_EQ(0.5 * (none.min + none.max), 1.0);
   EXPECT_GT(none.max, none.min);
   const ColourRange zero = colour_range(NAN, NAN, INFINITY, -INFINITY, ColourScalar::speed);

@@ -58,11 +58,13 @@ g::HexCell placed(const ExactCase& c, std::uint64_t seed) {
 std::vector<g::Vec3> vtp_points(const std::string& xml) {
   const std::size_t at = xml.find("Name=\"Points\"");
   const std::size_t open_end = xml.find('>', at), close = xml.find("</DataArray>", at);
-  const std::string bytes = bubbles::testing::decode_base64(xml.substr(open_end + 1, close - open_end - 1));
+  const std::string bytes =
+      bubbles::testing::decode_base64(xml.substr(open_end + 1, close - open_end - 1));
   std::uint64_t n = 0;
   std::memcpy(&n, bytes.data(), 8);
   std::vector<g::Vec3> out(n / 24);
-  for (std::size_t i = 0; i < out.size(); ++i) std::memcpy(out[i].data(), bytes.data() + 8 + 24 * i, 24);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    std::memcpy(out[i].data(), bytes.data() + 8 + 24 * i, 24);
   return out;
 }
 
@@ -95,7 +97,8 @@ TEST_P(Exactness, EveryWrittenBubbleVerifiesAsReadBack) {
       ASSERT_EQ(back.positions.size(), s.positions.size()) << c.name << " " << name;
       ASSERT_EQ(back.triangles, tris) << c.name << " " << name;
       for (std::size_t v = 0; v < s.positions.size(); ++v) {
-        ASSERT_EQ(back.positions[v], s.positions[v]) << c.name << " " << name << " cell " << i << " vertex " << v;
+        ASSERT_EQ(back.positions[v], s.positions[v])
+            << c.name << " " << name << " cell " << i << " vertex " << v;
       }
       ++written;
     }
@@ -123,7 +126,8 @@ TEST_P(Exactness, EveryWrittenBubbleVerifiesAsReadBack) {
     write_surface(file("f.ply"), topo, s32.positions, eo);
     const MeshData back = read_mesh(file("f.ply"));
     ASSERT_EQ(back.positions, rounded) << c.name << " float32 cell " << i;
-    ASSERT_TRUE(g::verify_surface(back.positions, back.triangles, cell).valid()) << c.name << " cell " << i;
+    ASSERT_TRUE(g::verify_surface(back.positions, back.triangles, cell).valid())
+        << c.name << " cell " << i;
     ++float32_written;
   }
   std::cout << "exactness " << c.name << ": " << kCells << " cells, " << faired << " faired, "

@@ -29,7 +29,9 @@ std::string slurp(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+void put(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
 
 TEST_F(RunDirectoryTest, PlantedSymlinksAtTemporaryNamesAreNeverWrittenThrough) {
   const std::string target = file("precious.txt");

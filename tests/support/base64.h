@@ -39,9 +39,9 @@ inline std::string decode_base64(const std::string& text, bool* ok = nullptr) {
       }
     }
     if (pad > 0) padded = true;
-    const std::uint32_t w = (static_cast<std::uint32_t>(v[0]) << 18) |
-                            (static_cast<std::uint32_t>(v[1]) << 12) |
-                            (static_cast<std::uint32_t>(v[2]) << 6) | static_cast<std::uint32_t>(v[3]);
+    const std::uint32_t w =
+        (static_cast<std::uint32_t>(v[0]) << 18) | (static_cast<std::uint32_t>(v[1]) << 12) |
+        (static_cast<std::uint32_t>(v[2]) << 6) | static_cast<std::uint32_t>(v[3]);
     out += static_cast<char>((w >> 16) & 255);
     if (pad < 2) out += static_cast<char>((w >> 8) & 255);
     if (pad < 1) out += static_cast<char>(w & 255);
