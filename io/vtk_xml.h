@@ -4,9 +4,9 @@
 // Encoding: every DataArray inline as `format="binary"` (base64 of a UInt64 byte count followed
 // by the values, uncompressed), header_type UInt64, the host's byte order in `byte_order`
 // (LittleEndian on x86-64). Not appended raw data (VTK's writer default): with Debian 12's
-// current libexpat1 (2.5.0-1+deb12u5) VTK 9.1 and ParaView 5.11's VTK 9.2 fail on the raw bytes
-// ("not well-formed (invalid token)") and on appended base64 too; inline base64 reads with the
-// old and the new libexpat1 (tests/io/read_with_vtk.py). File format version 1.0: cell
+// current libexpat1 (2.5.0-1+deb12u5) VTK's XML readers fail on the raw bytes ("not well-formed
+// (invalid token)") and on appended base64 too; inline base64 reads (tests/io/read_with_vtk.py,
+// docs/architecture.md). File format version 1.0: cell
 // `offsets` arrays hold the end offset of each cell (no leading zero); connectivity and offsets
 // are Int64.
 //
