@@ -9,7 +9,7 @@
 namespace bubbles::apps {
 namespace {
 const std::set<std::string> kFlags = {"help",  "ascii",   "no-hibernate",
-                                      "quiet", "float32", "overwrite"};
+                                      "quiet", "float32"};
 }  // namespace
 
 Args Args::parse(int argc, char** argv) {
