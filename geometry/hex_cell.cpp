@@ -45,6 +45,21 @@ HexCell centred_box(const Vec3& size) {
   return c;
 }
 
+// A jittered box flattened to thickness t along a random axis (thin and slab cells); the jitter
+// along that axis is scaled with t so that the box stays valid.
+HexCell flattened_box(Rng& rng, double t) {
+  Vec3 size(1, 1, 1);
+  const int axis = rng.index(3);
+  size[axis] = t;
+  HexCell c = centred_box(size);
+  for (Vec3& p : c.corners) {
+    Vec3 j = rng.jitter(0.1);
+    j[axis] *= 2 * t;
+    p += j;
+  }
+  return c;
+}
+
 void place(HexCell& c, Rng& rng) {
   const double s = std::exp(rng.uniform(std::log(0.5), std::log(2.0)));
   const Eigen::Matrix3d r = rng.rotation();
@@ -137,15 +152,7 @@ HexCell random_cell(CellKind kind, std::uint64_t seed) {
     }
     case CellKind::thin: {
       const double t = rng.uniform(0.03, 0.10);
-      Vec3 size(1, 1, 1);
-      const int axis = rng.index(3);
-      size[axis] = t;
-      c = centred_box(size);
-      for (Vec3& p : c.corners) {
-        Vec3 j = rng.jitter(0.1);
-        j[axis] *= 2 * t;
-        p += j;
-      }
+      c = flattened_box(rng, t);
       break;
     }
     case CellKind::twisted: {
@@ -200,15 +207,7 @@ HexCell random_cell(CellKind kind, std::uint64_t seed) {
     }
     case CellKind::slab: {
       const double t = rng.uniform(0.01, 0.05);
-      Vec3 size(1, 1, 1);
-      const int axis = rng.index(3);
-      size[axis] = t;
-      c = centred_box(size);
-      for (Vec3& p : c.corners) {
-        Vec3 j = rng.jitter(0.1);
-        j[axis] *= 2 * t;
-        p += j;
-      }
+      c = flattened_box(rng, t);
       break;
     }
     case CellKind::concave_two: {

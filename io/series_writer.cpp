@@ -136,9 +136,16 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
                                                      automatic ? NAN : scene_.colour.range_max,
                                                      seen_lo, seen_hi, scene_.colour.scalar);
 
+  // The volume each surface encloses, once per bubble for every format of the step.
+  surface_volumes_.resize(alive.size());
+  for (std::size_t i = 0; i < alive.size(); ++i) {
+    surface_volumes_[i] =
+        geometry::enclosed_volume(surfaces_[i].positions, topo.finest().triangles);
+  }
+
   if (!alive.empty() && (scene_.output.ply || scene_.output.off)) {
     BubbleMeshes meshes;
-    std::vector<double> volume, relative, speed, surface_volume, colour;
+    std::vector<double> volume, relative, speed, colour;
     for (std::size_t i = 0; i < alive.size(); ++i) {
       const flow::Bubble& b = sim.bubbles()[alive[i]];
       meshes.positions.push_back(&surfaces_[i].positions);
@@ -146,15 +153,13 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
       volume.push_back(b.volume);
       relative.push_back(b.relative_volume());
       speed.push_back(b.speed);
-      surface_volume.push_back(
-          geometry::enclosed_volume(surfaces_[i].positions, topo.finest().triangles));
       const double c = scalar_of(b, scene_.colour.scalar);
       colour.push_back(std::isfinite(c) ? c : range.min);
     }
     meshes.scalars = {{"volume", volume},
                       {"relative_volume", relative},
                       {"speed", speed},
-                      {"surface_volume", surface_volume},
+                      {"surface_volume", surface_volumes_},
                       {"colour_value", colour}};
     meshes.colour_by = "colour_value";
     ExportOptions eo;
@@ -175,7 +180,7 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
       v.volume = b.volume;
       v.relative_volume = b.relative_volume();
       v.speed = b.speed;
-      v.surface_volume = geometry::enclosed_volume(surfaces_[i].positions, topo.finest().triangles);
+      v.surface_volume = surface_volumes_[i];
       vtp_.add(topo, surfaces_[i].positions, v);
     }
     const std::string path = step_file("bubbles", step, "vtp");

@@ -63,6 +63,7 @@ class SeriesWriter {
   GrowingFile summary_, events_;
   std::size_t events_written_ = 0;
   std::vector<geometry::Surface> surfaces_;
+  std::vector<double> surface_volumes_;  ///< of surfaces_, this step
   BubblePolyDataBuilder vtp_;
   std::vector<std::uint8_t> warned_;
   std::optional<GrowingFile> spline_csv_;
