@@ -1,31 +1,21 @@
-#include "io/scene.h"
-
-#include <Eigen/Geometry>
+// Scene files to io::Scene: the JSON text parsed (comments allowed, duplicate keys rejected), then
+// each section read through the key reader of io/scene_json.h, whose message rules hold here too.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <fstream>
-#include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 #include <utility>
 
 #include "flow/analytic.h"
 #include "flow/integrate.h"
 #include "geometry/exceptions.h"
-#include "geometry/obstacle_shapes.h"
 #include "geometry/topology.h"
-#include "io/grid_fields.h"
-#include "io/mesh_io.h"
-#include "io/scene_error.h"
-#include "io/vtk_legacy.h"
-#include "io/vtk_xml_reader.h"
+#include "io/scene.h"
+#include "io/scene_json.h"
 
 namespace bubbles::io {
 
-namespace fs = std::filesystem;
-using json = nlohmann::json;
-using Keys = std::vector<std::string>;
+using namespace scene_detail;  // NOLINT: the key reader is this file's vocabulary
 
 const char* to_string(SceneShape::Kind kind) {
   switch (kind) {
@@ -67,258 +57,7 @@ const char* to_string(SceneSeed::Kind kind) {
   return "?";
 }
 
-
 namespace {
-
-// ---- Messages ----------------------------------------------------------------------------------
-
-struct Ctx {
-  std::string file;  // the scene, as named in messages
-  fs::path dir;      // relative paths resolve here
-};
-
-std::string join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-std::string at(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
-std::string where(const std::string& path) {
-  return path.empty() ? "(top level)" : path;
-}
-
-[[noreturn]] void fail(const Ctx& c, const std::string& path, const std::string& what) {
-  throw InvalidInput("scene '" + c.file + "': " + where(path) + ": " + what);
-}
-[[noreturn]] void fail_io(const Ctx& c, const std::string& path, const std::string& what) {
-  throw IoError("scene '" + c.file + "': " + where(path) + ": " + what);
-}
-
-// What the file holds there, for "expected X, got Y" (short: long values are cut).
-std::string got(const json& j) {
-  std::string text = j.dump();
-  if (text.size() > 40) text = text.substr(0, 37) + "...";
-  return std::string(j.type_name()) + " " + text;
-}
-
-// "a, b or c" (or "a, b and c").
-std::string list(const Keys& words, const char* last = " or ") {
-  std::string out;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    if (i) out += i + 1 == words.size() ? last : ", ";
-    out += words[i];
-  }
-  return out;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
-// " (did you mean 'x'?)" for the closest option within a few edits, else "".
-std::string did_you_mean(const std::string& word, const Keys& options) {
-  std::string best;
-  std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
-  for (const std::string& o : options) {
-    const std::size_t d = edit_distance(word, o);
-    if (d < best_d && d < std::max(word.size(), o.size())) {
-      best_d = d;
-      best = o;
-    }
-  }
-  return best.empty() ? "" : " (did you mean '" + best + "'?)";
-}
-
-// ---- Values ------------------------------------------------------------------------------------
-
-double number(const Ctx& c, const json& j, const std::string& path) {
-  if (!j.is_number()) fail(c, path, "expected a number, got " + got(j));
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) fail(c, path, "expected a finite number, got " + got(j));
-  return v;
-}
-
-int integer(const Ctx& c, const json& j, const std::string& path) {
-  if (j.is_number_integer()) {
-    const auto v = j.get<std::int64_t>();
-    if (v < -2147483647 || v > 2147483647) fail(c, path, "integer out of range: " + j.dump());
-    return static_cast<int>(v);
-  }
-  if (j.is_number_float()) {
-    const double v = j.get<double>();
-    if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 2147483647.0)
-      return static_cast<int>(v);
-  }
-  fail(c, path, "expected an integer, got " + got(j));
-}
-
-bool boolean(const Ctx& c, const json& j, const std::string& path) {
-  if (!j.is_boolean()) fail(c, path, "expected true or false, got " + got(j));
-  return j.get<bool>();
-}
-
-std::string text(const Ctx& c, const json& j, const std::string& path) {
-  if (!j.is_string()) fail(c, path, "expected a string, got " + got(j));
-  return j.get<std::string>();
-}
-
-Vec3 vec3(const Ctx& c, const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != 3)
-    fail(c, path, "expected an array of 3 numbers [x, y, z], got " + got(j));
-  return Vec3(number(c, j[0], at(path, 0)), number(c, j[1], at(path, 1)),
-              number(c, j[2], at(path, 2)));
-}
-
-// One of `options`, as its index.
-std::size_t choice(const Ctx& c, const json& j, const std::string& path, const Keys& options,
-                   const std::string& what) {
-  const std::string s = text(c, j, path);
-  for (std::size_t i = 0; i < options.size(); ++i)
-    if (s == options[i]) return i;
-  fail(c, path,
-       "unknown " + what + " '" + s + "'" + did_you_mean(s, options) + "; expected " +
-           list(options));
-}
-
-std::string show(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-void require(const Ctx& c, const std::string& path, bool ok, const std::string& rule, double v) {
-  if (!ok) fail(c, path, "out of range: must be " + rule + ", got " + show(v));
-}
-double positive(const Ctx& c, const json& j, const std::string& path) {
-  const double v = number(c, j, path);
-  require(c, path, v > 0, "> 0", v);
-  return v;
-}
-double non_negative(const Ctx& c, const json& j, const std::string& path) {
-  const double v = number(c, j, path);
-  require(c, path, v >= 0, ">= 0", v);
-  return v;
-}
-int int_at_least(const Ctx& c, const json& j, const std::string& path, int lo) {
-  const int v = integer(c, j, path);
-  require(c, path, v >= lo, ">= " + std::to_string(lo), v);
-  return v;
-}
-int int_in(const Ctx& c, const json& j, const std::string& path, int lo, int hi) {
-  const int v = integer(c, j, path);
-  require(c, path, v >= lo && v <= hi, "in " + std::to_string(lo) + ".." + std::to_string(hi), v);
-  return v;
-}
-
-// A file the scene refers to: absolute (relative paths against the scene's directory), and it
-// must exist as a file.
-fs::path file_path(const Ctx& c, const json& j, const std::string& path) {
-  const std::string s = text(c, j, path);
-  if (s.empty()) fail(c, path, "expected a file name, got an empty string");
-  fs::path p(s);
-  if (p.is_relative()) p = c.dir / p;
-  p = p.lexically_normal();
-  std::error_code ec;
-  if (!fs::exists(p, ec)) fail_io(c, path, "file not found: '" + p.string() + "'");
-  if (fs::is_directory(p, ec)) fail_io(c, path, "'" + p.string() + "' is a directory, not a file");
-  if (!fs::is_regular_file(p, ec)) {
-    fail_io(c, path, "'" + p.string() + "' is not a regular file (a FIFO, socket or device)");
-  }
-  return p;
-}
-
-// An object whose keys must all be in `known` (checked first, so that a typo is reported as
-// such rather than as the missing key it was meant to be).
-class Obj {
- public:
-  Obj(const Ctx& c, const json& j, std::string path, Keys known, const std::string& context = "")
-      : c_(c), j_(j), path_(std::move(path)), known_(std::move(known)) {
-    if (!j.is_object()) fail(c, path_, "expected an object, got " + got(j));
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      if (std::find(known_.begin(), known_.end(), it.key()) != known_.end()) continue;
-      fail(c, join(path_, it.key()),
-           "unknown key" + (context.empty() ? "" : " " + context) + did_you_mean(it.key(), known_) +
-               "; known keys: " + list(known_, " and "));
-    }
-  }
-  const json* find(const std::string& key) const {
-    const auto it = j_.find(key);
-    return it == j_.end() ? nullptr : &*it;
-  }
-  bool has(const std::string& key) const { return find(key) != nullptr; }
-  const json& need(const std::string& key, const std::string& why = "") const {
-    const json* p = find(key);
-    if (!p) fail(c_, join(path_, key), "missing key" + (why.empty() ? "" : " (" + why + ")"));
-    return *p;
-  }
-  std::string key(const std::string& k) const { return join(path_, k); }
-  const std::string& path() const { return path_; }
-
-  // Optional values: `fn(json, path)` when present, else `fallback`.
-  template <class T, class Fn>
-  T get(const std::string& k, T fallback, Fn&& fn) const {
-    const json* p = find(k);
-    return p ? fn(*p, key(k)) : fallback;
-  }
-  double num(const std::string& k, double fallback) const {
-    return get(k, fallback, [&](const json& j, const std::string& p) { return number(c_, j, p); });
-  }
-  double pos(const std::string& k, double fallback) const {
-    return get(k, fallback,
-               [&](const json& j, const std::string& p) { return positive(c_, j, p); });
-  }
-  double nonneg(const std::string& k, double fallback) const {
-    return get(k, fallback,
-               [&](const json& j, const std::string& p) { return non_negative(c_, j, p); });
-  }
-  int int_min(const std::string& k, int fallback, int lo) const {
-    return get(k, fallback,
-               [&](const json& j, const std::string& p) { return int_at_least(c_, j, p, lo); });
-  }
-  int int_range(const std::string& k, int fallback, int lo, int hi) const {
-    return get(k, fallback,
-               [&](const json& j, const std::string& p) { return int_in(c_, j, p, lo, hi); });
-  }
-  bool flag(const std::string& k, bool fallback) const {
-    return get(k, fallback, [&](const json& j, const std::string& p) { return boolean(c_, j, p); });
-  }
-  std::string str(const std::string& k, std::string fallback) const {
-    return get(k, fallback, [&](const json& j, const std::string& p) { return text(c_, j, p); });
-  }
-  Vec3 v3(const std::string& k, const Vec3& fallback) const {
-    return get(k, fallback, [&](const json& j, const std::string& p) { return vec3(c_, j, p); });
-  }
-
- private:
-  const Ctx& c_;
-  const json& j_;
-  std::string path_;
-  Keys known_;
-};
-
-// The "type" of a polymorphic object, as an index into `types`.
-std::size_t type_of(const Ctx& c, const json& j, const std::string& path, const Keys& types,
-                    const std::string& what) {
-  if (!j.is_object()) fail(c, path, "expected an object, got " + got(j));
-  const auto it = j.find("type");
-  if (it == j.end())
-    fail(c, join(path, "type"), "missing key (the " + what + ": " + list(types) + ")");
-  return choice(c, *it, join(path, "type"), types, what);
-}
 
 // ---- Sections ----------------------------------------------------------------------------------
 
@@ -375,17 +114,9 @@ SceneSurface parse_surface(const Ctx& c, const json& j, const std::string& path,
       sh.radius = positive(c, o.need("radius"), o.key("radius"));
       sh.subdivisions = o.int_range("subdivisions", 3, 0, 8);
       break;
-    case SceneShape::Kind::box: {
-      const json& size = o.need("size");
-      if (size.is_number()) {
-        sh.size = Vec3::Constant(positive(c, size, o.key("size")));
-      } else {
-        sh.size = vec3(c, size, o.key("size"));
-        for (std::size_t a = 0; a < 3; ++a)
-          require(c, at(o.key("size"), a), sh.size[a] > 0, "> 0", sh.size[a]);
-      }
+    case SceneShape::Kind::box:
+      sh.size = box_size(c, o.need("size"), o.key("size"));
       break;
-    }
     case SceneShape::Kind::cylinder:
       sh.radius = positive(c, o.need("radius"), o.key("radius"));
       sh.length = positive(c, o.need("length"), o.key("length"));
@@ -396,6 +127,13 @@ SceneSurface parse_surface(const Ctx& c, const json& j, const std::string& path,
       break;
   }
   return s;
+}
+
+// The "name" of an obstacle or a panel-flow body, else its mesh file's stem or its shape kind.
+std::string surface_name(const Ctx& c, const json& j, const std::string& path,
+                         const SceneSurface& s) {
+  if (j.contains("name")) return text(c, j["name"], join(path, "name"));
+  return s.file.empty() ? to_string(s.shape.kind) : s.file.stem().string();
 }
 
 Plot3dOptions::Choice auto_yes_no(const Ctx& c, const json& j, const std::string& path) {
@@ -471,9 +209,7 @@ SceneField parse_field(const Ctx& c, const json& j, const std::string& path, Sce
                         "add_as_obstacle"};
       f.body = parse_surface(c, j, path, own, context);
       // parse_surface checked the keys (its own and these); read the panel-flow ones.
-      f.body_name = j.contains("name")    ? text(c, j["name"], join(path, "name"))
-                    : f.body.file.empty() ? to_string(f.body.shape.kind)
-                                          : f.body.file.stem().string();
+      f.body_name = surface_name(c, j, path, f.body);
       if (j.contains("free_stream"))
         f.free_stream = vec3(c, j["free_stream"], join(path, "free_stream"));
       if (j.contains("max_panels"))
@@ -501,41 +237,9 @@ SceneObstacle parse_obstacle(const Ctx& c, const json& j, const std::string& pat
   SceneObstacle ob;
   ob.key = path;
   ob.surface = parse_surface(c, j, path, {"name"}, "for an obstacle");
-  ob.name = j.contains("name")        ? text(c, j["name"], join(path, "name"))
-            : ob.surface.file.empty() ? to_string(ob.surface.shape.kind)
-                                      : ob.surface.file.stem().string();
+  ob.name = surface_name(c, j, path, ob.surface);
   if (ob.name.empty()) fail(c, join(path, "name"), "expected a non-empty name");
   return ob;
-}
-
-// A rotation given as {"axis": [x, y, z], "degrees": a} or as a 3x3 matrix, row by row.
-Eigen::Matrix3d parse_orientation(const Ctx& c, const json& j, const std::string& path) {
-  Eigen::Matrix3d r;
-  if (j.is_object()) {
-    const Obj o(c, j, path, {"axis", "degrees"}, "for an axis-angle orientation");
-    const Vec3 axis = vec3(c, o.need("axis"), o.key("axis"));
-    if (!(axis.norm() > 0)) fail(c, o.key("axis"), "out of range: the axis must not be zero");
-    const double degrees = number(c, o.need("degrees"), o.key("degrees"));
-    r = Eigen::AngleAxisd(degrees * M_PI / 180, axis.normalized()).toRotationMatrix();
-    return r;
-  }
-  if (!j.is_array() || j.size() != 3)
-    fail(c, path,
-         "expected {\"axis\": [x, y, z], \"degrees\": a} or a 3x3 rotation matrix (3 rows of 3 "
-         "numbers), got " +
-             got(j));
-  for (std::size_t row = 0; row < 3; ++row) {
-    const Vec3 v = vec3(c, j[row], at(path, row));
-    r.row(static_cast<Eigen::Index>(row)) = v.transpose();
-  }
-  const double orthogonality = (r.transpose() * r - Eigen::Matrix3d::Identity()).norm();
-  if (!(orthogonality <= 1e-9))
-    fail(c, path,
-         "out of range: not a rotation (R^T R differs from the identity by " + show(orthogonality) +
-             "; the rows must be orthonormal to 1e-9)");
-  if (!(r.determinant() > 0))
-    fail(c, path, "out of range: a reflection (determinant -1), not a rotation");
-  return r;
 }
 
 // The corners of a "cell" seed: inline, from a file of 24 numbers ('#' comments), or a preset.
@@ -602,16 +306,9 @@ SceneSeed parse_seed(const Ctx& c, const json& j, const std::string& path) {
   switch (s.kind) {
     case SceneSeed::Kind::box: {
       s.box.centre = vec3(c, o.need("centre"), o.key("centre"));
-      const json& size = o.need("size");
-      if (size.is_number()) {
-        s.box.size = Vec3::Constant(positive(c, size, o.key("size")));
-      } else {
-        s.box.size = vec3(c, size, o.key("size"));
-        for (std::size_t a = 0; a < 3; ++a)
-          require(c, at(o.key("size"), a), s.box.size[a] > 0, "> 0", s.box.size[a]);
-      }
+      s.box.size = box_size(c, o.need("size"), o.key("size"));
       if (const json* r = o.find("orientation"))
-        s.box.orientation = parse_orientation(c, *r, o.key("orientation"));
+        s.box.orientation = rotation_matrix(c, *r, o.key("orientation"));
       break;
     }
     case SceneSeed::Kind::grid_cell:
@@ -674,18 +371,6 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
     require(c, o.key("containment_margin"), so.containment_margin >= 0 && so.containment_margin < 1,
             "in [0, 1)", so.containment_margin);
   }
-}
-
-// A life-cycle switch: true / false, or an object of options (enabled unless "enabled": false).
-// Returns the object to read the options from, or null.
-const json* switch_section(const Ctx& c, const json& j, const std::string& path, bool& enabled) {
-  if (j.is_boolean()) {
-    enabled = j.get<bool>();
-    return nullptr;
-  }
-  if (!j.is_object()) fail(c, path, "expected true, false or an object of options, got " + got(j));
-  enabled = true;
-  return &j;
 }
 
 void parse_lifecycle(const Ctx& c, const json& j, const std::string& path, Scene& s) {
@@ -757,20 +442,6 @@ void parse_colour(const Ctx& c, const json& j, const std::string& path, Scene& s
   col.checker = o.flag("checker", col.checker);
 }
 
-// A list of small integers in [0, hi], each once.
-std::vector<int> index_list(const Ctx& c, const json& j, const std::string& path, int hi,
-                            const std::string& what) {
-  if (!j.is_array()) fail(c, path, "expected an array of " + what + ", got " + got(j));
-  std::vector<int> out;
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const int v = int_in(c, j[i], at(path, i), 0, hi);
-    if (std::find(out.begin(), out.end(), v) != out.end())
-      fail(c, at(path, i), "duplicate " + std::to_string(v));
-    out.push_back(v);
-  }
-  return out;
-}
-
 void parse_output(const Ctx& c, const json& j, const std::string& path, Scene& s) {
   const Obj o(c, j, path, {"formats", "every", "ply_binary", "traces", "spline_reference"});
   SceneOutput& out = s.output;
@@ -826,94 +497,11 @@ void parse_output(const Ctx& c, const json& j, const std::string& path, Scene& s
       out.tubes = index_list(c, *v, to.key("tubes"), 5, "hex faces (0..5)");
   }
 }
-
-// ---- JSON syntax -------------------------------------------------------------------------------
-
-// Rejects a key given twice in one object (the JSON library would keep the last silently),
-// naming its key path. Runs as the parser's callback.
-class DuplicateKeys {
- public:
-  explicit DuplicateKeys(const Ctx& c) : c_(c) {}
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        frames_.push_back({event == json::parse_event_t::array_start, child_path(), {}, "", -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Frame& f = frames_.back();
-        f.last_key = parsed.get<std::string>();
-        if (!f.keys.insert(f.last_key).second)
-          fail(c_, join(f.path, f.last_key), "duplicate key (given twice in the same object)");
-        break;
-      }
-      case json::parse_event_t::value:
-        if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
-        break;
-    }
-    return true;
-  }
-
- private:
-  struct Frame {
-    bool array;
-    std::string path;
-    std::set<std::string> keys;
-    std::string last_key;
-    long index;
-  };
-  // The path of a container that starts now, as the current frame's next element.
-  std::string child_path() {
-    if (frames_.empty()) return "";
-    Frame& f = frames_.back();
-    if (f.array) return at(f.path, static_cast<std::size_t>(++f.index));
-    return join(f.path, f.last_key);
-  }
-  const Ctx& c_;
-  std::vector<Frame> frames_;
-};
-
 }  // namespace
 
 Scene parse_scene(const std::string& text_in, const fs::path& source, const fs::path& directory) {
   Ctx c{source.string(), fs::absolute(directory).lexically_normal()};
-  json root;
-  try {
-    root = json::parse(text_in, DuplicateKeys(c), /*allow_exceptions=*/true,
-                       /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    // Line and column of the byte where the parser stopped.
-    const std::size_t stop = std::min<std::size_t>(e.byte, text_in.size());
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i + 1 < stop; ++i) {
-      if (text_in[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    std::string what = e.what();
-    const std::size_t colon = what.find(": ");  // drop the library's own position prefix
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    // The library quotes what it last read ("last read: '...'"): not repeated, a message names
-    // the place but never shows a file's contents.
-    const std::size_t quoted = what.find("; last read:");
-    if (quoted != std::string::npos) what = what.substr(0, quoted);
-    throw IoError("scene '" + c.file + "': JSON syntax error at line " + std::to_string(line) +
-                  ", column " + std::to_string(column) + ": " + what);
-  } catch (const json::exception& e) {
-    // E.g. out_of_range 406, a number too large for a double (found by fuzz/fuzz_scene.cpp);
-    // the library gives no position for these.
-    std::string what = e.what();
-    const std::size_t end = what.find("] ");  // drop the library's "[json.exception...] "
-    if (end != std::string::npos) what = what.substr(end + 2);
-    throw IoError("scene '" + c.file + "': JSON error: " + what);
-  }
+  const json root = parse_json(c, text_in);
 
   const Obj top(c, root, "",
                 {"description", "field", "obstacles", "seeds", "integration", "surface",
@@ -939,7 +527,6 @@ Scene parse_scene(const std::string& text_in, const fs::path& source, const fs::
   if (const json* v = top.find("colour")) parse_colour(c, *v, "colour", s);
   if (const json* v = top.find("output")) parse_output(c, *v, "output", s);
   s.simulation.threads = top.int_min("threads", 0, 0);
-  s.simulation.record_history = s.output.traces();
   return s;
 }
 
@@ -958,122 +545,6 @@ Scene load_scene(const fs::path& path) {
   fs::path dir = path.parent_path();
   if (dir.empty()) dir = ".";
   return parse_scene(content.str(), path, dir);
-}
-
-// ---- Building ----------------------------------------------------------------------------------
-
-namespace {
-
-geometry::ShapeMesh surface_mesh(const SceneSurface& s) {
-  if (!s.file.empty()) {
-    MeshData m = read_mesh(s.file.string());
-    for (Vec3& p : m.positions) p = s.scale * p + s.translate;
-    return {std::move(m.positions), std::move(m.triangles)};
-  }
-  const SceneShape& sh = s.shape;
-  switch (sh.kind) {
-    case SceneShape::Kind::sphere:
-      return geometry::icosphere(sh.centre, sh.radius, sh.subdivisions);
-    case SceneShape::Kind::box:
-      return geometry::box_mesh(sh.centre - 0.5 * sh.size, sh.centre + 0.5 * sh.size);
-    case SceneShape::Kind::cylinder:
-      return geometry::cylinder_mesh(sh.centre - 0.5 * sh.length * sh.axis,
-                                     sh.centre + 0.5 * sh.length * sh.axis, sh.radius, sh.segments);
-  }
-  return {};
-}
-
-std::shared_ptr<const geometry::Obstacle> make_obstacle(const std::string& name,
-                                                        const SceneSurface& s) {
-  geometry::ShapeMesh m = surface_mesh(s);
-  try {
-    return std::make_shared<const geometry::Obstacle>(name, std::move(m.positions),
-                                                      std::move(m.triangles), s.options);
-  } catch (const InvalidInput& e) {
-    // Name the mesh file too: the obstacle's name is only its stem.
-    if (s.file.empty()) throw;
-    throw InvalidInput("mesh file '" + s.file.string() + "': " + e.what());
-  }
-}
-
-}  // namespace
-
-SceneObjects build_scene(const Scene& scene) {
-  using scene_detail::with_key;
-  const std::string file = scene.source.string();
-  SceneObjects out;
-  out.source = scene.source;
-  out.steps = scene.steps;
-  out.simulation = scene.simulation;
-  out.surface = scene.surface;
-
-  const SceneField& f = scene.field;
-  with_key(file, "field", [&] {
-    switch (f.kind) {
-      case SceneField::Kind::analytic:
-        out.field = flow::make_analytic_field(f.name, f.parameters);
-        break;
-      case SceneField::Kind::vtk: {
-        VtkReadOptions options;
-        options.vectors = f.vectors;
-        out.field = make_field(read_vtk_dataset(f.file.string(), options));  // legacy or XML
-        break;
-      }
-      case SceneField::Kind::plot3d:
-        out.field = make_grid_field(read_plot3d(f.grid.string(), f.solution.string(), f.plot3d));
-        break;
-      case SceneField::Kind::panel_flow: {
-        auto body = make_obstacle(f.body_name, f.body);
-        out.field = std::make_shared<const flow::PanelPotentialFlow>(body, f.free_stream, f.panel);
-        if (f.add_as_obstacle) out.obstacles.push_back(body);
-        break;
-      }
-    }
-  });
-
-  for (const SceneObstacle& ob : scene.obstacles)
-    with_key(file, ob.key, [&] { out.obstacles.push_back(make_obstacle(ob.name, ob.surface)); });
-
-  for (const SceneSeed& s : scene.seeds) {
-    std::vector<SceneSeedCell> cells;
-    with_key(file, s.key, [&] {
-      switch (s.kind) {
-        case SceneSeed::Kind::box:
-          cells.push_back({s.key, s.name, flow::seed_box(s.box)});
-          break;
-        case SceneSeed::Kind::grid_cell: {
-          const auto* grid = dynamic_cast<const flow::CurvilinearGridField*>(out.field.get());
-          if (!grid)
-            throw InvalidInput(
-                "a grid_cell seed needs a curvilinear grid field (PLOT3D, or VTK "
-                "STRUCTURED_GRID); the field is " +
-                out.field->describe());
-          cells.push_back(
-              {s.key, s.name, flow::seed_grid_cell(*grid, s.index[0], s.index[1], s.index[2])});
-          break;
-        }
-        case SceneSeed::Kind::rake: {
-          const std::vector<geometry::HexCell> cubes = flow::seed_rake(s.start, s.end, s.sizes);
-          for (std::size_t k = 0; k < cubes.size(); ++k)
-            cells.push_back({s.key + ".sizes[" + std::to_string(k) + "]",
-                             s.name + "[" + std::to_string(k) + "]", cubes[k]});
-          break;
-        }
-        case SceneSeed::Kind::cell:
-          cells.push_back({s.key, s.name, s.cell});
-          break;
-      }
-    });
-    for (const SceneSeedCell& cell : cells) {
-      with_key(file, cell.key, [&] {
-        if (out.obstacles.empty()) flow::check_seed(cell.cell, *out.field, nullptr, cell.name);
-        for (const auto& ob : out.obstacles)
-          flow::check_seed(cell.cell, *out.field, ob.get(), cell.name);
-      });
-      out.seeds.push_back(cell);
-    }
-  }
-  return out;
 }
 
 }  // namespace bubbles::io
