@@ -207,6 +207,10 @@ int run_run(Args& a) {
     io::SeriesWriter writer(dir, scene, scene.steps);
     Progress progress(scene.steps, quiet);
     std::size_t unfairable = 0;
+    // Traces need every step's corners; nothing else does, so only a run with traces records.
+    flow::Recording recording;
+    const bool record = scene.output.traces();
+    if (record) recording.record(*sim);
     auto write_step = [&] {
       const io::StepReport r = writer.write_step(*sim);
       unfairable += r.newly_unfairable.size();
@@ -217,6 +221,7 @@ int run_run(Args& a) {
     for (int s = 1; s <= scene.steps && !extinct; ++s) {
       if (g_stop_signal) break;
       sim->step();
+      if (record) recording.record(*sim);
       if (g_stop_signal) break;  // the step's files are not started: none is half-written
       extinct = sim->alive().empty();
       if (s % scene.output.every == 0 || s == scene.steps || extinct) write_step();
@@ -231,7 +236,7 @@ int run_run(Args& a) {
       return 128 + signal;
     }
     if (extinct) progress.finish_line();
-    writer.write_traces(*sim);
+    writer.write_traces(*sim, recording);
     if (!quiet) {
       int n[6] = {0, 0, 0, 0, 0, 0};
       for (const flow::Event& e : sim->events()) ++n[static_cast<int>(e.kind)];

@@ -9,7 +9,7 @@
 namespace bubbles::apps {
 namespace {
 
-bool same(const viewer::SeedSpec& a, const viewer::SeedSpec& b) {
+bool same(const flow::SeedCell& a, const flow::SeedCell& b) {
   return a.name == b.name && a.cell.corners == b.cell.corners;
 }
 
@@ -31,8 +31,7 @@ std::filesystem::path default_save_path(const std::filesystem::path& scene_file)
   return scene_file.parent_path() / (scene_file.stem().string() + "-edited.json");
 }
 
-io::Scene edited_scene(const io::Scene& original,
-                       const std::vector<viewer::SeedSpec>& original_seeds,
+io::Scene edited_scene(const io::Scene& original, const std::vector<flow::SeedCell>& original_seeds,
                        const viewer::ViewerScene& edited) {
   io::Scene s = original;
 
@@ -42,14 +41,14 @@ io::Scene edited_scene(const io::Scene& original,
     first[i + 1] = first[i] + cell_count(original.seeds[i]);
   const bool built = first.back() == original_seeds.size();
   const auto matches = [&](std::size_t i, std::size_t at) {
-    if (!built || at + (first[i + 1] - first[i]) > edited.seeds.size()) return false;
+    if (!built || at + (first[i + 1] - first[i]) > edited.objects.seeds.size()) return false;
     for (std::size_t c = first[i]; c < first[i + 1]; ++c)
-      if (!same(original_seeds[c], edited.seeds[at + c - first[i]])) return false;
+      if (!same(original_seeds[c], edited.objects.seeds[at + c - first[i]])) return false;
     return true;
   };
   s.seeds.clear();
   std::size_t next = 0;  // the first original seed not yet used
-  for (std::size_t at = 0; at < edited.seeds.size();) {
+  for (std::size_t at = 0; at < edited.objects.seeds.size();) {
     std::size_t found = original.seeds.size();
     for (std::size_t i = next; i < original.seeds.size() && found == original.seeds.size(); ++i)
       if (matches(i, at)) found = i;
@@ -58,16 +57,16 @@ io::Scene edited_scene(const io::Scene& original,
       at += cell_count(original.seeds[found]);
       next = found + 1;
     } else {
-      const viewer::SeedSpec& v = edited.seeds[at++];
+      const flow::SeedCell& v = edited.objects.seeds[at++];
       s.seeds.push_back(io::seed_from_cell(v.name, v.cell));
     }
   }
   for (std::size_t i = 0; i < s.seeds.size(); ++i)
     s.seeds[i].key = "seeds[" + std::to_string(i) + "]";
 
-  s.steps = edited.steps;
-  s.simulation = edited.simulation;
-  s.surface = edited.surface;
+  s.steps = edited.objects.steps;
+  s.simulation = edited.objects.simulation;
+  s.surface = edited.objects.surface;
   s.surface.observer = nullptr;
 
   const viewer::FrameOptions& d = edited.display;
@@ -96,22 +95,13 @@ io::Scene edited_scene(const io::Scene& original,
     out.ribbons.insert(out.ribbons.begin(), edge);
   }
   if (d.tubes && d.tube_face >= 0 && d.tube_face < 6) put_first(out.tubes, d.tube_face);
-  s.simulation.record_history = out.traces();
   return s;
 }
 
 viewer::ViewerScene make_viewer_scene(const io::Scene& scene) {
-  io::SceneObjects o = io::build_scene(scene);
   viewer::ViewerScene v;
   v.name = scene.source.stem().string();
-  v.field = o.field;
-  v.obstacles = o.obstacles;
-  v.simulation = o.simulation;
-  // Traces are drawn from the recorded corner paths.
-  v.simulation.record_history = true;
-  v.steps = o.steps;
-  v.surface = o.surface;
-  for (const io::SceneSeedCell& s : o.seeds) v.seeds.push_back({s.name, s.cell});
+  v.objects = io::build_scene(scene);
   v.display.scalar = scene.colour.scalar;
   v.display.colour_map = scene.colour.map;
   if (!scene.colour.auto_range) {
@@ -131,7 +121,7 @@ viewer::ViewerScene make_viewer_scene(const io::Scene& scene) {
 
   // The hook owns the loaded scene and the seeds it built, to tell edited seeds from kept ones.
   auto original = std::make_shared<const io::Scene>(scene);
-  auto built = std::make_shared<const std::vector<viewer::SeedSpec>>(v.seeds);
+  auto built = std::make_shared<const std::vector<flow::SeedCell>>(v.objects.seeds);
   v.save = [original, built](const viewer::ViewerScene& edited, const std::string& path) {
     io::save_scene(edited_scene(*original, *built, edited), path);
   };

@@ -17,7 +17,7 @@ std::filesystem::path default_save_path(const std::filesystem::path& scene_file)
 
 /// The viewer's scene for a loaded scene: builds its objects (io::build_scene), maps the colour
 /// settings (scalar, map, range, checker -> ViewerScene::texture), the first ribbon edge and tube
-/// face, and records every bubble's history (traces are drawn from it). Its `save` hook writes
+/// face (traces are drawn from the viewer's recording of the run). Its `save` hook writes
 /// edited_scene(scene, <its seeds as built>, <the scene it is given>) with io::save_scene (so a
 /// value the reader would reject is not saved: InvalidInput) and `save_path` is
 /// default_save_path(scene.source). The hook keeps its own copy of `scene`.
@@ -33,10 +33,10 @@ viewer::ViewerScene load_for_viewer(const std::string& path);
 /// ribbons, tubes: the viewer's edge and face first; traces switched off keep the scene's).
 /// Seeds: `original_seeds` are the cells the original's seeds build, in order (a rake builds
 /// one per size); each original seed whose cells come next, unchanged (names and corners), in
-/// edited.seeds is kept as written (a rake stays a rake), and every other seed of the viewer
-/// is written explicitly (io::seed_from_cell: a box, or a cell's 8 corners). Keys are renumbered.
-io::Scene edited_scene(const io::Scene& original,
-                       const std::vector<viewer::SeedSpec>& original_seeds,
+/// edited.objects.seeds is kept as written (a rake stays a rake), and every other seed of the
+/// viewer is written explicitly (io::seed_from_cell: a box, or a cell's 8 corners). Keys are
+/// renumbered.
+io::Scene edited_scene(const io::Scene& original, const std::vector<flow::SeedCell>& original_seeds,
                        const viewer::ViewerScene& edited);
 
 }  // namespace bubbles::apps

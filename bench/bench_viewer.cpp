@@ -7,7 +7,10 @@
 #include <cmath>
 #include <memory>
 
+#include "flow/analytic.h"
+#include "flow/recording.h"
 #include "flow/scalars.h"
+#include "flow/scene_objects.h"
 #include "flow/seeds.h"
 #include "viewer/frame.h"
 #include "viewer/headless.h"
@@ -17,34 +20,33 @@ namespace {
 using namespace bubbles;
 using namespace bubbles::viewer;
 
-// n cubes of edge 0.08 on a lattice of spacing 0.1, slightly rotated so that no two are alike.
-std::vector<Snapshot> lattice(int n) {
-  Snapshot s;
+// n cubes of edge 0.08 on a lattice of spacing 0.1, slightly rotated so that no two are alike,
+// recorded at step 0 of a rigid rotation (so that their speeds differ).
+flow::Recording lattice(int n) {
+  flow::SceneObjects scene;
+  scene.field = std::shared_ptr<const flow::VectorField>(flow::make_analytic_field("rotation"));
   const int side = static_cast<int>(std::ceil(std::cbrt(n)));
   for (int i = 0; i < n; ++i) {
     flow::BoxSeed box;
     box.centre = 0.1 * Vec3(i % side, (i / side) % side, i / (side * side));
     box.size = Vec3::Constant(0.08);
     box.orientation = Eigen::AngleAxisd(0.05 * i, Vec3(1, 1, 1).normalized()).toRotationMatrix();
-    BubbleState b;
-    b.id = i;
-    b.cell = flow::seed_box(box);
-    b.volume = b.initial_volume = flow::volume(b.cell);
-    b.speed = 0.01 * i;
-    s.bubbles.push_back(b);
+    scene.seeds.push_back({"", "b" + std::to_string(i), flow::seed_box(box)});
   }
-  return {s};
+  flow::Recording r;
+  r.record(*flow::make_simulation(scene));
+  return r;
 }
 
 struct Fixture {
-  std::vector<Snapshot> history;
+  flow::Recording recording;
   FrameBuilder builder;
   Frame frame;
   geometry::SurfaceOptions surface;  // depth 2, curvature-weighted fairing
   FrameOptions options;
-  explicit Fixture(int n) : history(lattice(n)) {
+  explicit Fixture(int n) : recording(lattice(n)) {
     options.scalar = ColourScalar::speed;
-    builder.build(history, 0, {}, Box(), surface, options, frame);
+    builder.build(recording, 0, {}, Box(), surface, options, frame);
   }
 };
 
@@ -56,7 +58,7 @@ HeadlessRenderer& renderer() {
 void BM_FrameSurfaces(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    f.builder.build(f.history, 0, {}, Box(), f.surface, f.options, f.frame);
+    f.builder.build(f.recording, 0, {}, Box(), f.surface, f.options, f.frame);
     benchmark::DoNotOptimize(f.frame.bubbles.vertices.data());
   }
   state.counters["bubbles"] = static_cast<double>(state.range(0));
@@ -65,8 +67,10 @@ void BM_FrameSurfaces(benchmark::State& state) {
 void BM_VertexBuffer(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)));
   const auto surfaces = f.builder.surfaces();
+  const std::vector<flow::RecordedBubble> bubbles(f.recording.step(0).begin(),
+                                                  f.recording.step(0).end());
   for (auto _ : state) {
-    f.builder.fill_bubbles(f.history[0].bubbles, f.surface.depth, surfaces, f.frame);
+    f.builder.fill_bubbles(bubbles, f.surface.depth, surfaces, f.frame);
     benchmark::DoNotOptimize(f.frame.bubbles.vertices.data());
   }
   state.counters["vertices"] = static_cast<double>(f.frame.bubbles.vertices.size());

@@ -11,6 +11,7 @@
 #include <limits>
 #include <string>
 
+#include "flow/bubble_surface.h"
 #include "flow/scalars.h"
 #include "flow/seeds.h"
 #include "geometry/exceptions.h"
@@ -130,7 +131,6 @@ struct Simulation::Impl {
   std::vector<std::shared_ptr<const Obstacle>> obstacles;
   std::vector<Bubble> bubbles;
   std::vector<std::array<std::int64_t, 8>> hints;  // per bubble id
-  std::vector<BubbleHistory> histories;            // per bubble id (when recording)
   std::vector<std::int64_t> alive;
   std::vector<Event> events;
   std::vector<Outcome> outcomes;  // per alive slot, reused
@@ -147,18 +147,6 @@ struct Simulation::Impl {
     field->sample(cell.corners.data(), 8, v.data(), val.data(), h.data());
     for (int i = 0; i < 8; ++i)
       out[i] = val[i] == Validity::valid ? v[i].norm() : std::numeric_limits<double>::quiet_NaN();
-  }
-
-  void record(std::int64_t id) {
-    if (!options.record_history) return;
-    const Bubble& b = bubbles[id];
-    BubbleHistory& h = histories[id];
-    std::array<Vec3, 8> c;
-    for (int i = 0; i < 8; ++i) c[i] = b.cell.corners[i];
-    h.corners_per_step.push_back(c);
-    h.time.push_back(step * options.dt);
-    h.speed.push_back(b.corner_speed);
-    h.relative_volume.push_back(b.relative_volume());
   }
 
   static double mean_of(const std::array<double, 8>& s) {
@@ -187,8 +175,6 @@ struct Simulation::Impl {
     b.speed = mean_of(speed);
     bubbles.push_back(std::move(b));
     hints.push_back(h);
-    histories.emplace_back();
-    record(bubbles.back().id);
     return bubbles.back().id;
   }
 
@@ -344,6 +330,7 @@ void Simulation::Impl::merge(bool /*allow_new*/) {
       e.place = centroid(b.cell);
       e.detail = o.eroded;
       events.push_back(e);
+      ++b.erosions;
     }
     if (o.end == EndReason::alive) {
 #ifndef NDEBUG
@@ -352,7 +339,6 @@ void Simulation::Impl::merge(bool /*allow_new*/) {
       b.volume = o.volume;
       b.corner_speed = o.speed;
       b.speed = mean_of(o.speed);
-      record(id);
       next.push_back(id);
       continue;
     }
@@ -483,12 +469,6 @@ const std::vector<Event>& Simulation::events() const {
   return impl_->events;
 }
 
-const BubbleHistory& Simulation::history(std::int64_t id) const {
-  if (id < 0 || id >= static_cast<std::int64_t>(impl_->histories.size()))
-    throw InvalidInput("simulation: no bubble with id " + std::to_string(id));
-  return impl_->histories[id];
-}
-
 double Simulation::total_volume() const {
   double s = 0;
   for (const std::int64_t id : impl_->alive) s += impl_->bubbles[id].volume;
@@ -504,17 +484,7 @@ void Simulation::build_surfaces(const geometry::SurfaceOptions& options,
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         geometry::SurfaceWorkspace& ws = m.surface_scratch.local();
                         for (std::size_t s = r.begin(); s != r.end(); ++s) {
-                          const HexCell& cell = m.bubbles[m.alive[s]].cell;
-                          try {
-                            geometry::make_surface(cell, options, ws, out[s]);
-                          } catch (const InvalidCell&) {
-                            // Advection can flatten a cell between checks; show its control
-                            // surface and say it must break (§4: a warning, not a crash).
-                            out[s].depth = options.depth;
-                            out[s].positions =
-                                geometry::refined_control_positions(cell, options.depth);
-                            out[s].status = geometry::SurfaceStatus::must_break;
-                          }
+                          bubble_surface(m.bubbles[m.alive[s]].cell, options, ws, out[s]);
                         }
                       });
   });

@@ -21,7 +21,6 @@
 #include "flow/field.h"
 #include "flow/integrate.h"
 #include "flow/lifecycle.h"
-#include "flow/traces.h"
 #include "geometry/hex_cell.h"
 #include "geometry/obstacle.h"
 #include "geometry/surface.h"
@@ -66,6 +65,7 @@ struct Bubble {
   double volume = 0;  ///< flow::volume(cell), updated every step
   double speed = 0;   ///< mean corner speed at the current positions (NaN when none is valid)
   std::array<double, 8> corner_speed{};
+  int erosions = 0;  ///< erode events of this bubble so far
   bool alive() const { return end_reason == EndReason::alive; }
   double relative_volume() const { return volume / initial_volume; }
 };
@@ -83,8 +83,7 @@ struct SimulationOptions {
   BreakOptions break_options;
   /// No break (nor split into two) once this many bubbles are alive: a runaway cascade stops.
   int max_bubbles = 100000;
-  int threads = 0;              ///< oneTBB worker threads; 0 = all cores
-  bool record_history = false;  ///< keep every bubble's corners per step (for traces)
+  int threads = 0;  ///< oneTBB worker threads; 0 = all cores
 };
 
 class Simulation {
@@ -120,18 +119,15 @@ class Simulation {
   const std::vector<Bubble>& bubbles() const;
   /// Ids of the live bubbles, ascending.
   const std::vector<std::int64_t>& alive() const;
-  /// Every event so far, in order.
+  /// Every event so far, in order. Histories of corners are not kept here: record the steps
+  /// wanted with flow::Recording (flow/recording.h).
   const std::vector<Event>& events() const;
-  /// The recorded history of bubble `id` (empty unless options.record_history): one entry per
-  /// step from its birth to its end.
-  const BubbleHistory& history(std::int64_t id) const;
-
   /// Sum of the live bubbles' volumes.
   double total_volume() const;
 
   /// The surfaces of the live bubbles, in alive() order, built in parallel with one workspace
-  /// per thread (reused across calls: no allocation once warm). A bubble whose cell cannot be
-  /// faired keeps the status make_surface reported (SurfaceStatus::must_break).
+  /// per thread (reused across calls: no allocation once warm), each by flow::bubble_surface:
+  /// a bubble whose cell cannot be faired gets its control surface and status must_break.
   void build_surfaces(const geometry::SurfaceOptions& options,
                       std::vector<geometry::Surface>& out) const;
 

@@ -30,4 +30,21 @@ class IoError : public Error {
   using Error::Error;
 };
 
+/// Runs fn(); a bubbles::Error it throws is rethrown as the same class with `prefix` in front
+/// of its message, so that callers can still tell bad input from a failed read.
+template <class Fn>
+void with_prefix(const std::string& prefix, Fn&& fn) {
+  try {
+    fn();
+  } catch (const InvalidCell& e) {
+    throw InvalidCell(prefix + e.what());
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(prefix + e.what());
+  } catch (const IoError& e) {
+    throw IoError(prefix + e.what());
+  } catch (const Error& e) {
+    throw Error(prefix + e.what());
+  }
+}
+
 }  // namespace bubbles

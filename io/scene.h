@@ -24,6 +24,7 @@
 #include "flow/colour.h"
 #include "flow/field.h"
 #include "flow/panel_flow.h"
+#include "flow/scene_objects.h"
 #include "flow/seeds.h"
 #include "flow/simulation.h"
 #include "geometry/hex_cell.h"
@@ -126,7 +127,7 @@ struct SceneOutput {
 };
 
 /// A parsed scene. Plain values; `simulation` carries the integration ("method", "dt"), the
-/// life cycle and "threads"; record_history is set when output traces are asked for.
+/// life cycle and "threads".
 struct Scene {
   std::filesystem::path source;     ///< the scene file as given to load_scene()
   std::filesystem::path directory;  ///< its directory (absolute): relative paths resolve here
@@ -153,31 +154,15 @@ Scene load_scene(const std::filesystem::path& path);
 Scene parse_scene(const std::string& text, const std::filesystem::path& source,
                   const std::filesystem::path& directory);
 
-struct SceneSeedCell {
-  std::string key;   ///< the scene key it came from, e.g. "seeds[1]" or "seeds[1].sizes[2]"
-  std::string name;  ///< the bubble's name
-  geometry::HexCell cell;
-};
-
-/// The objects of a scene, ready for a simulation.
-struct SceneObjects {
-  std::filesystem::path source;  ///< the scene file, for messages
-  std::shared_ptr<const flow::VectorField> field;
-  std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles;
-  std::vector<SceneSeedCell> seeds;
-  int steps = 100;
-  flow::SimulationOptions simulation;
-  geometry::SurfaceOptions surface;
-};
+/// The built scene (flow/scene_objects.h): one type for the CLI, the viewer and the bindings.
+using SceneSeedCell = flow::SeedCell;
+using SceneObjects = flow::SceneObjects;
+using flow::make_simulation;
 
 /// Reads the data files and builds the field, the obstacles (the panel-flow body first, when
 /// it is added as one) and the seed cells, each seed checked with flow::check_seed against the
 /// field and every obstacle. Errors keep their type (InvalidInput, IoError) and are prefixed
 /// "scene '<file>': <key>: ", e.g. "seeds[1]: seed 'seeds[1]': corner 3 ... outside_domain".
 SceneObjects build_scene(const Scene& scene);
-
-/// A simulation with the scene's field, options, obstacles and seeds. Seed errors are prefixed
-/// like build_scene()'s.
-std::unique_ptr<flow::Simulation> make_simulation(const SceneObjects& objects);
 
 }  // namespace bubbles::io

@@ -2,6 +2,7 @@
 // Internal to io/scene*.cpp: rethrowing a library error with the scene file and key path in
 // front, keeping its type so that callers can still tell bad input from a failed read.
 #include <string>
+#include <utility>
 
 #include "geometry/exceptions.h"
 
@@ -11,18 +12,7 @@ namespace bubbles::io::scene_detail {
 /// "scene '<file>': <key>: <original message>".
 template <class Fn>
 void with_key(const std::string& file, const std::string& key, Fn&& fn) {
-  const std::string prefix = "scene '" + file + "': " + key + ": ";
-  try {
-    fn();
-  } catch (const InvalidCell& e) {
-    throw InvalidCell(prefix + e.what());
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(prefix + e.what());
-  } catch (const IoError& e) {
-    throw IoError(prefix + e.what());
-  } catch (const Error& e) {
-    throw Error(prefix + e.what());
-  }
+  with_prefix("scene '" + file + "': " + key + ": ", std::forward<Fn>(fn));
 }
 
 }  // namespace bubbles::io::scene_detail

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -143,49 +144,66 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
         geometry::enclosed_volume(surfaces_[i].positions, topo.finest().triangles);
   }
 
-  if (!alive.empty() && (scene_.output.ply || scene_.output.off)) {
-    BubbleMeshes meshes;
-    std::vector<double> volume, relative, speed, colour;
-    for (std::size_t i = 0; i < alive.size(); ++i) {
-      const flow::Bubble& b = sim.bubbles()[alive[i]];
-      meshes.positions.push_back(&surfaces_[i].positions);
-      meshes.ids.push_back(b.id);
-      volume.push_back(b.volume);
-      relative.push_back(b.relative_volume());
-      speed.push_back(b.speed);
-      const double c = scalar_of(b, scene_.colour.scalar);
-      colour.push_back(std::isfinite(c) ? c : range.min);
+  // A step whose files cannot all be written leaves none of them: the ones already renamed into
+  // place are removed (each write is atomic, so a failed one left nothing).
+  std::vector<std::string> written;
+  try {
+    if (!alive.empty() && (scene_.output.ply || scene_.output.off)) {
+      BubbleMeshes meshes;
+      std::vector<double> volume, relative, speed, colour;
+      for (std::size_t i = 0; i < alive.size(); ++i) {
+        const flow::Bubble& b = sim.bubbles()[alive[i]];
+        meshes.positions.push_back(&surfaces_[i].positions);
+        meshes.ids.push_back(b.id);
+        volume.push_back(b.volume);
+        relative.push_back(b.relative_volume());
+        speed.push_back(b.speed);
+        const double c = scalar_of(b, scene_.colour.scalar);
+        colour.push_back(std::isfinite(c) ? c : range.min);
+      }
+      meshes.scalars = {{"volume", volume},
+                        {"relative_volume", relative},
+                        {"speed", speed},
+                        {"surface_volume", surface_volumes_},
+                        {"colour_value", colour}};
+      meshes.colour_by = "colour_value";
+      ExportOptions eo;
+      eo.binary = scene_.output.ply_binary;
+      eo.tex_coords = scene_.colour.checker;
+      eo.scalar_min = range.min;
+      eo.scalar_max = range.max;
+      eo.colour_map = scene_.colour.map;
+      if (scene_.output.ply) {
+        written.push_back(step_file("bubbles", step, "ply"));
+        write_bubbles(written.back(), topo, meshes, eo);
+      }
+      if (scene_.output.off) {
+        written.push_back(step_file("bubbles", step, "off"));
+        write_bubbles(written.back(), topo, meshes, eo);
+      }
     }
-    meshes.scalars = {{"volume", volume},
-                      {"relative_volume", relative},
-                      {"speed", speed},
-                      {"surface_volume", surface_volumes_},
-                      {"colour_value", colour}};
-    meshes.colour_by = "colour_value";
-    ExportOptions eo;
-    eo.binary = scene_.output.ply_binary;
-    eo.tex_coords = scene_.colour.checker;
-    eo.scalar_min = range.min;
-    eo.scalar_max = range.max;
-    eo.colour_map = scene_.colour.map;
-    if (scene_.output.ply) write_bubbles(step_file("bubbles", step, "ply"), topo, meshes, eo);
-    if (scene_.output.off) write_bubbles(step_file("bubbles", step, "off"), topo, meshes, eo);
-  }
-  if (scene_.output.vtp) {
-    vtp_.clear();
-    for (std::size_t i = 0; i < alive.size(); ++i) {
-      const flow::Bubble& b = sim.bubbles()[alive[i]];
-      BubbleValues v;
-      v.id = b.id;
-      v.volume = b.volume;
-      v.relative_volume = b.relative_volume();
-      v.speed = b.speed;
-      v.surface_volume = surface_volumes_[i];
-      vtp_.add(topo, surfaces_[i].positions, v);
+    if (scene_.output.vtp) {
+      vtp_.clear();
+      for (std::size_t i = 0; i < alive.size(); ++i) {
+        const flow::Bubble& b = sim.bubbles()[alive[i]];
+        BubbleValues v;
+        v.id = b.id;
+        v.volume = b.volume;
+        v.relative_volume = b.relative_volume();
+        v.speed = b.speed;
+        v.surface_volume = surface_volumes_[i];
+        vtp_.add(topo, surfaces_[i].positions, v);
+      }
+      written.push_back(step_file("bubbles", step, "vtp"));
+      write_vtp(written.back(), vtp_.poly_data());
+      pvd_->add(sim.time(), step_file_name("bubbles", step, "vtp", digits_));
     }
-    const std::string path = step_file("bubbles", step, "vtp");
-    write_vtp(path, vtp_.poly_data());
-    pvd_->add(sim.time(), step_file_name("bubbles", step, "vtp", digits_));
+  } catch (...) {
+    for (const std::string& path : written) {
+      std::error_code ignored;
+      std::filesystem::remove(path, ignored);
+    }
+    throw;
   }
   if (scene_.output.spline_reference) write_spline(sim, step);
   write_logs(sim, report.surface_warnings);
@@ -252,11 +270,11 @@ void SeriesWriter::write_logs(const flow::Simulation& sim, int surface_warnings)
   summary_.append(row.str());
 }
 
-void SeriesWriter::write_traces(const flow::Simulation& sim) {
+void SeriesWriter::write_traces(const flow::Simulation& sim, const flow::Recording& recording) {
   const SceneOutput& o = scene_.output;
   if (!o.traces()) return;
   for (const flow::Bubble& b : sim.bubbles()) {
-    const flow::BubbleHistory& h = sim.history(b.id);
+    const flow::BubbleHistory h = recording.history(b.id);
     if (h.corners_per_step.size() < 2) continue;
     const std::string tag = "_" + std::to_string(b.id);
     if (!o.streamlines.empty()) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "flow/recording.h"
 #include "flow/simulation.h"
 #include "geometry/surface.h"
 #include "io/atomic_file.h"
@@ -42,11 +43,12 @@ class SeriesWriter {
   SeriesWriter(RunDirectory& dir, const Scene& scene, int total_steps);
   /// Builds the live bubbles' surfaces and writes the step's files, then appends the summary
   /// row and the new events. Throws IoError (naming the file and the reason) or InvalidInput
-  /// (a non-finite position); files of the step written before the failure are complete.
+  /// (a non-finite position); a step whose bubble files cannot all be written leaves none of
+  /// them (those already written are removed) and is not added to the .pvd.
   StepReport write_step(const flow::Simulation& sim);
-  /// The corner traces the scene asks for (streamlines, ribbons, tubes), from the simulation's
-  /// history. Throws like write_step.
-  void write_traces(const flow::Simulation& sim);
+  /// The corner traces the scene asks for (streamlines, ribbons, tubes) of every bubble of
+  /// `sim`, from the steps `recording` holds (flow/recording.h). Throws like write_step.
+  void write_traces(const flow::Simulation& sim, const flow::Recording& recording);
   /// Spline reference counts at the last output step (output.spline_reference).
   int spline_outside() const { return spline_outside_; }
   int spline_vertices() const { return spline_vertices_; }

@@ -28,7 +28,8 @@ message(STATUS "bubbles: Python module built for ${Python_EXECUTABLE} (Python ${
 set(BUBBLES_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/bubbles)
 pybind11_add_module(bubbles_python MODULE NO_EXTRAS
   src/module.cpp src/arrays.cpp src/errors.cpp src/bind_cell.cpp src/bind_surface.cpp src/bind_metrics.cpp
-  src/bind_obstacle.cpp src/bind_field.cpp src/bind_simulation.cpp src/bind_io.cpp)
+  src/bind_obstacle.cpp src/bind_field.cpp src/bind_simulation.cpp src/bind_recording.cpp
+  src/bind_io.cpp)
 target_link_libraries(bubbles_python PRIVATE bubbles::io bubbles::flow bubbles::geometry
                                              bubbles_warnings)
 target_include_directories(bubbles_python PRIVATE ${PROJECT_SOURCE_DIR})

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "geometry/exceptions.h"
 #include "flow/colour.h"
+#include "geometry/exceptions.h"
 #include "viewer/headless.h"
 #include "viewer/window.h"
 
@@ -63,10 +63,10 @@ Camera make_camera(const CommandOptions& o, const Box& bounds) {
 }
 
 // Everything a whole run shows, for a camera that does not move between frames.
-Box scene_bounds(const ViewerScene& scene, const std::vector<Snapshot>& history) {
-  Box box = history_bounds(history);
+Box scene_bounds(const ViewerScene& scene, const flow::Recording& recording) {
+  Box box = recording_bounds(recording);
   box.add(domain_box(scene));
-  for (const auto& obstacle : scene.obstacles) {
+  for (const auto& obstacle : scene.objects.obstacles) {
     const auto b = obstacle->bounds();
     box.add(b.lo);
     box.add(b.hi);
@@ -213,13 +213,13 @@ void apply_overrides(const CommandOptions& o, ViewerScene& scene) {
     scene.display.scalar_min = (*o.range)[0];
     scene.display.scalar_max = (*o.range)[1];
   }
-  if (o.depth) scene.surface.depth = *o.depth;
-  if (o.fairing) scene.surface.fairing = *o.fairing;
+  if (o.depth) scene.objects.surface.depth = *o.depth;
+  if (o.fairing) scene.objects.surface.fairing = *o.fairing;
   scene.display.streamlines = scene.display.streamlines || o.streamlines;
   scene.display.ribbons = scene.display.ribbons || o.ribbons;
   scene.display.tubes = scene.display.tubes || o.tubes;
   if (o.spline) scene.display.surface_kind = SurfaceKind::spline;
-  if (o.steps >= 0) scene.steps = o.steps;
+  if (o.steps >= 0) scene.objects.steps = o.steps;
   if (!o.save_path.empty()) scene.save_path = o.save_path;
 }
 
@@ -227,21 +227,21 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
   ViewerScene scene = load(o.scene);
   apply_overrides(o, scene);
   const bool frames = !o.frames_dir.empty();
-  if (!frames && o.step > scene.steps) {
+  if (!frames && o.step > scene.objects.steps) {
     throw InvalidInput("--step " + std::to_string(o.step) + " is beyond the run's last step " +
-                       std::to_string(scene.steps) +
+                       std::to_string(scene.objects.steps) +
                        " (the scene's integration.steps; --steps N runs longer)");
   }
-  const int last = frames ? scene.steps : o.step;
+  const int last = frames ? scene.objects.steps : o.step;
   Run run(scene);
   run.advance_to(last);
-  const Camera camera = make_camera(o, scene_bounds(scene, run.snapshots()));
+  const Camera camera = make_camera(o, scene_bounds(scene, run.recording()));
   FrameOptions display = scene.display;
   if (frames && (std::isnan(display.scalar_min) || std::isnan(display.scalar_max))) {
     // One colour range for the whole run, so that a colour means the same in every frame.
     double lo = INFINITY, hi = -INFINITY;
-    for (const Snapshot& s : run.snapshots()) {
-      for (const BubbleState& b : s.bubbles) {
+    for (int k = 0; k < run.recording().size(); ++k) {
+      for (const flow::RecordedBubble& b : run.recording().step(k)) {
         const double v = bubble_scalar(b, display.scalar);
         if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
       }
@@ -258,10 +258,11 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
   Frame frame;
   const Box domain = domain_box(scene);
   const auto draw = [&](int step, const std::string& path) {
-    builder.build(run.snapshots(), step, scene.obstacles, domain, scene.surface, display, frame);
+    builder.build(run.recording(), step, scene.objects.obstacles, domain, scene.objects.surface,
+                  display, frame);
     write_png(path, renderer.render(frame, camera, render));
     std::cout << "wrote " << path << " (" << o.width << "x" << o.height << ", step " << step << ", "
-              << frame.bubble_states.size() << " bubbles"
+              << frame.drawn_bubbles.size() << " bubbles"
               << (frame.surface_kind == SurfaceKind::spline
                       ? ", spline: " + std::to_string(frame.vertices_outside) +
                             " vertices outside their cell"

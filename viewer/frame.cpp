@@ -8,11 +8,12 @@
 #include <mutex>
 #include <tuple>
 
+#include "flow/bubble_surface.h"
+#include "flow/colour.h"
 #include "geometry/exceptions.h"
 #include "geometry/spline_bubble.h"
 #include "geometry/topology.h"
 #include "geometry/verify.h"
-#include "flow/colour.h"
 
 namespace bubbles::viewer {
 namespace {
@@ -103,11 +104,11 @@ void add_smooth_mesh(Mesh& mesh, const std::vector<Vec3>& positions,
 }
 
 // The 12 hex edges of every bubble (framed mode).
-void fill_cell_edges(const std::vector<BubbleState>& bubbles, Frame& out) {
+void fill_cell_edges(const std::vector<flow::RecordedBubble>& bubbles, Frame& out) {
   out.cell_edges.vertices.clear();
   out.cell_edges.vertices.reserve(bubbles.size() * 24);
   const Vec3 edge_colour(0.08, 0.08, 0.08);
-  for (const BubbleState& b : bubbles) {
+  for (const flow::RecordedBubble& b : bubbles) {
     for (const auto& e : geometry::kHexEdges) {
       add_line(out.cell_edges, b.cell.corners[e[0]], b.cell.corners[e[1]], edge_colour);
     }
@@ -117,7 +118,7 @@ void fill_cell_edges(const std::vector<BubbleState>& bubbles, Frame& out) {
 // The spline bubbles' vertex buffer: smooth area-weighted normals, one colour a bubble but
 // kOutsideColour at the vertices outside[b] lists, uv 0. Every spline of one depth has the same
 // size, so bubble b's triangles start at b * ni.
-void fill_splines(const std::vector<BubbleState>& bubbles, int depth,
+void fill_splines(const std::vector<flow::RecordedBubble>& bubbles, int depth,
                   const std::vector<geometry::SplineBubble>& splines,
                   const std::vector<std::vector<int>>& outside, Frame& out) {
   const std::size_t nb = bubbles.size();
@@ -125,7 +126,7 @@ void fill_splines(const std::vector<BubbleState>& bubbles, int depth,
   const std::size_t ni = nb ? 3 * splines[0].triangles.size() : 0;
   out.depth = depth;
   out.surface_kind = SurfaceKind::spline;
-  out.bubble_states = bubbles;
+  out.drawn_bubbles = bubbles;
   out.bubbles.vertices.resize(nb * nv);
   out.bubbles.indices.resize(nb * ni);
   out.first_index.resize(nb + 1);
@@ -157,41 +158,13 @@ void fill_splines(const std::vector<BubbleState>& bubbles, int depth,
   fill_cell_edges(bubbles, out);
 }
 
-const BubbleState* find_bubble(const Snapshot& s, std::int64_t id) {
-  auto it = std::lower_bound(s.bubbles.begin(), s.bubbles.end(), id,
-                             [](const BubbleState& b, std::int64_t i) { return b.id < i; });
-  return it != s.bubbles.end() && it->id == id ? &*it : nullptr;
-}
-
 }  // namespace
-
-Snapshot take_snapshot(const flow::Simulation& sim) {
-  Snapshot s;
-  s.step = sim.step_index();
-  s.time = sim.time();
-  s.bubbles.reserve(sim.alive().size());
-  const auto& all = sim.bubbles();
-  for (const std::int64_t id : sim.alive()) {
-    const flow::Bubble& b = all[static_cast<std::size_t>(id)];
-    BubbleState st;
-    st.id = b.id;
-    st.parent = b.parent;
-    st.birth_step = b.birth_step;
-    st.cell = b.cell;
-    st.volume = b.volume;
-    st.initial_volume = b.initial_volume;
-    st.speed = b.speed;
-    st.corner_speed = b.corner_speed;
-    s.bubbles.push_back(st);
-  }
-  return s;
-}
 
 const char* to_string(SurfaceKind k) {
   return k == SurfaceKind::spline ? "spline" : "bubble";
 }
 
-double bubble_scalar(const BubbleState& b, ColourScalar s) {
+double bubble_scalar(const flow::RecordedBubble& b, ColourScalar s) {
   return flow::scalar_value(s, b.volume, b.initial_volume, b.speed);
 }
 
@@ -207,10 +180,10 @@ int pick_bubble(const Frame& frame, const Vec3& origin, const Vec3& direction, d
     const float* p = verts[i].position;
     return Vec3(p[0], p[1], p[2]);
   };
-  for (std::size_t b = 0; b < frame.bubble_states.size(); ++b) {
+  for (std::size_t b = 0; b < frame.drawn_bubbles.size(); ++b) {
     // Slab test against the cell's bounds first: the surface lies inside its cell.
     Box box;
-    for (const Vec3& c : frame.bubble_states[b].cell.corners) box.add(c);
+    for (const Vec3& c : frame.drawn_bubbles[b].cell.corners) box.add(c);
     double t0 = 0, t1 = best_t;
     for (int k = 0; k < 3; ++k) {
       const double inv = 1.0 / direction[k];
@@ -244,10 +217,10 @@ int pick_bubble(const Frame& frame, const Vec3& origin, const Vec3& direction, d
   return best;
 }
 
-Box history_bounds(const std::vector<Snapshot>& history) {
+Box recording_bounds(const flow::Recording& recording) {
   Box box;
-  for (const Snapshot& s : history) {
-    for (const BubbleState& b : s.bubbles) {
+  for (int k = 0; k < recording.size(); ++k) {
+    for (const flow::RecordedBubble& b : recording.step(k)) {
       for (const Vec3& c : b.cell.corners) box.add(c);
     }
   }
@@ -264,8 +237,7 @@ struct FrameBuilder::Impl {
   tbb::enumerable_thread_specific<Scratch> scratch;
   std::vector<geometry::Surface> surfaces;
   std::vector<geometry::SplineBubble> splines;
-  std::vector<std::vector<int>> outside;  // per spline: its vertices outside the cell
-  std::vector<std::uint8_t> ok;
+  std::vector<std::vector<int>> outside;    // per spline: its vertices outside the cell
   std::vector<std::uint32_t> first_vertex;  // per drawn bubble, then the total
 
   const Layout& layout(int depth) {
@@ -283,7 +255,7 @@ const std::vector<geometry::Surface>& FrameBuilder::surfaces() const {
   return impl_->surfaces;
 }
 
-void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int depth,
+void FrameBuilder::fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles, int depth,
                                 const std::vector<geometry::Surface>& surfaces, Frame& out) {
   if (surfaces.size() < bubbles.size()) {
     throw InvalidInput("FrameBuilder::fill_bubbles: " + std::to_string(surfaces.size()) +
@@ -293,7 +265,7 @@ void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int dep
   const std::size_t nb = bubbles.size();
   out.depth = depth;
   out.surface_kind = SurfaceKind::bubble;
-  out.bubble_states = bubbles;
+  out.drawn_bubbles = bubbles;
   out.first_index.resize(nb + 1);
   impl_->first_vertex.resize(nb + 1);
   out.first_index[0] = 0;
@@ -340,13 +312,13 @@ void FrameBuilder::fill_bubbles(const std::vector<BubbleState>& bubbles, int dep
   fill_cell_edges(bubbles, out);
 }
 
-void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
+void FrameBuilder::build(const flow::Recording& recording, int step,
                          const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
                          const Box& domain, const geometry::SurfaceOptions& surface,
                          const FrameOptions& options, Frame& out) {
-  if (step < 0 || step >= static_cast<int>(history.size())) {
+  if (step < 0 || step >= recording.size()) {
     throw InvalidInput("FrameBuilder::build: step " + std::to_string(step) + " is not in the " +
-                       std::to_string(history.size()) + " snapshots");
+                       std::to_string(recording.size()) + " recorded steps");
   }
   if (options.ribbon_edge < 0 || options.ribbon_edge > 11) {
     throw InvalidInput("ribbon edge " + std::to_string(options.ribbon_edge) + " is not in 0..11");
@@ -355,15 +327,14 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
     throw InvalidInput("tube face " + std::to_string(options.tube_face) + " is not in 0..5");
   }
   flow::colour_map(0.0, options.colour_map);  // rejects an unknown map before any work
-  const Snapshot& snap = history[static_cast<std::size_t>(step)];
-  out.step = snap.step;
-  out.time = snap.time;
+  const flow::RecordedStep bubbles = recording.step(step);
+  out.step = recording.step_index(step);
+  out.time = recording.time(step);
 
-  const std::size_t n = snap.bubbles.size();
+  const std::size_t n = bubbles.size();
   const bool spline = options.surface_kind == SurfaceKind::spline;
-  std::vector<BubbleState> drawn;
+  std::vector<flow::RecordedBubble> drawn;
   out.must_break.clear();
-  out.failed.clear();
   out.leaves_cell.clear();
   out.vertices_outside = 0;
   if (spline) {
@@ -377,56 +348,34 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
     impl_->outside.resize(n);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
       const geometry::SplineBubble& s = impl_->splines[b] =
-          geometry::spline_bubble(snap.bubbles[b].cell, surface.depth + 1);
+          geometry::spline_bubble(bubbles[b].cell, surface.depth + 1);
       geometry::VerifyOptions vo;
       vo.max_listed = static_cast<int>(s.positions.size());
       vo.check_self_intersection = false;
       impl_->outside[b] =
-          geometry::verify_surface(s.positions, s.triangles, snap.bubbles[b].cell, vo)
-              .outside_vertices;
+          geometry::verify_surface(s.positions, s.triangles, bubbles[b].cell, vo).outside_vertices;
     });
-    drawn = snap.bubbles;
+    drawn.assign(bubbles.begin(), bubbles.end());
     for (std::size_t b = 0; b < n; ++b) {
-      if (!impl_->outside[b].empty()) out.leaves_cell.push_back(snap.bubbles[b].id);
+      if (!impl_->outside[b].empty()) out.leaves_cell.push_back(bubbles[b].id);
       out.vertices_outside += static_cast<int>(impl_->outside[b].size());
     }
   } else {
-    // Surfaces in parallel, one workspace per thread; a cell make_surface rejects is left out.
+    // Surfaces in parallel, one workspace per thread, by the one rule (flow/bubble_surface.h):
+    // a cell that cannot be faired is drawn as its control surface and listed in must_break.
     geometry::SurfaceOptions so = surface;
     so.observer = nullptr;
     impl_->surfaces.resize(n);
-    impl_->ok.assign(n, 0);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t b) {
-      try {
-        geometry::SurfaceOptions own = so;  // a bubble's own depth, when it has one
-        const auto d = options.bubble_depth.find(snap.bubbles[b].id);
-        if (d != options.bubble_depth.end()) own.depth = d->second;
-        geometry::make_surface(snap.bubbles[b].cell, own, impl_->scratch.local().work,
-                               impl_->surfaces[b]);
-        impl_->ok[b] = 1;
-      } catch (const InvalidCell&) {
-        impl_->ok[b] = 0;
-      }
+      geometry::SurfaceOptions own = so;  // a bubble's own depth, when it has one
+      const auto d = options.bubble_depth.find(bubbles[b].id);
+      if (d != options.bubble_depth.end()) own.depth = d->second;
+      flow::bubble_surface(bubbles[b].cell, own, impl_->scratch.local().work, impl_->surfaces[b]);
     });
-    std::vector<geometry::Surface> surfaces;
-    drawn.reserve(n);
-    bool all_ok = true;
+    drawn.assign(bubbles.begin(), bubbles.end());
     for (std::size_t b = 0; b < n; ++b) {
-      if (!impl_->ok[b]) {
-        out.failed.push_back(snap.bubbles[b].id);
-        all_ok = false;
-        continue;
-      }
-      if (impl_->surfaces[b].status == geometry::SurfaceStatus::must_break) {
-        out.must_break.push_back(snap.bubbles[b].id);
-      }
-      drawn.push_back(snap.bubbles[b]);
-    }
-    if (!all_ok) {  // compact the surfaces to the drawn bubbles
-      for (std::size_t b = 0; b < n; ++b) {
-        if (impl_->ok[b]) surfaces.push_back(std::move(impl_->surfaces[b]));
-      }
-      impl_->surfaces = std::move(surfaces);
+      if (impl_->surfaces[b].status == geometry::SurfaceStatus::must_break)
+        out.must_break.push_back(bubbles[b].id);
     }
   }
 
@@ -434,7 +383,7 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
   out.scalar = options.scalar;
   out.colour_map = options.colour_map;
   double a = INFINITY, z = -INFINITY;
-  for (const BubbleState& b : drawn) {
+  for (const flow::RecordedBubble& b : drawn) {
     const double v = bubble_scalar(b, options.scalar);
     if (std::isfinite(v)) a = std::min(a, v), z = std::max(z, v);
   }
@@ -471,29 +420,17 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
     }
   }
 
-  // Traces of the first max_traced drawn bubbles, from their snapshots up to this step.
+  // Traces of the first max_traced drawn bubbles, from their recorded steps up to this one.
   out.streamlines.vertices.clear();
   out.ribbons.clear();
   out.tubes.clear();
   if (options.streamlines || options.ribbons || options.tubes) {
     const std::size_t traced = std::min<std::size_t>(
         drawn.size(), static_cast<std::size_t>(std::max(0, options.max_traced)));
-    flow::BubbleHistory h;
     std::vector<Vec3> colours;
     for (std::size_t b = 0; b < traced; ++b) {
-      const BubbleState& bs = drawn[b];
-      h.corners_per_step.clear();
-      h.time.clear();
-      h.speed.clear();
-      h.relative_volume.clear();
-      for (int s = std::max(0, bs.birth_step); s <= step; ++s) {
-        const BubbleState* at = find_bubble(history[static_cast<std::size_t>(s)], bs.id);
-        if (at == nullptr) continue;
-        h.corners_per_step.push_back(at->cell.corners);
-        h.time.push_back(history[static_cast<std::size_t>(s)].time);
-        h.speed.push_back(at->corner_speed);
-        h.relative_volume.push_back(at->relative_volume());
-      }
+      const flow::RecordedBubble& bs = drawn[b];
+      const flow::BubbleHistory h = recording.history(bs.id, step);
       if (h.corners_per_step.size() < 2) continue;
       // Trace vertices carry per-vertex scalars; volume is V/V0 times the bubble's V0.
       auto scalar_of = [&](double speed, double rel) {
@@ -532,7 +469,7 @@ void FrameBuilder::build(const std::vector<Snapshot>& history, int step,
 
   // Bounds of everything drawn.
   out.bounds = Box();
-  for (const BubbleState& b : drawn) {
+  for (const flow::RecordedBubble& b : drawn) {
     for (const Vec3& c : b.cell.corners) out.bounds.add(c);
   }
   out.bounds.add(domain);

@@ -11,31 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "flow/simulation.h"
-#include "geometry/surface.h"
 #include "flow/colour.h"
+#include "flow/recording.h"
+#include "geometry/surface.h"
 #include "viewer/camera.h"
 
 namespace bubbles::viewer {
-
-/// One live bubble at one step: what drawing and picking need.
-struct BubbleState {
-  std::int64_t id = -1;
-  std::int64_t parent = -1;
-  int birth_step = 0;
-  geometry::HexCell cell;
-  double volume = 0, initial_volume = 0, speed = 0;
-  std::array<double, 8> corner_speed{};
-  double relative_volume() const { return volume / initial_volume; }
-};
-
-/// The live bubbles after `step` steps, ascending id.
-struct Snapshot {
-  int step = 0;
-  double time = 0;
-  std::vector<BubbleState> bubbles;
-};
-Snapshot take_snapshot(const flow::Simulation& sim);
 
 /// The colour scalar (flow/colour.h): one enum for scenes, runs and the viewer.
 using flow::ColourScalar;
@@ -105,10 +86,11 @@ struct Frame {
   /// All bubbles in one buffer; bubble b's triangles are indices [first_index[b],
   /// first_index[b+1]).
   Mesh bubbles;
-  std::vector<BubbleState> bubble_states;  ///< the drawn bubbles, in buffer order
-  std::vector<std::uint32_t> first_index;  ///< bubble_states.size() + 1 entries
-  std::vector<std::int64_t> must_break;    ///< ids whose surface is the unfaired control mesh
-  std::vector<std::int64_t> failed;        ///< ids with no surface (degenerate or inverted cell)
+  std::vector<flow::RecordedBubble> drawn_bubbles;  ///< in buffer order
+  std::vector<std::uint32_t> first_index;           ///< drawn_bubbles.size() + 1 entries
+  /// Ids whose surface is the unfaired control mesh (flow/bubble_surface.h: not star-shaped,
+  /// degenerate or inverted); they are drawn all the same.
+  std::vector<std::int64_t> must_break;
   /// Spline display: ids whose spline has a vertex outside the cell, and how many in all.
   std::vector<std::int64_t> leaves_cell;
   int vertices_outside = 0;
@@ -126,7 +108,7 @@ struct Frame {
 /// The colour of `value` on the frame's bar (flow::colour_map over [scalar_min, scalar_max]).
 Vec3 frame_colour(const Frame& frame, double value);
 /// The scalar of a bubble that FrameOptions::scalar names.
-double bubble_scalar(const BubbleState& b, ColourScalar s);
+double bubble_scalar(const flow::RecordedBubble& b, ColourScalar s);
 
 /// Builds frames; keeps per-thread surface workspaces and the per-depth vertex layout between
 /// calls, so that a warm builder allocates only to grow.
@@ -137,21 +119,22 @@ class FrameBuilder {
   FrameBuilder(const FrameBuilder&) = delete;
   FrameBuilder& operator=(const FrameBuilder&) = delete;
 
-  /// The frame of `history[step]` (history[s] is the snapshot of step s; earlier ones feed the
-  /// traces). Surfaces are built with `surface` (its observer is ignored) in parallel over bubbles
+  /// The frame of recorded step `step` of `recording` (InvalidInput when it has no such step;
+  /// the earlier steps feed the traces). Surfaces are built with `surface` (its observer is
+  /// ignored) in parallel over bubbles
   /// - or, with options.surface_kind == spline, the spline bubbles of depth surface.depth + 1;
   /// `obstacles` and `domain` are added as they are. Deterministic: same inputs, same arrays.
-  void build(const std::vector<Snapshot>& history, int step,
+  void build(const flow::Recording& recording, int step,
              const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
              const Box& domain, const geometry::SurfaceOptions& surface,
              const FrameOptions& options, Frame& out);
 
-  /// The surfaces of the last build, in Frame::bubble_states order (for benchmarks); empty after a
+  /// The surfaces of the last build, in Frame::drawn_bubbles order (for benchmarks); empty after a
   /// spline build.
   const std::vector<geometry::Surface>& surfaces() const;
   /// Only the vertex-buffer part of build(): bubble vertices, indices and cell edges of
   /// `bubbles` from surfaces already built (surfaces()[i] for bubbles[i]) - measured apart.
-  void fill_bubbles(const std::vector<BubbleState>& bubbles, int depth,
+  void fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles, int depth,
                     const std::vector<geometry::Surface>& surfaces, Frame& out);
 
  private:
@@ -160,12 +143,12 @@ class FrameBuilder {
 };
 
 /// The drawn bubble hit first by the ray (origin, unit direction): its index in
-/// frame.bubble_states, or -1 when the ray misses every bubble triangle. `distance` (optional)
+/// frame.drawn_bubbles, or -1 when the ray misses every bubble triangle. `distance` (optional)
 /// receives the ray parameter of the hit.
 int pick_bubble(const Frame& frame, const Vec3& origin, const Vec3& direction,
                 double* distance = nullptr);
 
-/// The bounds of every snapshot's cells (for a camera that stays put over a whole run).
-Box history_bounds(const std::vector<Snapshot>& history);
+/// The bounds of every recorded step's cells (for a camera that stays put over a whole run).
+Box recording_bounds(const flow::Recording& recording);
 
 }  // namespace bubbles::viewer

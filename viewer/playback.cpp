@@ -6,7 +6,7 @@
 namespace bubbles::viewer {
 
 Playback::Playback(ViewerScene scene) {
-  surface_ = scene.surface;
+  surface_ = scene.objects.surface;
   options_ = scene.display;
   restart_scene_ = std::make_unique<ViewerScene>(std::move(scene));
   generation_ = 1;
@@ -128,8 +128,8 @@ void Playback::work() {
       if (superseded) continue;
       auto pub = std::make_shared<Published>();
       const int shown = std::min(target, run->steps_done());
-      builder.build(run->snapshots(), shown, scene_.obstacles, domain_box(scene_), surface, options,
-                    pub->frame);
+      builder.build(run->recording(), shown, scene_.objects.obstacles, domain_box(scene_), surface,
+                    options, pub->frame);
       for (const flow::Event& e : run->simulation().events()) {
         if (e.step <= shown) pub->events.push_back(e);
       }

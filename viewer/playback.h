@@ -18,7 +18,7 @@ namespace bubbles::viewer {
 struct Published {
   Frame frame;
   std::vector<flow::Event> events;  ///< every event up to frame.step
-  int steps_done = 0;               ///< snapshots computed so far
+  int steps_done = 0;               ///< steps recorded so far
   std::uint64_t generation = 0;     ///< the request it answers
 };
 

@@ -28,7 +28,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Viewer {
   ViewerScene scene;  // as edited (seeds, options); re-run with restart
-  std::vector<SeedSpec> original_seeds;
+  std::vector<flow::SeedCell> original_seeds;
   std::unique_ptr<Playback> playback;
   std::unique_ptr<Renderer> renderer;
   std::shared_ptr<const Published> shown;  // the frame on screen
@@ -57,7 +57,7 @@ struct Viewer {
   int script_error = 0;
   bool scripted = false;
 
-  int last_step() const { return std::max(scene.steps, shown ? shown->steps_done : 0); }
+  int last_step() const { return std::max(scene.objects.steps, shown ? shown->steps_done : 0); }
 
   void go_to(int step) {
     requested = std::clamp(step, 0, std::max(step, 0));
@@ -82,7 +82,7 @@ struct Viewer {
     } else if (k == "home") {
       go_to(0);
     } else if (k == "end") {
-      go_to(scene.steps);
+      go_to(scene.objects.steps);
     } else if (k == "r") {
       reset_camera();
     } else if (k == "t") {
@@ -116,7 +116,7 @@ struct Viewer {
     Vec3 o, d;
     pixel_ray(camera, width, height, x, y, o, d);
     const int b = pick_bubble(shown->frame, o, d);
-    picked = b < 0 ? -1 : shown->frame.bubble_states[static_cast<std::size_t>(b)].id;
+    picked = b < 0 ? -1 : shown->frame.drawn_bubbles[static_cast<std::size_t>(b)].id;
   }
 };
 
@@ -229,7 +229,7 @@ void panels(Viewer& v, int fb_width) {
   ImGui::Begin("Playback");
   ImGui::Text("%s", v.scene.name.c_str());
   ImGui::Text("step %d  t = %.4g  bubbles %zu", frame ? frame->step : 0, frame ? frame->time : 0.0,
-              frame ? frame->bubble_states.size() : std::size_t(0));
+              frame ? frame->drawn_bubbles.size() : std::size_t(0));
   if (ImGui::Button("|<")) v.go_to(0);
   ImGui::SameLine();
   if (ImGui::Button("<")) v.go_to(v.requested - 1);
@@ -319,10 +319,12 @@ void panels(Viewer& v, int fb_width) {
   ImGui::SetNextWindowPos(ImVec2(8, 520), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("Seeds and run");
-  if (!v.scene.seeds.empty()) {
-    v.selected_seed = std::clamp(v.selected_seed, 0, static_cast<int>(v.scene.seeds.size()) - 1);
-    ImGui::SliderInt("seed", &v.selected_seed, 0, static_cast<int>(v.scene.seeds.size()) - 1);
-    SeedSpec& seed = v.scene.seeds[static_cast<std::size_t>(v.selected_seed)];
+  if (!v.scene.objects.seeds.empty()) {
+    v.selected_seed =
+        std::clamp(v.selected_seed, 0, static_cast<int>(v.scene.objects.seeds.size()) - 1);
+    ImGui::SliderInt("seed", &v.selected_seed, 0,
+                     static_cast<int>(v.scene.objects.seeds.size()) - 1);
+    flow::SeedCell& seed = v.scene.objects.seeds[static_cast<std::size_t>(v.selected_seed)];
     ImGui::Text("'%s'", seed.name.c_str());
     Vec3 c = Vec3::Zero();
     for (const Vec3& p : seed.cell.corners) c += p / 8.0;
@@ -361,31 +363,32 @@ void panels(Viewer& v, int fb_width) {
                             ImGuiInputTextFlags_EnterReturnsTrue))
       corner = Vec3(at[0], at[1], at[2]);
     if (ImGui::Button("add copy")) {
-      SeedSpec copy = seed;
+      flow::SeedCell copy = seed;
       copy.name += "+";
-      v.scene.seeds.push_back(copy);
-      v.selected_seed = static_cast<int>(v.scene.seeds.size()) - 1;
+      copy.key.clear();  // not from the scene file: messages name it by its name
+      v.scene.objects.seeds.push_back(copy);
+      v.selected_seed = static_cast<int>(v.scene.objects.seeds.size()) - 1;
     }
     ImGui::SameLine();
-    if (ImGui::Button("remove") && v.scene.seeds.size() > 1) {
-      v.scene.seeds.erase(v.scene.seeds.begin() + v.selected_seed);
+    if (ImGui::Button("remove") && v.scene.objects.seeds.size() > 1) {
+      v.scene.objects.seeds.erase(v.scene.objects.seeds.begin() + v.selected_seed);
     }
     ImGui::SameLine();
-    if (ImGui::Button("original seeds")) v.scene.seeds = v.original_seeds;
+    if (ImGui::Button("original seeds")) v.scene.objects.seeds = v.original_seeds;
   }
-  ImGui::InputDouble("dt", &v.scene.simulation.dt, 0, 0, "%.5g");
-  ImGui::Checkbox("break", &v.scene.simulation.break_enabled);
-  ImGui::InputDouble("max aspect", &v.scene.simulation.break_options.max_aspect_ratio, 0, 0,
+  ImGui::InputDouble("dt", &v.scene.objects.simulation.dt, 0, 0, "%.5g");
+  ImGui::Checkbox("break", &v.scene.objects.simulation.break_enabled);
+  ImGui::InputDouble("max aspect", &v.scene.objects.simulation.break_options.max_aspect_ratio, 0, 0,
                      "%.3g");
-  ImGui::InputDouble("min size", &v.scene.simulation.break_options.min_size, 0, 0, "%.3g");
-  ImGui::InputInt("run length", &v.scene.steps);
-  v.scene.steps = std::max(v.scene.steps, 1);
+  ImGui::InputDouble("min size", &v.scene.objects.simulation.break_options.min_size, 0, 0, "%.3g");
+  ImGui::InputInt("run length", &v.scene.objects.steps);
+  v.scene.objects.steps = std::max(v.scene.objects.steps, 1);
   if (ImGui::Button("re-run from start")) v.rerun();
   if (v.scene.save && !v.scene.save_path.empty()) {
     ImGui::SameLine();
     if (ImGui::Button("save scene")) {
       ViewerScene out = v.scene;
-      out.surface = v.surface;
+      out.objects.surface = v.surface;
       out.display = v.display;
       out.texture = v.render.texture;
       try {
@@ -401,8 +404,8 @@ void panels(Viewer& v, int fb_width) {
   ImGui::SetNextWindowSize(ImVec2(350, 300), ImGuiCond_FirstUseEver);
   ImGui::Begin("Bubble and events");
   if (frame && v.picked >= 0) {
-    const BubbleState* b = nullptr;
-    for (const BubbleState& s : frame->bubble_states) {
+    const flow::RecordedBubble* b = nullptr;
+    for (const flow::RecordedBubble& s : frame->drawn_bubbles) {
       if (s.id == v.picked) b = &s;
     }
     if (b) {
@@ -428,10 +431,10 @@ void panels(Viewer& v, int fb_width) {
   } else {
     ImGui::TextDisabled("click a bubble to pick it");
   }
-  if (frame && (!frame->must_break.empty() || !frame->failed.empty())) {
+  if (frame && !frame->must_break.empty()) {
     ImGui::TextColored(ImVec4(0.9f, 0.5f, 0.1f, 1),
-                       "warning: %zu cells not star-shaped (unfaired), %zu without surface",
-                       frame->must_break.size(), frame->failed.size());
+                       "warning: %zu cells cannot be faired (drawn unfaired: they must break)",
+                       frame->must_break.size());
   }
   ImGui::Separator();
   if (v.shown &&
@@ -528,12 +531,12 @@ bool run_script(Viewer& v, int width, int height) {
     } else if (c.verb == "click") {
       v.pick(c.numbers[0], c.numbers[1], width, height);
     } else if (c.verb == "move") {
-      if (c.count >= static_cast<int>(v.scene.seeds.size())) {
+      if (c.count >= static_cast<int>(v.scene.objects.seeds.size())) {
         std::cerr << "bubbles view: script: no seed " << c.count << "\n";
         v.script_error = 2;
         return false;
       }
-      for (Vec3& p : v.scene.seeds[static_cast<std::size_t>(c.count)].cell.corners) {
+      for (Vec3& p : v.scene.objects.seeds[static_cast<std::size_t>(c.count)].cell.corners) {
         p += Vec3(c.numbers[0], c.numbers[1], c.numbers[2]);
       }
       v.requested = 0;
@@ -594,15 +597,15 @@ int run_window(ViewerScene scene, const WindowOptions& options) {
 
   v.renderer = std::make_unique<Renderer>();
   v.render = options.render;
-  v.surface = scene.surface;
+  v.surface = scene.objects.surface;
   v.display = scene.display;
-  v.original_seeds = scene.seeds;
+  v.original_seeds = scene.objects.seeds;
   // Camera fitted to the domain, the obstacles and the seeds (the run is not known yet).
   Box bounds = domain_box(scene);
-  for (const SeedSpec& s : scene.seeds) {
+  for (const flow::SeedCell& s : scene.objects.seeds) {
     for (const Vec3& p : s.cell.corners) bounds.add(p);
   }
-  for (const auto& obstacle : scene.obstacles) {
+  for (const auto& obstacle : scene.objects.obstacles) {
     bounds.add(obstacle->bounds().lo);
     bounds.add(obstacle->bounds().hi);
   }

@@ -4,8 +4,7 @@
 // The bubble arrays are copies (a snapshot): a view into the simulation's storage would dangle
 // at the next step, which may reallocate it. Calls on one Simulation from several Python threads
 // are serialised by a lock taken with the GIL released; step/run/surfaces release the GIL.
-// SimulationOptions::record_history and history() are not bound (being replaced by a recording
-// object in the library).
+// Histories of corners live in flow::Recording (bound in bind_recording.cpp), not here.
 #include <pybind11/stl.h>
 
 #include <mutex>
@@ -26,13 +25,6 @@ namespace {
 
 const SimulationOptions kSimulationDefaults{};
 
-/// Locks the simulation without holding the GIL while waiting (a run may hold the lock for long,
-/// and it does not need the GIL).
-std::unique_lock<std::mutex> lock(SimulationHandle& s) {
-  py::gil_scoped_release release;
-  return std::unique_lock<std::mutex>(s.mutex);
-}
-
 template <class T, class Get>
 py::array_t<T> per_bubble(const Simulation& sim, Get get) {
   const std::vector<Bubble>& b = sim.bubbles();
@@ -43,7 +35,8 @@ py::array_t<T> per_bubble(const Simulation& sim, Get get) {
 
 py::dict event_dict(const Event& e) {
   return py::dict("kind"_a = to_string(e.kind), "step"_a = e.step, "time"_a = e.time,
-                  "bubble"_a = e.bubble, "children"_a = py::make_tuple(e.children[0], e.children[1]),
+                  "bubble"_a = e.bubble,
+                  "children"_a = py::make_tuple(e.children[0], e.children[1]),
                   "place"_a = vec3_array(e.place), "detail"_a = e.detail);
 }
 
@@ -133,32 +126,31 @@ void bind_surface_batch(py::module_& m) {
 /// Construction, obstacles, seeds, stepping and the surfaces.
 void bind_simulation_steps(SimulationClass& cls) {
   const SimulationOptions& d = kSimulationDefaults;
-  cls
-      .def(py::init([](FieldPtr field, const std::string& method, double dt, bool erode,
-                       double erode_clearance, int erode_max_iterations, bool split,
-                       double split_clearance, double split_min_child_fraction, bool break_enabled,
-                       double break_min_size, double break_max_aspect_ratio, int max_bubbles,
-                       int threads) {
-             if (!field) throw InvalidInput("Simulation: field must not be None");
-             auto h = std::make_shared<SimulationHandle>();
-             h->field = field;
-             h->sim = std::make_unique<Simulation>(
-                 field, simulation_options(method, dt, erode, erode_clearance, erode_max_iterations,
-                                           split, split_clearance, split_min_child_fraction,
-                                           break_enabled, break_min_size, break_max_aspect_ratio,
-                                           max_bubbles, threads));
-             return h;
-           }),
-           "field"_a, "method"_a = std::string(to_string(d.method)), "dt"_a = d.dt,
-           "erode"_a = d.erode, "erode_clearance"_a = d.erode_options.clearance,
-           "erode_max_iterations"_a = d.erode_options.max_iterations, "split"_a = d.split,
-           "split_clearance"_a = d.split_options.clearance,
-           "split_min_child_fraction"_a = d.split_options.min_child_fraction,
-           "break_enabled"_a = d.break_enabled, "break_min_size"_a = d.break_options.min_size,
-           "break_max_aspect_ratio"_a = d.break_options.max_aspect_ratio,
-           "max_bubbles"_a = d.max_bubbles, "threads"_a = d.threads,
-           "One keyword per SimulationOptions field (nested erode/split/break options "
-           "flattened), with the C++ defaults. Raises InvalidInput for bad options, naming it.")
+  cls.def(py::init([](FieldPtr field, const std::string& method, double dt, bool erode,
+                      double erode_clearance, int erode_max_iterations, bool split,
+                      double split_clearance, double split_min_child_fraction, bool break_enabled,
+                      double break_min_size, double break_max_aspect_ratio, int max_bubbles,
+                      int threads) {
+            if (!field) throw InvalidInput("Simulation: field must not be None");
+            auto h = std::make_shared<SimulationHandle>();
+            h->field = field;
+            h->sim = std::make_unique<Simulation>(
+                field,
+                simulation_options(method, dt, erode, erode_clearance, erode_max_iterations, split,
+                                   split_clearance, split_min_child_fraction, break_enabled,
+                                   break_min_size, break_max_aspect_ratio, max_bubbles, threads));
+            return h;
+          }),
+          "field"_a, "method"_a = std::string(to_string(d.method)), "dt"_a = d.dt,
+          "erode"_a = d.erode, "erode_clearance"_a = d.erode_options.clearance,
+          "erode_max_iterations"_a = d.erode_options.max_iterations, "split"_a = d.split,
+          "split_clearance"_a = d.split_options.clearance,
+          "split_min_child_fraction"_a = d.split_options.min_child_fraction,
+          "break_enabled"_a = d.break_enabled, "break_min_size"_a = d.break_options.min_size,
+          "break_max_aspect_ratio"_a = d.break_options.max_aspect_ratio,
+          "max_bubbles"_a = d.max_bubbles, "threads"_a = d.threads,
+          "One keyword per SimulationOptions field (nested erode/split/break options "
+          "flattened), with the C++ defaults. Raises InvalidInput for bad options, naming it.")
       .def_property_readonly("field", [](const SimulationHandle& s) { return s.field; })
       .def(
           "add_obstacle",
@@ -195,10 +187,21 @@ void bind_simulation_steps(SimulationClass& cls) {
             s.sim->run(n);
           },
           "n"_a, "step() n times. Releases the GIL.")
-      .def_property_readonly("step_index", [](SimulationHandle& s) { auto h = lock(s); return s.sim->step_index(); })
-      .def_property_readonly("time", [](SimulationHandle& s) { auto h = lock(s); return s.sim->time(); })
+      .def_property_readonly("step_index",
+                             [](SimulationHandle& s) {
+                               auto h = lock(s);
+                               return s.sim->step_index();
+                             })
+      .def_property_readonly("time",
+                             [](SimulationHandle& s) {
+                               auto h = lock(s);
+                               return s.sim->time();
+                             })
       .def_property_readonly("total_volume",
-                             [](SimulationHandle& s) { auto h = lock(s); return s.sim->total_volume(); })
+                             [](SimulationHandle& s) {
+                               auto h = lock(s);
+                               return s.sim->total_volume();
+                             })
       .def_property_readonly(
           "alive",
           [](SimulationHandle& s) {
@@ -212,52 +215,94 @@ void bind_simulation_steps(SimulationClass& cls) {
 
 /// The bubbles' state as arrays (copies) and the events as dicts.
 void bind_simulation_state(SimulationClass& cls) {
-  cls.def("__len__", [](SimulationHandle& s) { auto h = lock(s); return s.sim->bubbles().size(); },
-           "Bubbles ever, alive or ended.")
+  cls.def(
+         "__len__",
+         [](SimulationHandle& s) {
+           auto h = lock(s);
+           return s.sim->bubbles().size();
+         },
+         "Bubbles ever, alive or ended.")
       .def_property_readonly(
-          "ids", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int64_t>(*s.sim, [](const Bubble& b) { return b.id; }); },
+          "ids",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            return per_bubble<std::int64_t>(*s.sim, [](const Bubble& b) { return b.id; });
+          },
           "(n,) int64, every bubble ever (the index).")
       .def_property_readonly(
-          "parents", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int64_t>(*s.sim, [](const Bubble& b) { return b.parent; }); },
+          "parents",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            return per_bubble<std::int64_t>(*s.sim, [](const Bubble& b) { return b.parent; });
+          },
           "(n,) int64 parent ids, -1 for seeds.")
+      .def_property_readonly("birth_steps",
+                             [](SimulationHandle& s) {
+                               auto h = lock(s);
+                               return per_bubble<std::int32_t>(
+                                   *s.sim, [](const Bubble& b) { return b.birth_step; });
+                             })
       .def_property_readonly(
-          "birth_steps", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int32_t>(*s.sim, [](const Bubble& b) { return b.birth_step; }); })
-      .def_property_readonly(
-          "end_steps", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<std::int32_t>(*s.sim, [](const Bubble& b) { return b.end_step; }); },
+          "end_steps",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            return per_bubble<std::int32_t>(*s.sim, [](const Bubble& b) { return b.end_step; });
+          },
           "(n,) int32, -1 while alive.")
+      .def_property_readonly("alive_mask",
+                             [](SimulationHandle& s) {
+                               auto h = lock(s);
+                               return per_bubble<bool>(*s.sim,
+                                                       [](const Bubble& b) { return b.alive(); });
+                             })
       .def_property_readonly(
-          "alive_mask", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<bool>(*s.sim, [](const Bubble& b) { return b.alive(); }); })
-      .def_property_readonly(
-          "volumes", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.volume; }); },
+          "volumes",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.volume; });
+          },
           "(n,) float64 bounding volumes of the current (or last) cells.")
       .def_property_readonly(
-          "initial_volumes", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.initial_volume; }); },
+          "initial_volumes",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.initial_volume; });
+          },
           "(n,) reference volumes V0 (continuous across splits and breaks).")
+      .def_property_readonly("relative_volumes",
+                             [](SimulationHandle& s) {
+                               auto h = lock(s);
+                               return per_bubble<double>(
+                                   *s.sim, [](const Bubble& b) { return b.relative_volume(); });
+                             })
       .def_property_readonly(
-          "relative_volumes", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.relative_volume(); }); })
-      .def_property_readonly(
-          "speeds", [](SimulationHandle& s) { auto h = lock(s); return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.speed; }); },
+          "speeds",
+          [](SimulationHandle& s) {
+            auto h = lock(s);
+            return per_bubble<double>(*s.sim, [](const Bubble& b) { return b.speed; });
+          },
           "(n,) mean corner speeds (NaN when no corner is valid).")
       .def_property_readonly(
           "corners",
           [](SimulationHandle& s) {
             auto h = lock(s);
             const std::vector<Bubble>& b = s.sim->bubbles();
-            py::array_t<double> a({static_cast<py::ssize_t>(b.size()), py::ssize_t{8}, py::ssize_t{3}});
+            py::array_t<double> a(
+                {static_cast<py::ssize_t>(b.size()), py::ssize_t{8}, py::ssize_t{3}});
             for (std::size_t i = 0; i < b.size(); ++i)
               for (int c = 0; c < 8; ++c)
-                for (int k = 0; k < 3; ++k) a.mutable_data()[24 * i + 3 * c + k] = b[i].cell.corners[c][k];
+                for (int k = 0; k < 3; ++k)
+                  a.mutable_data()[24 * i + 3 * c + k] = b[i].cell.corners[c][k];
             return a;
           },
           "(n, 8, 3) float64 current (or last) corners of every bubble, VTK order.")
-      .def_property_readonly(
-          "names",
-          [](SimulationHandle& s) {
-            auto h = lock(s);
-            py::list out;
-            for (const Bubble& b : s.sim->bubbles()) out.append(b.name);
-            return out;
-          })
+      .def_property_readonly("names",
+                             [](SimulationHandle& s) {
+                               auto h = lock(s);
+                               py::list out;
+                               for (const Bubble& b : s.sim->bubbles()) out.append(b.name);
+                               return out;
+                             })
       .def_property_readonly(
           "end_reasons",
           [](SimulationHandle& s) {
@@ -281,21 +326,22 @@ void bind_simulation_state(SimulationClass& cls) {
 
 void bind_simulation_surfaces(SimulationClass& cls) {
   cls.def(
-          "surfaces",
-          [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
-             int final_iterations, int finishing_pairs, double finishing_lambda,
-             double finishing_mu, double lambda, bool hibernate, const std::string& hard_rule,
-             double margin, py::object observer) {
-            if (!observer.is_none())
-              throw InvalidInput("surfaces: observer is not supported (surfaces are built in parallel)");
-            return build_batch(s, surface_options(depth, fairing, iterations_per_level,
-                                                  final_iterations, finishing_pairs,
-                                                  finishing_lambda, finishing_mu, lambda, hibernate, hard_rule,
-                                                  margin, py::none()));
-          },
-          BUBBLES_SURFACE_KWARGS,
-          "The surfaces of the live bubbles, in alive order, built in parallel (surface()'s "
-          "keywords). Releases the GIL.");
+      "surfaces",
+      [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
+         int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
+         double lambda, bool hibernate, const std::string& hard_rule, double margin,
+         py::object observer) {
+        if (!observer.is_none())
+          throw InvalidInput(
+              "surfaces: observer is not supported (surfaces are built in parallel)");
+        return build_batch(
+            s, surface_options(depth, fairing, iterations_per_level, final_iterations,
+                               finishing_pairs, finishing_lambda, finishing_mu, lambda, hibernate,
+                               hard_rule, margin, py::none()));
+      },
+      BUBBLES_SURFACE_KWARGS,
+      "The surfaces of the live bubbles, in alive order, built in parallel (surface()'s "
+      "keywords). Releases the GIL.");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@ void bind_metrics(pybind11::module_& m);
 void bind_obstacle(pybind11::module_& m);
 void bind_field(pybind11::module_& m);
 void bind_simulation(pybind11::module_& m);
+void bind_recording(pybind11::module_& m);
 void bind_io(pybind11::module_& m);
 
 }  // namespace bubbles::python

@@ -13,5 +13,6 @@ PYBIND11_MODULE(_core, m) {
   bind_obstacle(m);
   bind_field(m);
   bind_simulation(m);
+  bind_recording(m);
   bind_io(m);
 }

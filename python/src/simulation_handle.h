@@ -1,6 +1,8 @@
 #pragma once
 // What a Python Simulation object holds: the simulation, the field it samples (so that
 // Simulation.field returns the same Python object type) and the lock serialising calls.
+#include <pybind11/pybind11.h>
+
 #include <memory>
 #include <mutex>
 #include <string>
@@ -15,6 +17,13 @@ struct SimulationHandle {
   std::unique_ptr<flow::Simulation> sim;
   std::mutex mutex;
 };
+
+/// Locks the simulation without holding the GIL while waiting (a run may hold the lock for long,
+/// and it does not need the GIL).
+inline std::unique_lock<std::mutex> lock(SimulationHandle& s) {
+  pybind11::gil_scoped_release release;
+  return std::unique_lock<std::mutex>(s.mutex);
+}
 
 /// SimulationOptions from the keyword arguments of Simulation().
 flow::SimulationOptions simulation_options(const std::string& method, double dt, bool erode,

@@ -63,20 +63,20 @@ TEST_F(ViewSceneTest, SaveWritesAMovedSeedAndTheEditedOptions) {
   viewer::ViewerScene v = load_for_viewer(path);
   ASSERT_TRUE(v.save);
   EXPECT_EQ(fs::path(v.save_path), dir_ / "run-edited.json");
-  ASSERT_EQ(v.seeds.size(), 5u);  // box, rake[0..2], cell
-  EXPECT_EQ(v.seeds[1].name, "rake[0]");
+  ASSERT_EQ(v.objects.seeds.size(), 5u);  // box, rake[0..2], cell
+  EXPECT_EQ(v.objects.seeds[1].name, "rake[0]");
 
   // As the window does: move the box's centre, edit options, then Save.
   viewer::ViewerScene edited = v;
   const Vec3 shift(0.25, -0.5, 0.125);
-  for (Vec3& p : edited.seeds[0].cell.corners) p += shift;
-  edited.simulation.dt = 0.005;
-  edited.simulation.break_enabled = true;
-  edited.simulation.break_options.max_aspect_ratio = 6;
-  edited.simulation.break_options.min_size = 0.2;
-  edited.steps = 80;
-  edited.surface.depth = 3;
-  edited.surface.fairing = geometry::FairingOperator::umbrella;
+  for (Vec3& p : edited.objects.seeds[0].cell.corners) p += shift;
+  edited.objects.simulation.dt = 0.005;
+  edited.objects.simulation.break_enabled = true;
+  edited.objects.simulation.break_options.max_aspect_ratio = 6;
+  edited.objects.simulation.break_options.min_size = 0.2;
+  edited.objects.steps = 80;
+  edited.objects.surface.depth = 3;
+  edited.objects.surface.fairing = geometry::FairingOperator::umbrella;
   edited.display.scalar = viewer::ColourScalar::speed;
   edited.display.scalar_min = 0.5;
   edited.display.scalar_max = 1.5;
@@ -115,15 +115,15 @@ TEST_F(ViewSceneTest, SaveWritesAMovedSeedAndTheEditedOptions) {
   EXPECT_EQ(s.colour.range_max, 1.5);
   EXPECT_TRUE(s.colour.checker);
   EXPECT_EQ(s.output.tubes, (std::vector<int>{2}));
-  EXPECT_TRUE(s.simulation.record_history);  // a trace is asked for
 
   // Shown again, the saved scene has the viewer's seeds: the moved one where it was put.
   const viewer::ViewerScene again = load_for_viewer(v.save_path);
-  ASSERT_EQ(again.seeds.size(), edited.seeds.size());
-  for (std::size_t i = 0; i < again.seeds.size(); ++i) {
-    EXPECT_EQ(again.seeds[i].name, edited.seeds[i].name);
+  ASSERT_EQ(again.objects.seeds.size(), edited.objects.seeds.size());
+  for (std::size_t i = 0; i < again.objects.seeds.size(); ++i) {
+    EXPECT_EQ(again.objects.seeds[i].name, edited.objects.seeds[i].name);
     for (int k = 0; k < 8; ++k)
-      EXPECT_LE((again.seeds[i].cell.corners[k] - edited.seeds[i].cell.corners[k]).norm(), 1e-15)
+      EXPECT_LE((again.objects.seeds[i].cell.corners[k] - edited.objects.seeds[i].cell.corners[k]).norm(),
+                1e-15)
           << i << " corner " << k;
   }
   EXPECT_TRUE(again.texture);
@@ -135,15 +135,16 @@ TEST_F(ViewSceneTest, EditedRakeCubesAddedCopiesAndRemovedSeedsAreWrittenOut) {
   viewer::ViewerScene v = load_for_viewer(write("run.json", kScene));
   viewer::ViewerScene edited = v;
   // Scale rake[1] along x (the window's "scale"), remove the box, add a copy of the cell.
-  const viewer::SeedSpec cube = edited.seeds[2];
+  const flow::SeedCell cube = edited.objects.seeds[2];
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : cube.cell.corners) centre += p / 8.0;
-  for (Vec3& p : edited.seeds[2].cell.corners) p.x() = centre.x() + 2 * (p.x() - centre.x());
-  edited.seeds.erase(edited.seeds.begin());
-  viewer::SeedSpec copy = edited.seeds.back();
+  for (Vec3& p : edited.objects.seeds[2].cell.corners)
+    p.x() = centre.x() + 2 * (p.x() - centre.x());
+  edited.objects.seeds.erase(edited.objects.seeds.begin());
+  flow::SeedCell copy = edited.objects.seeds.back();
   copy.name += "+";
   for (Vec3& p : copy.cell.corners) p += Vec3(0, 0, 1);
-  edited.seeds.push_back(copy);
+  edited.objects.seeds.push_back(copy);
   const fs::path out = dir_ / "other" / "saved.json";
   fs::create_directories(out.parent_path());
   v.save(edited, out.string());
@@ -181,13 +182,12 @@ TEST_F(ViewSceneTest, AnUneditedSaveLoadsAsTheOriginal) {
   EXPECT_TRUE(b.colour.auto_range);
   EXPECT_FALSE(b.colour.checker);
   EXPECT_FALSE(b.output.traces());
-  EXPECT_FALSE(b.simulation.record_history);
 }
 
 TEST_F(ViewSceneTest, AValueTheReaderRejectsIsNotSaved) {
   viewer::ViewerScene v = load_for_viewer(write("run.json", kScene));
   viewer::ViewerScene edited = v;
-  edited.simulation.dt = 0;  // typed into the window's dt field
+  edited.objects.simulation.dt = 0;  // typed into the window's dt field
   try {
     v.save(edited, v.save_path);
     ADD_FAILURE() << "saved dt = 0";

@@ -12,6 +12,7 @@
 
 #include "flow/analytic.h"
 #include "flow/grid_field.h"
+#include "flow/recording.h"
 #include "flow/scalars.h"
 #include "flow/seeds.h"
 #include "geometry/exceptions.h"
@@ -44,13 +45,23 @@ int count(const Simulation& sim, EventKind k) {
   return n;
 }
 
+// `steps` steps of `sim`, each recorded (the seeds first).
+Recording run_recorded(Simulation& sim, int steps) {
+  Recording r;
+  r.record(sim);
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    r.record(sim);
+  }
+  return r;
+}
+
 // A scene with everything happening: erosion and split at a sphere in potential flow.
 Simulation sphere_scene(int threads, bool split) {
   SimulationOptions o;
   o.dt = 0.05;
   o.threads = threads;
   o.split = split;
-  o.record_history = true;
   Simulation sim(analytic("potential_sphere", {{"radius", 1.0}}), o);
   sim.add_obstacle(sphere_obstacle(Vec3::Zero(), 1.0));
   int k = 0;
@@ -139,7 +150,7 @@ TEST(Simulation, PotentialFlowCarriesBubblesAroundTheSphere) {
 
 TEST(Simulation, SplitChildrenClearTheObstacleAndLineageIsConsistent) {
   Simulation sim = sphere_scene(0, true);
-  sim.run(120);
+  const Recording rec = run_recorded(sim, 120);
   const auto& obstacle = *sim.obstacles()[0];
   int splits = 0;
   for (const Event& e : sim.events()) {
@@ -154,7 +165,7 @@ TEST(Simulation, SplitChildrenClearTheObstacleAndLineageIsConsistent) {
       EXPECT_EQ(child.parent, e.bubble);
       EXPECT_EQ(child.birth_step, e.step);
       // The child's first recorded cell is the split's output: clear of the obstacle.
-      const BubbleHistory& h = sim.history(c);
+      const BubbleHistory h = rec.history(c);
       ASSERT_FALSE(h.corners_per_step.empty());
       EXPECT_FALSE(obstacle.intersects_hex(h.corners_per_step[0])) << "child " << c;
     }
@@ -190,10 +201,9 @@ TEST(Simulation, BreaksExactlyWhenTheThresholdsAreCrossedAndHalvesSumToTheParent
   o.break_enabled = true;
   o.break_options.max_aspect_ratio = 3;
   o.break_options.min_size = 0.3;
-  o.record_history = true;
   Simulation sim(analytic("vortical", {{"stretch", 0.6}, {"shear", 0.3}}), o);
   sim.add_seed(box(Vec3(1.0, 0, 0), 0.25), "v");
-  sim.run(80);  // the chain doubles every ~10 steps from step ~40 on
+  const Recording rec = run_recorded(sim, 80);  // the chain doubles every ~10 steps from ~40
   ASSERT_GT(count(sim, EventKind::break_), 0);
   for (const Event& e : sim.events()) {
     if (e.kind != EventKind::break_) continue;
@@ -202,7 +212,7 @@ TEST(Simulation, BreaksExactlyWhenTheThresholdsAreCrossedAndHalvesSumToTheParent
     EXPECT_TRUE(should_break(p.cell, o.break_options));
     // ... and one step earlier it had not (else it would have broken then).
     // (A child is not tested in the step that made it, so this holds from its second step.)
-    const BubbleHistory& h = sim.history(e.bubble);
+    const BubbleHistory h = rec.history(e.bubble);
     if (!h.corners_per_step.empty() && e.step - 1 > p.birth_step) {
       HexCell before;
       before.corners = h.corners_per_step.back();
@@ -213,10 +223,10 @@ TEST(Simulation, BreaksExactlyWhenTheThresholdsAreCrossedAndHalvesSumToTheParent
     double vc = 0;
     for (const std::int64_t c : e.children) {
       HexCell born;
-      born.corners = sim.history(c).corners_per_step.front();
+      born.corners = rec.history(c).corners_per_step.front();
       vc += volume(born);
       // V/V0 is continuous across the break.
-      EXPECT_NEAR(sim.history(c).relative_volume.front(), vp / p.initial_volume, 1e-12);
+      EXPECT_NEAR(rec.history(c).relative_volume.front(), vp / p.initial_volume, 1e-12);
     }
     EXPECT_NEAR(vc / vp, 1.0, 1e-12);
   }

@@ -97,7 +97,6 @@ TEST_F(SceneTest, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(s.simulation.break_options.max_aspect_ratio, 4);
   EXPECT_EQ(s.simulation.max_bubbles, 100000);
   EXPECT_EQ(s.simulation.threads, 0);
-  EXPECT_FALSE(s.simulation.record_history);
   const geometry::SurfaceOptions surface;
   EXPECT_EQ(s.surface.depth, 2);
   EXPECT_EQ(s.surface.fairing, geometry::FairingOperator::curvature_weighted);
@@ -362,7 +361,6 @@ TEST_F(SceneTest, ColourAndOutput) {
   ASSERT_EQ(s.output.ribbons.size(), 2u);
   EXPECT_EQ(s.output.ribbons[1], (std::array<int, 2>{2, 1}));
   EXPECT_EQ(s.output.tubes, (std::vector<int>{4}));
-  EXPECT_TRUE(s.simulation.record_history);  // traces need the history
 
   const Scene t = load(R"({"field": {"type": "analytic", "name": "uniform"},
     "colour": {"scalar": "volume", "map": "gray", "range": "auto"},

@@ -134,7 +134,6 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(p.break_options.max_aspect_ratio, q.break_options.max_aspect_ratio);
   EXPECT_EQ(p.max_bubbles, q.max_bubbles);
   EXPECT_EQ(p.threads, q.threads);
-  EXPECT_EQ(p.record_history, q.record_history);
   const geometry::SurfaceOptions &u = a.surface, &w = b.surface;
   EXPECT_EQ(u.depth, w.depth);
   EXPECT_EQ(u.fairing, w.fairing);

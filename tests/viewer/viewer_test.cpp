@@ -36,15 +36,16 @@ namespace {
 ViewerScene two_cubes(double dt = 0.1) {
   ViewerScene s;
   s.name = "two cubes";
-  s.field = std::shared_ptr<const flow::VectorField>(flow::make_analytic_field("rotation"));
-  s.simulation.dt = dt;
+  s.objects.field = std::shared_ptr<const flow::VectorField>(flow::make_analytic_field("rotation"));
+  s.objects.simulation.dt = dt;
   flow::BoxSeed small, large;
   small.centre = Vec3(-1, 0, 0);
   small.size = Vec3::Constant(0.6);
   large.centre = Vec3(1, 0, 0);
   large.size = Vec3::Constant(1.0);
-  s.seeds = {{"small", flow::seed_box(small)}, {"large", flow::seed_box(large)}};
-  s.steps = 10;
+  s.objects.seeds = {{"seeds[0]", "small", flow::seed_box(small)},
+                     {"seeds[1]", "large", flow::seed_box(large)}};
+  s.objects.steps = 10;
   s.display.scalar = ColourScalar::volume;
   return s;
 }
@@ -53,8 +54,8 @@ Frame frame_of(const ViewerScene& scene, int step, FrameBuilder& builder) {
   Run run(scene);
   run.advance_to(step);
   Frame f;
-  builder.build(run.snapshots(), step, scene.obstacles, domain_box(scene), scene.surface,
-                scene.display, f);
+  builder.build(run.recording(), step, scene.objects.obstacles, domain_box(scene),
+                scene.objects.surface, scene.display, f);
   return f;
 }
 
@@ -105,13 +106,13 @@ TEST(ViewerFrame, OneBufferForAllBubblesWithTheirColourMapColours) {
   const ViewerScene scene = two_cubes();
   FrameBuilder builder;
   const Frame f = frame_of(scene, 0, builder);
-  ASSERT_EQ(f.bubble_states.size(), 2u);
-  const std::size_t tris = geometry::triangle_count(scene.surface.depth);
+  ASSERT_EQ(f.drawn_bubbles.size(), 2u);
+  const std::size_t tris = geometry::triangle_count(scene.objects.surface.depth);
   EXPECT_EQ(f.bubbles.indices.size(), 2 * 3 * tris);
   ASSERT_EQ(f.first_index.size(), 3u);
   EXPECT_EQ(f.first_index[1], 3 * tris);
   // Seam-split vertices: more than the topology's, half of the buffer each.
-  EXPECT_GT(f.bubbles.vertices.size(), 2u * geometry::vertex_count(scene.surface.depth));
+  EXPECT_GT(f.bubbles.vertices.size(), 2u * geometry::vertex_count(scene.objects.surface.depth));
   EXPECT_EQ(f.bubbles.vertices.size() % 2, 0u);
   // Automatic range: the small cube is the bottom of the map, the large one the top.
   EXPECT_NEAR(f.scalar_min, 0.216, 1e-9);
@@ -139,10 +140,10 @@ TEST(ViewerFrame, EachBubbleCanHaveItsOwnDepth) {
   // Multi-resolution: the large cube at depth 3, the small one at the scene's depth 2, in one
   // buffer; the large one's vertices are exactly its depth-3 surface.
   ViewerScene scene = two_cubes();
-  scene.surface.depth = 2;
+  scene.objects.surface.depth = 2;
   FrameBuilder builder;
   const Frame plain = frame_of(scene, 0, builder);
-  const std::int64_t large = plain.bubble_states[1].id;
+  const std::int64_t large = plain.drawn_bubbles[1].id;
   scene.display.bubble_depth[large] = 3;
   const Frame f = frame_of(scene, 0, builder);
   ASSERT_EQ(f.first_index.size(), 3u);
@@ -153,9 +154,9 @@ TEST(ViewerFrame, EachBubbleCanHaveItsOwnDepth) {
   for (std::size_t i = 0; i < small_vertices; ++i)
     for (int k = 0; k < 3; ++k)
       EXPECT_EQ(f.bubbles.vertices[i].position[k], plain.bubbles.vertices[i].position[k]);
-  geometry::SurfaceOptions so = scene.surface;
+  geometry::SurfaceOptions so = scene.objects.surface;
   so.depth = 3;
-  const geometry::Surface deep = geometry::make_surface(f.bubble_states[1].cell, so);
+  const geometry::Surface deep = geometry::make_surface(f.drawn_bubbles[1].cell, so);
   for (std::uint32_t i = f.first_index[1]; i < f.first_index[2]; ++i) {
     const MeshVertex& v = f.bubbles.vertices[f.bubbles.indices[i]];
     double best = 1e30;
@@ -172,9 +173,9 @@ TEST(ViewerFrame, PicksTheBubbleInFrontAndTracesFollowTheCorners) {
   scene.display.tubes = true;
   FrameBuilder builder;
   const Frame f = frame_of(scene, 4, builder);
-  ASSERT_EQ(f.bubble_states.size(), 2u);
+  ASSERT_EQ(f.drawn_bubbles.size(), 2u);
   for (int b = 0; b < 2; ++b) {
-    const Vec3 c = centroid(f.bubble_states[b].cell);
+    const Vec3 c = centroid(f.drawn_bubbles[b].cell);
     double t = 0;
     EXPECT_EQ(pick_bubble(f, c + Vec3(0, 0, 10), Vec3(0, 0, -1), &t), b);
     EXPECT_GT(t, 9.0);
@@ -250,7 +251,7 @@ TEST(ViewerHeadless, ShowsEachBubblesColourWhereItsCentroidProjects) {
   EXPECT_LT(background, static_cast<std::size_t>(0.9 * w * h));
   EXPECT_GT(background, static_cast<std::size_t>(0.3 * w * h));
   for (int b = 0; b < 2; ++b) {
-    const auto q = project(cam, w, h, centroid(f.bubble_states[b].cell));
+    const auto q = project(cam, w, h, centroid(f.drawn_bubbles[b].cell));
     ASSERT_TRUE(q);
     const Vec3 want = flow::colour_map(b == 0 ? 0.0 : 1.0);
     const Vec3 got = pixel_rgb(im, static_cast<int>(q->x()), static_cast<int>(q->y()));
@@ -264,7 +265,7 @@ TEST(ViewerHeadless, ShowsEachBubblesColourWhereItsCentroidProjects) {
 
 TEST(ViewerHeadless, TexturedBubbleShowsBothCheckerColours) {
   ViewerScene scene = two_cubes();
-  scene.seeds.resize(1);  // the small cube alone: colour at the middle of the bar
+  scene.objects.seeds.resize(1);  // the small cube alone: colour at the middle of the bar
   FrameBuilder builder;
   const Frame f = frame_of(scene, 0, builder);
   const Vec3 colour = flow::colour_map(0.5);
@@ -430,10 +431,11 @@ geometry::Obstacle cell_solid(const geometry::HexCell& cell) {
 // spline pixels and for no bubble pixel.
 TEST(ViewerHeadless, SplineBubbleOfAConcaveCellIsSeenOutsideTheCellWhereTheBubbleIsNot) {
   ViewerScene scene;
-  scene.field = std::shared_ptr<const flow::VectorField>(flow::make_analytic_field("rotation"));
-  scene.seeds = {{"concave", fig01_concave_cell()}};
-  scene.steps = 0;
-  scene.surface.depth = 2;
+  scene.objects.field =
+      std::shared_ptr<const flow::VectorField>(flow::make_analytic_field("rotation"));
+  scene.objects.seeds = {{"seeds[0]", "concave", fig01_concave_cell()}};
+  scene.objects.steps = 0;
+  scene.objects.surface.depth = 2;
 
   FrameBuilder builder;
   const Frame bubble = frame_of(scene, 0, builder);
@@ -514,6 +516,6 @@ TEST(ViewerCommands, SplineAndTargetOptions) {
   EXPECT_THROW(parse_command_options("view", {"s", "--target", "1,2,3"}), InvalidInput);
   // Every bubble depth 0..6 has a spline (depth + 1 <= 7); a negative depth is rejected.
   FrameBuilder builder;
-  scene.surface.depth = -1;
+  scene.objects.surface.depth = -1;
   EXPECT_THROW(frame_of(scene, 0, builder), InvalidInput);
 }

@@ -1,7 +1,8 @@
 #pragma once
 // One run of the filter: seeds partitioned over ranks, each rank advancing its share with a
-// flow::Simulation, every step's live bubbles kept (the filter's cache: ParaView's time requests
-// then pick a step instead of re-simulating). No VTK here; the ranks talk through one callback.
+// flow::Simulation (flow::make_simulation), every step's live bubbles recorded (the filter's cache:
+// ParaView's time requests then pick a step instead of re-simulating). No VTK here; the ranks talk
+// through one callback.
 //
 // Partition-independent results: bubbles never interact (docs/lifecycle.md), so a bubble's
 // corners do not depend on which other seeds share its Simulation. Seed s goes to rank
@@ -17,8 +18,8 @@
 #include <vector>
 
 #include "flow/field.h"
+#include "flow/recording.h"
 #include "flow/simulation.h"
-#include "flow/traces.h"
 #include "geometry/hex_cell.h"
 #include "geometry/obstacle.h"
 
@@ -29,21 +30,11 @@ struct RunSettings {
   int steps = 100;                     ///< steps after the seeds, >= 0
 };
 
-/// One live bubble at one step.
-struct BubbleState {
-  std::int64_t id = -1;      ///< global id
-  std::int64_t parent = -1;  ///< global id of the parent, -1 for a seed
-  std::int32_t seed = -1;    ///< index of the seed it descends from
-  std::int32_t erosions = 0; ///< erode events of this bubble so far
-  geometry::HexCell cell;
-  double volume = 0, relative_volume = 1, speed = 0;
-  std::array<double, 8> corner_speed{};
-};
-
 struct RunRecord {
   double dt = 0;
-  /// steps[k]: this rank's live bubbles after k steps (k = 0: the seeds), ascending id.
-  std::vector<std::vector<BubbleState>> steps;
+  /// Recorded step k: this rank's live bubbles after k steps (k = 0: the seeds), ascending
+  /// global id (flow/recording.h; ids and parents made global with Recording::renumber).
+  flow::Recording recording;
   std::int64_t total_bubbles = 0;  ///< bubbles ever, over all ranks
   /// Life-cycle events over all ranks: erode, split, break, extinguish, leave.
   std::array<std::int64_t, 6> event_counts{};
@@ -56,14 +47,11 @@ using SumOverRanks = std::function<void(std::vector<std::int64_t>&)>;
 /// Runs the seeds through `field`. Every seed is checked on every rank first (flow::check_seed,
 /// against the field and every obstacle), so a bad seed throws InvalidInput naming it on all ranks
 /// alike, before any collective call. A failure during the run on any rank throws bubbles::Error
-/// on every rank (the ranks agree through one sum). `sum` is called exactly once, on success or failure.
+/// on every rank (the ranks agree through one sum). `sum` is called exactly once, on success or
+/// failure.
 RunRecord run_bubbles(std::shared_ptr<const flow::VectorField> field,
                       const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
                       const std::vector<geometry::HexCell>& seeds, const RunSettings& settings,
                       int rank, int ranks, const SumOverRanks& sum);
-
-/// The history of bubble `id` from its birth to step `last` (inclusive), for flow/traces.h; empty
-/// when it is not on this rank or born after `last`.
-flow::BubbleHistory bubble_history(const RunRecord& record, std::int64_t id, int last);
 
 }  // namespace bubbles::paraview

@@ -1,16 +1,11 @@
 #include "vtkStreamBubbles.h"
 
-#include <cmath>
-#include <string>
-#include <tuple>
-#include <vector>
-
 #include <vtkAppendFilter.h>
+#include <vtkCellArray.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataObject.h>
 #include <vtkDataSet.h>
-#include <vtkCellArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -23,6 +18,11 @@
 #include <vtkPolyData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkUnstructuredGrid.h>
+
+#include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "bubble_run.h"
 #include "geometry/exceptions.h"
@@ -45,8 +45,8 @@ struct RunKey {
   bool erode = false, split = false, break_on = false, holes = false;
   auto tie() const {
     return std::tie(input, seeds, obstacles, array, method, steps, max_bubbles, threads, seed_type,
-                    piece, pieces, dt, erode_clearance, split_clearance, split_fraction,
-                    break_size, break_ratio, seed_size, erode, split, break_on, holes);
+                    piece, pieces, dt, erode_clearance, split_clearance, split_fraction, break_size,
+                    break_ratio, seed_size, erode, split, break_on, holes);
   }
   bool operator==(const RunKey& o) const { return tie() == o.tie(); }
 };
@@ -149,7 +149,9 @@ vtkStreamBubbles::vtkStreamBubbles() : Internal(new Internals) {
 
 vtkStreamBubbles::~vtkStreamBubbles() = default;
 
-const char* vtkStreamBubbles::GetLastError() const { return this->Internal->last_error.c_str(); }
+const char* vtkStreamBubbles::GetLastError() const {
+  return this->Internal->last_error.c_str();
+}
 
 int vtkStreamBubbles::FillInputPortInformation(int port, vtkInformation* info) {
   info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
@@ -197,8 +199,9 @@ int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs
   vtkPolyData* traces_out = vtkPolyData::GetData(outputs, 1);
   vtkDataObject* input = vtkDataObject::GetData(inputs[0], 0);
   vtkDataObject* seeds = vtkDataObject::GetData(inputs[1], 0);
-  vtkDataObject* obstacles =
-      inputs[2]->GetNumberOfInformationObjects() > 0 ? vtkDataObject::GetData(inputs[2], 0) : nullptr;
+  vtkDataObject* obstacles = inputs[2]->GetNumberOfInformationObjects() > 0
+                                 ? vtkDataObject::GetData(inputs[2], 0)
+                                 : nullptr;
 
   // The partition: the piece ParaView asks this rank for, when the pieces are the ranks.
   int piece = out0->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
@@ -284,13 +287,13 @@ int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs
       const double t = out0->Get(vtkStreamingDemandDrivenPipeline::UPDATE_TIME_STEP());
       step = static_cast<int>(std::lround(t / I.record.dt));
     }
-    step = std::max(0, std::min(step, static_cast<int>(I.record.steps.size()) - 1));
+    step = std::max(0, std::min(step, I.record.recording.size() - 1));
 
     bubbles::geometry::SurfaceOptions surface;
     surface.depth = this->SurfaceDepth;
     surface.fairing = static_cast<bubbles::geometry::FairingOperator>(this->Fairing);
     int must_break = 0;
-    auto surfaces = bp::bubble_surfaces(I.record.steps[step], surface, must_break);
+    auto surfaces = bp::bubble_surfaces(I.record.recording.step(step), surface, must_break);
     if (must_break > 0)
       vtkWarningMacro(<< must_break << " bubble(s) at step " << step
                       << " cannot be faired (not star-shaped) and are shown unfaired; "

@@ -1,10 +1,7 @@
 #include "vtk_outputs.h"
 
-#include <set>
-
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
-
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkIntArray.h>
@@ -12,6 +9,9 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 
+#include <set>
+
+#include "flow/bubble_surface.h"
 #include "flow/traces.h"
 #include "geometry/exceptions.h"
 #include "geometry/topology.h"
@@ -30,7 +30,7 @@ vtkSmartPointer<Array> named(const char* name, vtkIdType n) {
 
 }  // namespace
 
-vtkSmartPointer<vtkPolyData> bubble_surfaces(const std::vector<BubbleState>& bubbles,
+vtkSmartPointer<vtkPolyData> bubble_surfaces(const flow::RecordedStep& bubbles,
                                              const geometry::SurfaceOptions& options,
                                              int& must_break) {
   const geometry::SurfaceTopology& topology = geometry::surface_topology(options.depth);
@@ -49,7 +49,7 @@ vtkSmartPointer<vtkPolyData> bubble_surfaces(const std::vector<BubbleState>& bub
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(std::size_t(0), bubbles.size(), [&](std::size_t b) {
     Scratch& s = scratch.local();
-    geometry::make_surface(bubbles[b].cell, options, s.work, s.surface);
+    flow::bubble_surface(bubbles[b].cell, options, s.work, s.surface);
     broken[b] = s.surface.status == geometry::SurfaceStatus::must_break;
     double* out = xyz + 3 * b * nv;
     for (vtkIdType v = 0; v < nv; ++v)
@@ -80,13 +80,13 @@ vtkSmartPointer<vtkPolyData> bubble_surfaces(const std::vector<BubbleState>& bub
   auto relative = named<vtkDoubleArray>("relative_volume", nb * nv);
   auto speed = named<vtkDoubleArray>("speed", nb * nv);
   for (vtkIdType b = 0; b < nb; ++b) {
-    const BubbleState& s = bubbles[b];
+    const flow::RecordedBubble& s = bubbles[b];
     for (vtkIdType v = b * nv; v < (b + 1) * nv; ++v) {
       id->SetValue(v, static_cast<int>(s.id));
       parent->SetValue(v, static_cast<int>(s.parent));
       erosions->SetValue(v, s.erosions);
       volume->SetValue(v, s.volume);
-      relative->SetValue(v, s.relative_volume);
+      relative->SetValue(v, s.relative_volume());
       speed->SetValue(v, s.speed);
     }
   }
@@ -150,12 +150,12 @@ vtkSmartPointer<vtkPolyData> bubble_traces(const RunRecord& record, int step,
     throw InvalidInput("Tube Face must be -1 (none) or a hex face 0..5, got " +
                        std::to_string(settings.tube_face));
   std::set<std::int64_t> ids;
-  const int last = std::min<int>(step, static_cast<int>(record.steps.size()) - 1);
+  const int last = std::min<int>(step, record.recording.size() - 1);
   for (int k = 0; k <= last; ++k)
-    for (const BubbleState& b : record.steps[k]) ids.insert(b.id);
+    for (const flow::RecordedBubble& b : record.recording.step(k)) ids.insert(b.id);
   TraceBuilder tb;
   for (std::int64_t id : ids) {
-    const flow::BubbleHistory h = bubble_history(record, id, last);
+    const flow::BubbleHistory h = record.recording.history(id, last);
     if (h.time.size() < 2) continue;  // one position is not a path
     if (settings.streamlines) {
       for (const flow::TracePolyline& line : flow::streamlines(h)) {
@@ -176,10 +176,9 @@ vtkSmartPointer<vtkPolyData> bubble_traces(const RunRecord& record, int step,
   out->SetPoints(tb.points);
   out->SetLines(tb.lines);
   out->SetPolys(tb.polys);
-  for (vtkDataArray* a :
-       {static_cast<vtkDataArray*>(tb.id), static_cast<vtkDataArray*>(tb.kind),
-        static_cast<vtkDataArray*>(tb.time), static_cast<vtkDataArray*>(tb.speed),
-        static_cast<vtkDataArray*>(tb.relative)})
+  for (vtkDataArray* a : {static_cast<vtkDataArray*>(tb.id), static_cast<vtkDataArray*>(tb.kind),
+                          static_cast<vtkDataArray*>(tb.time), static_cast<vtkDataArray*>(tb.speed),
+                          static_cast<vtkDataArray*>(tb.relative)})
     out->GetPointData()->AddArray(a);
   out->GetPointData()->SetActiveScalars("speed");
   return out;

@@ -13,10 +13,10 @@ namespace bubbles::paraview {
 /// The live bubbles of one step: vertex_count(depth) points and triangle_count(depth) triangles
 /// per bubble, in bubble order, with point arrays bubble_id, parent_id, erosions (int), volume,
 /// relative_volume, speed (double, the bubble's values on each of its vertices). Surfaces are
-/// built in parallel (oneTBB, one workspace per thread). `must_break` counts the bubbles whose
-/// surface is the unfaired control surface (SurfaceStatus::must_break). Throws what
-/// geometry::make_surface throws (InvalidInput for bad options).
-vtkSmartPointer<vtkPolyData> bubble_surfaces(const std::vector<BubbleState>& bubbles,
+/// built in parallel (oneTBB, one workspace per thread) by flow::bubble_surface. `must_break`
+/// counts the bubbles whose surface is the unfaired control surface (SurfaceStatus::must_break:
+/// not star-shaped, degenerate or inverted). Throws InvalidInput for bad options.
+vtkSmartPointer<vtkPolyData> bubble_surfaces(const flow::RecordedStep& bubbles,
                                              const geometry::SurfaceOptions& options,
                                              int& must_break);
 
