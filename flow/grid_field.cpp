@@ -27,11 +27,16 @@ bool finite(const Vec3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
-// The trilinear weights of the 8 corners at (u, v, w), in CellCorners order.
-std::array<double, 8> weights(const Vec3& uvw) {
-  const double u = uvw.x(), v = uvw.y(), w = uvw.z();
-  const double a0 = (1 - u) * (1 - v), a1 = u * (1 - v), a2 = (1 - u) * v, a3 = u * v;
-  return {a0 * (1 - w), a1 * (1 - w), a2 * (1 - w), a3 * (1 - w), a0 * w, a1 * w, a2 * w, a3 * w};
+// The point-index offsets of a cell's 8 corners from its lowest point (i, j, k), in VTK corner
+// order, for a grid of ni points along i and nij in a k layer.
+std::array<std::size_t, 8> corner_offsets(std::size_t ni, std::size_t nij) {
+  std::array<std::size_t, 8> offset{};
+  for (std::size_t c = 0; c < 8; ++c) {
+    const auto& b = geometry::kUnitCubeCorners[c];
+    offset[c] = static_cast<std::size_t>(b[0]) + ni * static_cast<std::size_t>(b[1]) +
+                nij * static_cast<std::size_t>(b[2]);
+  }
+  return offset;
 }
 
 Vec3 clamp01(const Vec3& uvw) {
@@ -43,54 +48,6 @@ bool inside_cell(const Vec3& uvw) {
 }
 
 }  // namespace
-
-// ---- Trilinear map and its inverse -------------------------------------------------------------
-
-Vec3 trilinear_map(const CellCorners& c, const Vec3& uvw) {
-  const auto w = weights(uvw);
-  Vec3 x = Vec3::Zero();
-  for (int i = 0; i < 8; ++i) x += w[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(i)];
-  return x;
-}
-
-TrilinearInverse invert_trilinear(const CellCorners& c, const Vec3& p, int max_iterations) {
-  TrilinearInverse r;
-  Vec3 uvw = Vec3::Constant(0.5);
-  // Edge vectors along each axis, four per axis; the Jacobian columns blend them.
-  const Vec3 eu[4] = {c[1] - c[0], c[3] - c[2], c[5] - c[4], c[7] - c[6]};
-  const Vec3 ev[4] = {c[2] - c[0], c[3] - c[1], c[6] - c[4], c[7] - c[5]};
-  const Vec3 ew[4] = {c[4] - c[0], c[5] - c[1], c[6] - c[2], c[7] - c[3]};
-  double last_step = INFINITY;
-  for (int it = 0; it < max_iterations; ++it) {
-    const double u = uvw.x(), v = uvw.y(), w = uvw.z();
-    Eigen::Matrix3d J;
-    J.col(0) =
-        (1 - v) * (1 - w) * eu[0] + v * (1 - w) * eu[1] + (1 - v) * w * eu[2] + v * w * eu[3];
-    J.col(1) =
-        (1 - u) * (1 - w) * ev[0] + u * (1 - w) * ev[1] + (1 - u) * w * ev[2] + u * w * ev[3];
-    J.col(2) =
-        (1 - u) * (1 - v) * ew[0] + u * (1 - v) * ew[1] + (1 - u) * v * ew[2] + u * v * ew[3];
-    const double det = J.determinant();
-    const double scale = J.col(0).norm() * J.col(1).norm() * J.col(2).norm();
-    // A (near-)singular Jacobian: the cell is degenerate here, Newton cannot be trusted.
-    if (!(std::abs(det) > 1e-12 * scale)) break;
-    const Vec3 residual = p - trilinear_map(c, uvw);
-    const Vec3 step = J.inverse() * residual;
-    if (!finite(step)) break;
-    // Keep iterates near the cell: far outside, the trilinear map folds and Newton wanders off,
-    // while the walk only needs to know on which side the point is.
-    uvw = (uvw + step).cwiseMax(-3.0).cwiseMin(4.0);
-    last_step = step.lpNorm<Eigen::Infinity>();
-    if (last_step <= 1e-13) {
-      r.converged = true;
-      break;
-    }
-  }
-  // Slow (linear) convergence near a degenerate corner still gives a usable point.
-  if (!r.converged && last_step <= 1e-9) r.converged = true;
-  r.uvw = uvw;
-  return r;
-}
 
 // ---- GridField ---------------------------------------------------------------------------------
 
@@ -148,7 +105,7 @@ Validity GridField::interpolate(const CellLocation& loc, Vec3& v) const {
   const std::size_t base = static_cast<std::size_t>(loc.cell[0]) +
                            ni * static_cast<std::size_t>(loc.cell[1]) +
                            nij * static_cast<std::size_t>(loc.cell[2]);
-  const std::size_t offset[8] = {0, 1, ni, ni + 1, nij, nij + 1, nij + ni, nij + ni + 1};
+  const std::array<std::size_t, 8> offset = corner_offsets(ni, nij);
   if (!iblank_.empty()) {
     for (std::size_t c : offset) {
       if (iblank_[base + c] == 0) {
@@ -157,7 +114,8 @@ Validity GridField::interpolate(const CellLocation& loc, Vec3& v) const {
       }
     }
   }
-  const auto w = weights(loc.uvw);
+  // The weights and corner order of geometry::trilinear, which maps loc.uvw to the point.
+  const auto w = geometry::trilinear_weights(loc.uvw.x(), loc.uvw.y(), loc.uvw.z());
   Vec3 sum = Vec3::Zero();
   for (std::size_t c = 0; c < 8; ++c) sum += w[c] * vectors_[base + offset[c]];
   v = sum;
@@ -207,7 +165,7 @@ void UniformGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity,
   const double hx = lx + kCellSlack, hy = ly + kCellSlack, hz = lz + kCellSlack;
   const std::size_t ni = static_cast<std::size_t>(dims_[0]);
   const std::size_t nij = ni * static_cast<std::size_t>(dims_[1]);
-  const std::size_t offset[8] = {0, 1, ni, ni + 1, nij, nij + 1, nij + ni, nij + ni + 1};
+  const std::array<std::size_t, 8> offset = corner_offsets(ni, nij);
   const Vec3* vec = vectors_.data();
   const int* blank = iblank_.empty() ? nullptr : iblank_.data();
   for (std::size_t i = 0; i < n; ++i) {
@@ -239,10 +197,8 @@ void UniformGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity,
     const double u = std::max(0.0, std::min(tx - cx, 1.0)),
                  v = std::max(0.0, std::min(ty - cy, 1.0)),
                  w = std::max(0.0, std::min(tz - cz, 1.0));
-    // weights() and the blend of interpolate(), term by term in the same order.
-    const double a0 = (1 - u) * (1 - v), a1 = u * (1 - v), a2 = (1 - u) * v, a3 = u * v;
-    const double wt[8] = {a0 * (1 - w), a1 * (1 - w), a2 * (1 - w), a3 * (1 - w),
-                          a0 * w,       a1 * w,       a2 * w,       a3 * w};
+    // The weights and the blend of interpolate(), term by term in the same order.
+    const std::array<double, 8> wt = geometry::trilinear_weights(u, v, w);
     double rx = 0, ry = 0, rz = 0;
     for (std::size_t c = 0; c < 8; ++c) {
       const Vec3& q = vec[base + offset[c]];
@@ -363,9 +319,9 @@ CurvilinearGridField::CurvilinearGridField(GridDims dims, std::vector<Vec3> poin
   for (int k = 0; k + 1 < dims_[2]; ++k)
     for (int j = 0; j + 1 < dims_[1]; ++j)
       for (int i = 0; i + 1 < dims_[0]; ++i) {
-        const CellCorners c = corners({i, j, k});
-        Vec3 lo = c[0], hi = c[0];
-        for (const Vec3& q : c) {
+        const geometry::HexCell c = corners({i, j, k});
+        Vec3 lo = c.corners[0], hi = c.corners[0];
+        for (const Vec3& q : c.corners) {
           lo = lo.cwiseMin(q);
           hi = hi.cwiseMax(q);
         }
@@ -429,25 +385,21 @@ CurvilinearGridField::CurvilinearGridField(GridDims dims, std::vector<Vec3> poin
   index_boundary_faces();  // flow/grid_walls.cpp
 }
 
-CellCorners CurvilinearGridField::corners(const std::array<int, 3>& cell) const {
+geometry::HexCell CurvilinearGridField::corners(const std::array<int, 3>& cell) const {
   const std::size_t ni = static_cast<std::size_t>(dims_[0]);
   const std::size_t nij = ni * static_cast<std::size_t>(dims_[1]);
   const std::size_t base = static_cast<std::size_t>(cell[0]) +
                            ni * static_cast<std::size_t>(cell[1]) +
                            nij * static_cast<std::size_t>(cell[2]);
-  return {points_[base],
-          points_[base + 1],
-          points_[base + ni],
-          points_[base + ni + 1],
-          points_[base + nij],
-          points_[base + nij + 1],
-          points_[base + nij + ni],
-          points_[base + nij + ni + 1]};
+  const std::array<std::size_t, 8> offset = corner_offsets(ni, nij);
+  geometry::HexCell c;
+  for (std::size_t i = 0; i < 8; ++i) c.corners[i] = points_[base + offset[i]];
+  return c;
 }
 
 bool CurvilinearGridField::try_cell(const Vec3& p, const std::array<int, 3>& cell,
                                     CellLocation& loc) const {
-  const TrilinearInverse r = invert_trilinear(corners(cell), p);
+  const geometry::TrilinearInverse r = geometry::invert_trilinear(corners(cell), p);
   if (!r.converged || !inside_cell(r.uvw)) return false;
   loc.cell = cell;
   loc.uvw = clamp01(r.uvw);
@@ -457,7 +409,7 @@ bool CurvilinearGridField::try_cell(const Vec3& p, const std::array<int, 3>& cel
 bool CurvilinearGridField::walk(const Vec3& p, std::array<int, 3> cell, CellLocation& loc,
                                 std::optional<BoundaryFace>* exit) const {
   for (int step = 0; step < kMaxWalkSteps; ++step) {
-    const TrilinearInverse r = invert_trilinear(corners(cell), p);
+    const geometry::TrilinearInverse r = geometry::invert_trilinear(corners(cell), p);
     if (r.converged && inside_cell(r.uvw)) {
       loc.cell = cell;
       loc.uvw = clamp01(r.uvw);

@@ -8,9 +8,10 @@
 // lowest corner is point (i, j, k), has index i + (ni - 1) * (j + (nj - 1) * k).
 //
 // Interpolation is isoparametric: a point is first expressed in cell coordinates (u, v, w) in
-// [0, 1]^3 of its cell, and the vectors are blended with the same trilinear weights that map
-// (u, v, w) to the point. So any field that is affine in space is reproduced exactly (to
-// rounding) on every grid, even on warped curvilinear cells.
+// [0, 1]^3 of its cell, and the vectors are blended with the same trilinear weights, in the same
+// corner order, that map (u, v, w) to the point (geometry::trilinear_weights and
+// geometry::trilinear, VTK corner order). So any field that is affine in space is reproduced
+// exactly (to rounding) on every grid, even on warped curvilinear cells.
 //
 // Validity: a point outside the grid is Validity::outside_domain, or Validity::inside_obstacle
 // when it left the grid through a wall (see WallOptions); a point in a cell with any corner
@@ -26,32 +27,12 @@
 #include <vector>
 
 #include "flow/field.h"
+#include "geometry/hex_cell.h"
 
 namespace bubbles::flow {
 
 /// Points along i, j and k.
 using GridDims = std::array<int, 3>;
-
-/// The 8 corners of a hexahedral cell: corner c is at offset (c & 1, (c >> 1) & 1, (c >> 2) & 1)
-/// in (i, j, k), i.e. the bits of c select +i, +j, +k.
-using CellCorners = std::array<Vec3, 8>;
-
-/// The trilinear map of a cell: the point at cell coordinates `uvw` (any values; [0, 1]^3 is the
-/// cell itself).
-Vec3 trilinear_map(const CellCorners& corners, const Vec3& uvw);
-
-/// Result of invert_trilinear().
-struct TrilinearInverse {
-  bool converged = false;          ///< Newton converged (|step| below ~1e-13, or 1e-9 when slow)
-  Vec3 uvw = Vec3::Constant(0.5);  ///< the solution, or the last iterate when not converged
-};
-
-/// Solves trilinear_map(corners, uvw) = p for uvw by Newton's method from the cell centre, at
-/// most `max_iterations` steps. Iterates are kept within [-3, 4]^3, so for a point outside the
-/// cell the result still says on which side it lies (used by the cell walk). Not converged when
-/// the Jacobian is singular (a degenerate cell) or the iteration stalls.
-TrilinearInverse invert_trilinear(const CellCorners& corners, const Vec3& p,
-                                  int max_iterations = 30);
 
 /// Where a point was found: its cell (i, j, k) and its cell coordinates in [0, 1]^3.
 struct CellLocation {
@@ -244,8 +225,11 @@ class CurvilinearGridField final : public GridField {
   std::string describe() const override;
   /// False when no cell holds `p`. `hint` as in sample(); out of range values are ignored.
   bool locate(const Vec3& p, CellLocation& loc, std::int64_t hint = -1) const;
-  /// The 8 corners of cell (i, j, k) (no range check).
-  CellCorners corners(const std::array<int, 3>& cell) const;
+  /// The 8 corners of cell (i, j, k) in VTK order: corner c is grid point (i, j, k) +
+  /// geometry::kUnitCubeCorners[c], so geometry::trilinear(corners(cell), uvw) is the point at
+  /// cell coordinates uvw. No range check; no orientation check (a left-handed grid gives
+  /// negatively oriented cells). Thread-safe.
+  geometry::HexCell corners(const std::array<int, 3>& cell) const;
   const std::vector<Vec3>& points() const { return points_; }
   Vec3 grid_point(const std::array<int, 3>& ijk) const override;
   /// With a hint: the boundary face at which the walk from the hinted cell is blocked (the side

@@ -11,17 +11,14 @@
 
 namespace bubbles::flow {
 
+using geometry::kUnitCubeCorners;
 using geometry::Vec3;
 
 namespace {
 
-// (u, v, w) bits of each VTK corner, and the corner of given bits.
-constexpr std::array<std::array<int, 3>, 8> kCornerBits = {
-    {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
+// The corner whose (u, v, w) bits (its row of kUnitCubeCorners) are b.
 int corner_of(const std::array<int, 3>& b) {
-  for (int i = 0; i < 8; ++i)
-    if (kCornerBits[i] == b) return i;
-  return -1;  // unreachable: every bit pattern is a corner
+  return geometry::unit_cube_corner(b[0], b[1], b[2]);
 }
 
 // Places a corner that is inside the obstacle. Returns false (and leaves `out` alone) when no
@@ -156,8 +153,8 @@ int break_direction(const HexCell& cell) {
     // Sum of the 4 edges along d, each from its bit-0 to its bit-1 end.
     Vec3 e = Vec3::Zero();
     for (int i = 0; i < 8; ++i) {
-      if (kCornerBits[i][d] != 0) continue;
-      std::array<int, 3> b = kCornerBits[i];
+      if (kUnitCubeCorners[i][d] != 0) continue;
+      std::array<int, 3> b = kUnitCubeCorners[i];
       b[d] = 1;
       e += cell.corners[corner_of(b)] - cell.corners[i];
     }
@@ -177,13 +174,13 @@ std::array<HexCell, 2> break_in_half(const HexCell& cell) {
   for (int i = 0; i < 8; ++i) {
     // Corner i of a half sits at parameter s in {0, 1} along d of that half, i.e. at parent
     // parameter s/2 (low half) or (1+s)/2 (high half); 1/2 is the cut edge's midpoint.
-    std::array<int, 3> b0 = kCornerBits[i], b1 = kCornerBits[i];
+    std::array<int, 3> b0 = kUnitCubeCorners[i], b1 = kUnitCubeCorners[i];
     b0[d] = 0;
     b1[d] = 1;
     const Vec3& p0 = cell.corners[corner_of(b0)];
     const Vec3& p1 = cell.corners[corner_of(b1)];
     const Vec3 mid = 0.5 * (p0 + p1);
-    const bool s = kCornerBits[i][d] != 0;
+    const bool s = kUnitCubeCorners[i][d] != 0;
     halves[0].corners[i] = s ? mid : p0;
     halves[1].corners[i] = s ? p1 : mid;
   }
@@ -201,7 +198,7 @@ bool valid_at(const VectorField& field, const Vec3& p) {
 
 // The corner of `kept` (a corner whose bit d is `side`) paired with its partner across d.
 int partner(int corner, int d) {
-  std::array<int, 3> b = kCornerBits[corner];
+  std::array<int, 3> b = kUnitCubeCorners[corner];
   b[d] ^= 1;
   return corner_of(b);
 }
@@ -211,7 +208,7 @@ int partner(int corner, int d) {
 HexCell split_child(const HexCell& cell, int d, int side, const std::array<double, 8>& t) {
   HexCell child;
   for (int c = 0; c < 8; ++c) {
-    if (kCornerBits[c][d] == side) {
+    if (kUnitCubeCorners[c][d] == side) {
       child.corners[c] = cell.corners[c];
     } else {
       const Vec3& k = cell.corners[partner(c, d)];
@@ -283,7 +280,7 @@ SplitResult split_at_obstacle(const HexCell& cell, const geometry::Obstacle& obs
       t[side].fill(1.0);
       Vec3 face = Vec3::Zero();
       for (int c = 0; c < 8; ++c)
-        if (kCornerBits[c][d] == side) face += 0.25 * cell.corners[c];
+        if (kUnitCubeCorners[c][d] == side) face += 0.25 * cell.corners[c];
       if (obstacle.inside(face)) {
         possible[side] = false;
         continue;
@@ -293,7 +290,7 @@ SplitResult split_at_obstacle(const HexCell& cell, const geometry::Obstacle& obs
       const geometry::ClosestPoint cp = obstacle.closest(face);
       const Vec3 q = cp.point + clearance * cp.normal;
       for (int c = 0; c < 8; ++c) {
-        if (kCornerBits[c][d] == side) continue;
+        if (kUnitCubeCorners[c][d] == side) continue;
         const Vec3& k = cell.corners[partner(c, d)];
         const double denom = cp.normal.dot(cell.corners[c] - k);
         const double num = cp.normal.dot(q - k);
@@ -308,7 +305,7 @@ SplitResult split_at_obstacle(const HexCell& cell, const geometry::Obstacle& obs
       bool ok = usable_child(child, obstacle);
       for (int k = 0; k < kShrinkSteps && !ok; ++k) {
         for (int c = 0; c < 8; ++c)
-          if (kCornerBits[c][d] != side) ts[c] = std::max(kMinT, 0.7 * ts[c]);
+          if (kUnitCubeCorners[c][d] != side) ts[c] = std::max(kMinT, 0.7 * ts[c]);
         child = split_child(cell, d, side, ts);
         ok = usable_child(child, obstacle);
       }
@@ -332,7 +329,7 @@ SplitResult split_at_obstacle(const HexCell& cell, const geometry::Obstacle& obs
     // A split in two: the two parts share no volume, so on every edge their parameters add up to
     // at most 1 (scaled down together where they do not).
     for (int c = 0; c < 8; ++c) {
-      if (kCornerBits[c][d] != 1) continue;  // each edge once, from its high corner
+      if (kUnitCubeCorners[c][d] != 1) continue;  // each edge once, from its high corner
       const int lo = partner(c, d);
       // The low part's new corner on this edge is c (parameter from lo); the high part's is lo
       // (parameter from c).

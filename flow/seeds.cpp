@@ -10,10 +10,6 @@ namespace bubbles::flow {
 
 namespace {
 
-// The unit-cube position of each VTK corner (hex_cell.h's diagram).
-constexpr int kVtkUvw[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                               {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-
 std::string text(const Vec3& p) {
   std::ostringstream s;
   s.precision(9);
@@ -38,7 +34,8 @@ HexCell seed_box(const BoxSeed& box) {
         ", det = " + std::to_string(R.determinant()) + ")");
   HexCell cell;
   for (int c = 0; c < 8; ++c) {
-    const Vec3 uvw(kVtkUvw[c][0], kVtkUvw[c][1], kVtkUvw[c][2]);
+    const auto& b = geometry::kUnitCubeCorners[static_cast<std::size_t>(c)];
+    const Vec3 uvw(b[0], b[1], b[2]);
     cell.corners[c] = box.centre + R * ((uvw.array() - 0.5) * box.size.array()).matrix();
   }
   return cell;
@@ -53,17 +50,12 @@ HexCell seed_grid_cell(const CurvilinearGridField& grid, int i, int j, int k) {
       << d[1] - 2 << ", 0.." << d[2] - 2 << ")";
     throw InvalidInput(s.str());
   }
-  // The grid's corner c sits at bits (c & 1, c >> 1 & 1, c >> 2 & 1) of (i, j, k), so the VTK
-  // corner at (u, v, w) is grid corner u + 2 v + 4 w.
-  const CellCorners g = grid.corners({i, j, k});
-  HexCell cell;
-  for (int c = 0; c < 8; ++c)
-    cell.corners[c] = g[kVtkUvw[c][0] + 2 * kVtkUvw[c][1] + 4 * kVtkUvw[c][2]];
+  HexCell cell = grid.corners({i, j, k});  // VTK order, (u, v, w) along (i, j, k)
   // The Jacobian at the centre from the averaged edge vectors along u, v and w.
   Vec3 du = Vec3::Zero(), dv = Vec3::Zero(), dw = Vec3::Zero();
   for (int c = 0; c < 8; ++c) {
-    const double su = kVtkUvw[c][0] ? 1 : -1, sv = kVtkUvw[c][1] ? 1 : -1,
-                 sw = kVtkUvw[c][2] ? 1 : -1;
+    const auto& b = geometry::kUnitCubeCorners[static_cast<std::size_t>(c)];
+    const double su = b[0] ? 1 : -1, sv = b[1] ? 1 : -1, sw = b[2] ? 1 : -1;
     du += su * cell.corners[c];
     dv += sv * cell.corners[c];
     dw += sw * cell.corners[c];

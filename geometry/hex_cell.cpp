@@ -35,13 +35,15 @@ class Rng {
   std::mt19937_64 gen_;
 };
 
-const Vec3 kUnitCorners[8] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                              {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+Vec3 unit_corner(int i) {
+  const auto& c = kUnitCubeCorners[static_cast<std::size_t>(i)];
+  return Vec3(c[0], c[1], c[2]);
+}
 
 HexCell centred_box(const Vec3& size) {
   HexCell c;
   for (int i = 0; i < 8; ++i)
-    c.corners[i] = (kUnitCorners[i] - Vec3(0.5, 0.5, 0.5)).cwiseProduct(size);
+    c.corners[i] = (unit_corner(i) - Vec3(0.5, 0.5, 0.5)).cwiseProduct(size);
   return c;
 }
 
@@ -85,15 +87,60 @@ void twist_top(HexCell& c, double angle) {
 
 HexCell unit_cube() {
   HexCell c;
-  for (int i = 0; i < 8; ++i) c.corners[i] = kUnitCorners[i];
+  for (int i = 0; i < 8; ++i) c.corners[i] = unit_corner(i);
   return c;
 }
 
 Vec3 trilinear(const HexCell& c, double u, double v, double w) {
-  const auto& p = c.corners;
-  const Vec3 bottom = (1 - v) * ((1 - u) * p[0] + u * p[1]) + v * ((1 - u) * p[3] + u * p[2]);
-  const Vec3 top = (1 - v) * ((1 - u) * p[4] + u * p[5]) + v * ((1 - u) * p[7] + u * p[6]);
-  return (1 - w) * bottom + w * top;
+  const std::array<double, 8> wt = trilinear_weights(u, v, w);
+  Vec3 x = Vec3::Zero();
+  for (std::size_t i = 0; i < 8; ++i) x += wt[i] * c.corners[i];
+  return x;
+}
+
+Vec3 trilinear(const HexCell& c, const Vec3& uvw) {
+  return trilinear(c, uvw.x(), uvw.y(), uvw.z());
+}
+
+TrilinearInverse invert_trilinear(const HexCell& cell, const Vec3& p, int max_iterations) {
+  TrilinearInverse r;
+  Vec3 uvw = Vec3::Constant(0.5);
+  // The four edge vectors along each axis, at (v, w), (u, w) and (u, v) = (0, 0), (1, 0), (0, 1),
+  // (1, 1); the Jacobian's columns blend them bilinearly.
+  const auto& c = cell.corners;
+  const Vec3 eu[4] = {c[1] - c[0], c[2] - c[3], c[5] - c[4], c[6] - c[7]};
+  const Vec3 ev[4] = {c[3] - c[0], c[2] - c[1], c[7] - c[4], c[6] - c[5]};
+  const Vec3 ew[4] = {c[4] - c[0], c[5] - c[1], c[7] - c[3], c[6] - c[2]};
+  double last_step = INFINITY;
+  for (int it = 0; it < max_iterations; ++it) {
+    const double u = uvw.x(), v = uvw.y(), w = uvw.z();
+    Eigen::Matrix3d J;
+    J.col(0) =
+        (1 - v) * (1 - w) * eu[0] + v * (1 - w) * eu[1] + (1 - v) * w * eu[2] + v * w * eu[3];
+    J.col(1) =
+        (1 - u) * (1 - w) * ev[0] + u * (1 - w) * ev[1] + (1 - u) * w * ev[2] + u * w * ev[3];
+    J.col(2) =
+        (1 - u) * (1 - v) * ew[0] + u * (1 - v) * ew[1] + (1 - u) * v * ew[2] + u * v * ew[3];
+    const double det = J.determinant();
+    const double scale = J.col(0).norm() * J.col(1).norm() * J.col(2).norm();
+    // A (near-)singular Jacobian: the cell is degenerate here, Newton cannot be trusted.
+    if (!(std::abs(det) > 1e-12 * scale)) break;
+    const Vec3 residual = p - trilinear(cell, uvw);
+    const Vec3 step = J.inverse() * residual;
+    if (!step.allFinite()) break;
+    // Keep iterates near the cell: far outside, the trilinear map folds and Newton wanders off,
+    // while a cell walk only needs to know on which side the point is.
+    uvw = (uvw + step).cwiseMax(-3.0).cwiseMin(4.0);
+    last_step = step.lpNorm<Eigen::Infinity>();
+    if (last_step <= 1e-13) {
+      r.converged = true;
+      break;
+    }
+  }
+  // Slow (linear) convergence near a degenerate corner still gives a usable point.
+  if (!r.converged && last_step <= 1e-9) r.converged = true;
+  r.uvw = uvw;
+  return r;
 }
 
 std::string_view to_string(CellKind kind) {

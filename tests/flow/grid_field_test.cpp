@@ -1,6 +1,7 @@
 // Gridded fields (flow/grid_field): affine fields reproduced exactly on every grid kind (the
 // interpolation is isoparametric, so this holds on warped curvilinear cells too), second-order
-// convergence for a quadratic field, outside and blanked points, hints, Newton inversion,
+// convergence for a quadratic field, outside and blanked points, hints, curvilinear location
+// (Newton inversion of geometry::trilinear, tested itself in tests/geometry/hex_cell_test.cpp),
 // batch = point-by-point, and the constructors' errors.
 #include "flow/grid_field.h"
 
@@ -77,7 +78,7 @@ std::vector<Vec3> points_in(const CurvilinearGridField& f, std::size_t count, un
     std::array<int, 3> c;
     for (std::size_t a = 0; a < 3; ++a)
       c[a] = std::uniform_int_distribution<int>(0, f.dims()[a] - 2)(rng);
-    out.push_back(trilinear_map(f.corners(c), Vec3(u01(rng), u01(rng), u01(rng))));
+    out.push_back(geometry::trilinear(f.corners(c), Vec3(u01(rng), u01(rng), u01(rng))));
   }
   return out;
 }
@@ -236,6 +237,27 @@ TEST(CurvilinearGridField, QuadraticFieldConvergesAtSecondOrder) {
   }
 }
 
+// corners() is in VTK order: corner c is grid point (i, j, k) + kUnitCubeCorners[c], so the one
+// trilinear map sends each corner of the unit cube to its grid point, and locating a grid point
+// gives the vector stored there.
+TEST(CurvilinearGridField, CornersAreInVtkOrder) {
+  const auto f = warped_field(3, quadratic);
+  const std::array<int, 3> cell{1, 0, 2};
+  const geometry::HexCell c = f.corners(cell);
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto& b = geometry::kUnitCubeCorners[i];
+    const std::array<int, 3> ijk{cell[0] + b[0], cell[1] + b[1], cell[2] + b[2]};
+    EXPECT_EQ(c.corners[i], f.grid_point(ijk)) << i;
+    EXPECT_EQ(geometry::trilinear(c, b[0], b[1], b[2]), f.grid_point(ijk)) << i;
+    Vec3 v;
+    Validity s;
+    const Vec3 p = f.grid_point(ijk);
+    f.sample(&p, 1, &v, &s);
+    ASSERT_EQ(s, Validity::valid);
+    EXPECT_LT((v - quadratic(p)).lpNorm<Eigen::Infinity>(), 1e-12) << i;
+  }
+}
+
 TEST(CurvilinearGridField, LocatesTheCellOfRandomPoints) {
   const int n = 8;
   const auto f = warped_field(n, linear);
@@ -244,7 +266,7 @@ TEST(CurvilinearGridField, LocatesTheCellOfRandomPoints) {
   for (int s = 0; s < 1000; ++s) {
     const std::array<int, 3> c{int(rng() % n), int(rng() % n), int(rng() % n)};
     const Vec3 uvw(u01(rng), u01(rng), u01(rng));
-    const Vec3 p = trilinear_map(f.corners(c), uvw);
+    const Vec3 p = geometry::trilinear(f.corners(c), uvw);
     CellLocation loc;
     ASSERT_TRUE(f.locate(p, loc));
     EXPECT_EQ(loc.cell, c);
@@ -312,30 +334,13 @@ TEST(CurvilinearGridField, BlankedCornerBlanksItsCells) {
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
-        const Vec3 p = trilinear_map(f.corners({i, j, k}), centre);
+        const Vec3 p = geometry::trilinear(f.corners({i, j, k}), centre);
         Vec3 v;
         Validity s;
         f.sample(&p, 1, &v, &s);
         const bool touches = (i == 1 || i == 2) && (j == 1 || j == 2) && (k == 1 || k == 2);
         EXPECT_EQ(s, touches ? Validity::blanked : Validity::valid) << i << " " << j << " " << k;
       }
-}
-
-TEST(TrilinearInverse, RecoversCellCoordinatesOfWarpedCells) {
-  std::mt19937 rng(10);
-  std::uniform_real_distribution<double> jitter(-0.2, 0.2), u01(0, 1);
-  for (int cell = 0; cell < 200; ++cell) {
-    CellCorners c;
-    for (int q = 0; q < 8; ++q)
-      c[static_cast<std::size_t>(q)] =
-          Vec3(q & 1, (q >> 1) & 1, (q >> 2) & 1) + Vec3(jitter(rng), jitter(rng), jitter(rng));
-    for (int s = 0; s < 20; ++s) {
-      const Vec3 uvw(u01(rng), u01(rng), u01(rng));
-      const TrilinearInverse r = invert_trilinear(c, trilinear_map(c, uvw));
-      ASSERT_TRUE(r.converged);
-      EXPECT_LT((r.uvw - uvw).lpNorm<Eigen::Infinity>(), 1e-10);
-    }
-  }
 }
 
 TEST(GridFields, ConstructorsRejectBadInput) {

@@ -94,7 +94,7 @@ TEST(GridWalls, PointsBeyondAWallAreInsideObstacle) {
       cell[static_cast<std::size_t>(axis)] = hi ? n - 1 : 0;
       Vec3 uvw(u01(rng), u01(rng), u01(rng));
       uvw[axis] = hi ? 1 + out(rng) : -out(rng);
-      const Vec3 p = trilinear_map(f.corners(cell), uvw);
+      const Vec3 p = geometry::trilinear(f.corners(cell), uvw);
       const Validity expected = side == static_cast<int>(GridSide::k_min)
                                     ? Validity::inside_obstacle
                                     : Validity::outside_domain;
@@ -240,7 +240,7 @@ TEST(GridWalls, WallMeshOfThePlate) {
                c = m.positions[std::size_t(tri[2])];
     // Into the grid: toward the centre of the boundary cell above the face.
     const auto& fc = m.faces[t].cell;
-    const Vec3 inside = trilinear_map(f.corners({fc[0], fc[1], 0}), Vec3::Constant(0.5));
+    const Vec3 inside = geometry::trilinear(f.corners({fc[0], fc[1], 0}), Vec3::Constant(0.5));
     EXPECT_GT((b - a).cross(c - a).dot(inside - (a + b + c) / 3), 0) << t;
   }
   for (const Vec3& p : m.positions) {

@@ -149,12 +149,16 @@ TEST(Seeds, GridCell) {
     const geometry::CellCheck check = geometry::check_cell(cell);
     EXPECT_TRUE(check.ok()) << check.message;
     EXPECT_GT(check.volume, 0);
-    // The 8 corners are the grid's corners of that cell, as a set.
-    const CellCorners g = grid.corners({1, 0, 2});
-    for (const Vec3& p : g) {
+    // The 8 corners are the grid's corners of that cell, as a set; in the same (VTK) order when
+    // the grid is right-handed, so that the seed needs no mirroring.
+    const HexCell g = grid.corners({1, 0, 2});
+    for (const Vec3& p : g.corners) {
       int found = 0;
       for (const Vec3& q : cell.corners) found += (p - q).norm() == 0;
       EXPECT_EQ(found, 1);
+    }
+    if (!mirrored) {
+      EXPECT_EQ(g.corners, cell.corners);
     }
     EXPECT_NO_THROW(check_seed(cell, grid, nullptr, "grid cell"));
   }

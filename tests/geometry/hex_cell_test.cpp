@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <random>
+
 #include "geometry/exceptions.h"
 #include "geometry/metrics.h"
 #include "geometry/surface.h"
@@ -146,13 +150,88 @@ TEST(HexCell, PresetsAndParsing) {
                bubbles::InvalidInput);
 }
 
-TEST(HexCell, TrilinearMapHitsTheCorners) {
-  const HexCell c = random_cell(CellKind::twisted, 5);
-  const double uvw[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                            {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+// The table, unit_cube_corner and unit_cube agree, and the table is the diagram's order: the
+// edges and faces join corners one axis apart.
+TEST(HexCell, UnitCubeCornerTableIsVtkOrder) {
+  const HexCell cube = unit_cube();
   for (int i = 0; i < 8; ++i) {
-    EXPECT_LT((trilinear(c, uvw[i][0], uvw[i][1], uvw[i][2]) - c.corners[i]).norm(), 1e-14);
+    const auto& b = kUnitCubeCorners[static_cast<std::size_t>(i)];
+    EXPECT_EQ(unit_cube_corner(b[0], b[1], b[2]), i);
+    EXPECT_EQ(cube.corners[i], Vec3(b[0], b[1], b[2]));
   }
+  static_assert(unit_cube_corner(1, 1, 0) == 2 && unit_cube_corner(0, 1, 1) == 7);
+  EXPECT_EQ(unit_cube_corner(2, 0, 0), -1);
+  for (const auto& e : kHexEdges) {
+    const auto& a = kUnitCubeCorners[static_cast<std::size_t>(e[0])];
+    const auto& b = kUnitCubeCorners[static_cast<std::size_t>(e[1])];
+    EXPECT_EQ(std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]), 1);
+  }
+}
+
+// At each corner of the unit cube the map is that corner, exactly (weights 1 and 0), for cells
+// of every kind; the weights are those of the map and sum to 1.
+TEST(HexCell, TrilinearMapHitsTheCornersExactly) {
+  for (CellKind kind : kCellKinds) {
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      const HexCell c = random_cell(kind, seed);
+      for (int i = 0; i < 8; ++i) {
+        const auto& b = kUnitCubeCorners[static_cast<std::size_t>(i)];
+        EXPECT_EQ(trilinear(c, b[0], b[1], b[2]), c.corners[i]) << to_string(kind) << " " << i;
+        EXPECT_EQ(trilinear(c, Vec3(b[0], b[1], b[2])), c.corners[i]);
+        const auto w = trilinear_weights(b[0], b[1], b[2]);
+        for (int j = 0; j < 8; ++j) EXPECT_EQ(w[static_cast<std::size_t>(j)], i == j ? 1.0 : 0.0);
+      }
+    }
+  }
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 1.5);
+  const HexCell c = random_cell(CellKind::twisted, 5);
+  for (int s = 0; s < 100; ++s) {
+    const Vec3 uvw(u(rng), u(rng), u(rng));
+    const auto w = trilinear_weights(uvw.x(), uvw.y(), uvw.z());
+    Vec3 x = Vec3::Zero();
+    double sum = 0;
+    for (std::size_t i = 0; i < 8; ++i) {
+      x += w[i] * c.corners[i];
+      sum += w[i];
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-14);
+    EXPECT_EQ(trilinear(c, uvw), x);  // the same sum in the same order
+  }
+}
+
+// invert_trilinear is the inverse of trilinear on mildly distorted cells (jittered, rotated,
+// scaled unit cubes), inside the cell and a little outside it.
+TEST(HexCell, InvertTrilinearRecoversCellCoordinates) {
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> u01(0, 1), near(-0.2, 1.2);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const HexCell c = random_cell(CellKind::convex, seed);
+    for (int s = 0; s < 20; ++s) {
+      const Vec3 uvw =
+          s < 15 ? Vec3(u01(rng), u01(rng), u01(rng)) : Vec3(near(rng), near(rng), near(rng));
+      const TrilinearInverse r = invert_trilinear(c, trilinear(c, uvw));
+      ASSERT_TRUE(r.converged) << seed << " " << uvw.transpose();
+      EXPECT_LT((r.uvw - uvw).lpNorm<Eigen::Infinity>(), 1e-10) << seed << " " << uvw.transpose();
+    }
+    // The corners themselves and the centre.
+    for (int i = 0; i < 8; ++i) {
+      const auto& b = kUnitCubeCorners[static_cast<std::size_t>(i)];
+      const TrilinearInverse r = invert_trilinear(c, c.corners[i]);
+      ASSERT_TRUE(r.converged);
+      EXPECT_LT((r.uvw - Vec3(b[0], b[1], b[2])).lpNorm<Eigen::Infinity>(), 1e-10);
+    }
+  }
+  // A point far outside: not inside [0, 1]^3 whatever Newton did, and a NaN point never
+  // converges.
+  const HexCell cube = unit_cube();
+  const TrilinearInverse far = invert_trilinear(cube, Vec3(10, 0.5, 0.5));
+  EXPECT_GT(far.uvw.x(), 1);
+  EXPECT_FALSE(invert_trilinear(cube, Vec3::Constant(NAN)).converged);
+  // A degenerate (flat) cell: the Jacobian is singular, so no convergence.
+  HexCell flat = unit_cube();
+  for (Vec3& p : flat.corners) p.z() = 0;
+  EXPECT_FALSE(invert_trilinear(flat, Vec3(0.5, 0.5, 0)).converged);
 }
 
 TEST(HexCell, KindNamesRoundTrip) {

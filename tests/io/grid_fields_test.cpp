@@ -60,11 +60,12 @@ std::vector<Vec3> random_domain_points(const StructuredBlock& b, std::size_t cou
     std::array<int, 3> c;
     for (std::size_t a = 0; a < 3; ++a)
       c[a] = std::uniform_int_distribution<int>(0, b.dims[a] - 2)(rng);
-    flow::CellCorners corners;
-    for (int q = 0; q < 8; ++q)
-      corners[static_cast<std::size_t>(q)] =
-          b.point(c[0] + (q & 1), c[1] + ((q >> 1) & 1), c[2] + ((q >> 2) & 1));
-    out.push_back(flow::trilinear_map(corners, Vec3(u01(rng), u01(rng), u01(rng))));
+    geometry::HexCell cell;
+    for (std::size_t q = 0; q < 8; ++q) {
+      const auto& d = geometry::kUnitCubeCorners[q];
+      cell.corners[q] = b.point(c[0] + d[0], c[1] + d[1], c[2] + d[2]);
+    }
+    out.push_back(geometry::trilinear(cell, Vec3(u01(rng), u01(rng), u01(rng))));
   }
   return out;
 }
