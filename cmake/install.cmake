@@ -15,10 +15,21 @@ install(TARGETS bubbles_geometry bubbles_flow bubbles_io bubbles_warnings
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS bubbles RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Every header of the three folders is public except the internal ones excluded below (each says
+# "Internal" at its top), which only the library's own sources and tests include.
 foreach(folder geometry flow io)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bubbles/${folder}
-          FILES_MATCHING PATTERN "*.h")
+          FILES_MATCHING PATTERN "*.h"
+          PATTERN "fairing_pass.h" EXCLUDE
+          PATTERN "kernel_lp.h" EXCLUDE
+          PATTERN "mesh_checks.h" EXCLUDE
+          PATTERN "mesh_text.h" EXCLUDE
+          PATTERN "ply_read.h" EXCLUDE
+          PATTERN "scene_error.h" EXCLUDE
+          PATTERN "scene_json.h" EXCLUDE
+          PATTERN "vtk_xml_data_arrays.h" EXCLUDE
+          PATTERN "vtk_xml_document.h" EXCLUDE)
 endforeach()
 set(BUBBLES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/bubbles)
 install(EXPORT bubblesTargets NAMESPACE bubbles:: DESTINATION ${BUBBLES_CMAKE_DIR})

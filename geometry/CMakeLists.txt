@@ -3,6 +3,8 @@
 # CGAL is confined to the *_cgal.cpp files. They are compiled as their own object library so that
 # CGAL's compile options (notably -frounding-math, which its interval arithmetic needs) apply to
 # them only and not to the fairing hot path (measured 5-8% slower with it).
+# The fairing hot path is surface.cpp (schedule) and fairing_pass.cpp (one pass); its header
+# fairing_pass.h is internal to this library and not installed (cmake/install.cmake).
 file(GLOB BUBBLES_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 file(GLOB BUBBLES_GEOMETRY_CGAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_cgal.cpp)
 list(REMOVE_ITEM BUBBLES_GEOMETRY_SOURCES ${BUBBLES_GEOMETRY_CGAL_SOURCES})

@@ -1,0 +1,116 @@
+#pragma once
+// Internal to bubbles_geometry, not installed (cmake/install.cmake excludes it): one fairing pass
+// of make_surface and the containment frame that keeps every vertex in its home cone. A pass is
+// three steps: propose (the fairing operator), project into the cones, orientation guard
+// (docs/fairing.md, "Containment and non-penetration: guaranteed by construction").
+// geometry/surface.cpp holds the schedule that runs the passes.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "geometry/surface.h"
+#include "geometry/topology.h"
+#include "geometry/types.h"
+
+namespace bubbles::geometry::internal {
+
+/// The fairing role of a vertex, as vertex_roles() reports it: hard vertices never move,
+/// hibernate ones (face centres) wait for the finest level. Used as bit flags.
+enum Role : std::uint8_t { kSoft = 0, kHard = 1, kHibernate = 2 };
+
+/// Largest absolute coordinate of v. Pure.
+inline double max_abs(const Vec3& v) {
+  return v.cwiseAbs().maxCoeff();
+}
+
+/// Cone of each control element seen from the kernel point: the containment frame.
+/// Every home cone (control vertex, edge or triangle) is one 3x3 pair: the cone coordinates of
+/// q are s = M (q - c) (rows a kind does not have are zero) and the point of coordinates s is
+/// c + D s, so that projection is the same branch-free code for every vertex.
+struct Cone {
+  double m[9];  // rows of M
+  double d[9];  // columns of D: the control vertices - c
+};
+inline constexpr int kCones = kControlVertices + kControlEdges + kControlTriangles;
+/// Index into Frame::cones of the cone of a home element (VertexInfo::home_kind, home). Pure.
+inline int cone_index(HomeKind kind, int home) {
+  return kind == HomeKind::vertex ? home
+         : kind == HomeKind::edge ? kControlVertices + home
+                                  : kControlVertices + kControlEdges + home;
+}
+
+/// The containment frame of one bubble: kernel point, cones, margin and guard threshold.
+struct Frame {
+  Vec3 c;
+  std::array<Cone, kCones> cones;
+  double margin;
+  double det_floor;  // orientation determinants at or below this are treated as flipped
+};
+
+/// Builds the frame of control positions `cp` around the kernel point `c` (a point every control
+/// triangle faces away from, find_kernel_point) with relative containment `margin` in [0, 0.1].
+/// Never throws, does not allocate; thread-safe (reads only the shared depth-0 topology).
+void build_frame(const std::array<Vec3, kControlVertices>& cp, const Vec3& c, double margin,
+                 Frame& f);
+
+/// Per-level facts the passes look up for every vertex, built once per depth (depth_plan in
+/// surface.cpp).
+struct LevelPlan {
+  std::vector<double> inv_valence;  // 1 / ring size of each vertex
+  // Edges at each vertex in increasing edge index (the order a scatter over the edge list
+  // would add them in), with the vertex at their other end.
+  std::vector<int> edge_offsets, vertex_edges, edge_other;
+};
+struct DepthPlan {
+  std::vector<LevelPlan> levels;
+  std::vector<int> cone;  // cone_index of each vertex's home
+};
+
+/// What a pass does to the vertices that may move.
+enum class PassKind : std::uint8_t {
+  schedule,     ///< a pass of the paper's multilevel schedule with SurfaceOptions::fairing
+  finishing,    ///< a Taubin lambda|mu step of the scale-dependent umbrella (docs/fairing.md)
+  margin_only,  ///< moves nothing: takes every vertex, frozen ones too, to its cone's margin
+};
+
+/// One fairing pass. Build it with the factories, which are the schedule's only three kinds.
+struct PassPlan {
+  PassKind kind = PassKind::schedule;
+  int level = 0;           ///< mesh level the pass works on: 1..depth (0: a depth-0 margin pass)
+  int levels_to_come = 0;  ///< d of the paper's gamma (eq. 7): depth - level
+  /// At the finest level: hibernate vertices (face centres) move too.
+  bool finest_level = false;
+  /// The last pass that moves vertices, standing in for the margin pass: frozen vertices go to
+  /// their cone's margin too and the vertices the guard shortens are projected again. A
+  /// margin_only pass places every vertex with the margin but does not project the guard's
+  /// shortened points, so it is false there.
+  bool stands_in_for_margin = false;
+  double step = 0;  ///< finishing: the signed step, finishing_lambda or finishing_mu
+
+  static PassPlan schedule_pass(int level, int depth, bool stands_in_for_margin) {
+    return {PassKind::schedule, level, depth - level, level == depth, stands_in_for_margin, 0.0};
+  }
+  static PassPlan finishing_pass(int depth, double step, bool stands_in_for_margin) {
+    return {PassKind::finishing, depth, 0, true, stands_in_for_margin, step};
+  }
+  static PassPlan margin_pass(int depth) {
+    return {PassKind::margin_only, depth, 0, true, false, 0.0};
+  }
+};
+
+/// One Jacobi pass over level pass.level of `out.positions`: proposals from the operator
+/// (every move computed from the previous positions), projection of each into its vertex's
+/// cone, then the orientation guard, which halves (three times) and then undoes the moves of the
+/// vertices of triangles that would no longer face away from the kernel point. Promises: every
+/// vertex of the level stays in its home cone, moved ones within the frame's margin unless the
+/// guard shortened them (frozen ones stay put, or go to the margin with stands_in_for_margin or
+/// margin_only); a triangle that faced away from frame.c before the pass still does; out.stats
+/// counts the moves, shortenings and reversions. `work` must be sized by make_surface for topo's
+/// depth (work.fixed holds the roles, work.bad is all zero and stays so); its candidate buffer
+/// is swapped into out.positions. Never throws and does not allocate; thread-safe for distinct
+/// `work` and `out` (the rest is only read).
+void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPlan& pass,
+               const Frame& frame, const SurfaceOptions& options, SurfaceWorkspace& work,
+               Surface& out);
+
+}  // namespace bubbles::geometry::internal
