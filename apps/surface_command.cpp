@@ -42,16 +42,14 @@ int run_surface(Args& a) {
 
   g::Surface s = g::make_surface(cell, o);
   std::string unrepresentable;
-  if (precision == io::PositionPrecision::float32 && s.status == g::SurfaceStatus::ok) {
-    const double needed = g::float32_margin(cell, s.kernel_point);
-    if (needed > 0.1) {
+  if (precision == io::PositionPrecision::float32) {
+    g::SurfaceWorkspace work;
+    const double needed = g::fit_for_float32(cell, o, work, s);
+    if (needed > g::kMaxContainmentMargin) {
       std::ostringstream m;
       m << "the cell is too small or too far from the origin for float32 (it needs a margin of "
-        << needed << " of its size; at most 0.1): write float64";
+        << needed << " of its size; at most " << g::kMaxContainmentMargin << "): write float64";
       unrepresentable = m.str();
-    } else if (needed > o.containment_margin) {
-      o.containment_margin = needed;
-      s = g::make_surface(cell, o);
     }
   }
   const g::SurfaceTopology& topo = g::surface_topology(o.depth);

@@ -425,8 +425,19 @@ std::int64_t Simulation::add_seed(const HexCell& cell, const std::string& name) 
 }
 
 void Simulation::step() {
+  step(static_cast<std::int64_t>(impl_->alive.size()));
+}
+
+void Simulation::step(std::int64_t population) {
   Impl& m = *impl_;
-  const bool allow_new = static_cast<int>(m.alive.size()) < m.options.max_bubbles;
+  if (population < static_cast<std::int64_t>(m.alive.size())) {
+    throw InvalidInput("simulation: a population of " + std::to_string(population) +
+                       " is smaller than the " + std::to_string(m.alive.size()) +
+                       " live bubbles of this simulation");
+  }
+  // Decided once per step, before any bubble moves, so that every part of a partitioned
+  // population decides alike (the ParaView filter under MPI, docs/paraview.md).
+  const bool allow_new = population < m.options.max_bubbles;
   m.outcomes.resize(m.alive.size());
   ++m.step;
   m.arena.execute([&] {

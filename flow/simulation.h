@@ -106,6 +106,13 @@ class Simulation {
 
   /// Advances every live bubble by one dt, then applies the life cycle (docs/lifecycle.md).
   void step();
+  /// step() for one part of a population partitioned over several simulations (bubbles never
+  /// interact, so each part can advance alone): `population` is the number of live bubbles of
+  /// the whole population at the start of the step, this simulation's included, and
+  /// options.max_bubbles is counted against it, so that the parts together make exactly the
+  /// bubbles one simulation of the whole would. step() is step(alive().size()). Throws
+  /// InvalidInput when `population` is below alive().size().
+  void step(std::int64_t population);
   /// step() n times.
   void run(int n);
 

@@ -28,4 +28,16 @@ double float32_margin(const HexCell& cell, const Vec3& kernel_point) {
   return 2.0 * rounding / nearest;
 }
 
+double fit_for_float32(const HexCell& cell, const SurfaceOptions& options, SurfaceWorkspace& work,
+                       Surface& surface) {
+  if (surface.status != SurfaceStatus::ok) return 0;
+  const double needed = float32_margin(cell, surface.kernel_point);
+  if (needed > options.containment_margin && needed <= kMaxContainmentMargin) {
+    SurfaceOptions wider = options;
+    wider.containment_margin = needed;
+    make_surface(cell, wider, work, surface);
+  }
+  return needed;
+}
+
 }  // namespace bubbles::geometry

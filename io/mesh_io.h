@@ -31,8 +31,8 @@ struct ExportOptions {
   /// the topology. OFF has per-vertex coordinates only and gets none.
   bool tex_coords = true;
   /// float64 by default. A float32 file verifies as contained only when the surface kept a
-  /// margin above float32's spacing of its coordinates (geometry::SurfaceOptions::absolute_margin,
-  /// geometry::float32_margin); check what will be written with as_written().
+  /// margin above float32's spacing of its coordinates (geometry::fit_for_float32 rebuilds it
+  /// with geometry::float32_margin); check what will be written with as_written().
   PositionPrecision precision = PositionPrecision::float64;
   std::vector<double> scalar;  ///< optional per-vertex scalar, written as colour through the map
   double scalar_min = 0, scalar_max = 1;

@@ -30,6 +30,7 @@
 #include "geometry/hex_cell.h"
 #include "geometry/obstacle.h"
 #include "geometry/surface.h"
+#include "io/mesh_io.h"
 #include "io/plot3d.h"
 
 namespace bubbles::io {
@@ -114,6 +115,9 @@ struct SceneColour {
 struct SceneOutput {
   bool ply = true, off = false, vtp = true;  ///< formats of the bubble surfaces
   bool ply_binary = true;
+  /// Positions of the bubble files (PLY, OFF, VTP): float64, exact, by default; float32 widens
+  /// each bubble's margin to float32's spacing of its coordinates (geometry::fit_for_float32).
+  PositionPrecision precision = PositionPrecision::float64;
   int every = 1;  ///< write every n-th step (step 0 and the last step always)
   /// Traces (flow/traces.h): corners traced as streamlines, hex edges as ribbons (corner
   /// pairs, each a hex edge), hex faces as stream tubes (0..5).

@@ -443,7 +443,8 @@ void parse_colour(const Ctx& c, const json& j, const std::string& path, Scene& s
 }
 
 void parse_output(const Ctx& c, const json& j, const std::string& path, Scene& s) {
-  const Obj o(c, j, path, {"formats", "every", "ply_binary", "traces", "spline_reference"});
+  const Obj o(c, j, path,
+              {"formats", "every", "ply_binary", "precision", "traces", "spline_reference"});
   SceneOutput& out = s.output;
   if (const json* f = o.find("formats")) {
     const std::string k = o.key("formats");
@@ -459,6 +460,11 @@ void parse_output(const Ctx& c, const json& j, const std::string& path, Scene& s
   }
   out.every = o.int_min("every", out.every, 1);
   out.ply_binary = o.flag("ply_binary", out.ply_binary);
+  if (const json* p = o.find("precision")) {
+    out.precision = choice(c, *p, o.key("precision"), {"float64", "float32"}, "precision") == 1
+                        ? PositionPrecision::float32
+                        : PositionPrecision::float64;
+  }
   out.spline_reference = o.flag("spline_reference", out.spline_reference);
   if (const json* t = o.find("traces")) {
     const Obj to(c, *t, o.key("traces"), {"streamlines", "ribbons", "tubes"});

@@ -182,6 +182,7 @@ json output_json(const SceneOutput& out) {
   o["formats"] = formats;
   o["every"] = out.every;
   o["ply_binary"] = out.ply_binary;
+  o["precision"] = out.precision == PositionPrecision::float32 ? "float32" : "float64";
   json ribbons = json::array();
   for (const auto& r : out.ribbons) ribbons.push_back(json::array({r[0], r[1]}));
   o["traces"] = {{"streamlines", out.streamlines}, {"ribbons", ribbons}, {"tubes", out.tubes}};

@@ -11,6 +11,7 @@
 #include "flow/colour.h"
 #include "flow/traces.h"
 #include "geometry/exceptions.h"
+#include "geometry/float_margin.h"
 #include "geometry/metrics.h"
 #include "geometry/spline_bubble.h"
 #include "geometry/topology.h"
@@ -114,6 +115,8 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
   sim.build_surfaces(scene_.surface, surfaces_);
   const geometry::SurfaceTopology& topo = geometry::surface_topology(scene_.surface.depth);
   const auto& alive = sim.alive();
+  const PositionPrecision precision = scene_.output.precision;
+  if (precision == PositionPrecision::float32) fit_for_float32(sim, step);
   StepReport report;
   warned_.resize(sim.bubbles().size(), 0);
   for (std::size_t i = 0; i < alive.size(); ++i) {
@@ -169,6 +172,7 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
       meshes.colour_by = "colour_value";
       ExportOptions eo;
       eo.binary = scene_.output.ply_binary;
+      eo.precision = precision;
       eo.tex_coords = scene_.colour.checker;
       eo.scalar_min = range.min;
       eo.scalar_max = range.max;
@@ -195,7 +199,9 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
         vtp_.add(topo, surfaces_[i].positions, v);
       }
       written.push_back(step_file("bubbles", step, "vtp"));
-      write_vtp(written.back(), vtp_.poly_data());
+      VtpOptions vo;
+      if (precision == PositionPrecision::float32) vo.points = VtkType::float32;
+      write_vtp(written.back(), vtp_.poly_data(), vo);
       pvd_->add(sim.time(), step_file_name("bubbles", step, "vtp", digits_));
     }
   } catch (...) {
@@ -208,6 +214,26 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
   if (scene_.output.spline_reference) write_spline(sim, step);
   write_logs(sim, report.surface_warnings);
   return report;
+}
+
+// Each ok surface rebuilt with the margin float32 needs (geometry::fit_for_float32); a bubble
+// that float32 cannot hold stops the run rather than be written uncontained.
+void SeriesWriter::fit_for_float32(const flow::Simulation& sim, int step) {
+  const auto& alive = sim.alive();
+  for (std::size_t i = 0; i < alive.size(); ++i) {
+    const flow::Bubble& b = sim.bubbles()[alive[i]];
+    const double needed =
+        geometry::fit_for_float32(b.cell, scene_.surface, float32_work_, surfaces_[i]);
+    if (needed > geometry::kMaxContainmentMargin) {
+      std::ostringstream m;
+      m << "step " << step << ": bubble " << b.id << " (" << json_string(b.name)
+        << ") is too small or too far from the origin for float32 positions (it needs a margin "
+           "of "
+        << needed << " of its size; at most " << geometry::kMaxContainmentMargin
+        << "): set output.precision to \"float64\"";
+      throw InvalidInput(m.str());
+    }
+  }
 }
 
 // Fig. 1-2: the Catmull-Clark limit (bicubic B-spline) bubble of every live cell, with as many

@@ -54,6 +54,7 @@ class SeriesWriter {
   int spline_vertices() const { return spline_vertices_; }
 
  private:
+  void fit_for_float32(const flow::Simulation& sim, int step);
   void write_spline(const flow::Simulation& sim, int step);
   void write_logs(const flow::Simulation& sim, int surface_warnings);
   std::string step_file(const char* stem, int step, const char* ext);
@@ -65,7 +66,8 @@ class SeriesWriter {
   GrowingFile summary_, events_;
   std::size_t events_written_ = 0;
   std::vector<geometry::Surface> surfaces_;
-  std::vector<double> surface_volumes_;  ///< of surfaces_, this step
+  geometry::SurfaceWorkspace float32_work_;  ///< rebuilding bubbles for float32 files
+  std::vector<double> surface_volumes_;      ///< of surfaces_, this step
   BubblePolyDataBuilder vtp_;
   std::vector<std::uint8_t> warned_;
   std::optional<GrowingFile> spline_csv_;

@@ -11,6 +11,7 @@
 #include "flow/bubble_surface.h"
 #include "flow/colour.h"
 #include "geometry/exceptions.h"
+#include "geometry/hex_cell.h"
 #include "geometry/spline_bubble.h"
 #include "geometry/topology.h"
 #include "geometry/verify.h"
@@ -70,12 +71,11 @@ void add_line(Lines& lines, const Vec3& a, const Vec3& b, const Vec3& colour) {
 
 void add_box_edges(Lines& lines, const Box& box, const Vec3& colour) {
   std::array<Vec3, 8> c;
-  for (int i = 0; i < 8; ++i) {
-    // VTK corner order of the unit cube, scaled to the box.
-    static constexpr int kU[8] = {0, 1, 1, 0, 0, 1, 1, 0}, kV[8] = {0, 0, 1, 1, 0, 0, 1, 1},
-                         kW[8] = {0, 0, 0, 0, 1, 1, 1, 1};
-    c[i] = Vec3(kU[i] ? box.hi.x() : box.lo.x(), kV[i] ? box.hi.y() : box.lo.y(),
-                kW[i] ? box.hi.z() : box.lo.z());
+  for (std::size_t i = 0; i < 8; ++i) {
+    // The unit cube's corners (the one corner order), scaled to the box.
+    const auto& uvw = geometry::kUnitCubeCorners[i];
+    c[i] = Vec3(uvw[0] ? box.hi.x() : box.lo.x(), uvw[1] ? box.hi.y() : box.lo.y(),
+                uvw[2] ? box.hi.z() : box.lo.z());
   }
   for (const auto& e : geometry::kHexEdges) add_line(lines, c[e[0]], c[e[1]], colour);
 }

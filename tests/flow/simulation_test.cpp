@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -364,6 +365,54 @@ TEST(SimulationGuards, NoNaNEntersABubbleAtWallsStagnationPointsOrSingularCores)
     sim.run(60);
     expect_all_finite(sim, "wall");
   }
+}
+
+TEST(Simulation, APartitionedPopulationCappedByItsTotalMakesTheWholesBubbles) {
+  // Four seeds in one simulation, and the same seeds split over two simulations that count
+  // max_bubbles against their summed population (Simulation::step(population)): the same
+  // cells, bit for bit, also when the cap is reached and stops the breaking.
+  SimulationOptions o;
+  o.dt = 0.05;
+  o.break_enabled = true;
+  o.break_options.max_aspect_ratio = 3;
+  o.break_options.min_size = 0.2;
+  o.max_bubbles = 10;
+  const auto field = analytic("vortical", {{"stretch", 0.6}, {"shear", 0.3}});
+  const std::vector<HexCell> seeds = {box(Vec3(1.0, 0, 0), 0.25), box(Vec3(-1.0, 0.2, 0), 0.25),
+                                      box(Vec3(0, 1.0, 0.1), 0.25), box(Vec3(0.3, -1, 0), 0.25)};
+  Simulation whole(field, o), a(field, o), b(field, o);
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    whole.add_seed(seeds[i], "s" + std::to_string(i));
+    (i % 2 ? b : a).add_seed(seeds[i], "s" + std::to_string(i));
+  }
+  o.max_bubbles = 1000000;
+  Simulation uncapped(field, o);
+  for (std::size_t i = 0; i < seeds.size(); ++i) uncapped.add_seed(seeds[i], "s");
+  const auto cells = [](const std::vector<const Simulation*>& sims) {
+    std::vector<std::array<double, 24>> out;
+    for (const Simulation* sim : sims)
+      for (const std::int64_t id : sim->alive()) {
+        std::array<double, 24> c;
+        for (int k = 0; k < 8; ++k)
+          for (int x = 0; x < 3; ++x) c[3 * k + x] = sim->bubbles()[id].cell.corners[k][x];
+        out.push_back(c);
+      }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  for (int k = 0; k < 90; ++k) {
+    const auto population = static_cast<std::int64_t>(a.alive().size() + b.alive().size());
+    whole.step();
+    a.step(population);
+    b.step(population);
+    uncapped.step();
+    ASSERT_EQ(cells({&a, &b}), cells({&whole})) << "step " << k + 1;
+  }
+  EXPECT_GE(whole.alive().size(), 10u);
+  EXPECT_LE(whole.alive().size(), 20u);  // one last round of breaks after the cap is reached
+  EXPECT_GT(uncapped.alive().size(), whole.alive().size()) << "the cap must have been reached";
+  // A population smaller than the part itself is refused.
+  EXPECT_THROW(a.step(0), InvalidInput);
 }
 
 }  // namespace
