@@ -35,4 +35,27 @@ if(BUBBLES_MPIEXEC)
   bubbles_pvbatch_test(parallel_equal compare_outputs.py ${dir}/bubbles_np1.vtp
                        ${dir}/bubbles_np2.vtp)
   set_tests_properties(paraview.parallel_equal PROPERTIES FIXTURES_REQUIRED bubbles_parallel_outputs)
+  # pvserver under MPI: the same script as a pvpython client of `mpirun -np 2 pvserver`
+  # (run_pvserver.sh starts and stops the server); its bubbles must equal -np 1's too.
+  find_program(BUBBLES_PVSERVER pvserver HINTS ${ParaView_PREFIX_PATH}/bin)
+  find_program(BUBBLES_PVPYTHON pvpython HINTS ${ParaView_PREFIX_PATH}/bin)
+  if(BUBBLES_PVSERVER AND BUBBLES_PVPYTHON)
+    set(server_dir ${CMAKE_CURRENT_BINARY_DIR}/pvserver)
+    file(MAKE_DIRECTORY ${server_dir})
+    add_test(NAME paraview.pvserver_np2
+             COMMAND bash ${_scripts}/run_pvserver.sh ${BUBBLES_MPIEXEC} ${BUBBLES_PVSERVER}
+                     ${BUBBLES_PVPYTHON} ${_scripts}/test_parallel.py
+                     ${server_dir}/bubbles_server.vtp
+             WORKING_DIRECTORY ${server_dir})
+    set_tests_properties(paraview.pvserver_np2 PROPERTIES
+      ENVIRONMENT "BUBBLES_PARAVIEW_PLUGIN=$<TARGET_FILE:BubblesPlugin>;PYTHONPATH=${_scripts}"
+      PASS_REGULAR_EXPRESSION "PASSED" FAIL_REGULAR_EXPRESSION "FAILED|Traceback|Segmentation"
+      FIXTURES_SETUP bubbles_parallel_outputs RESOURCE_LOCK bubbles_parallel TIMEOUT 600)
+    bubbles_pvbatch_test(pvserver_equal compare_outputs.py ${dir}/bubbles_np1.vtp
+                         ${server_dir}/bubbles_server.vtp)
+    set_tests_properties(paraview.pvserver_equal PROPERTIES
+      FIXTURES_REQUIRED bubbles_parallel_outputs)
+  else()
+    message(STATUS "paraview.pvserver_np2 not registered: pvserver or pvpython not found")
+  endif()
 endif()

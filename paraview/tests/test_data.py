@@ -141,8 +141,9 @@ def check(condition, message):
 
 
 def fetch(proxy, port=0, time=None, rank=None):
-    """The output of `proxy` at `time`, gathered from every rank onto this one, or only rank
-    `rank`'s (servermanager.Fetch does the same but cannot choose the time)."""
+    """The output of `proxy` at `time`, gathered from every rank onto this one (or, for a pvserver
+    client, from the server's ranks to the client), or only rank `rank`'s (servermanager.Fetch
+    does the same but cannot choose the time)."""
     from paraview import servermanager
     from paraview.simple import OutputPort
     reducer = servermanager.filters.ReductionFilter(Input=OutputPort(proxy, port))
@@ -154,9 +155,22 @@ def fetch(proxy, port=0, time=None, rank=None):
         reducer.UpdatePipeline()
     else:
         reducer.UpdatePipeline(time)
-    data = reducer.GetClientSideObject().GetOutputDataObject(0).NewInstance()
-    data.ShallowCopy(reducer.GetClientSideObject().GetOutputDataObject(0))
     from paraview.simple import Delete
+    source = reducer
+    if servermanager.ActiveConnection.IsRemote():
+        # A pvserver client: the reduced data still has to cross the connection.
+        info = reducer.GetDataInformation(0)
+        source = servermanager.filters.ClientServerMoveData(Input=reducer)
+        source.OutputDataType = info.GetDataSetType()
+        source.WholeExtent = info.GetExtent()[:]
+        if time is None:
+            source.UpdatePipeline()
+        else:
+            source.UpdatePipeline(time)
+    data = source.GetClientSideObject().GetOutputDataObject(0).NewInstance()
+    data.ShallowCopy(source.GetClientSideObject().GetOutputDataObject(0))
+    if source is not reducer:
+        Delete(source)
     Delete(reducer)
     return data
 

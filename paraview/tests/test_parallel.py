@@ -1,7 +1,9 @@
-"""paraview.parallel_np*: the filter under `mpirun -np N pvbatch` (ABC flow on image data, which
-the reader partitions, eight seeds along a line, break on, down to the seed size): every rank advances its share of
-the seeds; the bubbles of the last step, gathered to rank 0, are written to the file named by the
-argument for compare_outputs.py. Arguments: output file, expected number of ranks."""
+"""paraview.parallel_np* and paraview.pvserver_np2: the filter under `mpirun -np N pvbatch`, or
+in `mpirun -np N pvserver` driven by this script in `pvpython` (ABC flow on image data, which the
+reader partitions, eight seeds along a line, break on, down to the seed size): every rank advances
+its share of the seeds; the bubbles of the last step, gathered to this process, are written to the
+file named by the argument for compare_outputs.py, and the same run with Max Bubbles low enough to
+be reached. Arguments: output file, expected number of ranks, and for pvserver its port."""
 import math
 import os
 import sys
@@ -14,10 +16,16 @@ from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
 import test_data as td
 
 out_path, ranks = sys.argv[1], int(sys.argv[2])
-LoadPlugin(td.plugin_path(), ns=globals())
-pm = servermanager.vtkProcessModule.GetProcessModule()
-td.check(pm.GetNumberOfLocalPartitions() == ranks,
-         "pvbatch runs on %d rank(s)" % pm.GetNumberOfLocalPartitions())
+if len(sys.argv) > 3:  # a client of pvserver: the filter runs in the server's ranks
+    Connect("localhost", int(sys.argv[3]))
+    partitions = servermanager.ActiveConnection.GetNumberOfDataPartitions()
+    td.check(partitions == ranks, "pvserver runs on %d rank(s)" % partitions)
+    LoadPlugin(td.plugin_path(), remote=True, ns=globals())
+else:
+    LoadPlugin(td.plugin_path(), ns=globals())
+    pm = servermanager.vtkProcessModule.GetProcessModule()
+    td.check(pm.GetNumberOfLocalPartitions() == ranks,
+             "pvbatch runs on %d rank(s)" % pm.GetNumberOfLocalPartitions())
 
 
 def abc(x, y, z, A=math.sqrt(3), B=math.sqrt(2), C=1.0):
@@ -47,7 +55,18 @@ if ranks > 1:
     share = [td.fetch(sb, 0, t, rank=r).GetNumberOfPoints() for r in range(ranks)]
     td.check(all(s > 0 for s in share) and sum(share) == bubbles.GetNumberOfPoints(),
              "every rank holds a share of the bubbles (%s vertices)" % share)
-for data, suffix in ((bubbles, ""), (traces, "_traces")):
+# Max Bubbles counts the whole population: a cap the run reaches (the population stops at
+# 12 bubbles, from 8 seeds) gives the same bubbles on any number of ranks.
+capped_filter = StreamBubbles(Input=reader, Seeds=seeds, SeedSize=0.3, NumberOfSteps=30,
+                              TimeStepSize=0.02, Break=1, BreakMinSize=0.3, MaxBubbles=12)
+capped_filter.Vectors = ["POINTS", "velocity"]
+capped = td.fetch(capped_filter, 0, t)
+capped_ids = set(td.point_array(capped, "bubble_id"))
+td.check(8 < len(capped_ids) <= 2 * 12,
+         "the cap stopped breaking: %d bubbles alive (cap 12)" % len(capped_ids))
+td.check(len(capped_ids) < len(set(ids)), "the cap was reached (%d < %d bubbles)"
+         % (len(capped_ids), len(set(ids))))
+for data, suffix in ((bubbles, ""), (traces, "_traces"), (capped, "_capped")):
     w = vtkXMLPolyDataWriter()
     w.SetInputData(data)
     w.SetDataModeToBinary()

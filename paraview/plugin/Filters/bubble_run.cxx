@@ -57,41 +57,53 @@ RunRecord run_bubbles(std::shared_ptr<const flow::VectorField> field,
   std::vector<std::int32_t> seed_of;
   std::vector<std::int64_t> ordinal_of;
   std::string failure;
+  std::unique_ptr<flow::Simulation> sim;
+  std::size_t events_seen = 0;
+  // Local seed k (local id k: seeds are added before any step) is seed rank + k * ranks.
+  const auto local_seed_of = [&](std::size_t id) {
+    return static_cast<std::int32_t>(static_cast<std::size_t>(rank) + id * ranks);
+  };
+  auto take_step = [&] {
+    const auto& bubbles = sim->bubbles();
+    for (std::size_t id = seed_of.size(); id < bubbles.size(); ++id) {
+      const std::int64_t parent = bubbles[id].parent;
+      // Seeds are the first local ids (added before any step); children follow their parent.
+      seed_of.push_back(parent < 0 ? local_seed_of(id) : seed_of[parent]);
+      ordinal_of.push_back(totals[kSeedCounts + seed_of.back()]++);
+    }
+    const auto& events = sim->events();
+    for (; events_seen < events.size(); ++events_seen)
+      ++totals[kEvents + event_slot(events[events_seen].kind)];
+    record.recording.record(*sim);
+  };
   try {
     flow::SceneObjects share;  // this rank's seeds
     share.field = field;
     share.obstacles = obstacles;
     share.simulation = settings.simulation;
     share.steps = settings.steps;
-    std::vector<std::int32_t> local_seed;  // seed index of the k-th seed added
-    for (std::size_t s = rank; s < seeds.size(); s += ranks) {
+    for (std::size_t s = rank; s < seeds.size(); s += ranks)
       share.seeds.push_back({seed_name(s), seed_name(s), seeds[s]});
-      local_seed.push_back(static_cast<std::int32_t>(s));
-    }
-    std::unique_ptr<flow::Simulation> sim = flow::make_simulation(share);
-    std::size_t events_seen = 0;
-    auto take_step = [&] {
-      const auto& bubbles = sim->bubbles();
-      for (std::size_t id = seed_of.size(); id < bubbles.size(); ++id) {
-        const std::int64_t parent = bubbles[id].parent;
-        // Seeds are the first local ids (added before any step); children follow their parent.
-        seed_of.push_back(parent < 0 ? local_seed[id] : seed_of[parent]);
-        ordinal_of.push_back(totals[kSeedCounts + seed_of.back()]++);
-      }
-      const auto& events = sim->events();
-      for (; events_seen < events.size(); ++events_seen)
-        ++totals[kEvents + event_slot(events[events_seen].kind)];
-      record.recording.record(*sim);
-    };
+    sim = flow::make_simulation(share);
     take_step();
-    for (int k = 1; k <= settings.steps; ++k) {
-      sim->step();
-      take_step();
-    }
   } catch (const std::exception& e) {
     failure = e.what();
-    totals[kFailed] = 1;
   }
+  // One sum per step: the ranks stop together when one fails, and Max Bubbles counts the whole
+  // population, so any number of ranks makes the bubbles one rank would (Simulation::step).
+  for (int k = 1; k <= settings.steps; ++k) {
+    std::vector<std::int64_t> live{failure.empty() ? 0 : 1,
+                                   failure.empty() ? std::int64_t(sim->alive().size()) : 0};
+    sum(live);
+    if (live[0] != 0) break;
+    try {
+      sim->step(live[1]);
+      take_step();
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }
+  if (!failure.empty()) totals[kFailed] = 1;
   sum(totals);
   if (totals[kFailed] != 0)
     throw Error(failure.empty() ? std::string("the run failed on another rank (see its log)")

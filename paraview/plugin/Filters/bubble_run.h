@@ -9,8 +9,8 @@
 // s mod ranks. Ids are made global after the run: a bubble's id is the number of bubbles of the
 // seeds before its seed, over the whole run, plus its rank among its own seed's descendants in
 // creation order (which no partition changes). So any number of ranks gives the same bubbles,
-// bitwise, with the same ids, as one rank. One exception, documented in docs/paraview.md:
-// SimulationOptions::max_bubbles caps each rank's population, not the total.
+// bitwise, with the same ids, as one rank. SimulationOptions::max_bubbles caps the whole
+// population: the ranks sum their live bubbles before every step (Simulation::step(population)).
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -47,8 +47,9 @@ using SumOverRanks = std::function<void(std::vector<std::int64_t>&)>;
 /// Runs the seeds through `field`. Every seed is checked on every rank first (flow::check_seed,
 /// against the field and every obstacle), so a bad seed throws InvalidInput naming it on all ranks
 /// alike, before any collective call. A failure during the run on any rank throws bubbles::Error
-/// on every rank (the ranks agree through one sum). `sum` is called exactly once, on success or
-/// failure.
+/// on every rank (the ranks agree through the sums). `sum` is called once per step (the live
+/// bubbles and whether a rank failed; all ranks stop together) and once at the end, on success
+/// or failure: steps + 1 times on every rank, or fewer, alike on every rank, after a failure.
 RunRecord run_bubbles(std::shared_ptr<const flow::VectorField> field,
                       const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
                       const std::vector<geometry::HexCell>& seeds, const RunSettings& settings,

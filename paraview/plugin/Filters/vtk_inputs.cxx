@@ -1,10 +1,5 @@
 #include "vtk_inputs.h"
 
-#include <algorithm>
-#include <array>
-#include <cmath>
-#include <tuple>
-
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
 #include <vtkCellTypes.h>
@@ -17,6 +12,11 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkTriangleFilter.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
 
 #include "flow/seeds.h"
 #include "geometry/exceptions.h"
@@ -46,8 +46,11 @@ bool has_3d_cells(vtkDataSet* ds) {
 }
 
 void add_cells(vtkDataSet* ds, std::size_t leaf, std::vector<geometry::HexCell>& out) {
-  // Voxel corners are in (i, j, k) lexicographic order; the hexahedron's go around each face.
-  static constexpr std::array<int, 8> kVoxelToHex = {0, 1, 3, 2, 4, 5, 7, 6};
+  // Voxel corners are in (i, j, k) bit order (i + 2j + 4k); a HexCell's are the table's.
+  const auto voxel_point = [](int corner) {
+    const auto& uvw = geometry::kUnitCubeCorners[static_cast<std::size_t>(corner)];
+    return uvw[0] + 2 * uvw[1] + 4 * uvw[2];
+  };
   for (vtkIdType c = 0; c < ds->GetNumberOfCells(); ++c) {
     const int type = ds->GetCellType(c);
     if (type != VTK_HEXAHEDRON && type != VTK_VOXEL) {
@@ -62,7 +65,7 @@ void add_cells(vtkDataSet* ds, std::size_t leaf, std::vector<geometry::HexCell>&
     geometry::HexCell hex;
     for (int k = 0; k < 8; ++k) {
       double p[3];
-      ds->GetPoint(cell->GetPointId(type == VTK_VOXEL ? kVoxelToHex[k] : k), p);
+      ds->GetPoint(cell->GetPointId(type == VTK_VOXEL ? voxel_point(k) : k), p);
       hex.corners[k] = geometry::Vec3(p[0], p[1], p[2]);
     }
     out.push_back(hex);
@@ -158,15 +161,15 @@ std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles_from_vtk(vtkDat
     const vtkIdType* ids = nullptr;
     for (polys->InitTraversal(); polys->GetNextCell(npts, ids);)
       if (npts == 3)
-        tris.push_back({static_cast<int>(ids[0]), static_cast<int>(ids[1]),
-                        static_cast<int>(ids[2])});
+        tris.push_back(
+            {static_cast<int>(ids[0]), static_cast<int>(ids[1]), static_cast<int>(ids[2])});
     const std::string name = "Obstacles block " + std::to_string(b);
     if (tris.empty())
       throw InvalidInput(name + ": no polygons (obstacles must be closed surfaces)");
     geometry::ObstacleOptions options;
     options.reorient = true;
-    out.push_back(std::make_shared<geometry::Obstacle>(name, std::move(positions),
-                                                       std::move(tris), options));
+    out.push_back(
+        std::make_shared<geometry::Obstacle>(name, std::move(positions), std::move(tris), options));
   }
   return out;
 }
