@@ -16,6 +16,7 @@
 #include <string>
 
 #include "io/mesh_text.h"
+#include "io/message_text.h"
 
 namespace bubbles::io::detail {
 namespace {
@@ -103,8 +104,8 @@ std::vector<Vec3> check_off(const std::string& path, const std::string& text) {
         "reads anything else as ASCII)");
   }
   if (t.size() > 1) {
-    in.fail("'" + std::string(t[1].substr(0, 40)) +
-            "' after the OFF header: the vertex and face counts go on the next line (OpenMesh's "
+    in.fail(describe_token(t[1]) +
+            " after the OFF header: the vertex and face counts go on the next line (OpenMesh's "
             "reader ignores the rest of the header line)");
   }
   const bool normals = header.find('N') != std::string_view::npos;
@@ -116,7 +117,8 @@ std::vector<Vec3> check_off(const std::string& path, const std::string& text) {
     tok.fail("bad OFF vertex and face counts (expected three integers: vertices faces edges)");
   }
   std::vector<Vec3> positions;
-  positions.reserve(static_cast<std::size_t>(std::min<long long>(nv, static_cast<long long>(text.size()))));
+  positions.reserve(
+      static_cast<std::size_t>(std::min<long long>(nv, static_cast<long long>(text.size()))));
   for (long long v = 0; v < nv; ++v) {
     Vec3 p;
     for (int c = 0; c < (normals ? 6 : 3); ++c) {
@@ -126,8 +128,8 @@ std::vector<Vec3> check_off(const std::string& path, const std::string& text) {
       if (!n.empty() && n[0] == '+') n.remove_prefix(1);
       const auto r = std::from_chars(n.data(), n.data() + n.size(), x);
       if (r.ec != std::errc() || r.ptr != n.data() + n.size() || !std::isfinite(x)) {
-        tok.fail("vertex " + std::to_string(v) + ": '" + std::string(s.substr(0, 40)) +
-                 "' is not a finite number");
+        tok.fail("vertex " + std::to_string(v) + ": expected a finite number, found " +
+                 describe_token(s));
       }
       if (c < 3) p[c] = x;
     }
@@ -138,8 +140,8 @@ std::vector<Vec3> check_off(const std::string& path, const std::string& text) {
     long long n = 0, idx = 0;
     if (!tok.token(s)) tok.fail("truncated: " + std::to_string(nf) + " faces expected");
     if (!to_int(s, n)) {
-      tok.fail("face " + std::to_string(f) + ": bad vertex count '" + std::string(s.substr(0, 40)) +
-               "'");
+      tok.fail("face " + std::to_string(f) + ": bad vertex count (expected an integer, found " +
+               describe_token(s) + ")");
     }
     if (n != 3) {
       tok.fail("face " + std::to_string(f) + " has " + std::to_string(n) +
@@ -178,9 +180,13 @@ void check_obj(const std::string& path, const std::string& text) {
         const std::string_view s = ref.substr(0, slash);
         long long idx = 0;
         if (!(part > 0 && s.empty())) {
-          if (!to_int(s, idx) || idx == 0 || idx > counts[part] || -idx > counts[part]) {
-            in.fail("face reference '" + std::string(t[c].substr(0, 40)) +
-                    "' names an undefined vertex, texture coordinate or normal");
+          if (!to_int(s, idx)) {
+            in.fail("face reference " + std::to_string(c) + ": an index is " + describe_token(s) +
+                    " (expected v, v/vt, v//vn or v/vt/vn, with integer indices)");
+          }
+          if (idx == 0 || idx > counts[part] || -idx > counts[part]) {
+            in.fail("face reference " + std::to_string(c) +
+                    " names an undefined vertex, texture coordinate or normal");
           }
         }
         if (slash == std::string_view::npos) break;

@@ -13,6 +13,7 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 // clang-format on
 
 #include "io/mesh_io.h"
@@ -129,6 +130,30 @@ std::string quoted(const std::string& path) {
   return "'" + path + "'";
 }
 
+// OpenMesh's readers log to stderr, and some of what they log is the file's own text (its OBJ
+// reader prints an mtllib line's name as a "Material file ... not found" warning). A scene can
+// name any file the user can read, so nothing of a file may reach the output (io/message_text.h):
+// the logs are off while OpenMesh reads, and read_mesh's own messages say what is wrong.
+class OpenMeshLogsOff {
+ public:
+  OpenMeshLogsOff()
+      : log_(omlog().is_enabled()), out_(omout().is_enabled()), err_(omerr().is_enabled()) {
+    omlog().disable();
+    omout().disable();
+    omerr().disable();
+  }
+  ~OpenMeshLogsOff() {
+    if (log_) omlog().enable();
+    if (out_) omout().enable();
+    if (err_) omerr().enable();
+  }
+  OpenMeshLogsOff(const OpenMeshLogsOff&) = delete;
+  OpenMeshLogsOff& operator=(const OpenMeshLogsOff&) = delete;
+
+ private:
+  bool log_, out_, err_;
+};
+
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
@@ -165,7 +190,8 @@ MeshData read_mesh(const std::string& path) {
     throw IoError("cannot read " + quoted(path) + ": it is a directory");
   }
   if (!fs::is_regular_file(path, ec)) {
-    throw IoError("cannot read " + quoted(path) + ": not a regular file (a FIFO, socket or device)");
+    throw IoError("cannot read " + quoted(path) +
+                  ": not a regular file (a FIFO, socket or device)");
   }
   {
     std::ifstream probe(path, std::ios::binary);
@@ -177,7 +203,8 @@ MeshData read_mesh(const std::string& path) {
   if (ext == "ply") {
     std::ifstream in(path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in && !in.eof()) throw IoError("cannot read " + quoted(path) + ": " + std::strerror(errno));
+    if (!in && !in.eof())
+      throw IoError("cannot read " + quoted(path) + ": " + std::strerror(errno));
     return detail::read_ply(path, text);
   }
   ReadMesh mesh;
@@ -190,11 +217,15 @@ MeshData read_mesh(const std::string& path) {
   bool read = false;
   {
     const std::lock_guard<std::mutex> lock(openmesh_io_mutex());
+    const OpenMeshLogsOff quiet;
     read = OpenMesh::IO::read_mesh(mesh, path, opt);
   }
   if (!read) {
     throw IoError("cannot read " + quoted(path) + ": not a readable ." + ext + " mesh");
   }
+  // STL has no vertex colours, but OpenMesh's STL reader leaves the requested flag set without
+  // filling the property: its values would be uninitialised memory.
+  if (ext == "stl") opt -= OpenMesh::IO::Options::VertexColor;
   if (mesh.n_faces() == 0) {
     throw IoError("cannot read " + quoted(path) + ": the mesh has no faces");
   }

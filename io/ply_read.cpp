@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "io/mesh_text.h"
+#include "io/message_text.h"
 
 namespace bubbles::io::detail {
 namespace {
@@ -77,7 +78,8 @@ PlyHeader check_ply_header(const std::string& path, const std::string& text) {
       header.elements.back().properties.push_back(list ? PlyProperty{true, t[2], t[3], t[4]}
                                                        : PlyProperty{false, {}, t[1], t[2]});
     } else {
-      in.fail("unknown PLY header keyword '" + std::string(k.substr(0, 40)) + "'");
+      in.fail("unknown PLY header keyword (" + describe_token(k) +
+              "; expected format, element, property, comment, obj_info or end_header)");
     }
   }
   in.fail("the PLY header has no 'end_header' line");
@@ -209,6 +211,48 @@ class PlyBody {
   TextTokens tokens_;
 };
 
+// Names as messages give them: the element and property names that PLY and the common writers
+// (this project's included) define are quoted; any other is the file's own text, so an element is
+// named by its place in the header and a property by its place in its element.
+std::string element_label(const PlyHeader& h, const PlyElement& e) {
+  if (is_known_word(e.name, {"vertex", "face", "edge", "material"})) return std::string(e.name);
+  return "element #" + std::to_string(&e - h.elements.data());
+}
+std::string property_label(const PlyElement& e, const PlyProperty& p) {
+  if (is_known_word(p.name, {"x",
+                             "y",
+                             "z",
+                             "nx",
+                             "ny",
+                             "nz",
+                             "red",
+                             "green",
+                             "blue",
+                             "alpha",
+                             "diffuse_red",
+                             "diffuse_green",
+                             "diffuse_blue",
+                             "vertex_indices",
+                             "vertex_index",
+                             "texcoord",
+                             "s",
+                             "t",
+                             "u",
+                             "v",
+                             "texture_u",
+                             "texture_v",
+                             "quality",
+                             "intensity",
+                             "confidence",
+                             "vertex1",
+                             "vertex2",
+                             "flags",
+                             "bubble_id"})) {
+    return "property " + std::string(p.name);
+  }
+  return "property #" + std::to_string(&p - e.properties.data());
+}
+
 int index_of(const PlyElement& e, std::string_view name) {
   for (std::size_t i = 0; i < e.properties.size(); ++i) {
     if (!e.properties[i].list && e.properties[i].name == name) return static_cast<int>(i);
@@ -229,8 +273,8 @@ MeshData read_ply(const std::string& path, const std::string& text) {
     for (const PlyProperty& p : e.properties)
       least += header.ascii ? 2 : ply_type_size(p.list ? p.count_type : p.type);
     if (least > 0 && static_cast<std::uint64_t>(e.count) > body.left() / least + 1) {
-      body.fail("the header's " + std::to_string(e.count) + " " +
-                std::string(e.name.substr(0, 40)) + " entries cannot fit in the file");
+      body.fail("the header's " + std::to_string(e.count) + " " + element_label(header, e) +
+                " entries cannot fit in the file");
     }
   }
   for (const PlyElement& e : header.elements) {
@@ -250,10 +294,11 @@ MeshData read_ply(const std::string& path, const std::string& text) {
     if (face) data.triangles.reserve(static_cast<std::size_t>(e.count));
     std::vector<double> values(e.properties.size());
     for (long long i = 0; i < e.count; ++i) {
-      const std::string entry = std::string(e.name.substr(0, 40)) + " " + std::to_string(i);
+      const std::string label = element_label(header, e);
+      const std::string entry = label + (label == e.name ? " " : " entry ") + std::to_string(i);
       for (std::size_t k = 0; k < e.properties.size(); ++k) {
         const PlyProperty& p = e.properties[k];
-        const std::string what = entry + " property " + std::string(p.name.substr(0, 40));
+        const std::string what = entry + " " + property_label(e, p);
         if (!p.list) {
           const int ik = static_cast<int>(k);
           values[k] = body.next(p.type, what, vertex && (ik == x || ik == y || ik == z));

@@ -13,6 +13,7 @@
 
 #include "geometry/exceptions.h"
 #include "io/file_bytes.h"
+#include "io/message_text.h"
 
 namespace bubbles::io {
 namespace {
@@ -26,6 +27,59 @@ std::string lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
+}
+std::string upper(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// The keywords of the legacy format (VTK's file-formats document), which messages may quote (as
+// VTK writes them); any other token is the file's own text and is only described
+// (io/message_text.h).
+bool is_keyword(std::string_view t) {
+  return detail::is_known_word(t,
+                               {"DATASET",
+                                "POINT_DATA",
+                                "CELL_DATA",
+                                "DIMENSIONS",
+                                "ORIGIN",
+                                "SPACING",
+                                "ASPECT_RATIO",
+                                "X_COORDINATES",
+                                "Y_COORDINATES",
+                                "Z_COORDINATES",
+                                "POINTS",
+                                "SCALARS",
+                                "VECTORS",
+                                "NORMALS",
+                                "TENSORS",
+                                "TENSORS6",
+                                "TEXTURE_COORDINATES",
+                                "GLOBAL_IDS",
+                                "PEDIGREE_IDS",
+                                "COLOR_SCALARS",
+                                "LOOKUP_TABLE",
+                                "FIELD",
+                                "METADATA",
+                                "INFORMATION",
+                                "COMPONENT_NAMES",
+                                "NULL_ARRAY",
+                                "CELLS",
+                                "CELL_TYPES",
+                                "OFFSETS",
+                                "CONNECTIVITY",
+                                "VERTICES",
+                                "LINES",
+                                "POLYGONS",
+                                "TRIANGLE_STRIPS",
+                                "ASCII",
+                                "BINARY"},
+                               true);
+}
+// A token where a keyword was expected: the keyword, or what kind of token it is.
+std::string keyword_or_kind(std::string_view t) {
+  return is_keyword(t) ? upper(t) : detail::describe_token(t);
 }
 
 bool is_space(char c) {
@@ -133,20 +187,22 @@ class Parser {
   }
 
   // --- numbers ---
+  // Numbers of a header line `t` that follow `after` (its keyword, or the array it declares).
   std::int64_t header_int(const Tokens& t, std::size_t i, const char* what, std::int64_t lo,
-                          std::int64_t hi) const {
-    if (i >= t.size()) fail("missing " + std::string(what) + " after " + std::string(t[0]));
+                          std::int64_t hi, const std::string& after) const {
+    if (i >= t.size()) fail("missing " + std::string(what) + " after " + after);
     std::int64_t v = 0;
     const char* b = t[i].data();
     const char* e = b + t[i].size();
     if (*b == '+') ++b;
     const auto r = std::from_chars(b, e, v);
     if (r.ec != std::errc() || r.ptr != e) {
-      fail("bad " + std::string(what) + " '" + std::string(t[i]) + "' after " + std::string(t[0]));
+      fail("bad " + std::string(what) + " after " + after + ": expected an integer, found " +
+           detail::describe_token(t[i]));
     }
     if (v < lo || v > hi) {
-      fail(std::string(what) + " " + std::to_string(v) + " after " + std::string(t[0]) +
-           " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      fail(std::string(what) + " " + std::to_string(v) + " after " + after + " is out of range [" +
+           std::to_string(lo) + ", " + std::to_string(hi) + "]");
     }
     return v;
   }
@@ -157,23 +213,27 @@ class Parser {
     const auto r = std::from_chars(b, e, v);
     return r.ec == std::errc() && r.ptr == e;
   }
-  double header_double(const Tokens& t, std::size_t i, const char* what) const {
-    if (i >= t.size()) fail("missing " + std::string(what) + " after " + std::string(t[0]));
+  double header_double(const Tokens& t, std::size_t i, const char* what,
+                       const std::string& after) const {
+    if (i >= t.size()) fail("missing " + std::string(what) + " after " + after);
     double v = 0;
     if (!parse_double(t[i], v)) {
-      fail("bad number '" + std::string(t[i]) + "' for " + what + " after " + std::string(t[0]));
+      fail("bad number for " + std::string(what) + " after " + after +
+           ": expected a number, found " + detail::describe_token(t[i]));
     }
-    if (!std::isfinite(v)) {
-      fail("non-finite " + std::string(what) + " '" + std::string(t[i]) + "' after " +
-           std::string(t[0]));
-    }
+    if (!std::isfinite(v)) fail("non-finite " + std::string(what) + " after " + after);
     return v;
   }
-  ValueType type_token(const Tokens& t, std::size_t i) const {
-    if (i >= t.size()) fail("missing data type after " + std::string(t[0]));
+  ValueType type_token(const Tokens& t, std::size_t i, const std::string& after) const {
+    if (i >= t.size()) fail("missing data type after " + after);
     const auto type = value_type(t[i]);
     if (!type) {
-      fail("unsupported data type '" + std::string(t[i]) + "' after " + std::string(t[0]) +
+      // VTK's own names that this reader does not read are quoted; anything else is described.
+      const std::string found =
+          detail::is_known_word(t[i], {"string", "utf8_string", "variant"}, true)
+              ? "'" + lower(t[i]) + "'"
+              : "(" + detail::describe_token(t[i]) + ")";
+      fail("unsupported data type " + found + " after " + after +
            " (supported: bit, char, unsigned_char, short, unsigned_short, int, unsigned_int, " +
            "long, unsigned_long, vtkIdType, vtktypeint64, vtktypeuint64, float, double)");
     }
@@ -192,6 +252,11 @@ class Parser {
   void attribute_line(const Tokens& t, const std::string& key);
   void field(const Tokens& t, bool point_data);
   void offer_vectors(const std::string& name, const std::vector<double>& xyz, bool keyword);
+  // An array's name is quoted only when it is the one the caller asked for (the scene's own
+  // word); otherwise the array is named by its place.
+  std::string array_name_text(const std::string& name) const {
+    return !options_.vectors.empty() && name == options_.vectors ? " '" + name + "'" : "";
+  }
   void skip_metadata();
   std::uint64_t section_count() const { return point_section_ ? point_count_ : cell_count_; }
   void require_dims(const std::string& key) const {
@@ -212,6 +277,7 @@ class Parser {
   bool in_section_ = false;
   bool point_section_ = false;
   bool have_point_data_ = false;
+  int section_arrays_ = 0;  // attribute arrays read so far in the current section
   std::uint64_t point_count_ = 0, cell_count_ = 0;
   bool have_coords_[3] = {false, false, false};
   bool have_points_ = false;
@@ -299,17 +365,19 @@ std::vector<double> Parser::values(std::uint64_t count, const ValueType& type,
     double v = 0;
     if (!parse_double(token, v)) {
       fail_at("line " + std::to_string(line_),
-              "bad number '" + std::string(token.substr(0, 40)) + "' in " + label + " (value " +
-                  std::to_string(n) + " of " + std::to_string(count) + ")");
+              "bad number in " + label + " (value " + std::to_string(n) + " of " +
+                  std::to_string(count) + "): expected a number, found " +
+                  detail::describe_token(token));
     }
     if (!type.is_float && v != std::floor(v)) {
-      fail_at("line " + std::to_string(line_),
-              "non-integer '" + std::string(token) + "' in " + label + " of type " + type.name);
+      fail_at("line " + std::to_string(line_), "non-integer value in " + label + " of type " +
+                                                   type.name + " (value " + std::to_string(n) +
+                                                   ")");
     }
     if (type.is_float && type.size == 4) v = static_cast<float>(v);  // as BINARY would give
     if (finite && !std::isfinite(v)) {
-      fail_at("line " + std::to_string(line_), "non-finite value '" + std::string(token) + "' in " +
-                                                   label + " (value " + std::to_string(n) + ")");
+      fail_at("line " + std::to_string(line_),
+              "non-finite value in " + label + " (value " + std::to_string(n) + ")");
     }
     if (keep) out[n] = v;
   }
@@ -350,61 +418,66 @@ void Parser::dataset_line(const Tokens& t) {
   } else if (type == "structured_grid") {
     block_.kind = Kind::curvilinear;
   } else if (type == "polydata" || type == "unstructured_grid" || type == "field") {
-    fail("unsupported DATASET type '" + std::string(t[1]) +
+    fail("unsupported DATASET type '" + upper(type) +
          "' (supported: STRUCTURED_POINTS, RECTILINEAR_GRID, STRUCTURED_GRID)");
   } else {
-    fail("unknown DATASET type '" + std::string(t[1]) +
-         "' (supported: STRUCTURED_POINTS, RECTILINEAR_GRID, STRUCTURED_GRID)");
+    fail("unknown DATASET type (" + detail::describe_token(t[1]) +
+         "; supported: STRUCTURED_POINTS, RECTILINEAR_GRID, STRUCTURED_GRID)");
   }
   have_dataset_ = true;
 }
 
 void Parser::geometry_line(const Tokens& t, const std::string& key) {
   const bool uniform = block_.kind == Kind::uniform;
+  const std::string kw = upper(key);  // a keyword (dispatched on), as VTK writes it
   if (key == "dimensions") {
     if (have_dims_) fail("second DIMENSIONS line");
     std::uint64_t n = 1;
     for (int a = 0; a < 3; ++a) {
-      block_.dims[a] = static_cast<int>(header_int(t, 1 + a, "dimension", 1, kMaxPoints));
+      block_.dims[a] = static_cast<int>(header_int(t, 1 + a, "dimension", 1, kMaxPoints, kw));
+    }
+    for (int a = 0; a < 3; ++a) {
       n *= static_cast<std::uint64_t>(block_.dims[a]);
       if (n > kMaxPoints) {
-        fail("DIMENSIONS " + std::string(t[1]) + " " + std::string(t[2]) + " " + std::string(t[3]) +
-             " exceed " + std::to_string(kMaxPoints) + " points");
+        fail("DIMENSIONS " + std::to_string(block_.dims[0]) + " " + std::to_string(block_.dims[1]) +
+             " " + std::to_string(block_.dims[2]) + " exceed " + std::to_string(kMaxPoints) +
+             " points");
       }
     }
     point_count_ = n;
     have_dims_ = true;
   } else if (uniform && (key == "origin" || key == "spacing" || key == "aspect_ratio")) {
-    Vec3 v(header_double(t, 1, "x"), header_double(t, 2, "y"), header_double(t, 3, "z"));
+    Vec3 v(header_double(t, 1, "x", kw), header_double(t, 2, "y", kw),
+           header_double(t, 3, "z", kw));
     if (key == "origin") {
       block_.origin = v;
     } else {
       // Refused rather than read as a flipped axis: VTK's own readers and filters assume positive
       // spacing, so a file with a negative one is far more likely wrong than meant (issue 6).
-      if (v.x() == 0 || v.y() == 0 || v.z() == 0) fail("zero spacing in " + std::string(t[0]));
+      if (v.x() == 0 || v.y() == 0 || v.z() == 0) fail("zero spacing in " + kw);
       if (v.x() < 0 || v.y() < 0 || v.z() < 0) {
-        fail("negative spacing in " + std::string(t[0]) + " (a spacing must be positive)");
+        fail("negative spacing in " + kw + " (a spacing must be positive)");
       }
       block_.spacing = v;
     }
   } else if (block_.kind == Kind::rectilinear &&
              (key == "x_coordinates" || key == "y_coordinates" || key == "z_coordinates")) {
-    require_dims(std::string(t[0]));
+    require_dims(kw);
     const int a = key[0] - 'x';
-    if (have_coords_[a]) fail("second " + std::string(t[0]));
-    const auto n = header_int(t, 1, "count", 0, std::numeric_limits<int>::max());
+    if (have_coords_[a]) fail("second " + kw);
+    const auto n = header_int(t, 1, "count", 0, std::numeric_limits<int>::max(), kw);
     if (n != block_.dims[a]) {
-      fail(std::string(t[0]) + " has " + std::to_string(n) + " values but DIMENSIONS gives " +
+      fail(kw + " has " + std::to_string(n) + " values but DIMENSIONS gives " +
            std::to_string(block_.dims[a]));
     }
-    const ValueType type = type_token(t, 2);
-    auto v = values(static_cast<std::uint64_t>(n), type, std::string(t[0]), true, true);
+    const ValueType type = type_token(t, 2, kw);
+    auto v = values(static_cast<std::uint64_t>(n), type, kw, true, true);
     // A zero or negative spacing: refused here, where the file and line can be named.
     for (std::size_t i = 1; i < v.size(); ++i) {
       if (!(v[i] > v[i - 1])) {
-        fail(std::string(t[0]) + " must be strictly increasing, but value " + std::to_string(i) +
-             " (" + std::to_string(v[i]) + ") does not exceed value " + std::to_string(i - 1) +
-             " (" + std::to_string(v[i - 1]) + ")");
+        fail(kw + " must be strictly increasing, but value " + std::to_string(i) + " (" +
+             std::to_string(v[i]) + ") does not exceed value " + std::to_string(i - 1) + " (" +
+             std::to_string(v[i - 1]) + ")");
       }
     }
     (a == 0 ? block_.x_coords : a == 1 ? block_.y_coords : block_.z_coords) = std::move(v);
@@ -412,13 +485,13 @@ void Parser::geometry_line(const Tokens& t, const std::string& key) {
   } else if (block_.kind == Kind::curvilinear && key == "points") {
     require_dims("POINTS");
     if (have_points_) fail("second POINTS line");
-    const auto n = header_int(t, 1, "count", 0, std::numeric_limits<int>::max());
+    const auto n = header_int(t, 1, "count", 0, std::numeric_limits<int>::max(), kw);
     if (static_cast<std::uint64_t>(n) != point_count_) {
       fail("POINTS " + std::to_string(n) + " does not match DIMENSIONS " +
            std::to_string(block_.dims[0]) + " " + std::to_string(block_.dims[1]) + " " +
            std::to_string(block_.dims[2]) + " (" + std::to_string(point_count_) + " points)");
     }
-    const ValueType type = type_token(t, 2);
+    const ValueType type = type_token(t, 2, kw);
     const auto xyz = values(point_count_ * 3, type, "POINTS", true, true);
     block_.points.resize(point_count_);
     for (std::size_t n3 = 0; n3 < point_count_; ++n3) {
@@ -426,7 +499,9 @@ void Parser::geometry_line(const Tokens& t, const std::string& key) {
     }
     have_points_ = true;
   } else {
-    fail("unknown keyword '" + std::string(t[0]) + "' in a " +
+    fail((is_keyword(t[0]) ? "keyword " + kw + " not expected"
+                           : "unknown keyword (" + detail::describe_token(t[0]) + ")") +
+         " in a " +
          (block_.kind == Kind::uniform       ? std::string("STRUCTURED_POINTS")
           : block_.kind == Kind::rectilinear ? std::string("RECTILINEAR_GRID")
                                              : std::string("STRUCTURED_GRID")) +
@@ -435,12 +510,12 @@ void Parser::geometry_line(const Tokens& t, const std::string& key) {
 }
 
 void Parser::field(const Tokens& t, bool point_data) {
-  const auto arrays = header_int(t, 2, "number of arrays", 0, 1 << 20);
+  const auto arrays = header_int(t, 2, "number of arrays", 0, 1 << 20, "FIELD");
   for (std::int64_t a = 0; a < arrays; ++a) {
     const Tokens at = keyword_line();
     if (at.empty()) {
-      fail("truncated: FIELD " + (t.size() > 1 ? std::string(t[1]) : std::string()) + " has " +
-           std::to_string(arrays) + " arrays, the file ends after " + std::to_string(a));
+      fail("truncated: FIELD has " + std::to_string(arrays) + " arrays, the file ends after " +
+           std::to_string(a));
     }
     if (lower(at[0]) == "null_array") continue;
     if (lower(at[0]) == "metadata") {
@@ -449,11 +524,12 @@ void Parser::field(const Tokens& t, bool point_data) {
       continue;
     }
     const std::string name = decode_name(at[0]);
-    const auto comps =
-        header_int(at, 1, "number of components", 1, static_cast<std::int64_t>(kMaxComponents));
-    const auto tuples = header_int(at, 2, "number of tuples", 0, std::numeric_limits<int>::max());
-    const ValueType type = type_token(at, 3);
-    const std::string label = "FIELD array " + name;
+    const std::string label = "FIELD array " + std::to_string(a) + array_name_text(name);
+    const auto comps = header_int(at, 1, "number of components", 1,
+                                  static_cast<std::int64_t>(kMaxComponents), label);
+    const auto tuples =
+        header_int(at, 2, "number of tuples", 0, std::numeric_limits<int>::max(), label);
+    const ValueType type = type_token(at, 3, label);
     const bool attribute = point_data && point_section_;
     if (attribute && static_cast<std::uint64_t>(tuples) != point_count_) {
       fail(label + " has " + std::to_string(tuples) + " tuples but POINT_DATA has " +
@@ -471,41 +547,49 @@ void Parser::attribute_line(const Tokens& t, const std::string& key) {
   const bool point = point_section_;
   const std::uint64_t n = section_count();
   const std::string name = t.size() > 1 ? decode_name(t[1]) : std::string();
-  const std::string label = std::string(t[0]) + " " + name;
+  const std::string kw = upper(key);
+  if (!is_keyword(kw)) {
+    fail("unknown keyword (" + detail::describe_token(t[0]) + ") in " +
+         (point ? "POINT_DATA" : "CELL_DATA"));
+  }
+  // Arrays are named by their place in the section (their names are the file's own text).
+  const std::string label = kw + " array " + std::to_string(section_arrays_++) + " of " +
+                            (point ? "POINT_DATA" : "CELL_DATA") + array_name_text(name);
   if (key == "scalars") {
-    const ValueType type = type_token(t, 2);
-    const std::int64_t comps = t.size() > 3 ? header_int(t, 3, "number of components", 1, 4) : 1;
+    const ValueType type = type_token(t, 2, label);
+    const std::int64_t comps =
+        t.size() > 3 ? header_int(t, 3, "number of components", 1, 4, label) : 1;
     const Tokens lt = keyword_line();
     if (lt.empty() || lower(lt[0]) != "lookup_table") {
-      fail("expected LOOKUP_TABLE after SCALARS " + name);
+      fail("expected LOOKUP_TABLE after " + label);
     }
     const bool keep = point && comps == 1;
     auto v = values(n * static_cast<std::uint64_t>(comps), type, label, keep, keep);
     if (keep) block_.scalars[name] = std::move(v);
   } else if (key == "vectors" || key == "normals") {
-    const ValueType type = type_token(t, 2);
+    const ValueType type = type_token(t, 2, label);
     const bool keep = point && key == "vectors";
     const auto v = values(n * 3, type, label, keep, keep);
     if (keep) offer_vectors(name, v, true);
   } else if (key == "tensors" || key == "tensors6") {
-    values(n * (key == "tensors" ? 9 : 6), type_token(t, 2), label, false, false);
+    values(n * (key == "tensors" ? 9 : 6), type_token(t, 2, label), label, false, false);
   } else if (key == "texture_coordinates") {
-    const auto dim = header_int(t, 2, "dimension", 1, 3);
-    values(n * static_cast<std::uint64_t>(dim), type_token(t, 3), label, false, false);
+    const auto dim = header_int(t, 2, "dimension", 1, 3, label);
+    values(n * static_cast<std::uint64_t>(dim), type_token(t, 3, label), label, false, false);
   } else if (key == "global_ids" || key == "pedigree_ids") {
-    values(n, type_token(t, 2), label, false, false);
+    values(n, type_token(t, 2, label), label, false, false);
   } else if (key == "color_scalars") {
-    const auto comps = header_int(t, 2, "number of values", 1, 4);
+    const auto comps = header_int(t, 2, "number of values", 1, 4, label);
     const ValueType type = binary_ ? *value_type("unsigned_char") : *value_type("float");
     values(n * static_cast<std::uint64_t>(comps), type, label, false, false);
   } else if (key == "lookup_table") {
-    const auto size = header_int(t, 2, "size", 0, std::numeric_limits<int>::max());
+    const auto size = header_int(t, 2, "size", 0, std::numeric_limits<int>::max(), label);
     const ValueType type = binary_ ? *value_type("unsigned_char") : *value_type("float");
     values(static_cast<std::uint64_t>(size) * 4, type, label, false, false);
   } else if (key == "field") {
     field(t, true);
   } else {
-    fail("unknown keyword '" + std::string(t[0]) + "' in " + (point ? "POINT_DATA" : "CELL_DATA"));
+    fail("keyword " + kw + " not expected in " + std::string(point ? "POINT_DATA" : "CELL_DATA"));
   }
 }
 
@@ -523,7 +607,7 @@ StructuredDataset Parser::parse() {
   if (f == "binary") {
     binary_ = true;
   } else if (f != "ascii") {
-    fail("expected ASCII or BINARY, found '" + std::string(format[0].substr(0, 40)) + "'");
+    fail("expected ASCII or BINARY, found " + keyword_or_kind(format[0]));
   }
 
   for (;;) {
@@ -533,10 +617,12 @@ StructuredDataset Parser::parse() {
     if (key == "dataset") {
       dataset_line(t);
     } else if (key == "point_data" || key == "cell_data") {
-      if (!have_dataset_) fail(std::string(t[0]) + " before DATASET");
-      require_dims(std::string(t[0]));
-      const auto n = header_int(t, 1, "count", 0, std::numeric_limits<int>::max());
+      const std::string kw = upper(key);
+      if (!have_dataset_) fail(kw + " before DATASET");
+      require_dims(kw);
+      const auto n = header_int(t, 1, "count", 0, std::numeric_limits<int>::max(), kw);
       in_section_ = true;
+      section_arrays_ = 0;
       point_section_ = key == "point_data";
       if (point_section_) {
         if (have_point_data_) fail("second POINT_DATA section");
@@ -550,14 +636,17 @@ StructuredDataset Parser::parse() {
         cell_count_ = static_cast<std::uint64_t>(n);
       }
     } else if (double v = 0; parse_double(t[0], v)) {
-      fail("unexpected number '" + std::string(t[0].substr(0, 40)) +
-           "' where a keyword was expected (more values than the header declares?)");
+      fail(
+          "unexpected number where a keyword was expected (more values than the header "
+          "declares?)");
     } else if (key == "metadata") {
       skip_metadata();
     } else if (key == "field" && !in_section_) {
       field(t, false);  // dataset-level field data (TIME, ...), skipped
     } else if (!have_dataset_) {
-      fail("unexpected '" + std::string(t[0].substr(0, 40)) + "' before DATASET");
+      fail(is_keyword(t[0])
+               ? upper(t[0]) + " before DATASET"
+               : "unexpected token before DATASET (" + detail::describe_token(t[0]) + ")");
     } else if (in_section_) {
       attribute_line(t, key);
     } else {

@@ -15,6 +15,7 @@
 #include "flow/traces.h"
 #include "geometry/exceptions.h"
 #include "io/atomic_file.h"
+#include "io/message_text.h"
 
 namespace bubbles::io {
 namespace {
@@ -241,7 +242,8 @@ void append_base64(std::string& out, const unsigned char* in, std::size_t n) {
   char* dst = out.data() + at;
   std::size_t i = 0;
   for (; i + 3 <= n; i += 3, dst += 4) {
-    const std::uint32_t v = (std::uint32_t{in[i]} << 16) | (std::uint32_t{in[i + 1]} << 8) | in[i + 2];
+    const std::uint32_t v =
+        (std::uint32_t{in[i]} << 16) | (std::uint32_t{in[i + 1]} << 8) | in[i + 2];
     dst[0] = kAlphabet[(v >> 18) & 63];
     dst[1] = kAlphabet[(v >> 12) & 63];
     dst[2] = kAlphabet[(v >> 6) & 63];
@@ -249,7 +251,8 @@ void append_base64(std::string& out, const unsigned char* in, std::size_t n) {
   }
   if (i < n) {
     const bool two = i + 1 < n;
-    const std::uint32_t v = (std::uint32_t{in[i]} << 16) | (two ? std::uint32_t{in[i + 1]} << 8 : 0);
+    const std::uint32_t v =
+        (std::uint32_t{in[i]} << 16) | (two ? std::uint32_t{in[i + 1]} << 8 : 0);
     dst[0] = kAlphabet[(v >> 18) & 63];
     dst[1] = kAlphabet[(v >> 12) & 63];
     dst[2] = two ? kAlphabet[(v >> 6) & 63] : '=';
@@ -338,6 +341,16 @@ std::string read_whole_file(const std::string& path) {
   return content;
 }
 
+// An attribute of a .pvd as messages name it: the attributes VTK's collection format defines are
+// quoted; any other name is the file's own text and is not (io/message_text.h).
+std::string attribute_text(const std::string& key) {
+  if (detail::is_known_word(key, {"type", "version", "byte_order", "header_type", "compressor",
+                                  "timestep", "group", "part", "file", "name"})) {
+    return "attribute '" + key + "'";
+  }
+  return "an attribute";
+}
+
 // Attributes of an XML start tag body (between the element name and '>').
 std::map<std::string, std::string> parse_attributes(const std::string& body,
                                                     const std::string& path, std::size_t at) {
@@ -357,13 +370,13 @@ std::map<std::string, std::string> parse_attributes(const std::string& body,
     std::size_t q = eq + 1;
     while (q < body.size() && space(body[q])) ++q;
     if (q >= body.size() || (body[q] != '"' && body[q] != '\'')) {
-      throw IoError("cannot read '" + path + "': unquoted value of attribute '" + key +
-                    "' at byte " + std::to_string(at + q));
+      throw IoError("cannot read '" + path + "': unquoted value of " + attribute_text(key) +
+                    " at byte " + std::to_string(at + q));
     }
     const std::size_t close = body.find(body[q], q + 1);
     if (close == std::string::npos) {
-      throw IoError("cannot read '" + path + "': unterminated value of attribute '" + key +
-                    "' at byte " + std::to_string(at + q));
+      throw IoError("cannot read '" + path + "': unterminated value of " + attribute_text(key) +
+                    " at byte " + std::to_string(at + q));
     }
     attrs[key] = xml_unescape(body.substr(q + 1, close - q - 1));
     i = close + 1;
@@ -525,7 +538,8 @@ void BubblePolyDataBuilder::reserve(std::size_t bubbles, std::size_t vertices,
   data_.points.reserve(nv);
   data_.triangles.reserve(bubbles * triangles);
   data_.point_data[kId].integers.reserve(nv);
-  for (std::size_t k : {kVolume, kRelativeVolume, kSpeed, kSurfaceVolume}) data_.point_data[k].reals.reserve(nv);
+  for (std::size_t k : {kVolume, kRelativeVolume, kSpeed, kSurfaceVolume})
+    data_.point_data[k].reals.reserve(nv);
   data_.point_data[kNormals].reals.reserve(3 * nv);
 }
 
@@ -663,9 +677,20 @@ std::vector<PvdEntry> read_pvd(const std::string& path) {
       parse_attributes(text.substr(root + 8, root_end - root - 8), path, root + 8);
   const auto type = root_attrs.find("type");
   if (type == root_attrs.end() || type->second != "Collection") {
-    throw IoError("cannot read '" + path + "': the VTKFile at byte " + std::to_string(root) +
-                  " is of type '" + (type == root_attrs.end() ? "" : type->second) +
-                  "', not 'Collection'");
+    // A type VTK defines is named; anything else is described.
+    const std::string found =
+        type == root_attrs.end() ? "has no type"
+        : detail::is_known_word(
+              type->second,
+              {"ImageData", "RectilinearGrid", "StructuredGrid", "PolyData", "UnstructuredGrid",
+               "PImageData", "PRectilinearGrid", "PStructuredGrid", "PPolyData",
+               "PUnstructuredGrid", "vtkMultiBlockDataSet", "vtkPartitionedDataSet",
+               "vtkPartitionedDataSetCollection", "vtkOverlappingAMR", "vtkNonOverlappingAMR",
+               "HyperTreeGrid"})
+            ? "is of type '" + type->second + "'"
+            : "is of another type (" + detail::describe_token(type->second) + ")";
+    throw IoError("cannot read '" + path + "': the VTKFile at byte " + std::to_string(root) + " " +
+                  found + ", not 'Collection'");
   }
   std::vector<PvdEntry> entries;
   for (std::size_t at = text.find("<DataSet", root_end); at != std::string::npos;
@@ -688,7 +713,8 @@ std::vector<PvdEntry> read_pvd(const std::string& path) {
       const auto r = std::from_chars(s.data(), s.data() + s.size(), e.time);
       if (r.ec != std::errc() || r.ptr != s.data() + s.size() || !std::isfinite(e.time)) {
         throw IoError("cannot read '" + path + "': the DataSet at byte " + std::to_string(at) +
-                      " has a bad timestep '" + s + "'");
+                      " has a bad timestep (expected a finite number, found " +
+                      detail::describe_token(s) + ")");
       }
     }
     if (const auto p = attrs.find("part"); p != attrs.end() && !p->second.empty()) {
@@ -696,7 +722,8 @@ std::vector<PvdEntry> read_pvd(const std::string& path) {
       const auto r = std::from_chars(s.data(), s.data() + s.size(), e.part);
       if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
         throw IoError("cannot read '" + path + "': the DataSet at byte " + std::to_string(at) +
-                      " has a bad part '" + s + "'");
+                      " has a bad part (expected an integer, found " + detail::describe_token(s) +
+                      ")");
       }
     }
     entries.push_back(std::move(e));

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "geometry/exceptions.h"
+#include "io/message_text.h"
 
 namespace bubbles::io::vtk_xml_detail {
 namespace {
@@ -30,7 +31,9 @@ int base64_value(char c) {
   return -1;
 }
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f'; }
+bool is_space(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f';
+}
 
 // Sequential reader of the encoded bytes of one array, raw or base64 (any concatenation of
 // independently padded base64 strings, which is how VTK writes a compressed header and its
@@ -61,7 +64,9 @@ class ByteReader {
     // A 256-entry table of base64_value, built once (thread-safe static initialisation).
     static const std::array<signed char, 256> kValue = [] {
       std::array<signed char, 256> t{};
-      for (int c = 0; c < 256; ++c) t[static_cast<std::size_t>(c)] = static_cast<signed char>(base64_value(static_cast<char>(c)));
+      for (int c = 0; c < 256; ++c)
+        t[static_cast<std::size_t>(c)] =
+            static_cast<signed char>(base64_value(static_cast<char>(c)));
       return t;
     }();
     if (n > scratch_size_) {  // grown, never zero-filled: every byte below n is written
@@ -123,9 +128,9 @@ class ByteReader {
         continue;
       }
       if (c != '=' && base64_value(c) < 0) {
-        fail(context_, "bad base64 character (code " +
-                           std::to_string(static_cast<unsigned char>(c)) + ") at " + where() +
-                           " in " + what);
+        // Not the character itself: a message never copies the file's bytes.
+        fail(context_,
+             "bad base64 character (not A-Z, a-z, 0-9, +, / or =) at " + where() + " in " + what);
       }
       group[n++] = c;
       ++pos_;
@@ -185,14 +190,30 @@ std::vector<double> to_doubles(const unsigned char* p, std::uint64_t count, Scal
     const std::uint64_t u = load_uint(p + n * static_cast<std::uint64_t>(size), size, big_endian);
     double v = 0;
     switch (type) {
-      case ScalarType::int8: v = static_cast<std::int8_t>(static_cast<std::uint8_t>(u)); break;
-      case ScalarType::uint8: v = static_cast<double>(u); break;
-      case ScalarType::int16: v = static_cast<std::int16_t>(static_cast<std::uint16_t>(u)); break;
-      case ScalarType::uint16: v = static_cast<double>(u); break;
-      case ScalarType::int32: v = static_cast<std::int32_t>(static_cast<std::uint32_t>(u)); break;
-      case ScalarType::uint32: v = static_cast<double>(u); break;
-      case ScalarType::int64: v = static_cast<double>(static_cast<std::int64_t>(u)); break;
-      case ScalarType::uint64: v = static_cast<double>(u); break;
+      case ScalarType::int8:
+        v = static_cast<std::int8_t>(static_cast<std::uint8_t>(u));
+        break;
+      case ScalarType::uint8:
+        v = static_cast<double>(u);
+        break;
+      case ScalarType::int16:
+        v = static_cast<std::int16_t>(static_cast<std::uint16_t>(u));
+        break;
+      case ScalarType::uint16:
+        v = static_cast<double>(u);
+        break;
+      case ScalarType::int32:
+        v = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
+        break;
+      case ScalarType::uint32:
+        v = static_cast<double>(u);
+        break;
+      case ScalarType::int64:
+        v = static_cast<double>(static_cast<std::int64_t>(u));
+        break;
+      case ScalarType::uint64:
+        v = static_cast<double>(u);
+        break;
       case ScalarType::float32: {
         const auto u32 = static_cast<std::uint32_t>(u);
         float f;
@@ -200,7 +221,9 @@ std::vector<double> to_doubles(const unsigned char* p, std::uint64_t count, Scal
         v = f;
         break;
       }
-      case ScalarType::float64: std::memcpy(&v, &u, 8); break;
+      case ScalarType::float64:
+        std::memcpy(&v, &u, 8);
+        break;
     }
     out[n] = v;
   }
@@ -216,7 +239,7 @@ void inflate_block(Compressor compressor, std::string_view in, unsigned char* ou
     if (r != Z_OK || got != out_size) {
       fail(context, what + " is not zlib data that inflates to its declared " +
                         std::to_string(out_size) + " bytes (" +
-                        (r == Z_OK ? "it gives " + std::to_string(got)
+                        (r == Z_OK          ? "it gives " + std::to_string(got)
                          : r == Z_BUF_ERROR ? std::string("it is truncated or larger")
                                             : std::string("corrupt data")) +
                         ")");
@@ -230,10 +253,11 @@ void inflate_block(Compressor compressor, std::string_view in, unsigned char* ou
   const int got = LZ4_decompress_safe(in.data(), reinterpret_cast<char*>(out),
                                       static_cast<int>(in.size()), static_cast<int>(out_size));
   if (got < 0 || static_cast<std::uint64_t>(got) != out_size) {
-    fail(context, what + " is not lz4 data that decompresses to its declared " +
-                      std::to_string(out_size) + " bytes (" +
-                      (got < 0 ? std::string("corrupt or larger") : "it gives " + std::to_string(got)) +
-                      ")");
+    fail(context,
+         what + " is not lz4 data that decompresses to its declared " + std::to_string(out_size) +
+             " bytes (" +
+             (got < 0 ? std::string("corrupt or larger") : "it gives " + std::to_string(got)) +
+             ")");
   }
 }
 
@@ -245,11 +269,16 @@ std::string type_label(std::uint64_t count, ScalarType type) {
 
 std::optional<ScalarType> scalar_type(std::string_view name) {
   static const std::array<std::pair<std::string_view, ScalarType>, 10> kTypes = {{
-      {"Int8", ScalarType::int8},       {"UInt8", ScalarType::uint8},
-      {"Int16", ScalarType::int16},     {"UInt16", ScalarType::uint16},
-      {"Int32", ScalarType::int32},     {"UInt32", ScalarType::uint32},
-      {"Int64", ScalarType::int64},     {"UInt64", ScalarType::uint64},
-      {"Float32", ScalarType::float32}, {"Float64", ScalarType::float64},
+      {"Int8", ScalarType::int8},
+      {"UInt8", ScalarType::uint8},
+      {"Int16", ScalarType::int16},
+      {"UInt16", ScalarType::uint16},
+      {"Int32", ScalarType::int32},
+      {"UInt32", ScalarType::uint32},
+      {"Int64", ScalarType::int64},
+      {"UInt64", ScalarType::uint64},
+      {"Float32", ScalarType::float32},
+      {"Float64", ScalarType::float64},
   }};
   for (const auto& [n, t] : kTypes) {
     if (n == name) return t;
@@ -260,15 +289,19 @@ std::optional<ScalarType> scalar_type(std::string_view name) {
 int scalar_size(ScalarType type) {
   switch (type) {
     case ScalarType::int8:
-    case ScalarType::uint8: return 1;
+    case ScalarType::uint8:
+      return 1;
     case ScalarType::int16:
-    case ScalarType::uint16: return 2;
+    case ScalarType::uint16:
+      return 2;
     case ScalarType::int32:
     case ScalarType::uint32:
-    case ScalarType::float32: return 4;
+    case ScalarType::float32:
+      return 4;
     case ScalarType::int64:
     case ScalarType::uint64:
-    case ScalarType::float64: return 8;
+    case ScalarType::float64:
+      return 8;
   }
   return 8;
 }
@@ -387,8 +420,8 @@ std::vector<double> decode_ascii(std::string_view text, ScalarType type, std::ui
   for (std::uint64_t n = 0; n < count; ++n) {
     const std::string_view token = next_token();
     if (token.empty()) {
-      fail(context, "truncated: " + std::to_string(count) + " values expected, the text ends after " +
-                        std::to_string(n));
+      fail(context, "truncated: " + std::to_string(count) +
+                        " values expected, the text ends after " + std::to_string(n));
     }
     const char* b = token.data();
     const char* e = b + token.size();
@@ -396,7 +429,8 @@ std::vector<double> decode_ascii(std::string_view text, ScalarType type, std::ui
     double v = 0;
     const auto r = std::from_chars(b, e, v);
     if (r.ec != std::errc() || r.ptr != e) {
-      fail(context, "bad number (value " + std::to_string(n) + " of " + std::to_string(count) + ")");
+      fail(context, "bad number (value " + std::to_string(n) + " of " + std::to_string(count) +
+                        "): expected a number, found " + detail::describe_token(token));
     }
     if (!is_float(type) && v != std::floor(v)) {
       fail(context, "non-integer value " + std::to_string(n) + " in an integer array");

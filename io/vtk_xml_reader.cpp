@@ -16,6 +16,7 @@
 
 #include "geometry/exceptions.h"
 #include "io/file_bytes.h"
+#include "io/message_text.h"
 #include "io/vtk_xml_data_arrays.h"
 #include "io/vtk_xml_document.h"
 
@@ -30,16 +31,60 @@ using Extent = std::array<std::int64_t, 6>;
 constexpr std::uint64_t kMaxPoints = std::numeric_limits<int>::max();
 constexpr std::int64_t kMaxComponents = 1 << 16;
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
+}
 
-// An array name or index as it may appear in a message: the file's identifiers name the place,
-// but a message never carries more than 64 of their characters, nor unprintable ones.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (const char c : s.substr(0, 64)) {
-    out.push_back(std::isprint(static_cast<unsigned char>(c)) != 0 ? c : '?');
+// An element as messages name it: <Name> for the elements VTK's XML formats define; any other
+// name is the file's own text, not quoted (io/message_text.h), and the place names the element.
+std::string tag(const std::string& name) {
+  if (detail::is_known_word(name, {"VTKFile",
+                                   "ImageData",
+                                   "RectilinearGrid",
+                                   "StructuredGrid",
+                                   "PolyData",
+                                   "UnstructuredGrid",
+                                   "PImageData",
+                                   "PRectilinearGrid",
+                                   "PStructuredGrid",
+                                   "PPolyData",
+                                   "PUnstructuredGrid",
+                                   "vtkMultiBlockDataSet",
+                                   "Collection",
+                                   "Block",
+                                   "DataSet",
+                                   "Piece",
+                                   "PointData",
+                                   "CellData",
+                                   "FieldData",
+                                   "Points",
+                                   "Coordinates",
+                                   "Cells",
+                                   "Verts",
+                                   "Lines",
+                                   "Strips",
+                                   "Polys",
+                                   "DataArray",
+                                   "AppendedData",
+                                   "PPointData",
+                                   "PCellData",
+                                   "PPoints",
+                                   "PCoordinates",
+                                   "PDataArray",
+                                   "Information",
+                                   "InformationKey"})) {
+    return "<" + name + ">";
   }
-  return s.size() > 64 ? out + "..." : out;
+  return "the element";
+}
+// The dataset types of VTK's XML formats (the VTKFile type attribute).
+bool is_vtk_type(const std::string& type) {
+  return detail::is_known_word(
+      type,
+      {"ImageData", "RectilinearGrid", "StructuredGrid", "PolyData", "UnstructuredGrid",
+       "PImageData", "PRectilinearGrid", "PStructuredGrid", "PPolyData", "PUnstructuredGrid",
+       "vtkMultiBlockDataSet", "vtkOverlappingAMR", "vtkNonOverlappingAMR", "vtkPartitionedDataSet",
+       "vtkPartitionedDataSetCollection", "HyperTreeGrid", "Collection"});
 }
 
 // FIFOs and devices would block or never end; a missing file is reported by the reader.
@@ -58,7 +103,8 @@ void require_regular_file(const std::string& path, const std::string& what) {
 class FileReader {
  public:
   FileReader(std::string path, const VtkReadOptions& options)
-      : path_(std::move(path)), options_(options),
+      : path_(std::move(path)),
+        options_(options),
         context_("cannot read VTK XML file '" + path_ + "'") {
     require_regular_file(path_, "VTK XML file");
     bytes_ = read_file_bytes(path_, options_.max_bytes);
@@ -75,13 +121,13 @@ class FileReader {
   const XmlElement& element(int i) const { return doc_.elements[static_cast<std::size_t>(i)]; }
   const std::string& required(const XmlElement& e, const char* key) const {
     const std::string* v = e.attribute(key);
-    if (v == nullptr) fail(e, "<" + e.name + "> has no " + key + " attribute");
+    if (v == nullptr) fail(e, tag(e.name) + " has no " + key + " attribute");
     return *v;
   }
   int only_child(int parent, const char* name) const {
     const auto c = doc_.children(parent, name);
     if (c.size() != 1) {
-      fail(element(parent), "<" + element(parent).name + "> must have exactly one <" + name +
+      fail(element(parent), tag(element(parent).name) + " must have exactly one <" + name +
                                 "> (it has " + std::to_string(c.size()) + ")");
     }
     return c[0];
@@ -116,7 +162,7 @@ std::vector<double> FileReader::attribute_numbers(const XmlElement& e, const cha
                                                   const std::string& fallback) const {
   const std::string* v = e.attribute(key);
   const std::string text = v != nullptr ? *v : fallback;
-  if (v == nullptr && fallback.empty()) fail(e, "<" + e.name + "> has no " + key + " attribute");
+  if (v == nullptr && fallback.empty()) fail(e, tag(e.name) + " has no " + key + " attribute");
   std::vector<double> out;
   const char* p = text.data();
   const char* end = p + text.size();
@@ -125,9 +171,8 @@ std::vector<double> FileReader::attribute_numbers(const XmlElement& e, const cha
     if (p == end) break;
     double d = 0;
     const auto r = std::from_chars(p, end, d);
-    if (r.ec != std::errc() || !std::isfinite(d) ||
-        (r.ptr != end && !is_blank(*r.ptr))) {
-      fail(e, "attribute " + std::string(key) + " of <" + e.name + "> must be " +
+    if (r.ec != std::errc() || !std::isfinite(d) || (r.ptr != end && !is_blank(*r.ptr))) {
+      fail(e, "attribute " + std::string(key) + " of " + tag(e.name) + " must be " +
                   std::to_string(n) + " finite numbers (value " + std::to_string(out.size()) +
                   " is not)");
     }
@@ -136,8 +181,8 @@ std::vector<double> FileReader::attribute_numbers(const XmlElement& e, const cha
     if (out.size() > n) break;
   }
   if (out.size() != n) {
-    fail(e, "attribute " + std::string(key) + " of <" + e.name + "> must be " + std::to_string(n) +
-                " numbers");
+    fail(e, "attribute " + std::string(key) + " of " + tag(e.name) + " must be " +
+                std::to_string(n) + " numbers");
   }
   return out;
 }
@@ -148,20 +193,20 @@ Extent FileReader::extent(const XmlElement& e, const char* key) const {
   std::uint64_t points = 1;
   for (int k = 0; k < 6; ++k) {
     if (v[k] != std::floor(v[k]) || std::fabs(v[k]) > 1e15) {
-      fail(e, "attribute " + std::string(key) + " of <" + e.name + "> must be 6 integers");
+      fail(e, "attribute " + std::string(key) + " of " + tag(e.name) + " must be 6 integers");
     }
     out[k] = static_cast<std::int64_t>(v[k]);
   }
   for (int a = 0; a < 3; ++a) {
     const std::int64_t n = out[2 * a + 1] - out[2 * a] + 1;
     if (n < 1) {
-      fail(e, std::string(key) + " of <" + e.name + "> has an empty range on axis " +
+      fail(e, std::string(key) + " of " + tag(e.name) + " has an empty range on axis " +
                   std::string(1, static_cast<char>('x' + a)) + " (" + std::to_string(out[2 * a]) +
                   " to " + std::to_string(out[2 * a + 1]) + ")");
     }
     points *= static_cast<std::uint64_t>(std::min<std::int64_t>(n, kMaxPoints + 1));
     if (points > kMaxPoints) {
-      fail(e, std::string(key) + " of <" + e.name + "> exceeds " + std::to_string(kMaxPoints) +
+      fail(e, std::string(key) + " of " + tag(e.name) + " exceeds " + std::to_string(kMaxPoints) +
                   " points");
     }
   }
@@ -194,8 +239,10 @@ void FileReader::layout_from_root() {
   } else if (*compressor == "vtkLZ4DataCompressor") {
     layout_.compressor = Compressor::lz4;
   } else {
-    fail(root, std::string(*compressor == "vtkLZMADataCompressor" ? "unsupported" : "unknown") +
-                   " compressor (supported: vtkZLibDataCompressor, vtkLZ4DataCompressor; write "
+    fail(root, std::string(*compressor == "vtkLZMADataCompressor"
+                               ? "unsupported compressor vtkLZMADataCompressor"
+                               : "unknown compressor") +
+                   " (supported: vtkZLibDataCompressor, vtkLZ4DataCompressor; write "
                    "the file with one of them or uncompressed)");
   }
   layout_.max_bytes = options_.max_bytes;
@@ -218,8 +265,13 @@ std::vector<double> FileReader::values(const XmlElement& a, std::uint64_t count,
   const std::string& type_name = required(a, "type");
   const auto type = scalar_type(type_name);
   if (!type) {
-    fail(a, label + " has an unsupported type (supported: Int8, UInt8, Int16, UInt16, Int32, "
-                    "UInt32, Int64, UInt64, Float32, Float64)");
+    // VTK's own type names are quoted; anything else is described.
+    const std::string found = detail::is_known_word(type_name, {"String", "Bit"})
+                                  ? " " + type_name + " ("
+                                  : " (" + detail::describe_token(type_name) + "; ";
+    fail(a, label + " has an unsupported type" + found +
+                "supported: Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, "
+                "Float64)");
   }
   const std::string* format = a.attribute("format");
   std::vector<double> out;
@@ -236,7 +288,8 @@ std::vector<double> FileReader::values(const XmlElement& a, std::uint64_t count,
     }
     const std::string& offset_text = required(a, "offset");
     std::uint64_t offset = 0;
-    const auto r = std::from_chars(offset_text.data(), offset_text.data() + offset_text.size(), offset);
+    const auto r =
+        std::from_chars(offset_text.data(), offset_text.data() + offset_text.size(), offset);
     const std::uint64_t size = bytes_.size() - doc_.appended_offset;
     if (r.ec != std::errc() || r.ptr != offset_text.data() + offset_text.size()) {
       fail(a, label + ": bad offset");
@@ -279,7 +332,8 @@ void FileReader::read_point_data(int piece_index, StructuredBlock& block) const 
   const auto sections = doc_.children(piece_index, "PointData");
   if (sections.size() > 1) fail(piece, "<Piece> has more than one <PointData>");
   if (sections.empty()) {
-    if (!options_.vectors.empty()) fail(piece, "no point-data array named '" + options_.vectors + "'");
+    if (!options_.vectors.empty())
+      fail(piece, "no point-data array named '" + options_.vectors + "'");
     return;
   }
   const XmlElement& pd = element(sections[0]);
@@ -290,11 +344,16 @@ void FileReader::read_point_data(int piece_index, StructuredBlock& block) const 
   };
   std::vector<Candidate> three;
   const XmlElement* named = nullptr;
+  int array_index = 0;
   for (const int i : doc_.children(sections[0], "DataArray")) {
     const XmlElement& a = element(i);
     const std::string* name_attr = a.attribute("Name");
     const std::string name = name_attr != nullptr ? *name_attr : std::string();
-    const std::string label = "point-data DataArray '" + printable(name) + "'";
+    // Named by its place among the point-data arrays (a name is the file's own text), and by
+    // its name only when that is the one the scene asked for.
+    const std::string label =
+        "point-data DataArray " + std::to_string(array_index++) +
+        (!options_.vectors.empty() && name == options_.vectors ? " '" + name + "'" : "");
     const std::string* type = a.attribute("type");
     if (type != nullptr && *type == "String") continue;  // names, not numbers
     const std::int64_t comps = components(a, context_, label);
@@ -332,7 +391,8 @@ void FileReader::read_point_data(int piece_index, StructuredBlock& block) const 
   if (chosen == nullptr) return;
   const auto xyz = values(*chosen->array, 3 * n, chosen->label, true);
   block.vectors.resize(n);
-  for (std::size_t p = 0; p < n; ++p) block.vectors[p] = Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2]);
+  for (std::size_t p = 0; p < n; ++p)
+    block.vectors[p] = Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2]);
   block.vectors_name = chosen->name;
 }
 
@@ -407,7 +467,8 @@ StructuredBlock FileReader::assemble(const XmlElement& dataset, const Extent& wh
   if (kind == Kind::curvilinear) out.points.assign(n, Vec3::Zero());
   // Pieces that carry per-point data must cover every point; their data is in memory already, so
   // checking the sum first bounds what is allocated here by what the file held.
-  const bool per_point = !first.vectors.empty() || !first.scalars.empty() || kind == Kind::curvilinear;
+  const bool per_point =
+      !first.vectors.empty() || !first.scalars.empty() || kind == Kind::curvilinear;
   std::uint64_t piece_points = 0;
   for (const auto& piece : pieces) piece_points += piece.second.point_count();
   if (per_point && piece_points < n) {
@@ -424,13 +485,14 @@ StructuredBlock FileReader::assemble(const XmlElement& dataset, const Extent& wh
   }
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     const auto& [ext, b] = pieces[p];
-    const std::string which = "piece " + std::to_string(p) + " of <" + dataset.name + ">";
+    const std::string which = "piece " + std::to_string(p) + " of " + tag(dataset.name);
     for (int a = 0; a < 3; ++a) {
       if (ext[2 * a] < whole[2 * a] || ext[2 * a + 1] > whole[2 * a + 1]) {
         fail(dataset, which + " has an Extent outside the WholeExtent");
       }
     }
-    bool same = b.vectors_name == first.vectors_name && b.vectors.empty() == first.vectors.empty() &&
+    bool same = b.vectors_name == first.vectors_name &&
+                b.vectors.empty() == first.vectors.empty() &&
                 b.scalars.size() == first.scalars.size();
     for (const auto& s : first.scalars) same = same && b.scalars.count(s.first) == 1;
     if (!same) {
@@ -473,7 +535,8 @@ StructuredBlock FileReader::assemble(const XmlElement& dataset, const Extent& wh
   const auto hole = std::find(covered.begin(), covered.end(), 0);
   if (hole != covered.end()) {
     const auto h = static_cast<std::size_t>(hole - covered.begin());
-    const std::size_t ni = static_cast<std::size_t>(out.dims[0]), nj = static_cast<std::size_t>(out.dims[1]);
+    const std::size_t ni = static_cast<std::size_t>(out.dims[0]),
+                      nj = static_cast<std::size_t>(out.dims[1]);
     fail(dataset, "the pieces leave point (" + std::to_string(h % ni) + ", " +
                       std::to_string(h / ni % nj) + ", " + std::to_string(h / (ni * nj)) +
                       ") of the WholeExtent uncovered");
@@ -496,12 +559,17 @@ StructuredDataset FileReader::read(bool block_only) {
   } else if (type == "vtkMultiBlockDataSet" && !block_only) {
     return read_multiblock(root);
   } else {
-    const bool parallel = type.rfind("P", 0) == 0 && type.size() > 1 && std::isupper(static_cast<unsigned char>(type[1]));
+    const bool parallel = type.rfind("P", 0) == 0 && type.size() > 1 &&
+                          std::isupper(static_cast<unsigned char>(type[1]));
+    // A type VTK defines is named; anything else is described.
+    const std::string found =
+        is_vtk_type(type) ? " " + type + " (" : " (" + detail::describe_token(type) + "; ";
     fail(root, std::string(parallel ? "parallel (.pvt?) files are not supported; read their "
                                       "pieces through a .vtm. "
                                     : "") +
-                   "unsupported type (supported: ImageData, RectilinearGrid, StructuredGrid" +
-                   (block_only ? " in a .vtm block" : ", vtkMultiBlockDataSet") + ")");
+                   "unsupported type" + found + "supported: ImageData, RectilinearGrid, " +
+                   "StructuredGrid" + (block_only ? " in a .vtm block" : ", vtkMultiBlockDataSet") +
+                   ")");
   }
   const int index = only_child(0, type.c_str());
   const XmlElement& dataset = element(index);
@@ -525,7 +593,7 @@ StructuredDataset FileReader::read(bool block_only) {
     spacing_ = Vec3(s[0], s[1], s[2]);
   }
   const auto piece_indices = doc_.children(index, "Piece");
-  if (piece_indices.empty()) fail(dataset, "<" + type + "> has no <Piece>");
+  if (piece_indices.empty()) fail(dataset, tag(type) + " has no <Piece>");
   std::vector<std::pair<Extent, StructuredBlock>> pieces;
   for (const int p : piece_indices) {
     const Extent ext = extent(element(p), "Extent");
@@ -558,14 +626,21 @@ StructuredDataset FileReader::read_multiblock(const XmlElement& root) const {
     const std::string* file = e.attribute("file");
     if (file == nullptr || file->empty()) continue;  // an empty block
     const std::string block_path = (folder / *file).string();
+    // Its index as the integer it is (an attribute's text is never quoted).
     const std::string* id = e.attribute("index");
+    std::int64_t index = 0;
+    bool has_index = false;
+    if (id != nullptr && !id->empty()) {
+      const auto r = std::from_chars(id->data(), id->data() + id->size(), index);
+      has_index = r.ec == std::errc() && r.ptr == id->data() + id->size();
+    }
     try {
       FileReader block(block_path, options_);
       auto d = block.read(true);
       out.blocks.push_back(std::move(d.blocks[0]));
     } catch (const IoError& err) {
-      throw IoError("cannot read VTK multiblock file '" + path_ + "': " + e.place() +
-                    ": DataSet" + (id != nullptr ? " index " + printable(*id) : std::string()) + ": " +
+      throw IoError("cannot read VTK multiblock file '" + path_ + "': " + e.place() + ": DataSet" +
+                    (has_index ? " index " + std::to_string(index) : std::string()) + ": " +
                     err.what());
     }
   }

@@ -74,8 +74,10 @@ class BadInput : public bubbles::testing::TempDirTest {
     write("body.off", off);
     return scene(kUniform, seed_box("5, 5, 5"), R"("obstacles": [{"mesh": "body.off"}])");
   }
-  // Runs the scene; expects exit 1, every part in the message, and no file written.
-  void expect_refused(const std::string& scene_path, const std::vector<std::string>& parts) {
+  // Runs the scene; expects exit 1, every part in the output, none of `absent`, and no file
+  // written.
+  void expect_refused(const std::string& scene_path, const std::vector<std::string>& parts,
+                      const std::vector<std::string>& absent = {}) {
     const std::set<std::string> before = entries();
     const fs::path out = dir_ / "out";
     const CliResult r =
@@ -83,6 +85,8 @@ class BadInput : public bubbles::testing::TempDirTest {
     EXPECT_EQ(r.code, 1) << r.out;
     for (const std::string& p : parts)
       EXPECT_NE(r.out.find(p), std::string::npos) << "missing '" << p << "' in: " << r.out;
+    for (const std::string& a : absent)
+      EXPECT_EQ(r.out.find(a), std::string::npos) << "'" << a << "' quoted in: " << r.out;
     EXPECT_FALSE(fs::exists(out)) << "the output directory was created: " << r.out;
     EXPECT_EQ(entries(), before) << "a file appeared beside the input";
     // BAD_INPUT_SHOW=1 prints every message, for review.
@@ -103,7 +107,8 @@ TEST_F(BadInput, GoodInputRunsSoTheCasesBelowFailForTheirDefectOnly) {
 TEST_F(BadInput, TruncatedVtkAscii) {
   Vtk v;
   v.vectors.resize(5);
-  expect_refused(vtk_scene(v), {"field.vtk", "line 10", "truncated", "VECTORS velocity"});
+  expect_refused(vtk_scene(v),
+                 {"field.vtk", "line 10", "truncated", "VECTORS array 0 of POINT_DATA"});
 }
 
 TEST_F(BadInput, TruncatedVtkBinary) {
@@ -272,6 +277,40 @@ TEST_F(BadInput, SelfIntersectingObstacleMesh) {
                                             "0.2 0.2 1.2\n") +
                                 kTetFaces + "3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n"),
                  {"scene.json", "obstacles[0]", "body", "self-intersect"});
+}
+
+// ---- A file that is not what the scene says --------------------------------------------------
+
+// A scene can name any file the user can read (a password file as an obstacle mesh or a field):
+// the run is refused with a message that names the file but quotes nothing of it.
+TEST_F(BadInput, MessagesNameButNeverQuoteAFileTheSceneNames) {
+  const std::string secret = "s3cr3t-Tok3n-XYZ:$y$j9T$salt$hash:19700:0:99999:7:::\nline two\n";
+  const std::vector<std::string> absent = {"s3cr3t", "Tok3n"};
+  for (const std::string ext : {".off", ".obj", ".ply", ".stl", ""}) {
+    const std::string name = "secret" + ext;
+    write(name, secret);
+    expect_refused(
+        scene(kUniform, seed_box("5, 5, 5"), R"("obstacles": [{"mesh": ")" + name + "\"}]"),
+        {"scene.json", "obstacles[0]", name}, absent);
+  }
+  // OpenMesh's OBJ reader logs the name an mtllib line gives: its logs are off while it reads.
+  write("mtllib.obj", "mtllib " + secret + "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  expect_refused(scene(kUniform, seed_box("5, 5, 5"), R"("obstacles": [{"mesh": "mtllib.obj"}])"),
+                 {"scene.json", "obstacles[0]", "mtllib.obj"}, absent);
+  for (const std::string name : {"secret.vtk", "secret.vti", "secret"}) {
+    write(name, secret);
+    expect_refused(scene(R"({"type": "vtk", "file": ")" + name + "\"}", seed_box("0.5, 0.5, 0.5")),
+                   {"scene.json", name}, absent);
+  }
+  write("secret.xyz", secret);
+  write("secret.q", secret);
+  expect_refused(scene(R"({"type": "plot3d", "grid": "secret.xyz", "solution": "secret.q"})",
+                       seed_box("0.5, 0.5, 0.5")),
+                 {"scene.json", "secret.xyz"}, absent);
+  // The same file as both the field and an obstacle.
+  expect_refused(scene(R"({"type": "vtk", "file": "secret"})", seed_box("0.5, 0.5, 0.5"),
+                       R"("obstacles": [{"mesh": "secret.off"}])"),
+                 {"scene.json", "secret"}, absent);
 }
 
 // ---- Seed cells -------------------------------------------------------------------------------

@@ -47,7 +47,7 @@ const std::vector<Kept> kKept = {
     {"off-face-valence-hang.off", "face 0 has 0 vertices"},
     // Counts on the header line ("NOFF 0 0 0..."), which OpenMesh ignores: it read the next
     // lines as counts and a face of 7777777070 vertices, forever. Found in the 10-minute runs.
-    {"off-header-line-counts-hang.off", "line 1: '0' after the OFF header"},
+    {"off-header-line-counts-hang.off", "line 1: an integer after the OFF header"},
     // "NOFF  BINARY OFF": OpenMesh reads binary only after exactly one blank, so it read this
     // as ASCII (a face of 10000000000700 vertices, forever) while the check took it as binary.
     {"off-binary-after-two-blanks-hang.off", "line 1: 'BINARY' after the OFF header must follow"},
@@ -66,10 +66,11 @@ const std::vector<Kept> kKept = {
     {"ply-property-before-element-segv.ply", "line 4: a PLY property line before any element"},
     // An ASCII face whose count "0822...2" (130 digits) overflows its uchar: OpenMesh's
     // read_ascii read forever; now the body check refuses it.
-    {"ply-ascii-face-count-hang.ply", "line 16: face 0 property vertex_indices count is not a uchar"},
+    {"ply-ascii-face-count-hang.ply",
+     "line 16: face 0 property vertex_indices count is not a uchar"},
     // A header whose end_header is the file's last byte (no newline): the body check started past
     // the end of the text (std::out_of_range, uncaught). Found in the 10-minute runs.
-    {"ply-end-header-at-eof-out-of-range.ply", "truncated: the file ends in vert"},
+    {"ply-end-header-at-eof-out-of-range.ply", "truncated: the file ends in element #0 entry 0"},
     // fuzz_obj. "f 1/1/1 4/1/1 3/1/1" with 3 vertices: OpenMesh's OBJ reader set the normal of
     // vertex 3 past the end of the normals (assertion; heap overflow without assertions).
     {"obj-normal-of-missing-vertex.obj", "names an undefined vertex"},

@@ -101,7 +101,6 @@ void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
-
 struct Format {
   const char* name;
   const char* extension;
@@ -154,9 +153,9 @@ TEST_F(MeshIoTest, Float32FilesHoldTheRoundedPositions) {
   const SurfaceTopology& topo = geometry::surface_topology(1);
   const std::vector<Vec3> pos = bubble_positions(topo);
   const std::vector<Vec3> rounded = as_written(pos, PositionPrecision::float32);
-  for (const auto& [name, binary] : {std::pair<const char*, bool>{"b.ply", true},
-                                     std::pair<const char*, bool>{"a.ply", false},
-                                     std::pair<const char*, bool>{"a.off", false}}) {
+  for (const auto& [name, binary] :
+       {std::pair<const char*, bool>{"b.ply", true}, std::pair<const char*, bool>{"a.ply", false},
+        std::pair<const char*, bool>{"a.off", false}}) {
     ExportOptions o;
     o.binary = binary;
     o.precision = PositionPrecision::float32;
@@ -181,9 +180,9 @@ TEST_F(MeshIoTest, Float64FilesHoldTheExactDoublesInEveryFormat) {
   const SurfaceTopology& topo = geometry::surface_topology(1);
   std::vector<Vec3> pos = bubble_positions(topo);
   for (Vec3& p : pos) p = p * (1.0 / 3.0) + Vec3::Constant(1e6 + 1.0 / 7.0);  // no short decimal
-  for (const auto& [name, binary] : {std::pair<const char*, bool>{"b.ply", true},
-                                     std::pair<const char*, bool>{"a.ply", false},
-                                     std::pair<const char*, bool>{"a.off", false}}) {
+  for (const auto& [name, binary] :
+       {std::pair<const char*, bool>{"b.ply", true}, std::pair<const char*, bool>{"a.ply", false},
+        std::pair<const char*, bool>{"a.off", false}}) {
     ExportOptions o;
     o.binary = binary;
     write_surface(file(name), topo, pos, o);
@@ -370,8 +369,10 @@ TEST_F(MeshIoTest, AsciiPlyBodyErrorsNameTheLineAndTheEntry) {
           {vertices + "3 0 1 2\n", ""},  // the valid file
           {h + "0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n",
            "line 11: vertex 1 property z is not a finite float"},
-          {h + "0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n", "line 11: vertex 1 property z is not a finite float"},
-          {vertices + "256 0 1 2\n", "line 13: face 0 property vertex_indices count is not a uchar"},
+          {h + "0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n",
+           "line 11: vertex 1 property z is not a finite float"},
+          {vertices + "256 0 1 2\n",
+           "line 13: face 0 property vertex_indices count is not a uchar"},
           {vertices + "4 0 1 2 0\n", "line 13: face 0 has 4 vertices; only triangle meshes"},
           {vertices + "3 0 1 3\n", "line 13: face 0 has vertex index 3, not one of the 3"},
           {vertices + "3 0 1\n", "truncated: the file ends in face 0"},
@@ -393,11 +394,12 @@ TEST_F(MeshIoTest, AsciiOffErrorsNameTheLineAndTheProblem) {
           {h + "0 0 0 255 0 0\n1 0\n0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n", ""},
           {h + v + "3 0 2 1\n3 0 1 3 9 9\n3 0 3 2\n3 1 2 3\n",
            "line 8: face 1: values after its 3 vertex indices"},
-          {"OFF 4 4 0\n" + tet, "line 1: '4' after the OFF header"},
+          {"OFF 4 4 0\n" + tet, "line 1: an integer after the OFF header"},
           {"OFF  BINARY\n" + tet, "line 1: 'BINARY' after the OFF header must follow it"},
           {"OFF\n# a comment\n4 4 0\n" + tet, "line 2: bad OFF vertex and face counts"},
           {"OFF\n4 4\n" + tet, "line 11: truncated: 4 faces expected"},  // 0 read as edges
-          {h + "0 0 0\n1 x 0\n0 1 0\n0 0 1\n", "line 4: vertex 1: 'x' is not a finite"},
+          {h + "0 0 0\n1 x 0\n0 1 0\n0 0 1\n",
+           "line 4: vertex 1: expected a finite number, found a 1-character token"},
           {h + v + "3 0 2 1\n4294967295 0 1 3\n", "line 8: face 1 has 4294967295 vertices"},
           {h + v + "3 0 2 1\n3 0 1 4\n", "face 1 has a bad vertex"},
           {h + v + "3 0 2 1\n", "truncated: 4 faces expected"},
@@ -491,7 +493,8 @@ TEST_F(MeshIoTest, WritingIntoAMissingDirectoryIsAnIoErrorAndLeavesNothing) {
     FAIL() << "no exception";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(fs::exists(path));
   EXPECT_TRUE(entries().empty());
@@ -566,8 +569,6 @@ TEST_F(MeshIoTest, ConcurrentWritesAndReads) {
   EXPECT_EQ(ok, std::vector<int>(8, 5));
   EXPECT_EQ(entries().size(), 8u);
 }
-
-
 
 }  // namespace
 }  // namespace bubbles::io

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -18,10 +19,13 @@
 #include <vector>
 
 #include "geometry/exceptions.h"
+#include "io/mesh_io.h"
 #include "io/plot3d.h"
 #include "io/structured_data.h"
 #include "io/vtk_legacy.h"
-#include "tests/support/temp_dir_test.h"
+#include "io/vtk_xml.h"
+#include "io/vtk_xml_reader.h"
+#include "tests/support/io_test_files.h"
 
 namespace bubbles::io {
 namespace {
@@ -34,37 +38,10 @@ const std::string kData = std::string(BUBBLES_SOURCE_DIR) + "/data/real/";
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-class ReadersTest : public bubbles::testing::TempDirTest {
- protected:
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string path = file(name);
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    return path;
-  }
-};
+class ReadersTest : public bubbles::testing::TempFilesTest {};
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// The message of the IoError `f` throws (fails the test if it throws nothing or another type).
-template <class F>
-std::string io_error(F&& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an IoError: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception";
-  return {};
-}
+using bubbles::testing::io_error;
+using bubbles::testing::slurp;
 
 // Binary output in either byte order.
 struct Binary {
@@ -489,14 +466,15 @@ TEST_F(ReadersTest, VtkErrorsNameFilePlaceAndProblem) {
       {"# vtk DataFile Version 3.0\ntitle\nTEXT\n", "ASCII or BINARY", "line 3"},
       {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET POLYDATA\n", "unsupported DATASET",
        "POLYDATA"},
-      {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET FOO\n", "unknown DATASET type", "FOO"},
+      {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET FOO\n", "unknown DATASET type",
+       "supported: STRUCTURED_POINTS"},
       {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET STRUCTURED_POINTS\nDIMENSIONZ 1 1 1\n",
-       "unknown keyword 'DIMENSIONZ'", "line 5"},
+       "unknown keyword (a 10-character token", "line 5"},
       {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET STRUCTURED_POINTS\n", "no DIMENSIONS",
        "end of file"},
       {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET STRUCTURED_GRID\nDIMENSIONS 2 1 1\n"
        "POINTS 2 float\n0 0 0\n1 x 0\n",
-       "bad number 'x'", "line 8"},
+       "bad number in POINTS", "line 8"},
       {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET STRUCTURED_GRID\nDIMENSIONS 2 1 1\n"
        "POINTS 3 float\n",
        "POINTS 3 does not match DIMENSIONS 2 1 1", "line 6"},
@@ -506,14 +484,17 @@ TEST_F(ReadersTest, VtkErrorsNameFilePlaceAndProblem) {
        "X_COORDINATES 2 float\n0 1\nY_COORDINATES 1 float\n0\n",
        "no Z_COORDINATES", "end of file"},
       {h + "POINT_DATA 3\n", "POINT_DATA 3 does not match DIMENSIONS 2 1 1", "line 6"},
-      {h + "POINT_DATA 2\nVECTORS v float\n0 0 0 1 1\n", "truncated", "VECTORS v"},
-      {h + "POINT_DATA 2\nVECTORS v float\n0 0 0 1 1 1 2\n", "unexpected", "'2'"},
+      {h + "POINT_DATA 2\nVECTORS v float\n0 0 0 1 1\n", "truncated",
+       "VECTORS array 0 of POINT_DATA"},
+      {h + "POINT_DATA 2\nVECTORS v float\n0 0 0 1 1 1 2\n", "unexpected number",
+       "more values than the header declares"},
       {h + "POINT_DATA 2\nVECTORS v float\n0 0 0 nan 1 1\n", "non-finite", "line 8"},
       {h + "POINT_DATA 2\nVECTORS v float\n0 0 0 1e39 1 1\n", "non-finite", "line 8"},
       {h + "POINT_DATA 2\nSCALARS s float\n1 2\n", "expected LOOKUP_TABLE", "line 8"},
-      {h + "POINT_DATA 2\nVECTORS v complex\n", "unsupported data type 'complex'", "line 7"},
-      {h + "POINT_DATA 2\nSCALARS s int\nLOOKUP_TABLE default\n1 2.5\n", "non-integer '2.5'",
-       "line 9"},
+      {h + "POINT_DATA 2\nVECTORS v complex\n", "unsupported data type (a 7-character token",
+       "line 7"},
+      {h + "POINT_DATA 2\nSCALARS s int\nLOOKUP_TABLE default\n1 2.5\n",
+       "non-integer value in SCALARS array 0", "line 9"},
       {h + "POINT_DATA 2\nFIELD f 1\na 1 3 float\n1 2 3\n", "3 tuples", "POINT_DATA has 2"},
       {h + "SPACING 1 0 1\n", "zero spacing", "line 6"},
       {"# vtk DataFile Version 3.0\ntitle\nASCII\nDATASET STRUCTURED_POINTS\n"
@@ -898,6 +879,184 @@ TEST_F(ReadersTest, Plot3dTruncatedRealGridSaysWhere) {
                      "at byte offset 400000, in the Z array of block 1)"),
             std::string::npos)
       << msg;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Messages never quote a data file's own text
+
+// A scene can name any file the user can read, so every reader's message names the file and the
+// place but copies none of the file's text (only words the format defines): a distinctive token
+// put wherever each reader reads one (as a keyword, a number, a name, a type, an attribute value)
+// must not reach the message.
+TEST_F(ReadersTest, MessagesNeverQuoteTheFilesData) {
+  const std::string x = "s3cr3t-Tok3n-XYZ";
+  using Read = void (*)(const std::string&);
+  const Read mesh = [](const std::string& p) { (void)read_mesh(p); };
+  const Read legacy = [](const std::string& p) { (void)read_vtk_legacy(p); };
+  const Read xml = [](const std::string& p) { (void)read_vtk_xml(p); };
+  const Read dataset = [](const std::string& p) { (void)read_vtk_dataset(p); };
+  const Read grid = [](const std::string& p) { (void)read_plot3d(p); };
+  const Read pvd = [](const std::string& p) { (void)read_pvd(p); };
+  struct Case {
+    const char* ext;
+    std::string text;
+    Read read;
+  };
+  const std::string tri = "0 0 0\n1 0 0\n0 1 0\n";
+  const std::string ply = "ply\nformat ascii 1.0\n";
+  const std::string xyz =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string vtk = "# vtk DataFile Version 3.0\ntitle\nASCII\n";
+  const std::string sp = vtk + "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 1 1\n";
+  const std::string image =
+      "<VTKFile type=\"ImageData\"><ImageData WholeExtent=\"0 1 0 0 0 0\"><Piece Extent=\"0 1 0 0 "
+      "0 0\"><PointData>";
+  const std::string image_end = "</PointData></Piece></ImageData></VTKFile>";
+  const std::string vts =
+      "<VTKFile type=\"StructuredGrid\"><StructuredGrid WholeExtent=\"0 1 0 0 0 0\"><Piece "
+      "Extent=\"0 1 0 0 0 0\"><Points><DataArray type=\"Float32\" NumberOfComponents=\"3\" "
+      "format=\"ascii\">";
+  const std::string vts_end = "</DataArray></Points></Piece></StructuredGrid></VTKFile>";
+  const std::string collection = "<VTKFile type=\"Collection\"><Collection>";
+  const std::vector<Case> cases = {
+      // OFF (the pre-check): first line, header line, counts, vertices, faces.
+      {"off", x + "\n" + tri, mesh},
+      {"off", "OFF " + x + "\n1 0 0\n", mesh},
+      {"off", "OFF\n" + x + " 1 0\n", mesh},
+      {"off", "OFF\n3 1 0\n0 " + x + " 0\n1 0 0\n0 1 0\n3 0 1 2\n", mesh},
+      {"off", "OFF\n3 1 0\n" + tri + x + " 0 1 2\n", mesh},
+      {"off", "OFF\n3 1 0\n" + tri + "3 0 1 " + x + "\n", mesh},
+      {"off", "OFF\n3 1 0\n" + tri + "3 0 1 2 " + x + "\n", mesh},
+      // OBJ (the pre-check, then OpenMesh).
+      {"obj", x + "\n", mesh},
+      {"obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 " + x + "\n", mesh},
+      {"obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/" + x + "\n", mesh},
+      {"obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9 " + x + "\n", mesh},
+      // PLY: header keywords, format, element and property names and types, counts, values.
+      {"ply", x + "\n", mesh},
+      {"ply", "ply\nformat " + x + " 1.0\nend_header\n", mesh},
+      {"ply", ply + x + " 1\nend_header\n", mesh},
+      {"ply", ply + "element " + x + " 1\nproperty float x\nend_header\n", mesh},
+      {"ply", ply + "element " + x + " 1\nproperty float x\nend_header\n" + x + "\n", mesh},
+      {"ply", ply + "element vertex " + x + "\nend_header\n", mesh},
+      {"ply", ply + "element vertex 1\nproperty " + x + " x\nend_header\n", mesh},
+      {"ply", ply + "element vertex 1\nproperty float " + x + "\nend_header\n1\n", mesh},
+      {"ply", ply + xyz + "property float " + x + "\nend_header\n0 0 0 " + x + "\n", mesh},
+      {"ply", ply + xyz + "end_header\n0 0 0\n1 " + x + " 0\n", mesh},
+      {"ply",
+       ply + xyz + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + tri +
+           "3 0 1 " + x + "\n",
+       mesh},
+      // VTK legacy: every line kind.
+      {"vtk", x + "\n", legacy},
+      {"vtk", "# vtk DataFile Version 3.0\ntitle\n" + x + "\n", legacy},
+      {"vtk", vtk + x + "\n", legacy},
+      {"vtk", vtk + "DATASET " + x + "\n", legacy},
+      {"vtk", vtk + "DATASET STRUCTURED_POINTS\n" + x + " 1 1 1\n", legacy},
+      {"vtk", vtk + "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 " + x + " 1\n", legacy},
+      {"vtk", vtk + "DATASET STRUCTURED_POINTS\nDIMENSIONS 100000 100000 " + x + "\n", legacy},
+      {"vtk", sp + "ORIGIN 0 " + x + " 0\n", legacy},
+      {"vtk", sp + "POINT_DATA " + x + "\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\n" + x + " v float\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nVECTORS v " + x + "\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nVECTORS " + x + " float\n0 0 0 1\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nVECTORS v float\n0 0 0 1 " + x + " 0\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nSCALARS " + x + " int\nLOOKUP_TABLE default\n1 2.5\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nSCALARS " + x + " float\n1 2\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nFIELD " + x + " 1\n" + x + " 1 3 float\n1 2 3\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nFIELD f 1\n" + x + " " + x + " 2 float\n1 2\n", legacy},
+      {"vtk", sp + "POINT_DATA 2\nVECTORS v float\n0 0 0 1 1 1\n" + x + "\n", legacy},
+      // VTK XML: elements, attribute values, array names and values.
+      {"vti", x + "\n", xml},
+      {"vti", "<" + x + "/>", xml},
+      {"vti", "<VTKFile type=\"" + x + "\"/>", xml},
+      {"vti", "<VTKFile type=\"ImageData\" byte_order=\"" + x + "\"/>", xml},
+      {"vti", "<VTKFile type=\"ImageData\" header_type=\"" + x + "\"/>", xml},
+      {"vti", "<VTKFile type=\"ImageData\" compressor=\"" + x + "\"/>", xml},
+      {"vti", "<VTKFile type=\"ImageData\"><ImageData WholeExtent=\"0 1 " + x + "\"/></VTKFile>",
+       xml},
+      {"vti",
+       "<VTKFile type=\"ImageData\"><ImageData WholeExtent=\"0 1 0 0 0 0\" Spacing=\"" + x +
+           "\"/></VTKFile>",
+       xml},
+      {"vti", image + "<DataArray type=\"" + x + "\" Name=\"s\">1 2</DataArray>" + image_end, xml},
+      {"vti",
+       image + "<DataArray type=\"Float32\" format=\"" + x + "\">1 2</DataArray>" + image_end, xml},
+      {"vti",
+       image + "<DataArray type=\"Float32\" Name=\"" + x + "\">1 " + x + "</DataArray>" + image_end,
+       xml},
+      {"vti", image + "<DataArray type=\"Float32\" Name=\"" + x + "\">1</DataArray>" + image_end,
+       xml},
+      {"vti",
+       image + "<DataArray type=\"Float32\" Name=\"" + x + "\" NumberOfComponents=\"" + x +
+           "\">1 2</DataArray>" + image_end,
+       xml},
+      {"vti",
+       image + "<DataArray type=\"Float32\" Name=\"" + x + "\" NumberOfTuples=\"" + x +
+           "\">1 2</DataArray>" + image_end,
+       xml},
+      {"vti",
+       image + "<DataArray type=\"Float32\" Name=\"" + x + "\" format=\"binary\">" + x +
+           "</DataArray>" + image_end,
+       xml},
+      {"vti",
+       image + "<DataArray type=\"Float32\" Name=\"" + x + "\" format=\"appended\" offset=\"" + x +
+           "\"/>" + image_end,
+       xml},
+      {"vts", vts + "0 0 0 1 " + x + " 0" + vts_end, xml},
+      {"vts", vts + "0 0 0 1 0 0 " + x + vts_end, dataset},
+      {"vtm",
+       "<VTKFile type=\"vtkMultiBlockDataSet\"><vtkMultiBlockDataSet><DataSet index=\"" + x +
+           "\" file=\"missing.vti\"/></vtkMultiBlockDataSet></VTKFile>",
+       xml},
+      // PLOT3D: a text file as a grid (its bytes never become dimensions of a layout).
+      {"xyz", x + "\n" + x + "\n" + x + "\n", grid},
+      // .pvd: the root type, attribute names and values.
+      {"pvd", "<VTKFile type=\"" + x + "\"/>", pvd},
+      {"pvd", "<VTKFile " + x + "=" + x + "/>", pvd},
+      {"pvd", "<VTKFile " + x + "=\"" + x + "/>", pvd},
+      {"pvd", collection + "<DataSet timestep=\"" + x + "\" file=\"a.vtp\"/>", pvd},
+      {"pvd", collection + "<DataSet part=\"" + x + "\" file=\"a.vtp\"/>", pvd},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string path = write("c" + std::to_string(k) + "." + cases[k].ext, cases[k].text);
+    const std::string msg = io_error([&] { cases[k].read(path); });
+    EXPECT_NE(msg.find(path), std::string::npos) << k << ": " << msg;
+    EXPECT_EQ(msg.find("s3cr3t"), std::string::npos) << k << ": " << msg;
+    EXPECT_EQ(msg.find("Tok3n"), std::string::npos) << k << ": " << msg;
+    // READERS_SHOW=1 prints every message, for review.
+    if (std::getenv("READERS_SHOW")) std::fprintf(stderr, "%zu: %s\n", k, msg.c_str());
+  }
+}
+
+// ...but the words the format defines are still named where they are what is wrong.
+TEST_F(ReadersTest, MessagesNameTheFormatsOwnWords) {
+  const std::string vtk = "# vtk DataFile Version 3.0\ntitle\nASCII\n";
+  const std::string sp = vtk + "DATASET STRUCTURED_POINTS\nDIMENSIONS 2 1 1\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {vtk + "DATASET unstructured_grid\n", "unsupported DATASET type 'UNSTRUCTURED_GRID'"},
+      // The format line missing: the DATASET line is read in its place.
+      {"# vtk DataFile Version 3.0\ntitle\nDATASET STRUCTURED_POINTS\n",
+       "expected ASCII or BINARY, found DATASET"},
+      {sp + "POINTS 2 float\n", "keyword POINTS not expected in a STRUCTURED_POINTS dataset"},
+      {sp + "POINT_DATA 2\nFIELD f 1\na 1 2 string\n", "unsupported data type 'string'"},
+      {sp + "POINT_DATA 2\nVECTORS v float\n0 0 0 1 1 1\nDIMENSIONS 1 1 1\n",
+       "keyword DIMENSIONS not expected in POINT_DATA"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string path = write("w" + std::to_string(k) + ".vtk", cases[k].first);
+    const std::string msg = io_error([&] { (void)read_vtk_legacy(path); });
+    EXPECT_NE(msg.find(cases[k].second), std::string::npos) << k << ": " << msg;
+  }
+  const std::string ply = write("w.ply",
+                                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                "property float y\nproperty float z\nend_header\n0 0 q\n");
+  EXPECT_NE(
+      io_error([&] { (void)read_mesh(ply); }).find("vertex 0 property z is not a finite float"),
+      std::string::npos);
+  const std::string vti = write("w.vti", "<VTKFile type=\"PolyData\"/>");
+  EXPECT_NE(io_error([&] { (void)read_vtk_xml(vti); }).find("unsupported type PolyData"),
+            std::string::npos);
 }
 
 }  // namespace

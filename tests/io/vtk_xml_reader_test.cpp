@@ -1,6 +1,8 @@
 // Tests of io/vtk_xml_reader: fixtures written by VTK's own writers (tests/io/fixtures/vtk_xml,
 // see make_fixtures.py there) read back against the field they sample, files built here in every
 // layout, and the error paths (every message names the file, the place and the problem).
+#include "io/vtk_xml_reader.h"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <zlib.h>
@@ -15,12 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "geometry/exceptions.h"
 #include "flow/multiblock_field.h"
+#include "geometry/exceptions.h"
 #include "io/grid_fields.h"
 #include "io/scene.h"
-#include "io/vtk_xml_reader.h"
-#include "tests/support/temp_dir_test.h"
+#include "tests/support/io_test_files.h"
 
 namespace bubbles::io {
 namespace {
@@ -30,30 +31,16 @@ using Kind = StructuredBlock::Kind;
 
 const std::string kFixtures = std::string(BUBBLES_SOURCE_DIR) + "/tests/io/fixtures/vtk_xml/";
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-template <class F>
-std::string io_error(F&& f) {
-  try {
-    f();
-  } catch (const IoError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an IoError: " << e.what();
-    return {};
-  }
-  ADD_FAILURE() << "no exception";
-  return {};
-}
+using bubbles::testing::io_error;
+using bubbles::testing::slurp;
 
 // The field the fixtures sample (make_fixtures.py).
-Vec3 fixture_v(const Vec3& p) { return Vec3(p.x() + 2 * p.y(), p.y() - p.z(), 3 * p.z() + p.x() * p.y()); }
-double fixture_s(const Vec3& p) { return p.x() - p.y() + 4 * p.z(); }
+Vec3 fixture_v(const Vec3& p) {
+  return Vec3(p.x() + 2 * p.y(), p.y() - p.z(), 3 * p.z() + p.x() * p.y());
+}
+double fixture_s(const Vec3& p) {
+  return p.x() - p.y() + 4 * p.z();
+}
 
 // Checks a block read from a fixture against the sampled field (computed by VTK in doubles from
 // the same positions, so equal to rounding).
@@ -240,12 +227,13 @@ std::string image_file(const Layout& l, const std::string& image_attrs = "") {
   const bool appended = l.format == "appended";
   const std::string vdata = appended ? (l.base64 ? text(kV, false) : v) : text(kV, false);
   const std::string sdata = appended ? (l.base64 ? text(kS, true) : s) : text(kS, true);
-  std::string out = std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\"") +
-                    " byte_order=\"" + (l.big ? "BigEndian" : "LittleEndian") +
-                    "\" header_type=\"" + (l.header == 8 ? "UInt64" : "UInt32") + "\"" +
-                    (l.zlib ? " compressor=\"vtkZLibDataCompressor\"" : "") + ">\n" +
-                    "<ImageData WholeExtent=\"0 1 0 1 0 0\" Origin=\"1 2 3\" Spacing=\"0.5 0.5 1\"" +
-                    image_attrs + ">\n<Piece Extent=\"0 1 0 1 0 0\">\n<PointData Vectors=\"v\">\n";
+  std::string out =
+      std::string("<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\"") +
+      " byte_order=\"" + (l.big ? "BigEndian" : "LittleEndian") + "\" header_type=\"" +
+      (l.header == 8 ? "UInt64" : "UInt32") + "\"" +
+      (l.zlib ? " compressor=\"vtkZLibDataCompressor\"" : "") + ">\n" +
+      "<ImageData WholeExtent=\"0 1 0 1 0 0\" Origin=\"1 2 3\" Spacing=\"0.5 0.5 1\"" +
+      image_attrs + ">\n<Piece Extent=\"0 1 0 1 0 0\">\n<PointData Vectors=\"v\">\n";
   const auto array = [&](const char* type, const char* name, int comps, const std::string& data,
                          std::size_t offset) {
     out += std::string("<DataArray type=\"") + type + "\" Name=\"" + name +
@@ -279,15 +267,7 @@ std::string pieces(const std::string& extent0, const std::string& extent1) {
          "</ImageData></VTKFile>";
 }
 
-class VtkXmlReaderTest : public bubbles::testing::TempDirTest {
- protected:
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string path = file(name);
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    return path;
-  }
-};
+class VtkXmlReaderTest : public bubbles::testing::TempFilesTest {};
 
 TEST_F(VtkXmlReaderTest, EveryLayoutReadsBackExactly) {
   int n = 0;
@@ -388,21 +368,23 @@ TEST_F(VtkXmlReaderTest, ErrorsNameFilePlaceAndProblem) {
        "6 numbers"},
       {replaced(good, "WholeExtent=\"0 1 0 1 0 0\"", "WholeExtent=\"0 1 3 1 0 0\""),
        "empty range on axis y", "line 3"},
-      {replaced(good, "Spacing=\"0.5 0.5 1\"", "Spacing=\"0.5 -0.5 1\""), "Spacing must be positive",
+      {replaced(good, "Spacing=\"0.5 0.5 1\"", "Spacing=\"0.5 -0.5 1\""),
+       "Spacing must be positive", "line 3"},
+      {replaced(good, "Origin=\"1 2 3\"", "Direction=\"0 1 0 1 0 0 0 0 1\""), "Direction",
        "line 3"},
-      {replaced(good, "Origin=\"1 2 3\"", "Direction=\"0 1 0 1 0 0 0 0 1\""), "Direction", "line 3"},
       {replaced(good, "Piece Extent=\"0 1 0 1 0 0\"", "Piece Extent=\"0 1 0 0 0 0\""),
        "gives 16 bytes", "2 values of 4 bytes take 8"},
       {pieces("0 1 0 0 0 0", "0 0 0 1 0 0"), "uncovered", "point (1, 1, 0)"},
       {pieces("0 1 0 0 0 0", "0 2 0 1 0 0"), "truncated", "6 values expected"},
       {replaced(good, "Float64", "Float128"), "unsupported type", "line 6"},
       {replaced(good, "format=\"appended\"", "format=\"hex\""), "unknown format", "line 6"},
-      {replaced(good, "NumberOfComponents=\"3\"", "NumberOfComponents=\"0\""),
-       "NumberOfComponents", "line 6"},
+      {replaced(good, "NumberOfComponents=\"3\"", "NumberOfComponents=\"0\""), "NumberOfComponents",
+       "line 6"},
       {replaced(good, "offset=\"0\"", "offset=\"100000\""), "beyond", "appended data"},
       {replaced(good, "encoding=\"raw\"", "encoding=\"hex\""), "unknown encoding", "line 11"},
       {replaced(good, "\n_", "\nX"), "'_' marker", "byte offset"},
-      {replaced(good, "</PointData>", "</PointData><AppendedData/>"), "AppendedData", "byte offset"},
+      {replaced(good, "</PointData>", "</PointData><AppendedData/>"), "AppendedData",
+       "byte offset"},
       // The header says 95 bytes, 4 vectors of Float64 take 96.
       {replaced(good, std::string("\x60\0\0\0", 4), std::string("\x5f\0\0\0", 4)), "gives 95 bytes",
        "take 96"},
@@ -413,12 +395,13 @@ TEST_F(VtkXmlReaderTest, ErrorsNameFilePlaceAndProblem) {
       {bomb, "compression bomb", "line 1"},
       {replaced(image_file(b64), "format=\"binary\">\n", "format=\"binary\">\n!"),
        "bad base64 character", "line 6"},
-      {replaced(image_file(b64), "format=\"binary\">\n", "format=\"binary\">\nA==="), "bad base64 group",
-       "line 6"},
+      {replaced(image_file(b64), "format=\"binary\">\n", "format=\"binary\">\nA==="),
+       "bad base64 group", "line 6"},
       {replaced(image_file(Layout{"ascii"}), "0.125", "0.125 x"), "bad number", "line 6"},
       {replaced(image_file(Layout{"ascii"}), "0.125", "nan"), "non-finite", "value 9"},
       {replaced(image_file(Layout{"ascii"}), "0.125", ""), "truncated", "11"},
-      {replaced(image_file(Layout{"ascii"}), "0.125", "0.125 8"), "more than the 12 values", "line 6"},
+      {replaced(image_file(Layout{"ascii"}), "0.125", "0.125 8"), "more than the 12 values",
+       "line 6"},
       {"<VTKFile type=\"RectilinearGrid\"><RectilinearGrid WholeExtent=\"0 1 0 0 0 0\"><Piece "
        "Extent=\"0 1 0 0 0 0\"><Coordinates><DataArray type=\"Float32\" format=\"ascii\">1 "
        "0</DataArray><DataArray type=\"Float32\" format=\"ascii\">0</DataArray><DataArray "
@@ -443,7 +426,8 @@ TEST_F(VtkXmlReaderTest, ErrorsNameFilePlaceAndProblem) {
 
 TEST_F(VtkXmlReaderTest, PiecesAreAssembledIntoTheWholeExtent) {
   // Pieces (0..1, 0) and (1, 0..1) share the point (1, 0); (0, 1) is in neither.
-  std::string msg = io_error([&] { read_vtk_xml(write("p.vti", pieces("0 1 0 0 0 0", "1 1 0 1 0 0"))); });
+  std::string msg =
+      io_error([&] { read_vtk_xml(write("p.vti", pieces("0 1 0 0 0 0", "1 1 0 1 0 0"))); });
   EXPECT_NE(msg.find("point (0, 1, 0)"), std::string::npos) << msg;
   std::string three = pieces("0 1 0 0 0 0", "1 1 0 1 0 0");
   three.insert(three.find("</ImageData>"),
@@ -472,16 +456,19 @@ TEST_F(VtkXmlReaderTest, MissingDirectoryFifoAndBadBlocksAreRefused) {
   const std::string fifo = file("fifo.vti");
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_NE(io_error([&] { read_vtk_xml(fifo); }).find("not a regular file"), std::string::npos);
-  EXPECT_NE(io_error([&] { read_vtk_dataset(fifo); }).find("not a regular file"), std::string::npos);
+  EXPECT_NE(io_error([&] { read_vtk_dataset(fifo); }).find("not a regular file"),
+            std::string::npos);
 
   write("poly.vtp", "<VTKFile type=\"PolyData\"><PolyData/></VTKFile>");
-  write("bad.vti", "<VTKFile type=\"ImageData\"><ImageData WholeExtent=\"0 0 0 0 0 0\"><Piece "
-                   "Extent=\"0 0 0 0 0 0\"><PointData><DataArray type=\"Float32\" format=\"ascii\">"
-                   "1 2</DataArray></PointData></Piece></ImageData></VTKFile>");
+  write("bad.vti",
+        "<VTKFile type=\"ImageData\"><ImageData WholeExtent=\"0 0 0 0 0 0\"><Piece "
+        "Extent=\"0 0 0 0 0 0\"><PointData><DataArray type=\"Float32\" format=\"ascii\">"
+        "1 2</DataArray></PointData></Piece></ImageData></VTKFile>");
   const auto vtm = [&](const std::string& name, const std::string& block) {
-    return write(name, "<VTKFile type=\"vtkMultiBlockDataSet\">\n<vtkMultiBlockDataSet>\n"
-                       "<Block index=\"0\"><DataSet index=\"7\" file=\"" +
-                           block + "\"/></Block>\n</vtkMultiBlockDataSet></VTKFile>");
+    return write(name,
+                 "<VTKFile type=\"vtkMultiBlockDataSet\">\n<vtkMultiBlockDataSet>\n"
+                 "<Block index=\"0\"><DataSet index=\"7\" file=\"" +
+                     block + "\"/></Block>\n</vtkMultiBlockDataSet></VTKFile>");
   };
   const std::string a = vtm("a.vtm", "poly.vtp");
   msg = io_error([&] { read_vtk_xml(a); });
@@ -504,9 +491,9 @@ TEST_F(VtkXmlReaderTest, MissingDirectoryFifoAndBadBlocksAreRefused) {
 TEST_F(VtkXmlReaderTest, GarbageNeverCrashes) {
   std::mt19937 rng(11);
   int results = 0, errors = 0;
-  for (const char* name : {"image-appended-raw-zlib.vti", "image-appended-raw-lz4.vti",
-                           "rect-binary-lz4-u64-be.vtr", "struct-appended-base64.vts",
-                           "struct-ascii.vts"}) {
+  for (const char* name :
+       {"image-appended-raw-zlib.vti", "image-appended-raw-lz4.vti", "rect-binary-lz4-u64-be.vtr",
+        "struct-appended-base64.vts", "struct-ascii.vts"}) {
     const std::string original = slurp(kFixtures + name);
     ASSERT_FALSE(original.empty()) << name;
     for (int trial = 0; trial < 120; ++trial) {

@@ -84,8 +84,8 @@ ParsedVtp parse_vtp(const std::string& text) {
   EXPECT_EQ(text.find("AppendedData"), std::string::npos);
   static const std::regex tag(R"re(<(\w+)([^>]*)>)re");
   std::string section;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), tag);
-       it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), tag); it != std::sregex_iterator();
+       ++it) {
     const std::string name = (*it)[1];
     const Attributes a = attributes_of((*it)[2]);
     if (name == "VTKFile") p.root = a;
@@ -538,7 +538,9 @@ TEST_F(VtkXmlTest, ReadPvdErrorsNameTheFile) {
     read_pvd(file("bad.pvd"));
     ADD_FAILURE() << "no exception";
   } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad timestep 'x1'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad timestep (expected a finite number"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -1,0 +1,53 @@
+#pragma once
+// Helpers shared by the reader tests (tests/io/readers_test.cpp, tests/io/vtk_xml_reader_test.cpp):
+// a per-test directory that files are written into, reading a file back whole, and the message
+// of the IoError a call throws.
+#include <gtest/gtest.h>
+
+#include <exception>
+#include <fstream>
+#include <ios>
+#include <sstream>
+#include <string>
+
+#include "geometry/exceptions.h"
+#include "tests/support/temp_dir_test.h"
+
+namespace bubbles::testing {
+
+/// The whole content of `path` (empty if it cannot be read).
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The message of the IoError `f` throws (fails the test if it throws nothing or another type).
+template <class F>
+std::string io_error(F&& f) {
+  try {
+    f();
+  } catch (const IoError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an IoError: " << e.what();
+    return {};
+  }
+  ADD_FAILURE() << "no exception";
+  return {};
+}
+
+/// TempDirTest with `write`: files of exact bytes in the test's directory.
+class TempFilesTest : public TempDirTest {
+ protected:
+  /// Writes `content` to `name` in the test's directory; returns its path.
+  std::string write(const std::string& name, const std::string& content) const {
+    const std::string path = file(name);
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    return path;
+  }
+};
+
+}  // namespace bubbles::testing
