@@ -25,6 +25,7 @@ foreach(folder geometry flow io)
           PATTERN "kernel_lp.h" EXCLUDE
           PATTERN "mesh_checks.h" EXCLUDE
           PATTERN "mesh_text.h" EXCLUDE
+          PATTERN "message_text.h" EXCLUDE
           PATTERN "ply_read.h" EXCLUDE
           PATTERN "scene_error.h" EXCLUDE
           PATTERN "scene_json.h" EXCLUDE

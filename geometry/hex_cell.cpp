@@ -310,13 +310,14 @@ HexCell parse_cell(std::string_view text, std::string_view source) {
     ++index;
     char* end = nullptr;
     const double v = std::strtod(token.c_str(), &end);
+    // The token is described, not quoted: a scene may name any file the user can read.
     if (end == token.c_str() || *end != '\0') {
-      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) + " ('" + token +
-                         "') is not a number");
+      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) + " (a " +
+                         std::to_string(token.size()) + "-character token) is not a number");
     }
     if (!std::isfinite(v)) {
-      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) + " ('" + token +
-                         "') is not finite");
+      throw InvalidInput(std::string(source) + ": number " + std::to_string(index) +
+                         " is not finite");
     }
     values.push_back(v);
     token.clear();

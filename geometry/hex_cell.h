@@ -147,7 +147,8 @@ HexCell random_cell(CellKind kind, std::uint64_t seed);
 HexCell preset_cell(std::string_view name, std::uint64_t seed = 1);
 
 /// Parses 24 whitespace- or comma-separated numbers (corner 0 x y z, corner 1 x y z, ...).
-/// `source` names the input in error messages. Throws InvalidInput naming the offending token.
+/// `source` names the input in error messages. Throws InvalidInput naming the offending number
+/// by its position (its text is not quoted: the input may be any file).
 HexCell parse_cell(std::string_view text, std::string_view source);
 
 }  // namespace bubbles::geometry

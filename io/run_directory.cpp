@@ -103,10 +103,21 @@ std::string RunDirectory::file(const std::string& name) {
   if (!plain_name(name) || name == kLockName || name == kManifestName) {
     throw InvalidInput("RunDirectory::file: '" + name + "' is not a plain file name");
   }
-  if (recorded_.insert(name).second) {
+  const fs::path path = dir_ / name;
+  if (recorded_.count(name) == 0) {
+    // Whatever is there now, no run wrote (the earlier run's files are gone): a user's file, or
+    // a run's from before runs kept a manifest. Never replaced, so never lost.
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(path, ec))) {
+      throw IoError("'" + path.string() + "' exists and no earlier bubbles run wrote it (" +
+                    kManifestName +
+                    " does not list it): a run never replaces a file it did not write; move "
+                    "it away or choose another --out");
+    }
+    recorded_.insert(name);
     write_all(manifest_fd_, (dir_ / kManifestName).string(), name + "\n");
   }
-  return (dir_ / name).string();
+  return path.string();
 }
 
 RunEstimate available_resources(const fs::path& dir) {

@@ -25,7 +25,9 @@ class RunDirectory {
 
   /// `name` (a plain file name) inside the directory, recorded in the manifest before it is
   /// returned, so a file is listed before it exists. Throws InvalidInput for a name with a
-  /// separator or "..", IoError when the manifest cannot be written.
+  /// separator or "..", IoError when the manifest cannot be written or when something that no
+  /// run wrote already has that name (a user's file, or a run's from before manifests): a run
+  /// never replaces a file it did not write.
   std::string file(const std::string& name);
 
   const std::filesystem::path& path() const { return dir_; }

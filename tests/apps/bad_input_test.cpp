@@ -307,6 +307,13 @@ TEST_F(BadInput, MessagesNameButNeverQuoteAFileTheSceneNames) {
   expect_refused(scene(R"({"type": "plot3d", "grid": "secret.xyz", "solution": "secret.q"})",
                        seed_box("0.5, 0.5, 0.5")),
                  {"scene.json", "secret.xyz"}, absent);
+  // A cell seed's corner file (its 24 numbers), and the same secret as its 5th number.
+  write("secret.txt", secret);
+  expect_refused(scene(kUniform, R"({"type": "cell", "name": "c", "file": "secret.txt"})"),
+                 {"scene.json", "seeds[0]", "secret.txt", "number 1"}, absent);
+  write("corners.txt", "0 0 0 1 s3cr3t-Tok3n 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\n");
+  expect_refused(scene(kUniform, R"({"type": "cell", "name": "c", "file": "corners.txt"})"),
+                 {"scene.json", "seeds[0]", "corners.txt", "number 5"}, absent);
   // The same file as both the field and an obstacle.
   expect_refused(scene(R"({"type": "vtk", "file": "secret"})", seed_box("0.5, 0.5, 0.5"),
                        R"("obstacles": [{"mesh": "secret.off"}])"),

@@ -112,7 +112,7 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode1) {
   std::ofstream(d / "short.txt") << "0 0 0 1 0 0\n";
   const std::vector<Case> cases = {
       {"surface --cell \"0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 zero 1 1\"",
-       "--cell: number 22 ('zero') is not a number"},
+       "--cell: number 22 (a 4-character token) is not a number"},
       {"surface --cell \"1 2 3\"", "expected 24 numbers"},
       {"surface --cell-file " + (d / "short.txt").string(), "short.txt: expected 24 numbers"},
       {"surface --cell-file " + (d / "missing.txt").string(), "missing.txt"},

@@ -160,6 +160,23 @@ TEST(RunDirectory, TheRunStopsWhenNoBubbleIsLeft) {
   EXPECT_LT(written, 100);  // about 40 steps to leave, not 5000 empty ones
 }
 
+TEST(RunDirectory, AUsersFileInTheOutputDirectoryIsNeverReplaced) {
+  const fs::path d = fresh("foreign");
+  fs::create_directories(d);
+  { std::ofstream(d / "summary.csv") << "my own notes\n"; }
+  const auto r =
+      run_cli("run " + scene("fig03-textured") + " --out " + d.string() + " --quiet --steps 4");
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_TRUE(contains(r.out, "summary.csv' exists and no earlier bubbles run wrote it")) << r.out;
+  std::ifstream in(d / "summary.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "my own notes");
+  for (const auto& f : names(d)) {  // nothing of the run but its bookkeeping
+    EXPECT_TRUE(f == "summary.csv" || f == ".bubbles-lock" || f == ".bubbles-manifest") << f;
+  }
+}
+
 TEST(RunDirectory, AFullDiskIsRefusedBeforeTheRunWithTheSizes) {
   if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
   const fs::path d = fresh("full");

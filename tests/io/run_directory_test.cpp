@@ -154,6 +154,31 @@ TEST_F(RunDirectoryTest, AManifestNamingFilesOutsideTheDirectoryIsIgnored) {
   EXPECT_TRUE(fs::exists(dir_ / "outside.txt"));
 }
 
+TEST_F(RunDirectoryTest, AFileNoRunWroteIsNeverReplaced) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  put(out / "summary.csv", "mine");                     // a user's file
+  put(out / "bubbles_00000.ply", "from an older run");  // a run's from before manifests
+  fs::create_symlink(dir_ / "elsewhere", out / "events.jsonl");
+  RunDirectory run(out);
+  for (const char* name : {"summary.csv", "bubbles_00000.ply", "events.jsonl"}) {
+    try {
+      run.file(name);
+      FAIL() << name << " was handed out for writing";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("no earlier bubbles run wrote it"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(slurp(out / "summary.csv"), "mine");
+  EXPECT_EQ(slurp(out / "bubbles_00000.ply"), "from an older run");
+  // Names the run itself recorded can be asked for again (a file rewritten in place).
+  const std::string pvd = run.file("bubbles.pvd");
+  put(pvd, "x");
+  EXPECT_EQ(run.file("bubbles.pvd"), pvd);
+}
+
 TEST_F(RunDirectoryTest, AnOutputPathThatIsAFileIsRefused) {
   put(dir_ / "plain", "x");
   EXPECT_THROW(RunDirectory((dir_ / "plain")), IoError);
