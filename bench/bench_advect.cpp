@@ -1,4 +1,4 @@
-// Lock-step RK4 advection through a 64^3 grid (issue 3, "Performance"), the project's side of
+// Lock-step RK4 advection through a 64^3 grid (docs/performance.md), the project's side of
 // the comparison with VTK's vtkStreamTracer (bench/vtk_stream_tracer.py; scripts/bench-advect.sh
 // runs both and prints the ratios).
 //

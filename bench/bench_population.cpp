@@ -1,4 +1,4 @@
-// One population step of 1000 bubbles (issue 3, "Performance"): flow::Simulation::step()
+// One population step of 1000 bubbles (docs/performance.md): flow::Simulation::step()
 // (lock-step RK4 of 8000 corners through a 64^3 grid, the life cycle's checks and events) plus
 // the depth-2 surfaces of every bubble (Simulation::build_surfaces), on 1 thread (the baseline)
 // and on 2, in the same run. Target: at most 40 ms a step on 2 cores.

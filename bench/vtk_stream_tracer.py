@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""VTK's side of the advection benchmark (issue 3, "Performance"); see bench/bench_advect.cpp.
+"""VTK's side of the advection benchmark (docs/performance.md); see bench/bench_advect.cpp.
 
 Builds the same 64^3 vtkImageData as bench_advect (the "vortical" field at the grid points, the
 parameters read from DIR/params.txt), runs vtkStreamTracer from the same seeds (DIR/seeds.txt):

@@ -1,5 +1,5 @@
 #pragma once
-// Analytic steady fields with exact properties, for tests and demos (issue 3, "Fields").
+// Analytic steady fields with exact properties, for tests and demos (docs/flow.md).
 //
 // Each field is a small `Formula` struct: its parameters are public members with documented
 // defaults, `eval` gives the velocity at one point and is inlined into the batch loop of

@@ -155,7 +155,7 @@ bool UniformGridField::locate(const Vec3& p, CellLocation& loc) const {
 
 void UniformGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity, Validity* validity,
                               std::int64_t* /*hints*/) const {
-  // The hot path of advection (issue 3, "Performance"): locate() and interpolate() fused into one
+  // The hot path of advection (docs/performance.md): locate() and interpolate() fused into one
   // loop, with their arithmetic unchanged to the bit, but without per-axis loops, floor() calls
   // (truncation is floor here: t >= -kCellSlack, and c is clamped to 0 from below anyway) and
   // the CellLocation round trip. O(1) location: hints are neither read nor written.

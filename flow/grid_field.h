@@ -1,6 +1,6 @@
 #pragma once
 // Gridded steady fields: vectors given at the points of a structured grid, trilinearly
-// interpolated inside each hexahedral cell (issue 3, "Fields").
+// interpolated inside each hexahedral cell (docs/flow.md).
 //
 // Three grids: uniform (origin + index * spacing), rectilinear (one coordinate array per axis)
 // and curvilinear (one position per point). Point order is i fastest, then j, then k, as in VTK

@@ -1,5 +1,5 @@
 #pragma once
-// Walls implied by gridded data (issue 3, "Obstacles"): the boundary faces of a grid field that
+// Walls implied by gridded data (docs/flow.md): the boundary faces of a grid field that
 // WallOptions makes walls (flow/grid_field.h), as a triangle mesh for display.
 //
 // The mesh is open (a plate and the side of a fin are not a closed solid), so it is not a

@@ -1,5 +1,5 @@
 #pragma once
-// A field over several grid blocks (multi-block PLOT3D; issue 3, "Readers"): each point is
+// A field over several grid blocks (multi-block PLOT3D; docs/flow.md): each point is
 // sampled in a block that holds it.
 //
 // Rule: a point is valid when any block holds it valid, and then the first such block in block

@@ -1,7 +1,7 @@
 #pragma once
 // Steady inviscid potential flow around a closed obstacle mesh by a constant-strength
 // source-panel method on its triangles (Hess and Smith 1967), as in the paper's Fig. 12: a wing
-// in a free stream (issue 3, "Fields").
+// in a free stream (docs/flow.md).
 //
 //   v(p) = U + sum_j sigma_j grad Phi_j(p),   Phi_j(p) = -1/(4 pi) int_{T_j} dA(q) / |p - q|,
 //

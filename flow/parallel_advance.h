@@ -1,5 +1,5 @@
 #pragma once
-// Lock-step advection of a large batch on several cores (issue 3, "Performance"): the batch is
+// Lock-step advection of a large batch on several cores (docs/performance.md): the batch is
 // cut into contiguous chunks, each advanced by flow::advance() on its own scratch arrays, the
 // chunks run by oneTBB in a task arena of a chosen size. Points are independent in advance()
 // (each one's arithmetic reads only its own slots), so the result is bit-identical to one serial

@@ -1,5 +1,5 @@
 #pragma once
-// Per-bubble scalars for colouring (issue 3, "Scalars for colour"): volume, relative volume
+// Per-bubble scalars for colouring (docs/flow.md): volume, relative volume
 // change V / V0 and speed.
 #include "flow/field.h"
 #include "geometry/hex_cell.h"

@@ -1,5 +1,5 @@
 #pragma once
-// Seed cells for bubbles (issue 3, "Seeds"; paper section 4, Fig. 12): oriented boxes, cells of
+// Seed cells for bubbles (docs/flow.md; paper section 4, Fig. 12): oriented boxes, cells of
 // a curvilinear grid taken by (i, j, k), and rakes of cubes along a line; and the check that a
 // seed lies in valid flow, whose error names the seed and the offending corner.
 //

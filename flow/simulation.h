@@ -1,6 +1,6 @@
 #pragma once
 // A population of stream bubbles advected in lock-step through a steady field, with their life
-// cycle (paper §3-4; issue 3, "Advection and life cycle"): erosion against obstacles and invalid
+// cycle (paper §3-4; docs/lifecycle.md): erosion against obstacles and invalid
 // data, split at obstacles, break of over-stretched bubbles, retirement on leaving the domain,
 // extinction. Every bubble has an id, a parent id, birth and end steps; every life-cycle
 // operation is an Event with the step, the time and the place. Bubbles never merge; they may

@@ -1,5 +1,5 @@
 #pragma once
-// Traces of one bubble's corners (issue 3, "Traces"; paper section 4, Fig. 10 and 14): the
+// Traces of one bubble's corners (docs/flow.md; paper section 4, Fig. 10 and 14): the
 // corner paths as streamlines, two corners of a hex edge as a stream ribbon, the four corners of
 // a hex face as a stream tube (the swept 4-sided stream polygon). Every vertex carries the
 // scalars of its step: time, the speed of its corner and the bubble's relative volume V/V0.

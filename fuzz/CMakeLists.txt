@@ -1,4 +1,4 @@
-# libFuzzer targets, one per reader (issue 6). Built only with BUBBLES_BUILD_FUZZ=ON and clang.
+# libFuzzer targets, one per reader (docs/reliability.md). Built only with BUBBLES_BUILD_FUZZ=ON and clang.
 # For coverage-guided fuzzing of the project's own code, configure with
 #   CMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined"
 # (scripts/fuzz.sh does), so that the libraries are instrumented too; the targets themselves

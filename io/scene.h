@@ -1,5 +1,5 @@
 #pragma once
-// Scene files (issue 4, "Scenes"): one JSON file describes the field, the obstacles, the seeds,
+// Scene files (docs/scenes.md): one JSON file describes the field, the obstacles, the seeds,
 // the integration, the bubble surfaces, the life cycle, the colouring and the outputs of a run.
 // docs/scenes.md lists every key with its type, default and meaning.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Writing scenes back to JSON (issue 4, "Scenes"; issue 5, the viewer's "Save"): the inverse of
+// Writing scenes back to JSON (docs/scenes.md; the viewer's "Save"): the inverse of
 // io/scene.h's reader. Every key the reader knows is written, defaults included, so that a saved
 // file documents the whole run; load_scene(save_scene(s)) gives back s, field by field (the
 // analytic field's parameters come back with their defaults filled in, which builds the same

@@ -1,5 +1,5 @@
 #pragma once
-// VTK XML PolyData (.vtp) output and ParaView .pvd collections (issue 4, "bubbles run" outputs).
+// VTK XML PolyData (.vtp) output and ParaView .pvd collections (docs/architecture.md, the outputs of `bubbles run`).
 //
 // Encoding: every DataArray inline as `format="binary"` (base64 of a UInt64 byte count followed
 // by the values, uncompressed), header_type UInt64, the host's byte order in `byte_order`

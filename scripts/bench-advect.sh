@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The advection benchmark against VTK (issue 3, "Performance"): builds bench_advect, runs it
+# The advection benchmark against VTK (docs/performance.md): builds bench_advect, runs it
 # pinned to one core (serial, blocked, curvilinear and arc-length runs) and on 2 threads, runs
 # VTK's vtkStreamTracer on the same grid and seeds (pinned, then on all cores), checks that the
 # end points agree, and prints the ratios. Rates are medians of REPEAT runs, in corner-steps per

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The second CI step (issue 6): the whole test suite built with AddressSanitizer and
+# The second CI step (docs/reliability.md): the whole test suite built with AddressSanitizer and
 # UndefinedBehaviorSanitizer (GCC) in build-sanitize, run through ctest with leak detection.
 # -O1 -g1 keeps the build inside CI's budget on 2 cores (docs/reliability.md has the times).
 set -euo pipefail

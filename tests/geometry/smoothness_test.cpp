@@ -49,7 +49,7 @@ KindStats measure(CellKind kind, const SurfaceOptions& o) {
 }
 
 // The levels reached at the default settings (docs/fairing-study.md, "after"), rounded up by a
-// few percent. The targets (20 degrees on cube-like cells, 30 on slabs, needles and
+// few percent. The targets of docs/fairing.md (20 degrees on cube-like cells, 30 on slabs, needles and
 // reflex edges, volume ratio 0.8) are met only where a limit below says so; see
 // docs/fairing.md for what is missing.
 struct Limits {

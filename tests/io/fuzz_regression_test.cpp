@@ -1,4 +1,4 @@
-// Regression tests for the readers' fuzzing findings (issue 6, fuzz/ and docs/reliability.md):
+// Regression tests for the readers' fuzzing findings (fuzz/ and docs/reliability.md):
 // every input kept in tests/io/fuzz_regressions/ is fed to its reader, exactly as its libFuzzer
 // target feeds it, and must give the recorded answer: a bubbles::Error whose message contains
 // the recorded text, or success. Never a crash, a sanitizer report or another exception type.
