@@ -1,7 +1,7 @@
-// Soak run (docs/reliability.md): 10,000 bubbles for 1000 steps in the vortical field with break on, on all
-// cores, depth-2 surfaces of every live bubble every 100 steps. Prints time, the live count and
-// the resident memory (VmRSS, VmHWM from /proc/self/status) every 100 steps, so that memory can
-// be seen to stay flat after warm-up. Run under LeakSanitizer by building with
+// Soak run (docs/reliability.md): 10,000 bubbles for 1000 steps in the vortical field with break
+// on, on all cores, depth-2 surfaces of every live bubble every 100 steps. Prints time, the live
+// count and the resident memory (VmRSS, VmHWM from /proc/self/status) every 100 steps, so that
+// memory can be seen to stay flat after warm-up. Run under LeakSanitizer by building with
 // -fsanitize=address (docs/reliability.md).
 //
 // Usage: soak [--bubbles N] [--steps S] [--threads T]

@@ -453,7 +453,8 @@ void Parser::geometry_line(const Tokens& t, const std::string& key) {
       block_.origin = v;
     } else {
       // Refused rather than read as a flipped axis: VTK's own readers and filters assume positive
-      // spacing, so a file with a negative one is far more likely wrong than meant (docs/reliability.md).
+      // spacing, so a file with a negative one is far more likely wrong than meant
+      // (docs/reliability.md).
       if (v.x() == 0 || v.y() == 0 || v.z() == 0) fail("zero spacing in " + kw);
       if (v.x() < 0 || v.y() < 0 || v.z() < 0) {
         fail("negative spacing in " + kw + " (a spacing must be positive)");

@@ -1,5 +1,6 @@
 #pragma once
-// VTK XML PolyData (.vtp) output and ParaView .pvd collections (docs/architecture.md, the outputs of `bubbles run`).
+// VTK XML PolyData (.vtp) output and ParaView .pvd collections (docs/architecture.md, the outputs
+// of `bubbles run`).
 //
 // Encoding: every DataArray inline as `format="binary"` (base64 of a UInt64 byte count followed
 // by the values, uncompressed), header_type UInt64, the host's byte order in `byte_order`
@@ -17,8 +18,8 @@
 #include <vector>
 
 #include "geometry/topology.h"
-#include "io/atomic_file.h"
 #include "geometry/types.h"
+#include "io/atomic_file.h"
 
 namespace bubbles::flow {
 struct TracePolyline;

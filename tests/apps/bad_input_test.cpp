@@ -1,7 +1,7 @@
-// The bad-input matrix (docs/reliability.md): `bubbles run SCENE --out DIR --quiet` on crafted inputs. Each
-// must be refused with exit status 1, a message naming the offending file and the place in it
-// (line, byte offset, key path, index or corner), and nothing written: DIR is not created and the
-// input directory holds no new file (no .ply/.vtp/.pvd/.csv/.jsonl, no temporary).
+// The bad-input matrix (docs/reliability.md): `bubbles run SCENE --out DIR --quiet` on crafted
+// inputs. Each must be refused with exit status 1, a message naming the offending file and the
+// place in it (line, byte offset, key path, index or corner), and nothing written: DIR is not
+// created and the input directory holds no new file (no .ply/.vtp/.pvd/.csv/.jsonl, no temporary).
 #include <gtest/gtest.h>
 
 #include <cmath>

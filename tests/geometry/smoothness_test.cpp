@@ -49,9 +49,9 @@ KindStats measure(CellKind kind, const SurfaceOptions& o) {
 }
 
 // The levels reached at the default settings (docs/fairing-study.md, "after"), rounded up by a
-// few percent. The targets of docs/fairing.md (20 degrees on cube-like cells, 30 on slabs, needles and
-// reflex edges, volume ratio 0.8) are met only where a limit below says so; see
-// docs/fairing.md for what is missing.
+// few percent. The targets of docs/fairing.md (20 degrees on cube-like cells, 30 on slabs, needles
+// and reflex edges, volume ratio 0.8) are met only where a limit below says so; see docs/fairing.md
+// for what is missing.
 struct Limits {
   CellKind kind;
   double median_max, median_p95, min_median_ratio;
