@@ -29,6 +29,7 @@ foreach(folder geometry flow io)
           PATTERN "ply_read.h" EXCLUDE
           PATTERN "scene_error.h" EXCLUDE
           PATTERN "scene_json.h" EXCLUDE
+          PATTERN "verify_cgal_internal.h" EXCLUDE
           PATTERN "vtk_xml_data_arrays.h" EXCLUDE
           PATTERN "vtk_xml_document.h" EXCLUDE)
 endforeach()
