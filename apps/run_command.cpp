@@ -2,6 +2,7 @@
 // series writer (io/series_writer.h) into a directory the run owns (io/run_directory.h).
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "apps/commands.h"
+#include "apps/step_eta.h"
 #include "flow/simulation.h"
 #include "geometry/exceptions.h"
 #include "geometry/topology.h"
@@ -110,7 +112,7 @@ const char* kRunHelp =
     "  --steps N       override the scene's integration.steps\n"
     "  --every N       override output.every\n"
     "  --threads N     worker threads (default: the scene's, 0 = all cores)\n"
-    "  --quiet         no progress output\n"
+    "  --quiet         no progress output (warnings are still summarised at the end)\n"
     "\n"
     "The run stops early when no bubble is left. Step numbers are zero-padded to the digits of "
     "the\n"
@@ -120,33 +122,38 @@ const char* kRunHelp =
     "(including out of memory or disk), 130 / 143 / 129 interrupted by SIGINT / SIGTERM / SIGHUP\n"
     "(every file left is complete and bubbles.pvd lists exactly the steps written)\n";
 
-// Progress on stderr: a redrawn bar on a terminal, a plain line every 10% otherwise.
+// Progress on stderr: a redrawn bar on a terminal, a plain line every 10% otherwise. The rate and
+// the time left come from the mean of recent steps, whole output periods (apps/step_eta.h), shown
+// once a few steps after the first have been timed.
 class Progress {
  public:
-  Progress(int total, bool quiet)
+  Progress(int total, bool quiet, int output_every)
       : total_(total),
         quiet_(quiet),
         tty_(isatty(STDERR_FILENO) != 0),
-        start_(std::chrono::steady_clock::now()) {}
+        eta_(total, eta_options(total, output_every)),
+        last_(std::chrono::steady_clock::now()) {}
   void update(int done, std::size_t alive) {
+    const auto now = std::chrono::steady_clock::now();
+    eta_.record(done, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
     if (quiet_) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double rate = elapsed > 0 ? done / elapsed : 0;
-    const double left = rate > 0 ? (total_ - done) / rate : 0;
+    char rate[64] = "estimating the time left";
+    if (eta_.ready())
+      std::snprintf(rate, sizeof rate, "%.1f steps/s, %.0f s left", 1.0 / eta_.seconds_per_step(),
+                    eta_.remaining_seconds());
     if (tty_) {
       const int width = 30;
       const int fill = total_ > 0 ? width * done / total_ : width;
-      std::fprintf(stderr, "\r[%s%s] %d/%d steps, %zu bubbles, %.1f steps/s, %.0f s left  ",
+      std::fprintf(stderr, "\r[%s%s] %d/%d steps, %zu bubbles, %s  ",
                    std::string(fill, '#').c_str(), std::string(width - fill, ' ').c_str(), done,
-                   total_, alive, rate, left);
+                   total_, alive, rate);
       if (done == total_) std::fputc('\n', stderr);
     } else {
       const int decile = total_ > 0 ? 10 * done / total_ : 10;
       if (decile != last_decile_ || done == total_) {
         last_decile_ = decile;
-        std::fprintf(stderr, "step %d/%d, %zu bubbles, %.1f steps/s, %.0f s left\n", done, total_,
-                     alive, rate, left);
+        std::fprintf(stderr, "step %d/%d, %zu bubbles, %s\n", done, total_, alive, rate);
       }
     }
     std::fflush(stderr);
@@ -156,11 +163,36 @@ class Progress {
   }
 
  private:
+  // A window of whole output periods, and no estimate before one period has been timed (the
+  // steps that write files are the slow ones; a run that writes only its last step has none).
+  static EtaOptions eta_options(int total, int output_every) {
+    EtaOptions o;
+    o.window = window_for_output_every(output_every);
+    o.min_steps =
+        std::min(o.window, std::max(o.min_steps, output_every < total ? output_every : 1));
+    return o;
+  }
+
   int total_;
   bool quiet_, tty_;
   int last_decile_ = -1;
-  std::chrono::steady_clock::time_point start_;
+  StepEta eta_;
+  std::chrono::steady_clock::time_point last_;
 };
+
+// The warnings of a run, one line per kind with its count, printed once the progress line is
+// done (a line per bubble through the bar would be unreadable); the per-bubble details are in
+// events.jsonl (docs/scenes.md, output).
+void print_warnings(std::size_t unfairable) {
+  if (unfairable > 0) {
+    std::fprintf(stderr,
+                 "bubbles run: warnings: %zu %s a cell that is not star-shaped at some step (no "
+                 "valid surface: %s control surface was written; see summary.csv "
+                 "surface_warnings and the surface_warning events in events.jsonl)\n",
+                 unfairable, unfairable == 1 ? "bubble had" : "bubbles had",
+                 unfairable == 1 ? "its" : "their");
+  }
+}
 
 }  // namespace
 
@@ -205,7 +237,7 @@ int run_run(Args& a) {
   const StopSignals signals;
   try {
     io::SeriesWriter writer(dir, scene, scene.steps);
-    Progress progress(scene.steps, quiet);
+    Progress progress(scene.steps, quiet, scene.output.every);
     std::size_t unfairable = 0;
     // Traces need every step's corners; nothing else does, so only a run with traces records.
     flow::Recording recording;
@@ -229,6 +261,7 @@ int run_run(Args& a) {
     }
     if (const int signal = g_stop_signal) {
       progress.finish_line();
+      print_warnings(unfairable);
       std::fprintf(stderr,
                    "bubbles run: stopped by signal %d after step %d; the files written so far "
                    "are complete and bubbles.pvd lists them\n",
@@ -237,16 +270,10 @@ int run_run(Args& a) {
     }
     if (extinct) progress.finish_line();
     writer.write_traces(*sim, recording);
+    print_warnings(unfairable);  // even with --quiet: a warning is not progress
     if (!quiet) {
       int n[6] = {0, 0, 0, 0, 0, 0};
       for (const flow::Event& e : sim->events()) ++n[static_cast<int>(e.kind)];
-      if (unfairable > 0) {
-        std::fprintf(stderr,
-                     "bubbles run: %zu bubbles had a cell that is not star-shaped at some step "
-                     "(no valid surface; the control surface was written; see summary.csv, "
-                     "surface_warnings)\n",
-                     unfairable);
-      }
       if (extinct) {
         std::fprintf(stderr, "bubbles run: no bubble left after step %d: the run stopped there\n",
                      sim->step_index());

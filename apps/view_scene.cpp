@@ -13,9 +13,9 @@ bool same(const flow::SeedCell& a, const flow::SeedCell& b) {
   return a.name == b.name && a.cell.corners == b.cell.corners;
 }
 
-// How many cells an original seed builds (io::build_scene: a rake one per size).
+// How many cells an original seed builds (io::build_scene: a rake, grid or cells seed several).
 std::size_t cell_count(const io::SceneSeed& s) {
-  return s.kind == io::SceneSeed::Kind::rake ? s.sizes.size() : 1;
+  return io::seed_cell_count(s);
 }
 
 // Puts `value` first in `list` (once).

@@ -92,6 +92,36 @@ std::vector<HexCell> seed_rake(const Vec3& start, const Vec3& end,
   return out;
 }
 
+std::vector<HexCell> seed_grid(const BoxSeed& box, const std::array<int, 3>& counts, double fill) {
+  long long total = 1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    if (counts[a] < 1)
+      throw InvalidInput("seed_grid: count " + std::to_string(a) + " (" +
+                         std::to_string(counts[a]) + ") must be >= 1");
+    total *= counts[a];
+    if (total > kMaxSeedCells)
+      throw InvalidInput("seed_grid: more than " + std::to_string(kMaxSeedCells) + " bubbles");
+  }
+  if (!std::isfinite(fill) || !(fill > 0) || fill > 1)
+    throw InvalidInput("seed_grid: fill (" + std::to_string(fill) + ") must be in (0, 1]");
+  seed_box(box);  // the box's own checks (centre, size, orientation), with its messages
+  const Vec3 tile(box.size.x() / counts[0], box.size.y() / counts[1], box.size.z() / counts[2]);
+  std::vector<HexCell> out;
+  out.reserve(static_cast<std::size_t>(total));
+  for (int k = 0; k < counts[2]; ++k)
+    for (int j = 0; j < counts[1]; ++j)
+      for (int i = 0; i < counts[0]; ++i) {
+        const Vec3 local((i + 0.5) / counts[0] - 0.5, (j + 0.5) / counts[1] - 0.5,
+                         (k + 0.5) / counts[2] - 0.5);
+        BoxSeed b;
+        b.centre = box.centre + box.orientation * local.cwiseProduct(box.size);
+        b.size = fill * tile;
+        b.orientation = box.orientation;
+        out.push_back(seed_box(b));
+      }
+  return out;
+}
+
 void check_seed(const HexCell& cell, const VectorField& field, const geometry::Obstacle* obstacle,
                 const std::string& name) {
   const std::string who = "seed '" + name + "'";

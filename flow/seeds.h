@@ -1,9 +1,11 @@
 #pragma once
 // Seed cells for bubbles (docs/flow.md; paper section 4, Fig. 12): oriented boxes, cells of
-// a curvilinear grid taken by (i, j, k), and rakes of cubes along a line; and the check that a
+// a curvilinear grid taken by (i, j, k), rakes of cubes along a line and grids of boxes filling a
+// box; and the check that a
 // seed lies in valid flow, whose error names the seed and the offending corner.
 //
 // Every seed is a HexCell in VTK_HEXAHEDRON order with positive orientation (geometry/hex_cell.h).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,20 @@ HexCell seed_grid_cell(const CurvilinearGridField& grid, int i, int j, int k);
 /// not finite.
 std::vector<HexCell> seed_rake(const Vec3& start, const Vec3& end,
                                const std::vector<double>& sizes);
+
+/// Default bubble edge of a grid seed relative to its tile: neighbours keep a gap of 20% of a tile.
+inline constexpr double kGridSeedFill = 0.8;
+/// Most bubbles one seed may make (a grid's nx ny nz, a rake's count, a cells file's cells):
+/// beyond this a scene is much more likely a typo than a run that fits in memory.
+inline constexpr long long kMaxSeedCells = 1000000;
+
+/// A grid seed (docs/scenes.md): `box` cut into counts[0] x counts[1] x counts[2] equal tiles along
+/// its own axes, each holding one bubble - the tile scaled by `fill` about the tile's centre, with
+/// the box's orientation - so that neighbours do not touch when fill < 1. Bubble (i, j, k) is
+/// element i + nx (j + ny k) (i fastest); its centre is centre + orientation * (((i + 0.5) / nx -
+/// 0.5) size_x, ...). Throws InvalidInput when a count is < 1, the product is above
+/// kMaxSeedCells, fill is not in (0, 1], or seed_box rejects the box. Thread-safe.
+std::vector<HexCell> seed_grid(const BoxSeed& box, const std::array<int, 3>& counts, double fill);
 
 /// Throws InvalidInput, with a message starting "seed '<name>'", when the cell cannot start a
 /// bubble in `field`: it is degenerate, inverted or twisted (geometry::check_cell); a corner is

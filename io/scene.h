@@ -4,9 +4,10 @@
 // docs/scenes.md lists every key with its type, default and meaning.
 //
 // Reading and building are separate steps: load_scene() parses and validates the file into a
-// plain Scene (of the other files it reads only a cell seed's small corner file, but every
-// referenced file must exist); build_scene() reads the data files and builds the field, the
-// obstacles and the seed cells; make_simulation() puts them into a flow::Simulation.
+// plain Scene (of the other files it reads only the seeds' corner files, a "cell" seed's and a
+// "cells" seed's, but every referenced file must exist); build_scene() reads the data files and
+// builds the field, the obstacles and the seed cells; make_simulation() puts them into a
+// flow::Simulation.
 //
 // Every error is a bubbles::InvalidInput (bad content) or bubbles::IoError (a file that is
 // missing or cannot be read, a JSON syntax error) whose message starts with "scene '<file>': "
@@ -87,18 +88,32 @@ struct SceneObstacle {
   SceneSurface surface;
 };
 
+/// One entry of "seeds" (docs/scenes.md, seeds). A box, grid_cell or cell seed is one bubble; a
+/// rake, grid or cells seed is several, named "<name>[k]" (rake, cells) or "<name>[i,j,k]" (grid)
+/// with the keys "<key>.sizes[k]", "<key>.cells[k]" and "<key>.cells[i,j,k]" (seed_cell_count()).
 struct SceneSeed {
-  enum class Kind : std::uint8_t { box, grid_cell, rake, cell };
+  enum class Kind : std::uint8_t { box, grid_cell, rake, cell, grid, cells };
   Kind kind = Kind::box;
   std::string key;                    ///< e.g. "seeds[2]", for messages
   std::string name;                   ///< default: the key; rake cube k is named "<name>[k]"
-  flow::BoxSeed box;                  ///< Kind::box
+  flow::BoxSeed box;                  ///< Kind::box; Kind::grid: the box the grid fills
   std::array<int, 3> index{0, 0, 0};  ///< Kind::grid_cell: (i, j, k)
   Vec3 start = Vec3::Zero(), end = Vec3::Zero();  ///< Kind::rake
   std::vector<double> sizes;                      ///< Kind::rake: one cube edge per cube
-  geometry::HexCell cell;                         ///< Kind::cell: the 8 corners, VTK order
+  /// Kind::rake: given as `count` + `size` (then every entry of `sizes` is that size); written
+  /// back in that form.
+  bool rake_count = false;
+  geometry::HexCell cell;                ///< Kind::cell: the 8 corners, VTK order
+  std::array<int, 3> counts{1, 1, 1};    ///< Kind::grid: bubbles along the box's axes
+  double fill = flow::kGridSeedFill;     ///< Kind::grid: bubble edge / tile edge, in (0, 1]
+  std::filesystem::path file;            ///< Kind::cells: the cells file (absolute)
+  std::vector<geometry::HexCell> cells;  ///< Kind::cells: read from `file` by load_scene()
+  std::vector<int> lines;                ///< Kind::cells: the file's line of each cell (from 1)
 };
 const char* to_string(SceneSeed::Kind kind);
+/// How many seed cells build_scene() makes of `s`: the rake's cubes, the grid's nx ny nz bubbles,
+/// the cells file's cells, else 1. Thread-safe.
+std::size_t seed_cell_count(const SceneSeed& s);
 
 /// What the bubbles are coloured by (flow/colour.h: one scalar, one range rule, one set of maps).
 using flow::ColourScalar;
@@ -148,7 +163,8 @@ struct Scene {
 
 /// Reads and validates the scene file. Checks every key (types, ranges, unknown and duplicate
 /// keys), that every referenced file exists, and the analytic field's parameters (by building
-/// it); reads no data file (only a "cell" seed's 24-number corner file). Throws IoError when the
+/// it); reads no data file (only the seeds' corner files: a "cell" seed's 24 numbers, a "cells"
+/// seed's 24 numbers a line). Throws IoError when the
 /// scene file is missing or unreadable, has a JSON syntax error (with its line and column) or names
 /// a file that does not exist; InvalidInput for everything else. See the file comment for messages.
 Scene load_scene(const std::filesystem::path& path);

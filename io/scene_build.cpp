@@ -1,5 +1,6 @@
 // io::Scene to io::SceneObjects: the data files read and the field, obstacles and seed cells
 // built; a library error is rethrown with the scene file and key path in front (io/scene_error.h).
+#include <iterator>
 #include <memory>
 #include <string>
 #include <utility>
@@ -91,6 +92,7 @@ SceneObjects build_scene(const Scene& scene) {
 
   for (const SceneSeed& s : scene.seeds) {
     std::vector<SceneSeedCell> cells;
+    std::vector<std::string> places;  // a cells seed's: where in its file each cell is
     with_key(file, s.key, [&] {
       switch (s.kind) {
         case SceneSeed::Kind::box:
@@ -117,16 +119,40 @@ SceneObjects build_scene(const Scene& scene) {
         case SceneSeed::Kind::cell:
           cells.push_back({s.key, s.name, s.cell});
           break;
+        case SceneSeed::Kind::grid: {
+          const std::vector<geometry::HexCell> boxes = flow::seed_grid(s.box, s.counts, s.fill);
+          std::size_t n = 0;
+          for (int k = 0; k < s.counts[2]; ++k)
+            for (int j = 0; j < s.counts[1]; ++j)
+              for (int i = 0; i < s.counts[0]; ++i) {
+                const std::string ijk = "[" + std::to_string(i) + "," + std::to_string(j) + "," +
+                                        std::to_string(k) + "]";
+                cells.push_back({s.key + ".cells" + ijk, s.name + ijk, boxes[n++]});
+              }
+          break;
+        }
+        case SceneSeed::Kind::cells:
+          for (std::size_t k = 0; k < s.cells.size(); ++k) {
+            const std::string n = "[" + std::to_string(k) + "]";
+            cells.push_back({s.key + ".cells" + n, s.name + n, s.cells[k]});
+            places.push_back("cells file '" + s.file.string() + "', line " +
+                             std::to_string(s.lines[k]) + ": ");
+          }
+          break;
       }
     });
-    for (const SceneSeedCell& cell : cells) {
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const SceneSeedCell& cell = cells[c];
       with_key(file, cell.key, [&] {
-        if (out.obstacles.empty()) flow::check_seed(cell.cell, *out.field, nullptr, cell.name);
-        for (const auto& ob : out.obstacles)
-          flow::check_seed(cell.cell, *out.field, ob.get(), cell.name);
+        with_prefix(c < places.size() ? places[c] : std::string(), [&] {
+          if (out.obstacles.empty()) flow::check_seed(cell.cell, *out.field, nullptr, cell.name);
+          for (const auto& ob : out.obstacles)
+            flow::check_seed(cell.cell, *out.field, ob.get(), cell.name);
+        });
       });
-      out.seeds.push_back(cell);
     }
+    out.seeds.insert(out.seeds.end(), std::make_move_iterator(cells.begin()),
+                     std::make_move_iterator(cells.end()));
   }
   return out;
 }

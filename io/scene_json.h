@@ -12,6 +12,10 @@
 
 #include "geometry/types.h"
 
+namespace bubbles::io {
+struct SceneSeed;
+}
+
 namespace bubbles::io::scene_detail {
 
 namespace fs = std::filesystem;
@@ -138,6 +142,12 @@ class Obj {
 /// object, when "type" is missing (listing `types`) or is not one of them.
 std::size_t type_of(const Ctx& c, const json& j, const std::string& path, const Keys& types,
                     const std::string& what);
+
+// ---- Sections read in their own files ---------------------------------------------------------
+
+/// One entry of "seeds" at `path` (io/scene_seeds.cpp; docs/scenes.md, seeds), a "cell" or
+/// "cells" seed's corner file read: throws like the readers above.
+SceneSeed parse_seed(const Ctx& c, const json& j, const std::string& path);
 
 // ---- JSON syntax -------------------------------------------------------------------------------
 

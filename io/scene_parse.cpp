@@ -43,20 +43,6 @@ const char* to_string(SceneField::Kind kind) {
   return "?";
 }
 
-const char* to_string(SceneSeed::Kind kind) {
-  switch (kind) {
-    case SceneSeed::Kind::box:
-      return "box";
-    case SceneSeed::Kind::grid_cell:
-      return "grid_cell";
-    case SceneSeed::Kind::rake:
-      return "rake";
-    case SceneSeed::Kind::cell:
-      return "cell";
-  }
-  return "?";
-}
-
 namespace {
 
 // ---- Sections ----------------------------------------------------------------------------------
@@ -240,99 +226,6 @@ SceneObstacle parse_obstacle(const Ctx& c, const json& j, const std::string& pat
   ob.name = surface_name(c, j, path, ob.surface);
   if (ob.name.empty()) fail(c, join(path, "name"), "expected a non-empty name");
   return ob;
-}
-
-// The corners of a "cell" seed: inline, from a file of 24 numbers ('#' comments), or a preset.
-geometry::HexCell parse_cell_corners(const Ctx& c, const Obj& o) {
-  const int sources = int(o.has("corners")) + int(o.has("file")) + int(o.has("preset"));
-  if (sources != 1)
-    fail(c, sources ? o.path() : o.key("corners"),
-         sources ? "give one of 'corners', 'file' or 'preset', not several"
-                 : "missing key (give 'corners', 8 points, or 'file' or 'preset')");
-  geometry::HexCell cell;
-  if (const json* j = o.find("corners")) {
-    const std::string p = o.key("corners");
-    if (!j->is_array() || j->size() != 8)
-      fail(c, p, "expected 8 points [x, y, z] in VTK hexahedron order, got " + got(*j));
-    for (std::size_t i = 0; i < 8; ++i) cell.corners[i] = vec3(c, (*j)[i], at(p, i));
-  } else if (const json* j = o.find("file")) {
-    const fs::path file = file_path(c, *j, o.key("file"));
-    std::ifstream in(file);
-    if (!in) fail_io(c, o.key("file"), "cannot read '" + file.string() + "'");
-    std::string content, line;
-    while (std::getline(in, line)) content += line.substr(0, line.find('#')) + "\n";
-    try {
-      cell = geometry::parse_cell(content, file.string());
-    } catch (const InvalidInput& e) {
-      fail(c, o.key("file"), e.what());
-    }
-  } else {
-    const Keys presets = {"cube", "concave", "twisted", "thin", "random"};
-    const std::string name =
-        presets[choice(c, *o.find("preset"), o.key("preset"), presets, "cell preset")];
-    const int seed = o.int_min("random_seed", 1, 0);
-    cell = geometry::preset_cell(name, static_cast<std::uint64_t>(seed));
-  }
-  const double scale = o.pos("scale", 1);
-  const Vec3 translate = o.v3("translate", Vec3::Zero());
-  for (Vec3& p : cell.corners) p = scale * p + translate;
-  return cell;
-}
-
-SceneSeed parse_seed(const Ctx& c, const json& j, const std::string& path) {
-  const Keys types = {"box", "grid_cell", "rake", "cell"};
-  SceneSeed s;
-  s.kind = static_cast<SceneSeed::Kind>(type_of(c, j, path, types, "seed type"));
-  s.key = path;
-  const std::string context = "for a " + types[static_cast<std::size_t>(s.kind)] + " seed";
-  Keys keys = {"type", "name"};
-  switch (s.kind) {
-    case SceneSeed::Kind::box:
-      keys.insert(keys.end(), {"centre", "size", "orientation"});
-      break;
-    case SceneSeed::Kind::grid_cell:
-      keys.insert(keys.end(), {"i", "j", "k"});
-      break;
-    case SceneSeed::Kind::rake:
-      keys.insert(keys.end(), {"start", "end", "sizes"});
-      break;
-    case SceneSeed::Kind::cell:
-      keys.insert(keys.end(), {"corners", "file", "preset", "random_seed", "scale", "translate"});
-      break;
-  }
-  const Obj o(c, j, path, keys, context);
-  s.name = o.str("name", path);
-  if (s.name.empty()) fail(c, o.key("name"), "expected a non-empty name");
-  switch (s.kind) {
-    case SceneSeed::Kind::box: {
-      s.box.centre = vec3(c, o.need("centre"), o.key("centre"));
-      s.box.size = box_size(c, o.need("size"), o.key("size"));
-      if (const json* r = o.find("orientation"))
-        s.box.orientation = rotation_matrix(c, *r, o.key("orientation"));
-      break;
-    }
-    case SceneSeed::Kind::grid_cell:
-      for (std::size_t a = 0; a < 3; ++a) {
-        const std::string k(1, "ijk"[a]);
-        s.index[a] = int_at_least(c, o.need(k), o.key(k), 0);
-      }
-      break;
-    case SceneSeed::Kind::rake: {
-      s.start = vec3(c, o.need("start"), o.key("start"));
-      s.end = vec3(c, o.need("end"), o.key("end"));
-      const json& sizes = o.need("sizes");
-      const std::string p = o.key("sizes");
-      if (!sizes.is_array() || sizes.empty())
-        fail(c, p, "expected a non-empty array of cube edge lengths, got " + got(sizes));
-      for (std::size_t i = 0; i < sizes.size(); ++i)
-        s.sizes.push_back(positive(c, sizes[i], at(p, i)));
-      break;
-    }
-    case SceneSeed::Kind::cell:
-      s.cell = parse_cell_corners(c, o);
-      break;
-  }
-  return s;
 }
 
 void parse_integration(const Ctx& c, const json& j, const std::string& path, Scene& s) {

@@ -123,7 +123,7 @@ json field_json(const SceneField& f, const fs::path& dir) {
   return o;
 }
 
-json seed_json(const SceneSeed& s) {
+json seed_json(const SceneSeed& s, const fs::path& dir) {
   json o;
   o["type"] = to_string(s.kind);
   o["name"] = s.name;
@@ -144,7 +144,27 @@ json seed_json(const SceneSeed& s) {
     case SceneSeed::Kind::rake:
       o["start"] = vec(s.start);
       o["end"] = vec(s.end);
-      o["sizes"] = s.sizes;
+      if (s.rake_count && !s.sizes.empty()) {
+        o["count"] = s.sizes.size();
+        o["size"] = s.sizes.front();
+      } else {
+        o["sizes"] = s.sizes;
+      }
+      break;
+    case SceneSeed::Kind::grid: {
+      json box;
+      box["centre"] = vec(s.box.centre);
+      box["size"] = vec(s.box.size);
+      json rows = json::array();
+      for (int r = 0; r < 3; ++r) rows.push_back(vec(s.box.orientation.row(r).transpose()));
+      box["orientation"] = rows;
+      o["box"] = box;
+      o["counts"] = json::array({s.counts[0], s.counts[1], s.counts[2]});
+      o["fill"] = s.fill;
+      break;
+    }
+    case SceneSeed::Kind::cells:
+      o["file"] = path_text(s.file, dir);
       break;
     case SceneSeed::Kind::cell: {
       json corners = json::array();
@@ -203,7 +223,7 @@ json scene_json(const Scene& s, const fs::path& dir) {
   }
   o["obstacles"] = obstacles;
   json seeds = json::array();
-  for (const SceneSeed& seed : s.seeds) seeds.push_back(seed_json(seed));
+  for (const SceneSeed& seed : s.seeds) seeds.push_back(seed_json(seed, dir));
   o["seeds"] = seeds;
   o["integration"] = {{"method", flow::to_string(s.simulation.method)},
                       {"dt", s.simulation.dt},

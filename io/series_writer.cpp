@@ -69,6 +69,22 @@ std::string event_json_impl(const flow::Simulation& sim, const flow::Event& e) {
   return s.str();
 }
 
+// A bubble whose surface could not be built this step for the first time (status must_break:
+// its cell is not star-shaped, or degenerate): the per-bubble detail of the run's warnings
+// summary. The same leading fields as a life-cycle event; "place" is the centroid of the corners.
+std::string surface_warning_json(const flow::Simulation& sim, std::int64_t id) {
+  const flow::Bubble& b = sim.bubbles()[id];
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : b.cell.corners) centre += p / 8.0;
+  std::ostringstream s;
+  s << "{\"kind\":\"surface_warning\",\"step\":" << sim.step_index()
+    << ",\"time\":" << json_number(sim.time()) << ",\"bubble\":" << id
+    << ",\"name\":" << json_string(b.name) << ",\"place\":[" << json_number(centre.x()) << ","
+    << json_number(centre.y()) << "," << json_number(centre.z())
+    << "],\"warning\":\"not_star_shaped\",\"volume\":" << json_number(b.volume) << "}\n";
+  return s.str();
+}
+
 double scalar_of(const flow::Bubble& b, flow::ColourScalar s) {
   return flow::scalar_value(s, b.volume, b.initial_volume, b.speed);
 }
@@ -212,7 +228,7 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
     throw;
   }
   if (scene_.output.spline_reference) write_spline(sim, step);
-  write_logs(sim, report.surface_warnings);
+  write_logs(sim, report);
   return report;
 }
 
@@ -280,7 +296,8 @@ void SeriesWriter::write_spline(const flow::Simulation& sim, int step) {
   spline_csv_->append(csv.str());
 }
 
-void SeriesWriter::write_logs(const flow::Simulation& sim, int surface_warnings) {
+void SeriesWriter::write_logs(const flow::Simulation& sim, const StepReport& report) {
+  const int surface_warnings = report.surface_warnings;
   int n[6] = {0, 0, 0, 0, 0, 0};
   for (const flow::Event& e : sim.events()) ++n[static_cast<int>(e.kind)];
   std::ostringstream row;
@@ -292,6 +309,7 @@ void SeriesWriter::write_logs(const flow::Simulation& sim, int surface_warnings)
   for (; events_written_ < sim.events().size(); ++events_written_) {
     events += event_json(sim, sim.events()[events_written_]);
   }
+  for (const std::int64_t id : report.newly_unfairable) events += surface_warning_json(sim, id);
   if (!events.empty()) events_.append(events);
   summary_.append(row.str());
 }

@@ -42,9 +42,11 @@ class SeriesWriter {
   /// Throws IoError naming the file.
   SeriesWriter(RunDirectory& dir, const Scene& scene, int total_steps);
   /// Builds the live bubbles' surfaces and writes the step's files, then appends the summary
-  /// row and the new events. Throws IoError (naming the file and the reason) or InvalidInput
-  /// (a non-finite position); a step whose bubble files cannot all be written leaves none of
-  /// them (those already written are removed) and is not added to the .pvd.
+  /// row and the new events: the life-cycle events, then a "surface_warning" line for each
+  /// bubble whose surface could not be built for the first time (StepReport::newly_unfairable).
+  /// Throws IoError (naming the file and the reason) or InvalidInput (a non-finite position); a
+  /// step whose bubble files cannot all be written leaves none of them (those already written are
+  /// removed) and is not added to the .pvd.
   StepReport write_step(const flow::Simulation& sim);
   /// The corner traces the scene asks for (streamlines, ribbons, tubes) of every bubble of
   /// `sim`, from the steps `recording` holds (flow/recording.h). Throws like write_step.
@@ -56,7 +58,7 @@ class SeriesWriter {
  private:
   void fit_for_float32(const flow::Simulation& sim, int step);
   void write_spline(const flow::Simulation& sim, int step);
-  void write_logs(const flow::Simulation& sim, int surface_warnings);
+  void write_logs(const flow::Simulation& sim, const StepReport& report);
   std::string step_file(const char* stem, int step, const char* ext);
 
   RunDirectory& dir_;

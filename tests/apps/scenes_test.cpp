@@ -132,7 +132,8 @@ std::string check_ply(const fs::path& p, long* vertices = nullptr) {
     }
     if (a == "property" && element == "vertex" && b != "list")
       vertex_bytes += (b == "uchar" || b == "char") ? 1 : (b == "double" ? 8 : 4);
-    if (a == "property" && element == "face" && b == "list" && line.find("texcoord") != std::string::npos)
+    if (a == "property" && element == "face" && b == "list" &&
+        line.find("texcoord") != std::string::npos)
       face_bytes += 1 + 6 * 4;  // uchar count + 6 float wedge coordinates
   }
   if (vertices) *vertices = nv;
@@ -159,7 +160,8 @@ std::string check_vtp(const fs::path& p) {
   const std::string data = read(p);
   if (data.rfind("<?xml", 0) != 0) return "no VTK XML header";
   std::smatch m;
-  if (!std::regex_search(data, m, std::regex("NumberOfPoints=\"(\\d+)\""))) return "no NumberOfPoints";
+  if (!std::regex_search(data, m, std::regex("NumberOfPoints=\"(\\d+)\"")))
+    return "no NumberOfPoints";
   const long points = std::stol(m[1]);
   int arrays = 0;
   // Found by hand: std::regex recurses per character and overflows the stack on long arrays.
@@ -171,7 +173,9 @@ std::string check_vtp(const fs::path& p) {
     const std::string tag = data.substr(at, open_end - at);
     const std::size_t name_at = tag.find("Name=\"");
     const std::string name =
-        name_at == std::string::npos ? "?" : tag.substr(name_at + 6, tag.find('"', name_at + 6) - name_at - 6);
+        name_at == std::string::npos
+            ? "?"
+            : tag.substr(name_at + 6, tag.find('"', name_at + 6) - name_at - 6);
     std::string text;
     for (std::size_t i = open_end + 1; i < close; ++i) {
       if (data[i] != ' ' && data[i] != '\n') text += data[i];
@@ -179,13 +183,15 @@ std::string check_vtp(const fs::path& p) {
     if (text.size() < 12 || text.size() % 4 != 0) return "array " + name + " is cut short";
     std::uint64_t n = 0;
     std::memcpy(&n, bubbles::testing::decode_base64(text.substr(0, 12)).data(), 8);
-    if (text.size() != 4 * ((8 + n + 2) / 3)) return "array " + name + " does not hold its byte count";
+    if (text.size() != 4 * ((8 + n + 2) / 3))
+      return "array " + name + " does not hold its byte count";
     if (name == "Points" && static_cast<long>(n) != 24 * points)
       return "Points array of " + std::to_string(n) + " bytes for " + std::to_string(points);
     ++arrays;
   }
   if (arrays == 0) return "no complete array";
-  if (data.size() < 11 || data.compare(data.size() - 11, 11, "</VTKFile>\n") != 0) return "no </VTKFile> at the end";
+  if (data.size() < 11 || data.compare(data.size() - 11, 11, "</VTKFile>\n") != 0)
+    return "no </VTKFile> at the end";
   return "";
 }
 
@@ -330,6 +336,34 @@ TEST(Scenes, RealDataScenesRun) {
   }
 }
 
+TEST(Scenes, GridSeedScalesAndWarningsAreSummarised) {
+  // grid-rankine: 4 x 4 x 4 bubbles from one seed entry; the cells near the vortex core shear
+  // until they are not star-shaped, which the run reports once, with a count, even with --quiet.
+  const fs::path d = temp_dir("grid-rankine");
+  const Result r = run("run " + scene("grid-rankine") + " --out " + d.string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto s = last_summary(d);
+  EXPECT_EQ(s["seed"], 64);
+  EXPECT_EQ(s["bubbles_ever"], 64);
+  EXPECT_EQ(s["alive"], 64);
+  const int warned = count_events(d, "surface_warning");
+  EXPECT_GT(warned, 0);
+  EXPECT_LT(warned, 64);  // the outer bubbles turn almost rigidly
+  const std::string line = "bubbles run: warnings: " + std::to_string(warned) +
+                           " bubbles had a cell that is not star-shaped at some step (no valid "
+                           "surface: their control surface was written; see summary.csv "
+                           "surface_warnings and the surface_warning events in events.jsonl)\n";
+  EXPECT_EQ(r.out, line);  // --quiet: the warnings line and nothing else
+  const std::string events = read(d / "events.jsonl");
+  EXPECT_TRUE(
+      std::regex_search(events, std::regex("\"kind\":\"seed\"[^\\n]*\"name\":\"g\\[3,3,3\\]\"")))
+      << events.substr(0, 400);
+  EXPECT_TRUE(std::regex_search(
+      events, std::regex("\"kind\":\"surface_warning\",\"step\":\\d+,[^\\n]*"
+                         "\"name\":\"g\\[\\d,\\d,\\d\\]\"[^\\n]*\"warning\":\"not_star_shaped\"")));
+  expect_complete_outputs(d);
+}
+
 // SIGINT, SIGTERM and SIGHUP alike: the run stops between steps with exit 128 + the signal,
 // every file left is complete, the .pvd lists exactly the .vtp files, and no temporary is left.
 class SceneStopSignal : public ::testing::TestWithParam<int> {};
@@ -393,5 +427,7 @@ TEST_P(SceneStopSignal, LeavesOnlyCompleteFilesAndAMatchingPvd) {
 
 INSTANTIATE_TEST_SUITE_P(Signals, SceneStopSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
                          [](const ::testing::TestParamInfo<int>& i) {
-                           return i.param == SIGINT ? "SIGINT" : i.param == SIGTERM ? "SIGTERM" : "SIGHUP";
+                           return i.param == SIGINT    ? "SIGINT"
+                                  : i.param == SIGTERM ? "SIGTERM"
+                                                       : "SIGHUP";
                          });

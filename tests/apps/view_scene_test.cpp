@@ -122,8 +122,9 @@ TEST_F(ViewSceneTest, SaveWritesAMovedSeedAndTheEditedOptions) {
   for (std::size_t i = 0; i < again.objects.seeds.size(); ++i) {
     EXPECT_EQ(again.objects.seeds[i].name, edited.objects.seeds[i].name);
     for (int k = 0; k < 8; ++k)
-      EXPECT_LE((again.objects.seeds[i].cell.corners[k] - edited.objects.seeds[i].cell.corners[k]).norm(),
-                1e-15)
+      EXPECT_LE(
+          (again.objects.seeds[i].cell.corners[k] - edited.objects.seeds[i].cell.corners[k]).norm(),
+          1e-15)
           << i << " corner " << k;
   }
   EXPECT_TRUE(again.texture);
@@ -233,6 +234,39 @@ TEST_F(ViewSceneTest, CheckerInTheSceneSwitchesTheTextureOn) {
   ASSERT_EQ(a.rgba.size(), b.rgba.size());
   EXPECT_NE(a.rgba, b.rgba);
   EXPECT_EQ(a.rgba, c.rgba);
+}
+
+TEST_F(ViewSceneTest, UntouchedGridAndCellsSeedsKeepTheirFormAnEditedOneIsExplicit) {
+  write("cells.txt",
+        "0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\n"
+        "2 0 0 3 0 0 3 1 0 2 1 0 2 0 1 3 0 1 3 1 1 2 1 1\n");
+  const std::string path = write("grid.json", R"({
+    "field": {"type": "analytic", "name": "uniform"},
+    "seeds": [
+      {"type": "grid", "name": "g", "box": {"centre": [0, 5, 0], "size": 2}, "counts": [2, 2, 2]},
+      {"type": "cells", "name": "c", "file": "cells.txt"},
+      {"type": "rake", "name": "r", "start": [0, 9, 0], "end": [1, 9, 0], "count": 2, "size": 0.1}
+    ]})");
+  viewer::ViewerScene v = load_for_viewer(path);
+  ASSERT_EQ(v.objects.seeds.size(), 12u);  // 8 + 2 + 2
+  v.save(v, v.save_path);
+  io::Scene s = io::load_scene(v.save_path);
+  ASSERT_EQ(s.seeds.size(), 3u);
+  EXPECT_EQ(s.seeds[0].kind, io::SceneSeed::Kind::grid);
+  EXPECT_EQ(s.seeds[1].kind, io::SceneSeed::Kind::cells);
+  EXPECT_EQ(s.seeds[2].kind, io::SceneSeed::Kind::rake);
+  EXPECT_TRUE(s.seeds[2].rake_count);
+
+  // One grid bubble moved: the grid is written bubble by bubble, the others stay as they were.
+  viewer::ViewerScene edited = v;
+  for (Vec3& p : edited.objects.seeds[3].cell.corners) p += Vec3(0, 0, 0.5);
+  v.save(edited, v.save_path);
+  s = io::load_scene(v.save_path);
+  ASSERT_EQ(s.seeds.size(), 10u);  // 8 boxes, the cells seed, the rake
+  EXPECT_EQ(s.seeds[0].kind, io::SceneSeed::Kind::box);
+  EXPECT_EQ(s.seeds[3].name, "g[1,1,0]");
+  EXPECT_EQ(s.seeds[8].kind, io::SceneSeed::Kind::cells);
+  EXPECT_EQ(s.seeds[9].kind, io::SceneSeed::Kind::rake);
 }
 
 }  // namespace

@@ -113,9 +113,24 @@ void expect_same(const Scene& a, const Scene& b) {
         EXPECT_EQ(s.start, t.start);
         EXPECT_EQ(s.end, t.end);
         EXPECT_EQ(s.sizes, t.sizes);
+        EXPECT_EQ(s.rake_count, t.rake_count);
         break;
       case SceneSeed::Kind::cell:
         for (int c = 0; c < 8; ++c) EXPECT_EQ(s.cell.corners[c], t.cell.corners[c]) << c;
+        break;
+      case SceneSeed::Kind::grid:
+        EXPECT_EQ(s.box.centre, t.box.centre);
+        EXPECT_EQ(s.box.size, t.box.size);
+        EXPECT_EQ(s.box.orientation, t.box.orientation);
+        EXPECT_EQ(s.counts, t.counts);
+        EXPECT_EQ(s.fill, t.fill);
+        break;
+      case SceneSeed::Kind::cells:
+        EXPECT_EQ(s.file, t.file);
+        EXPECT_EQ(s.lines, t.lines);
+        ASSERT_EQ(s.cells.size(), t.cells.size());
+        for (std::size_t k = 0; k < s.cells.size(); ++k)
+          EXPECT_EQ(s.cells[k].corners, t.cells[k].corners) << k;
         break;
     }
   }
@@ -219,6 +234,30 @@ TEST_F(SceneWriterTest, EverySectionWithAnalyticFieldShapesAndEverySeedType) {
                "spline_reference": true},
     "threads": 3
   })");
+}
+
+TEST_F(SceneWriterTest, GridRakeCountAndCellsSeeds) {
+  write("cells/many.txt",
+        "0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\n# gap\n"
+        "2 0 0 3 0 0 3 1 0 2 1 0 2 0 1 3 0 1 3 1 1 2 1 1.25\n");
+  round_trip(R"({"field": {"type": "analytic", "name": "uniform"}, "seeds": [
+      {"type": "grid", "name": "g", "box": {"centre": [1, 2, 3], "size": [1, 2, 0.3],
+       "orientation": {"axis": [1, 1, 0], "degrees": 20}}, "counts": [3, 1, 2], "fill": 0.7},
+      {"type": "grid", "box": {"centre": [0, 0, 0], "size": 1}, "counts": 4},
+      {"type": "rake", "name": "r", "start": [0, 0, 0], "end": [0, 1, 0.1], "count": 5,
+       "size": 0.05},
+      {"type": "cells", "name": "c", "file": "cells/many.txt"}]})");
+  const Scene a = load_scene(dir_ / "saved/scene.json");
+  ASSERT_EQ(a.seeds.size(), 4u);
+  EXPECT_EQ(a.seeds[0].counts, (std::array<int, 3>{3, 1, 2}));
+  EXPECT_EQ(a.seeds[2].sizes.size(), 5u);
+  EXPECT_TRUE(a.seeds[2].rake_count);
+  EXPECT_EQ(a.seeds[3].cells.size(), 2u);
+  // The saved file names the cells file relative to itself and keeps the rake's count form.
+  const std::string text = to_json(a, dir_ / "saved");
+  EXPECT_NE(text.find(R"("file": "../cells/many.txt")"), std::string::npos) << text;
+  EXPECT_NE(text.find(R"("count": 5)"), std::string::npos) << text;
+  EXPECT_NE(text.find(R"("counts": [3, 1, 2])"), std::string::npos) << text;
 }
 
 TEST_F(SceneWriterTest, DefaultsOnlyAndTheOtherSwitches) {
