@@ -145,7 +145,7 @@ class Progress {
     if (tty_) {
       const int width = 30;
       const int fill = total_ > 0 ? width * done / total_ : width;
-      std::fprintf(stderr, "\r[%s%s] %d/%d steps, %zu bubbles, %s  ",
+      std::fprintf(stderr, "\r[%s%s] %d/%d steps, %zu bubbles, %-30s",
                    std::string(fill, '#').c_str(), std::string(width - fill, ' ').c_str(), done,
                    total_, alive, rate);
       if (done == total_) std::fputc('\n', stderr);

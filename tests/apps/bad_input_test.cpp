@@ -392,3 +392,35 @@ TEST_F(BadInput, SceneFileThatIsNotJson) {
 }
 
 }  // namespace
+
+// ---- Seeds that make many bubbles (docs/scenes.md, seeds) ------------------------------------
+
+TEST_F(BadInput, CellsFileWithABadTokenIsNamedByLineNotQuoted) {
+  write("seeds.txt",
+        "# two cells\n0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\n"
+        "0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 Sup3rS3cret\n");
+  expect_refused(scene(kUniform, R"({"type": "cells", "name": "c", "file": "seeds.txt"})"),
+                 {"seeds[0].file: cells file '" + file("seeds.txt") + "', line 3: number 24",
+                  "(a 11-character token) is not a number"},
+                 {"Sup3rS3cret"});
+}
+
+TEST_F(BadInput, CellsFileCellInsideAnObstacleNamesItsLine) {
+  write("body.off", std::string("OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n") + kTetFaces);
+  write("seeds.txt",
+        "5 5 5 6 5 5 6 6 5 5 6 5 5 5 6 6 5 6 6 6 6 5 6 6\n\n"
+        "0.1 0.1 0.1 0.2 0.1 0.1 0.2 0.2 0.1 0.1 0.2 0.1 "
+        "0.1 0.1 0.2 0.2 0.1 0.2 0.2 0.2 0.2 0.1 0.2 0.2\n");
+  expect_refused(scene(kUniform, R"({"type": "cells", "name": "c", "file": "seeds.txt"})",
+                       R"("obstacles": [{"mesh": "body.off"}])"),
+                 {"seeds[0].cells[1]: cells file '" + file("seeds.txt") +
+                  "', line 3: seed 'c[1]': corner 0 at (0.1, 0.1, 0.1) is inside obstacle "
+                  "'body'"});
+}
+
+TEST_F(BadInput, GridOfTooManyBubbles) {
+  expect_refused(scene(kUniform, R"({"type": "grid", "box": {"centre": [0, 0, 0], "size": 1},
+                                     "counts": [200, 100, 100]})"),
+                 {"seeds[0].counts: out of range: must be at most 1000000 bubbles in all (nx ny "
+                  "nz), got 2000000"});
+}
