@@ -31,7 +31,8 @@ foreach(folder geometry flow io)
           PATTERN "scene_json.h" EXCLUDE
           PATTERN "verify_cgal_internal.h" EXCLUDE
           PATTERN "vtk_xml_data_arrays.h" EXCLUDE
-          PATTERN "vtk_xml_document.h" EXCLUDE)
+          PATTERN "vtk_xml_document.h" EXCLUDE
+          PATTERN "vtk_xml_text.h" EXCLUDE)
 endforeach()
 set(BUBBLES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/bubbles)
 install(EXPORT bubblesTargets NAMESPACE bubbles:: DESTINATION ${BUBBLES_CMAKE_DIR})

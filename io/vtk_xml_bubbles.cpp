@@ -1,0 +1,166 @@
+// The bubble and trace PolyData of io/vtk_xml.h: many bubble surfaces in one piece with their
+// per-point values and normals, and corner paths, ribbons and tubes.
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flow/traces.h"
+#include "geometry/exceptions.h"
+#include "io/vtk_xml.h"
+
+namespace bubbles::io {
+namespace {
+
+void require_same_length(const char* fn, const std::string& what, std::size_t n, std::size_t time,
+                         std::size_t speed, std::size_t rel) {
+  if (time != n || speed != n || rel != n) {
+    throw InvalidInput(std::string(fn) + ": " + what + " has " + std::to_string(n) +
+                       " positions but " + std::to_string(time) + " times, " +
+                       std::to_string(speed) + " speeds and " + std::to_string(rel) +
+                       " relative volumes");
+  }
+}
+
+}  // namespace
+
+// ---- bubbles ----
+
+namespace {
+enum BubbleArray : std::size_t {
+  kId,
+  kVolume,
+  kRelativeVolume,
+  kSpeed,
+  kSurfaceVolume,
+  kNormals,
+  kArrays
+};
+}
+
+BubblePolyDataBuilder::BubblePolyDataBuilder() {
+  data_.point_data.resize(kArrays);
+  data_.point_data[kId] = integer_array("bubble_id", {});
+  data_.point_data[kVolume] = real_array("volume", {});
+  data_.point_data[kRelativeVolume] = real_array("relative_volume", {});
+  data_.point_data[kSpeed] = real_array("speed", {});
+  data_.point_data[kSurfaceVolume] = real_array("surface_volume", {});
+  data_.point_data[kNormals] = real_array("Normals", {}, 3, VtkType::float32);
+  data_.active_normals = "Normals";
+}
+
+void BubblePolyDataBuilder::clear() {
+  data_.points.clear();
+  data_.triangles.clear();
+  for (auto& a : data_.point_data) {
+    a.reals.clear();
+    a.integers.clear();
+  }
+  bubbles_ = 0;
+}
+
+void BubblePolyDataBuilder::reserve(std::size_t bubbles, std::size_t vertices,
+                                    std::size_t triangles) {
+  const std::size_t nv = bubbles * vertices;
+  data_.points.reserve(nv);
+  data_.triangles.reserve(bubbles * triangles);
+  data_.point_data[kId].integers.reserve(nv);
+  for (std::size_t k : {kVolume, kRelativeVolume, kSpeed, kSurfaceVolume})
+    data_.point_data[k].reals.reserve(nv);
+  data_.point_data[kNormals].reals.reserve(3 * nv);
+}
+
+void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
+                                const std::vector<Vec3>& positions, const BubbleValues& values) {
+  const geometry::TopologyLevel* level = nullptr;
+  for (const auto& l : topology.levels) {
+    if (static_cast<std::size_t>(l.n_vertices) == positions.size()) level = &l;
+  }
+  if (level == nullptr) {
+    throw InvalidInput("BubblePolyDataBuilder::add: bubble " + std::to_string(values.id) + ": " +
+                       std::to_string(positions.size()) +
+                       " positions match no level of the depth-" + std::to_string(topology.depth) +
+                       " topology");
+  }
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    if (!positions[v].allFinite()) {
+      throw InvalidInput("BubblePolyDataBuilder::add: bubble " + std::to_string(values.id) +
+                         ": position " + std::to_string(v) + " is not finite");
+    }
+  }
+  const std::size_t first = data_.points.size();
+  const int offset = static_cast<int>(first);
+  data_.points.insert(data_.points.end(), positions.begin(), positions.end());
+  for (const Tri& t : level->triangles) {
+    data_.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  }
+  const std::size_t n = positions.size();
+  data_.point_data[kId].integers.insert(data_.point_data[kId].integers.end(), n, values.id);
+  auto& vol = data_.point_data[kVolume].reals;
+  vol.insert(vol.end(), n, values.volume);
+  auto& rel = data_.point_data[kRelativeVolume].reals;
+  rel.insert(rel.end(), n, values.relative_volume);
+  auto& speed = data_.point_data[kSpeed].reals;
+  speed.insert(speed.end(), n, values.speed);
+  auto& surface_volume = data_.point_data[kSurfaceVolume].reals;
+  surface_volume.insert(surface_volume.end(), n, values.surface_volume);
+  // Area-weighted normals: the sum of the (unnormalised) triangle normals at each vertex.
+  auto& normals = data_.point_data[kNormals].reals;
+  normals.resize(normals.size() + 3 * n, 0.0);
+  double* nrm = normals.data() + 3 * first;
+  for (const Tri& t : level->triangles) {
+    const Vec3 c = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j < 3; ++j) nrm[3 * t[k] + j] += c[j];
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    double* p = nrm + 3 * v;
+    const double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    const double s = len > 0 ? 1.0 / len : 0.0;
+    for (int j = 0; j < 3; ++j) p[j] *= s;
+  }
+  ++bubbles_;
+}
+
+// ---- traces ----
+
+PolyData traces_poly_data(const std::vector<flow::TracePolyline>& lines) {
+  PolyData d;
+  std::vector<double> time, speed, rel;
+  std::vector<std::int64_t> corner, cell_corner;
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    const auto& line = lines[l];
+    require_same_length("traces_poly_data", "polyline " + std::to_string(l), line.positions.size(),
+                        line.time.size(), line.speed.size(), line.relative_volume.size());
+    std::vector<int> cell(line.positions.size());
+    for (std::size_t k = 0; k < cell.size(); ++k) cell[k] = static_cast<int>(d.points.size() + k);
+    d.points.insert(d.points.end(), line.positions.begin(), line.positions.end());
+    time.insert(time.end(), line.time.begin(), line.time.end());
+    speed.insert(speed.end(), line.speed.begin(), line.speed.end());
+    rel.insert(rel.end(), line.relative_volume.begin(), line.relative_volume.end());
+    corner.insert(corner.end(), line.positions.size(), line.corner);
+    cell_corner.push_back(line.corner);
+    d.lines.push_back(std::move(cell));
+  }
+  d.point_data.push_back(real_array("time", std::move(time)));
+  d.point_data.push_back(real_array("speed", std::move(speed)));
+  d.point_data.push_back(real_array("relative_volume", std::move(rel)));
+  d.point_data.push_back(integer_array("corner", std::move(corner), 1, VtkType::int32));
+  d.cell_data.push_back(integer_array("corner", std::move(cell_corner), 1, VtkType::int32));
+  return d;
+}
+
+PolyData traces_poly_data(const flow::TraceMesh& mesh) {
+  require_same_length("traces_poly_data", "the trace mesh", mesh.positions.size(), mesh.time.size(),
+                      mesh.speed.size(), mesh.relative_volume.size());
+  PolyData d;
+  d.points = mesh.positions;
+  d.triangles = mesh.triangles;
+  d.point_data.push_back(real_array("time", mesh.time));
+  d.point_data.push_back(real_array("speed", mesh.speed));
+  d.point_data.push_back(real_array("relative_volume", mesh.relative_volume));
+  return d;
+}
+
+}  // namespace bubbles::io
