@@ -30,6 +30,7 @@ foreach(folder geometry flow io)
           PATTERN "scene_error.h" EXCLUDE
           PATTERN "scene_json.h" EXCLUDE
           PATTERN "verify_cgal_internal.h" EXCLUDE
+          PATTERN "vtk_legacy_parser.h" EXCLUDE
           PATTERN "vtk_xml_data_arrays.h" EXCLUDE
           PATTERN "vtk_xml_document.h" EXCLUDE
           PATTERN "vtk_xml_text.h" EXCLUDE)
