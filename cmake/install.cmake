@@ -33,6 +33,7 @@ foreach(folder geometry flow io)
           PATTERN "vtk_legacy_parser.h" EXCLUDE
           PATTERN "vtk_xml_data_arrays.h" EXCLUDE
           PATTERN "vtk_xml_document.h" EXCLUDE
+          PATTERN "vtk_xml_reader_file.h" EXCLUDE
           PATTERN "vtk_xml_text.h" EXCLUDE)
 endforeach()
 set(BUBBLES_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/bubbles)

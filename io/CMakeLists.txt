@@ -8,7 +8,7 @@ add_library(bubbles_io ${BUBBLES_IO_SOURCES})
 add_library(bubbles::io ALIAS bubbles_io)
 target_link_libraries(bubbles_io PUBLIC bubbles::flow bubbles::geometry OpenMeshCore
   PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json bubbles_warnings)
-# VTK XML field input (io/vtk_xml_reader.cpp): expat parses the XML, liblz4 (no CMake config in
+# VTK XML field input (io/vtk_xml_reader*.cpp): expat parses the XML, liblz4 (no CMake config in
 # Debian: pkg-config) and zlib decompress the data arrays.
 find_package(EXPAT REQUIRED)
 find_package(PkgConfig REQUIRED)
