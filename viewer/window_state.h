@@ -1,0 +1,125 @@
+#pragma once
+// Internal to viewer/window*.cpp: the state of the interactive window, shared by the event loop
+// and its callbacks (viewer/window.cpp) and the Dear ImGui panels (viewer/window_panels.cpp).
+// Everything here runs on the window's (the UI) thread only; the background worker is reached
+// through Playback.
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "geometry/exceptions.h"
+#include "viewer/camera.h"
+#include "viewer/frame.h"
+#include "viewer/playback.h"
+#include "viewer/renderer.h"
+#include "viewer/scene.h"
+#include "viewer/script.h"
+
+namespace bubbles::viewer::window_detail {
+
+using Clock = std::chrono::steady_clock;
+
+struct Viewer {
+  ViewerScene scene;  // as edited (seeds, options); re-run with restart
+  std::vector<flow::SeedCell> original_seeds;
+  std::unique_ptr<Playback> playback;
+  std::unique_ptr<Renderer> renderer;
+  std::shared_ptr<const Published> shown;  // the frame on screen
+  Camera camera, home_camera;
+  RenderOptions render;
+  geometry::SurfaceOptions surface;
+  FrameOptions display;
+  int requested = 0;
+  bool playing = false;
+  float steps_per_second = 10;
+  double play_clock = 0;
+  std::int64_t picked = -1;
+  int selected_seed = 0;
+  int selected_corner = 0;
+  bool quit = false;
+  // Mouse.
+  bool left = false, right = false, moved = false;
+  double press_x = 0, press_y = 0, last_x = 0, last_y = 0;
+  // Script.
+  std::vector<ScriptCommand> script;
+  std::size_t script_pos = 0;
+  int script_wait = 0;
+  Clock::time_point sync_start;
+  bool syncing = false;
+  std::string pending_screenshot;
+  int script_error = 0;
+  bool scripted = false;
+
+  int last_step() const { return std::max(scene.objects.steps, shown ? shown->steps_done : 0); }
+
+  void go_to(int step) {
+    requested = std::clamp(step, 0, std::max(step, 0));
+    playback->request_step(requested);
+  }
+  void redisplay() { playback->request_display(surface, display); }
+  void rerun() {
+    picked = -1;
+    playback->restart(scene, requested);
+  }
+  void reset_camera() { camera = home_camera; }
+
+  // One key, by name (the GLFW callback and the script share this). Throws InvalidInput for a
+  // key that is not bound.
+  void key(const std::string& k) {
+    if (k == "n" || k == "right") {
+      go_to(requested + 1);
+    } else if (k == "b" || k == "left") {
+      go_to(requested - 1);
+    } else if (k == "p" || k == "space") {
+      playing = !playing;
+      play_clock = 0;
+    } else if (k == "home") {
+      go_to(0);
+    } else if (k == "end") {
+      go_to(scene.objects.steps);
+    } else if (k == "r") {
+      reset_camera();
+    } else if (k == "t") {
+      render.texture = !render.texture;
+    } else if (k == "f") {
+      render.framed = !render.framed;
+    } else if (k == "o") {
+      render.obstacles = !render.obstacles;
+    } else if (k == "l") {
+      display.streamlines = !display.streamlines;
+      redisplay();
+    } else if (k == "c") {
+      display.scalar = static_cast<ColourScalar>((static_cast<int>(display.scalar) + 1) % 3);
+      redisplay();
+    } else if (k == "+" || k == "plus") {
+      surface.depth = std::min(surface.depth + 1, 5);
+      redisplay();
+    } else if (k == "-" || k == "minus") {
+      surface.depth = std::max(surface.depth - 1, 0);
+      redisplay();
+    } else if (k == "q" || k == "escape") {
+      quit = true;
+    } else {
+      throw InvalidInput("key '" + k + "' is not bound (see bubbles view --help)");
+    }
+  }
+
+  // A click at window pixel (x, y): pick the front bubble.
+  void pick(double x, double y, int width, int height) {
+    if (!shown) return;
+    Vec3 o, d;
+    pixel_ray(camera, width, height, x, y, o, d);
+    const int b = pick_bubble(shown->frame, o, d);
+    picked = b < 0 ? -1 : shown->frame.drawn_bubbles[static_cast<std::size_t>(b)].id;
+  }
+};
+
+/// Draws the panels (Playback, Display, Seeds and run, Bubble and events) and the colour bar's
+/// labels into the current ImGui frame; edits go straight to `v`'s state and requests. Needs an
+/// ImGui frame begun (ImGui::NewFrame); throws nothing of its own. viewer/window_panels.cpp.
+void panels(Viewer& v, int fb_width);
+
+}  // namespace bubbles::viewer::window_detail
