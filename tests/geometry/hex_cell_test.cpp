@@ -143,7 +143,9 @@ TEST(HexCell, PresetsAndParsing) {
     const std::string m = e.what();
     EXPECT_NE(m.find("--cell"), std::string::npos);
     EXPECT_NE(m.find("number 20"), std::string::npos);
-    EXPECT_NE(m.find("'x'"), std::string::npos);
+    // The token is described, never quoted (the input may be any file).
+    EXPECT_NE(m.find("(a 1-character token) is not a number"), std::string::npos) << m;
+    EXPECT_EQ(m.find("'x'"), std::string::npos) << m;
   }
   EXPECT_THROW(parse_cell("1 2 3", "f"), bubbles::InvalidInput);
   EXPECT_THROW(parse_cell("0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 inf", "f"),
