@@ -126,6 +126,32 @@ TEST(Seeds, RakeCountPositionsSizes) {
   expect_error([&] { seed_rake(a, b, {0.1, -1}); }, {"size 1"});
 }
 
+TEST(Seeds, GridTilesTheBoxWithGapsAndKeepsItsOrientation) {
+  BoxSeed box;
+  box.centre = Vec3(1, -2, 0.5);
+  box.size = Vec3(3, 2, 1);
+  box.orientation = Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const auto grid = seed_grid(box, {3, 2, 1}, 0.5);
+  ASSERT_EQ(grid.size(), 6u);
+  double volume = 0;
+  for (const auto& cell : grid) volume += geometry::bounding_volume(cell);
+  // Six tiles of 1 x 1 x 1, each bubble half the tile's edges: 6 / 8 of the tile volume in all.
+  EXPECT_NEAR(volume, 6 * 0.125, 1e-12);
+  // Bubble (2, 1, 0), the last, sits in the box's +x +y tile; its edges follow the box's axes.
+  Vec3 centroid = Vec3::Zero();
+  for (const auto& p : grid[5].corners) centroid += p / 8;
+  EXPECT_LT((centroid - (box.centre + box.orientation * Vec3(1, 0.5, 0))).norm(), 1e-12);
+  EXPECT_LT((grid[5].corners[1] - grid[5].corners[0] - box.orientation * Vec3(0.5, 0, 0)).norm(),
+            1e-12);
+  // Neighbours along x: one tile apart, a gap of half a tile between them.
+  Vec3 c0 = Vec3::Zero(), c1 = Vec3::Zero();
+  for (int c = 0; c < 8; ++c) c0 += grid[0].corners[c] / 8, c1 += grid[1].corners[c] / 8;
+  EXPECT_NEAR((c1 - c0).norm(), 1, 1e-12);
+  expect_error([&] { seed_grid(box, {0, 1, 1}, 0.5); }, {"count 0", ">= 1"});
+  expect_error([&] { seed_grid(box, {1, 1, 1}, 1.5); }, {"fill", "(0, 1]"});
+  expect_error([&] { seed_grid(box, {1000, 1000, 2}, 0.8); }, {"more than 1000000"});
+}
+
 namespace {
 // A curvilinear grid on a sheared, optionally mirrored lattice, with a uniform field.
 CurvilinearGridField sheared_grid(bool mirrored) {
