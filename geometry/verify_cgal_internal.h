@@ -56,11 +56,6 @@ struct Box {
   double lo[3], hi[3];
 };
 
-inline bool overlap(const Box& a, const Box& b) {
-  return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] &&
-         a.lo[2] <= b.hi[2] && b.lo[2] <= a.hi[2];
-}
-
 /// Single-precision boxes, rounded outward, for the 4-wide box tests of the hierarchy.
 struct FBox {
   float lo[3], hi[3];

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to io/vtk_xml_reader.cpp: decoding the values of one VTK XML <DataArray>, whatever
+// Internal to io/vtk_xml_reader*.cpp: decoding the values of one VTK XML <DataArray>, whatever
 // its format (ascii; binary = base64 inline; appended = raw or base64 bytes at an offset), header
 // type, byte order and compressor (vtkZLibDataCompressor, vtkLZ4DataCompressor).
 //

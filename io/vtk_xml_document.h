@@ -1,5 +1,5 @@
 #pragma once
-// Internal to io/vtk_xml_reader.cpp: the XML part of a VTK XML file as a flat list of elements,
+// Internal to io/vtk_xml_reader*.cpp: the XML part of a VTK XML file as a flat list of elements,
 // parsed with expat. Appended data (`<AppendedData encoding="raw|base64">` then `_` then bytes)
 // is not XML: expat is given the text up to that element's start tag only, and the position of
 // the first byte after the `_` marker is returned for reading by offset.
