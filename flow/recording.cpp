@@ -15,7 +15,6 @@ void Recording::record(const Simulation& sim) {
   }
   if (first_.empty()) first_.push_back(0);
   const std::vector<Bubble>& all = sim.bubbles();
-  bubbles_.reserve(bubbles_.size() + sim.alive().size());
   for (const std::int64_t id : sim.alive()) {
     const Bubble& b = all[static_cast<std::size_t>(id)];
     RecordedBubble r;

@@ -71,7 +71,9 @@ TEST(StepEta, AWindowOfWholeOutputPeriodsAveragesTheWritingSteps) {
   eta.record(1, 50.0);
   for (int s = 2; s <= 400; ++s) {
     eta.record(s, s % 10 == 0 ? 1.9 : 0.1);
-    if (s >= 21) ASSERT_NEAR(eta.seconds_per_step(), 0.28, 1e-12) << s;
+    if (s >= 21) {
+      ASSERT_NEAR(eta.seconds_per_step(), 0.28, 1e-12) << s;
+    }
   }
   EXPECT_NEAR(eta.remaining_seconds(), 600 * 0.28, 1e-9);
 }

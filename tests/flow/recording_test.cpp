@@ -75,7 +75,9 @@ TEST(Recording, EveryStepReadsBackAsTheSimulationWasThen) {
       const RecordedBubble& r = at[i];
       const Bubble& b = it->second;
       EXPECT_EQ(r.id, b.id);
-      if (i > 0) EXPECT_LT(at[i - 1].id, r.id);
+      if (i > 0) {
+        EXPECT_LT(at[i - 1].id, r.id);
+      }
       EXPECT_EQ(r.parent, b.parent);
       EXPECT_EQ(r.birth_step, b.birth_step);
       EXPECT_EQ(r.erosions, b.erosions);
@@ -159,7 +161,9 @@ TEST(Recording, RenumberMapsIdsAndParentsAndKeepsEachStepSorted) {
     const RecordedStep a = rec.step(k), b = mapped.step(k);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < b.size(); ++i) {
-      if (i > 0) EXPECT_LT(b[i - 1].id, b[i].id);
+      if (i > 0) {
+        EXPECT_LT(b[i - 1].id, b[i].id);
+      }
       const RecordedBubble& same = a[a.size() - 1 - i];  // the order reverses
       EXPECT_EQ(b[i].id, reversed[same.id]);
       EXPECT_EQ(b[i].parent, same.parent < 0 ? -1 : reversed[same.parent]);
