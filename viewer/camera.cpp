@@ -69,6 +69,44 @@ Camera fit_camera(const Box& box, double azimuth, double elevation, double fov) 
   return c;
 }
 
+Camera frame_box(const Box& box, double aspect, double azimuth, double elevation, double fov,
+                 double margin) {
+  Camera c = fit_camera(box, azimuth, elevation, fov);
+  Box b = box;
+  if (b.empty()) {
+    b.lo = Vec3::Constant(-0.5);
+    b.hi = Vec3::Constant(0.5);
+  }
+  const Vec3 f = c.forward();
+  const Vec3 s = f.cross(Vec3::UnitZ()).normalized();
+  const Vec3 u = s.cross(f);
+  const double keep = std::clamp(1 - 2 * margin, 0.05, 1.0);
+  const double ty = std::tan(0.5 * fov * kDeg) * keep;
+  const double tx = ty * (aspect > 0 && std::isfinite(aspect) ? aspect : 1.0);
+  // Corner k at depth d + z_k in front of the eye is inside when |x_k| <= (d + z_k) tx and
+  // |y_k| <= (d + z_k) ty: the smallest such d, kept in front of every corner.
+  double d = 0;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 p((k & 1) ? b.hi.x() : b.lo.x(), (k & 2) ? b.hi.y() : b.lo.y(),
+                 (k & 4) ? b.hi.z() : b.lo.z());
+    const Vec3 r = p - c.target;
+    const double z = r.dot(f);
+    d = std::max({d, std::abs(r.dot(s)) / tx - z, std::abs(r.dot(u)) / ty - z,
+                  -z + 1e-3 * c.scene_radius});
+  }
+  c.distance = std::max(d, 1e-6);
+  return c;
+}
+
+void hold_in_depth(Camera& camera, const Box& drawn) {
+  if (drawn.empty()) return;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 p((k & 1) ? drawn.hi.x() : drawn.lo.x(), (k & 2) ? drawn.hi.y() : drawn.lo.y(),
+                 (k & 4) ? drawn.hi.z() : drawn.lo.z());
+    camera.scene_radius = std::max(camera.scene_radius, (p - camera.target).norm());
+  }
+}
+
 void orbit(Camera& camera, double d_azimuth, double d_elevation) {
   camera.azimuth = std::fmod(camera.azimuth + d_azimuth, 360.0);
   camera.elevation = std::clamp(camera.elevation + d_elevation, -89.0, 89.0);
@@ -84,6 +122,18 @@ void pan(Camera& camera, double dx, double dy) {
 
 void zoom(Camera& camera, double factor) {
   if (factor > 0 && std::isfinite(factor)) camera.distance /= factor;
+}
+
+void zoom_at(Camera& camera, int width, int height, double x, double y, double factor) {
+  if (!(factor > 0) || !std::isfinite(factor) || width < 1 || height < 1) return;
+  Vec3 o, dir;
+  pixel_ray(camera, width, height, x, y, o, dir);
+  const Vec3 f = camera.forward();
+  // The point under the cursor on the plane through the target facing the eye; scaling the eye
+  // and the target about it keeps the ray from the eye to it, hence its pixel.
+  const Vec3 p = o + dir * (camera.distance / std::max(dir.dot(f), 1e-9));
+  camera.target = p + (camera.target - p) / factor;
+  camera.distance /= factor;
 }
 
 std::optional<Eigen::Vector2d> project(const Camera& camera, int width, int height, const Vec3& p) {

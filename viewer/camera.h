@@ -50,10 +50,25 @@ struct Box {
 /// unit cube around the origin.
 Camera fit_camera(const Box& box, double azimuth = 30, double elevation = 20, double fov = 35);
 
+/// The nearest camera from (azimuth, elevation) looking at the centre of `box` that shows all 8
+/// of its corners inside the viewport (aspect = width / height) less a `margin` (fraction of the
+/// width and of the height) on every side: the box fills the viewport as far as its shape
+/// allows. An empty box gives the unit cube around the origin. scene_radius is the box's.
+Camera frame_box(const Box& box, double aspect, double azimuth = 30, double elevation = 20,
+                 double fov = 35, double margin = 0.05);
+
+/// Widens camera.scene_radius (which sets the near and far planes) so that everything in `drawn`
+/// lies between them, without moving the camera. An empty box changes nothing.
+void hold_in_depth(Camera& camera, const Box& drawn);
+
 /// Mouse controls. orbit: degrees; pan: fractions of the view height; zoom: factor (> 1 nearer).
 void orbit(Camera& camera, double d_azimuth, double d_elevation);
 void pan(Camera& camera, double dx, double dy);
 void zoom(Camera& camera, double factor);
+/// Wheel zoom toward the cursor: the eye and the target move by `factor` (> 1 nearer) toward the
+/// point under pixel (x, y) at the target's depth, so that point stays under the cursor.
+/// A factor that is not finite and positive changes nothing.
+void zoom_at(Camera& camera, int width, int height, double x, double y, double factor);
 
 /// Pixel coordinates (x to the right, y down, pixel centres at +0.5) of `p` in a width x height
 /// viewport, or nothing when p is behind the eye.

@@ -49,31 +49,58 @@ int integer(const std::string& option, const std::string& text, int lo, int hi) 
   return static_cast<int>(v);
 }
 
-Camera make_camera(const CommandOptions& o, const Box& bounds) {
-  if (!o.camera && !o.target) return fit_camera(bounds);
-  if (!o.camera) {
-    Camera c = fit_camera(bounds);
-    c.target = Vec3((*o.target)[0], (*o.target)[1], (*o.target)[2]);
-    return c;
+// What the camera is fitted to (Framing), and what the near and far planes must hold.
+Box fit_bounds(const CommandOptions& o, const ViewerScene& scene, const flow::Recording& recording,
+               int step, const Mesh* walls) {
+  Box box;
+  if (o.framing == Framing::step) {
+    for (const flow::RecordedBubble& b : recording.step(step))
+      for (const Vec3& c : b.cell.corners) box.add(c);
+  } else {
+    box = recording_bounds(recording);
   }
-  Camera c = fit_camera(bounds, (*o.camera)[0], (*o.camera)[1]);
-  if ((*o.camera)[2] > 0) c.distance = (*o.camera)[2];
-  if (o.target) c.target = Vec3((*o.target)[0], (*o.target)[1], (*o.target)[2]);
-  return c;
-}
-
-// Everything a whole run shows, for a camera that does not move between frames.
-Box scene_bounds(const ViewerScene& scene, const flow::Recording& recording) {
-  Box box = recording_bounds(recording);
-  box.add(domain_box(scene));
-  for (const auto& obstacle : scene.objects.obstacles) {
-    const auto b = obstacle->bounds();
-    box.add(b.lo);
-    box.add(b.hi);
+  if (o.framing == Framing::domain || box.empty()) {
+    box.add(drawn_surroundings(o.render, scene, walls));
   }
   return box;
 }
 
+}  // namespace
+
+Box drawn_surroundings(const RenderOptions& render, const ViewerScene& scene, const Mesh* walls) {
+  Box box;
+  if (render.domain) box.add(domain_box(scene));
+  if (render.obstacles) {
+    for (const auto& obstacle : scene.objects.obstacles) {
+      box.add(obstacle->bounds().lo);
+      box.add(obstacle->bounds().hi);
+    }
+  }
+  if (render.walls && walls) {
+    for (const MeshVertex& v : walls->vertices)
+      box.add(Vec3(v.position[0], v.position[1], v.position[2]));
+  }
+  return box;
+}
+
+Camera command_camera(const CommandOptions& o, const Box& fit, const Box& drawn) {
+  const double aspect = double(o.width) / o.height;
+  Camera c = o.camera ? frame_box(fit, aspect, (*o.camera)[0], (*o.camera)[1])
+                      : frame_box(fit, aspect);
+  if (o.camera && (*o.camera)[2] > 0) c.distance = (*o.camera)[2];
+  if (o.target) c.target = Vec3((*o.target)[0], (*o.target)[1], (*o.target)[2]);
+  hold_in_depth(c, drawn);
+  return c;
+}
+
+Framing parse_framing(const std::string& name) {
+  if (name == "bubbles") return Framing::bubbles;
+  if (name == "step") return Framing::step;
+  if (name == "domain") return Framing::domain;
+  throw InvalidInput("--frame '" + name + "' is not bubbles, step or domain");
+}
+
+namespace {
 }  // namespace
 
 const char* render_usage() {
@@ -90,10 +117,17 @@ const char* render_usage() {
          "display options:\n"
          "  --scalar volume|relative_volume|speed   colour scalar (default: the scene's)\n"
          "  --colour-map viridis|coolwarm|grey      --range lo,hi (default: automatic)\n"
+         "  --range-per-step   the automatic range of each step's bubbles (default: one range\n"
+         "                     for the whole run; traces always have their own)\n"
          "  --depth D  --fairing none|umbrella|curvature-weighted\n"
          "  --texture  --framed  --streamlines  --ribbons  --tubes\n"
          "  --spline   the bicubic B-spline bubble through the corners instead (Fig. 1)\n"
-         "  --no-obstacles  --no-domain  --no-colour-bar  --unlit  --samples 0|1|2|4|8\n";
+         "  --no-obstacles  --no-walls  --no-domain  --no-colour-bar  --no-axes  --unlit\n"
+         "  --samples 0|1|2|4|8  multisampling (default 4)\n"
+         "  --opacity A        obstacles and grid walls drawn with opacity A in (0, 1] (default 1)\n"
+         "  --frame bubbles|step|domain   what the camera frames: every cell of the run\n"
+         "                     (default), the drawn step's cells, or also the domain, obstacles\n"
+         "                     and walls that are drawn\n";
 }
 
 const char* view_usage() {
@@ -188,6 +222,18 @@ CommandOptions parse_command_options(const std::string& command,
       o.spline = true;
     } else if (name == "no-obstacles") {
       o.render.obstacles = false;
+    } else if (name == "range-per-step") {
+      o.range_per_step = true;
+    } else if (name == "no-axes") {
+      o.render.axes = false;
+    } else if (name == "no-walls") {
+      o.render.walls = false;
+    } else if (name == "opacity") {
+      const double a = numbers(name, value(), ',', 1, 1)[0];
+      if (!(a > 0 && a <= 1)) throw InvalidInput("--opacity must be in (0, 1]");
+      o.render.surroundings_opacity = a;
+    } else if (name == "frame") {
+      o.framing = parse_framing(value());
     } else if (name == "no-domain") {
       o.render.domain = false;
     } else if (name == "no-colour-bar" || name == "no-color-bar") {
@@ -218,6 +264,7 @@ void apply_overrides(const CommandOptions& o, ViewerScene& scene) {
   scene.display.streamlines = scene.display.streamlines || o.streamlines;
   scene.display.ribbons = scene.display.ribbons || o.ribbons;
   scene.display.tubes = scene.display.tubes || o.tubes;
+  if (o.range_per_step) scene.display.range_per_step = true;
   if (o.spline) scene.display.surface_kind = SurfaceKind::spline;
   if (o.steps >= 0) scene.objects.steps = o.steps;
   if (!o.save_path.empty()) scene.save_path = o.save_path;
@@ -235,22 +282,15 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
   const int last = frames ? scene.objects.steps : o.step;
   Run run(scene);
   run.advance_to(last);
-  const Camera camera = make_camera(o, scene_bounds(scene, run.recording()));
+  const std::shared_ptr<const Mesh> walls = wall_mesh(scene);
+  Box drawn = recording_bounds(run.recording());
+  drawn.add(drawn_surroundings(o.render, scene, walls.get()));
+  // One camera for the whole run, except that --frame step refits it to each step drawn.
+  const auto camera_for = [&](int step) {
+    return command_camera(o, fit_bounds(o, scene, run.recording(), step, walls.get()), drawn);
+  };
+  const Camera camera = camera_for(frames ? 0 : o.step);
   FrameOptions display = scene.display;
-  if (frames && (std::isnan(display.scalar_min) || std::isnan(display.scalar_max))) {
-    // One colour range for the whole run, so that a colour means the same in every frame.
-    double lo = INFINITY, hi = -INFINITY;
-    for (int k = 0; k < run.recording().size(); ++k) {
-      for (const flow::RecordedBubble& b : run.recording().step(k)) {
-        const double v = bubble_scalar(b, display.scalar);
-        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-      }
-    }
-    if (lo <= hi) {
-      if (std::isnan(display.scalar_min)) display.scalar_min = lo;
-      if (std::isnan(display.scalar_max)) display.scalar_max = hi;
-    }
-  }
   RenderOptions render = o.render;
   render.texture = render.texture || scene.texture;
   HeadlessRenderer renderer(o.width, o.height, o.samples);
@@ -260,7 +300,9 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
   const auto draw = [&](int step, const std::string& path) {
     builder.build(run.recording(), step, scene.objects.obstacles, domain, scene.objects.surface,
                   display, frame);
-    write_png(path, renderer.render(frame, camera, render));
+    frame.walls = walls;
+    write_png(path, renderer.render(
+                        frame, o.framing == Framing::step ? camera_for(step) : camera, render));
     std::cout << "wrote " << path << " (" << o.width << "x" << o.height << ", step " << step << ", "
               << frame.drawn_bubbles.size() << " bubbles"
               << (frame.surface_kind == SurfaceKind::spline

@@ -10,7 +10,8 @@
 //   display options: --scalar volume|relative_volume|speed  --colour-map viridis|coolwarm|grey
 //                    --range lo,hi  --depth D  --fairing none|umbrella|curvature-weighted
 //                    --texture  --framed  --streamlines  --ribbons  --tubes  --spline
-//                    --no-obstacles  --no-domain  --no-colour-bar  --unlit  --samples S
+//                    --no-obstacles  --no-walls  --no-domain  --no-colour-bar  --unlit
+//                    --samples S  --opacity A  --frame bubbles|step|domain
 #include <array>
 #include <functional>
 #include <optional>
@@ -21,6 +22,14 @@
 #include "viewer/scene.h"
 
 namespace bubbles::viewer {
+
+/// What the default camera frames (--frame): every cell of every recorded step of the run (the
+/// default, so the camera stays put over --frames), only the drawn step's cells, or the domain
+/// with the obstacles and walls as well as the cells (what is drawn of them: --no-domain, ...
+/// leave them out of the fit too).
+enum class Framing { bubbles, step, domain };
+/// "bubbles", "step" or "domain"; InvalidInput otherwise.
+Framing parse_framing(const std::string& name);
 
 /// Turns the SCENE argument into a scene; throws (InvalidInput / IoError) naming the file.
 using SceneFileLoader = std::function<ViewerScene(const std::string& scene_argument)>;
@@ -35,6 +44,7 @@ struct CommandOptions {
   std::optional<std::array<double, 3>> camera;  ///< az, el, dist (dist <= 0: fitted)
   std::optional<std::array<double, 3>> target;  ///< render --target: the point looked at (fitted)
   int samples = 4;
+  Framing framing = Framing::bubbles;  ///< --frame
   std::string script;     ///< view: scripted input (see window.h)
   std::string save_path;  ///< view --save: where the window's Save writes (empty: the loader's)
   RenderOptions render;
@@ -45,6 +55,7 @@ struct CommandOptions {
   std::optional<int> depth;
   std::optional<geometry::FairingOperator> fairing;
   bool streamlines = false, ribbons = false, tubes = false;
+  bool range_per_step = false;  ///< --range-per-step (FrameOptions::range_per_step)
   bool spline = false;  ///< --spline: draw the spline bubble (SurfaceKind::spline)
 };
 
@@ -55,6 +66,13 @@ CommandOptions parse_command_options(const std::string& command,
 /// The options text of `bubbles render --help` / `bubbles view --help`.
 const char* render_usage();
 const char* view_usage();
+
+/// The bounds of the domain, obstacles and walls that `render` draws (each only when drawn).
+Box drawn_surroundings(const RenderOptions& render, const ViewerScene& scene, const Mesh* walls);
+/// The render camera: frame_box of `fit` for the --size aspect from --camera's angles (default
+/// 30, 20), at --camera's distance when given, looking at --target when given; its near and far
+/// planes hold `drawn`.
+Camera command_camera(const CommandOptions& options, const Box& fit, const Box& drawn);
 
 /// Applies the display overrides of `options` (and --save) to `scene`.
 void apply_overrides(const CommandOptions& options, ViewerScene& scene);

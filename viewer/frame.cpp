@@ -217,6 +217,27 @@ int pick_bubble(const Frame& frame, const Vec3& origin, const Vec3& direction, d
   return best;
 }
 
+Mesh flat_mesh(const std::vector<Vec3>& positions, const std::vector<geometry::Tri>& triangles,
+               const Vec3& colour) {
+  Mesh m;
+  m.vertices.reserve(3 * triangles.size());
+  m.indices.reserve(3 * triangles.size());
+  for (const auto& t : triangles) {
+    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
+    const double len = n.norm();
+    if (!(len > 0)) continue;
+    for (int k = 0; k < 3; ++k) {
+      MeshVertex mv{};
+      set3(mv.position, positions[t[k]]);
+      set3(mv.normal, n / len);
+      set3(mv.colour, colour);
+      m.indices.push_back(static_cast<std::uint32_t>(m.vertices.size()));
+      m.vertices.push_back(mv);
+    }
+  }
+  return m;
+}
+
 Box recording_bounds(const flow::Recording& recording) {
   Box box;
   for (int k = 0; k < recording.size(); ++k) {
@@ -383,9 +404,16 @@ void FrameBuilder::build(const flow::Recording& recording, int step,
   out.scalar = options.scalar;
   out.colour_map = options.colour_map;
   double a = INFINITY, z = -INFINITY;
-  for (const flow::RecordedBubble& b : drawn) {
+  const auto observe = [&](const flow::RecordedBubble& b) {
     const double v = bubble_scalar(b, options.scalar);
     if (std::isfinite(v)) a = std::min(a, v), z = std::max(z, v);
+  };
+  if (options.range_per_step) {
+    for (const flow::RecordedBubble& b : drawn) observe(b);
+  } else {
+    // The run's range: O(bubbles recorded) a frame, a few ms for a million recorded bubbles.
+    for (int k = 0; k < recording.size(); ++k)
+      for (const flow::RecordedBubble& b : recording.step(k)) observe(b);
   }
   const flow::ColourRange range =
       flow::colour_range(options.scalar_min, options.scalar_max, a, z, options.scalar);
@@ -403,75 +431,99 @@ void FrameBuilder::build(const flow::Recording& recording, int step,
   out.domain.vertices.clear();
   if (!domain.empty()) add_box_edges(out.domain, domain, Vec3(0.55, 0.55, 0.6));
   out.obstacles.clear();
-  const Vec3 grey(0.62, 0.62, 0.62);
   for (const auto& obstacle : obstacles) {
-    const auto& pos = obstacle->positions();
-    for (const auto& t : obstacle->triangles()) {
-      const Vec3 nrm =
-          (pos[t[1]] - pos[t[0]]).cross(pos[t[2]] - pos[t[0]]).normalized();  // flat shading
-      for (int k = 0; k < 3; ++k) {
-        MeshVertex mv{};
-        set3(mv.position, pos[t[k]]);
-        set3(mv.normal, nrm);
-        set3(mv.colour, grey);
-        out.obstacles.indices.push_back(static_cast<std::uint32_t>(out.obstacles.vertices.size()));
-        out.obstacles.vertices.push_back(mv);
-      }
-    }
+    const Mesh m = flat_mesh(obstacle->positions(), obstacle->triangles(), kObstacleColour);
+    const auto base = static_cast<std::uint32_t>(out.obstacles.vertices.size());
+    out.obstacles.vertices.insert(out.obstacles.vertices.end(), m.vertices.begin(),
+                                  m.vertices.end());
+    for (const std::uint32_t i : m.indices) out.obstacles.indices.push_back(base + i);
   }
 
   // Traces of the first max_traced drawn bubbles, from their recorded steps up to this one.
   out.streamlines.vertices.clear();
   out.ribbons.clear();
   out.tubes.clear();
+  out.has_traces = false;
   if (options.streamlines || options.ribbons || options.tubes) {
     const std::size_t traced = std::min<std::size_t>(
         drawn.size(), static_cast<std::size_t>(std::max(0, options.max_traced)));
-    std::vector<Vec3> colours;
+    // First the traces and their range, then their colours on it.
+    struct Traced {
+      double initial_volume = 0;
+      std::vector<flow::TracePolyline> lines;
+      flow::TraceMesh ribbon, tube;
+    };
+    std::vector<Traced> traces;
+    // Trace vertices carry per-vertex scalars; volume is V/V0 times the bubble's V0.
+    const auto scalar_of = [&](double v0, double speed, double rel) {
+      switch (options.scalar) {
+        case ColourScalar::speed:
+          return speed;
+        case ColourScalar::relative_volume:
+          return rel;
+        case ColourScalar::volume:
+          return rel * v0;
+      }
+      return rel;
+    };
+    double ta = INFINITY, tz = -INFINITY;
+    const auto see = [&](double v) {
+      if (std::isfinite(v)) ta = std::min(ta, v), tz = std::max(tz, v);
+    };
     for (std::size_t b = 0; b < traced; ++b) {
       const flow::RecordedBubble& bs = drawn[b];
       const flow::BubbleHistory h = recording.history(bs.id, step);
       if (h.corners_per_step.size() < 2) continue;
-      // Trace vertices carry per-vertex scalars; volume is V/V0 times the bubble's V0.
-      auto scalar_of = [&](double speed, double rel) {
-        switch (options.scalar) {
-          case ColourScalar::speed:
-            return speed;
-          case ColourScalar::relative_volume:
-            return rel;
-          case ColourScalar::volume:
-            return rel * bs.initial_volume;
-        }
-        return rel;
-      };
-      if (options.streamlines) {
-        for (const flow::TracePolyline& line : flow::streamlines(h)) {
-          for (std::size_t i = 0; i + 1 < line.positions.size(); ++i) {
-            const Vec3 c = frame_colour(out, scalar_of(line.speed[i], line.relative_volume[i]));
-            add_line(out.streamlines, line.positions[i], line.positions[i + 1], c);
-          }
-        }
-      }
-      auto add_trace = [&](const flow::TraceMesh& m, Mesh& dst) {
-        colours.resize(m.positions.size());
-        for (std::size_t v = 0; v < m.positions.size(); ++v) {
-          colours[v] = frame_colour(out, scalar_of(m.speed[v], m.relative_volume[v]));
-        }
-        add_smooth_mesh(dst, m.positions, m.triangles, colours);
-      };
+      Traced t;
+      t.initial_volume = bs.initial_volume;
+      if (options.streamlines) t.lines = flow::streamlines(h);
       if (options.ribbons) {
         const auto& e = geometry::kHexEdges[static_cast<std::size_t>(options.ribbon_edge)];
-        add_trace(flow::stream_ribbon(h, e[0], e[1]), out.ribbons);
+        t.ribbon = flow::stream_ribbon(h, e[0], e[1]);
       }
-      if (options.tubes) add_trace(flow::stream_tube(h, options.tube_face), out.tubes);
+      if (options.tubes) t.tube = flow::stream_tube(h, options.tube_face);
+      for (const flow::TracePolyline& line : t.lines)
+        for (std::size_t i = 0; i < line.positions.size(); ++i)
+          see(scalar_of(t.initial_volume, line.speed[i], line.relative_volume[i]));
+      for (const flow::TraceMesh* m : {&t.ribbon, &t.tube})
+        for (std::size_t v = 0; v < m->positions.size(); ++v)
+          see(scalar_of(t.initial_volume, m->speed[v], m->relative_volume[v]));
+      traces.push_back(std::move(t));
+    }
+    out.has_traces = !traces.empty();
+    const flow::ColourRange tr = flow::colour_range(NAN, NAN, ta, tz, options.scalar);
+    out.trace_min = tr.min;
+    out.trace_max = tr.max;
+    const auto trace_colour = [&](double v) {
+      return flow::colour_of(v, tr, options.colour_map);
+    };
+    std::vector<Vec3> colours;
+    for (const Traced& t : traces) {
+      for (const flow::TracePolyline& line : t.lines) {
+        for (std::size_t i = 0; i + 1 < line.positions.size(); ++i) {
+          const Vec3 c =
+              trace_colour(scalar_of(t.initial_volume, line.speed[i], line.relative_volume[i]));
+          add_line(out.streamlines, line.positions[i], line.positions[i + 1], c);
+        }
+      }
+      const auto add_trace = [&](const flow::TraceMesh& m, Mesh& dst) {
+        if (m.positions.empty()) return;
+        colours.resize(m.positions.size());
+        for (std::size_t v = 0; v < m.positions.size(); ++v)
+          colours[v] = trace_colour(scalar_of(t.initial_volume, m.speed[v], m.relative_volume[v]));
+        add_smooth_mesh(dst, m.positions, m.triangles, colours);
+      };
+      if (options.ribbons) add_trace(t.ribbon, out.ribbons);
+      if (options.tubes) add_trace(t.tube, out.tubes);
     }
   }
 
   // Bounds of everything drawn.
-  out.bounds = Box();
+  out.bubble_bounds = Box();
   for (const flow::RecordedBubble& b : drawn) {
-    for (const Vec3& c : b.cell.corners) out.bounds.add(c);
+    for (const Vec3& c : b.cell.corners) out.bubble_bounds.add(c);
   }
+  out.bounds = out.bubble_bounds;
   out.bounds.add(domain);
   for (const auto& obstacle : obstacles) {
     const auto ob = obstacle->bounds();

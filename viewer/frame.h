@@ -38,9 +38,12 @@ inline constexpr float kOutsideColour[3] = {1.0f, 0.0f, 0.0f};
 struct FrameOptions {
   ColourScalar scalar = ColourScalar::relative_volume;
   std::string colour_map = "viridis";  ///< flow::colour_map name
-  /// Colour range; NaN takes the range of the step's drawn bubbles. When all of them have the
-  /// same value v the range is v -/+ max(0.05 |v|, 1e-9), so v sits in the middle of the bar.
+  /// Colour range; a NaN end is taken from the bubbles of every recorded step of the recording
+  /// (one range for the whole run, so that a colour means the same in every frame), or with
+  /// `range_per_step` from the drawn step's bubbles only (flow::colour_range: a range of one
+  /// value v is widened to v -/+ max(0.05 |v|, 1e-9), so v sits in the middle of the bar).
   double scalar_min = NAN, scalar_max = NAN;
+  bool range_per_step = false;
   bool streamlines = false;  ///< corner paths of every drawn bubble up to the step
   bool ribbons = false;      ///< the ribbon of hex edge `ribbon_edge`
   bool tubes = false;        ///< the tube of hex face `tube_face`
@@ -98,12 +101,27 @@ struct Frame {
   Lines domain;      ///< the domain box's 12 edges
   Lines streamlines;
   Mesh obstacles;  ///< grey, flat-shaded per triangle
+  /// The field's grid walls (wall_mesh in viewer/scene.h), shared between frames: they do not
+  /// change over a run. Null when the field has none; not set by FrameBuilder::build.
+  std::shared_ptr<const Mesh> walls;
   Mesh ribbons, tubes;
   ColourScalar scalar = ColourScalar::relative_volume;
   std::string colour_map = "viridis";
   double scalar_min = 0, scalar_max = 1;  ///< the colour bar's range
-  Box bounds;                             ///< of everything in the frame
+  /// Traces are coloured on their own range: the values along the traces drawn (the same rule).
+  bool has_traces = false;
+  double trace_min = 0, trace_max = 1;
+  Box bounds;                             ///< of everything FrameBuilder built (not the walls)
+  Box bubble_bounds;                      ///< of the drawn bubbles' cells only
 };
+
+/// A flat-shaded mesh of one colour (obstacles, grid walls): every triangle its own 3 vertices
+/// with the triangle's normal; triangles of zero area are left out.
+Mesh flat_mesh(const std::vector<Vec3>& positions, const std::vector<geometry::Tri>& triangles,
+               const Vec3& colour);
+/// The grey of obstacles and the (warmer) grey of grid walls.
+inline const Vec3 kObstacleColour(0.62, 0.62, 0.62);
+inline const Vec3 kWallColour(0.72, 0.68, 0.62);
 
 /// The colour of `value` on the frame's bar (flow::colour_map over [scalar_min, scalar_max]).
 Vec3 frame_colour(const Frame& frame, double value);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "geometry/exceptions.h"
+#include "viewer/overlay.h"
 
 namespace bubbles::viewer {
 namespace {
@@ -179,7 +180,13 @@ Image HeadlessRenderer::render(const Frame& frame, const Camera& camera,
                                const RenderOptions& options) {
   upload(frame);
   redraw(camera, options);
-  return read_pixels(impl_->width, impl_->height);
+  Image image = read_pixels(impl_->width, impl_->height);
+  if (options.colour_bar || options.axes) {
+    const Overlay overlay = make_overlay(frame, camera, impl_->width, impl_->height,
+                                         options.colour_bar, options.axes);
+    draw_overlay_text(image, overlay, text_scale(impl_->height));
+  }
+  return image;
 }
 
 void render_png(const Frame& frame, const Camera& camera, int width, int height,

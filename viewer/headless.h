@@ -23,7 +23,8 @@ class HeadlessRenderer {
   HeadlessRenderer(const HeadlessRenderer&) = delete;
   HeadlessRenderer& operator=(const HeadlessRenderer&) = delete;
 
-  /// Uploads the frame, draws it and reads the pixels back (after glFinish).
+  /// Uploads the frame, draws it, reads the pixels back (after glFinish) and draws the
+  /// overlay's text (numbers, titles, axis names: viewer/overlay.h) into them.
   Image render(const Frame& frame, const Camera& camera, const RenderOptions& options);
   /// Draws the last uploaded frame again and waits for it (for benchmarks).
   void redraw(const Camera& camera, const RenderOptions& options);

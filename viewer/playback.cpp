@@ -77,6 +77,14 @@ bool Playback::idle() const {
 void Playback::work() {
   std::unique_ptr<Run> run;
   FrameBuilder builder;
+  std::shared_ptr<const Mesh> walls;
+  Box run_bounds;
+  int bounded = 0;  // recorded steps already in run_bounds
+  const auto grow_bounds = [&] {
+    for (; bounded < run->recording().size(); ++bounded)
+      for (const flow::RecordedBubble& b : run->recording().step(bounded))
+        for (const Vec3& c : b.cell.corners) run_bounds.add(c);
+  };
   std::uint64_t done = 0;
   for (;;) {
     std::uint64_t gen = 0;
@@ -104,6 +112,9 @@ void Playback::work() {
           error_.clear();
         }
         run = std::make_unique<Run>(scene_);
+        walls = wall_mesh(scene_);
+        run_bounds = Box();
+        bounded = 0;
       }
       if (!run) {  // the last restart failed: nothing to show until the next one
         done = gen;
@@ -130,6 +141,9 @@ void Playback::work() {
       const int shown = std::min(target, run->steps_done());
       builder.build(run->recording(), shown, scene_.objects.obstacles, domain_box(scene_), surface,
                     options, pub->frame);
+      pub->frame.walls = walls;
+      grow_bounds();
+      pub->run_bounds = run_bounds;
       for (const flow::Event& e : run->simulation().events()) {
         if (e.step <= shown) pub->events.push_back(e);
       }

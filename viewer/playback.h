@@ -19,6 +19,7 @@ struct Published {
   Frame frame;
   std::vector<flow::Event> events;  ///< every event up to frame.step
   int steps_done = 0;               ///< steps recorded so far
+  Box run_bounds;                   ///< of every cell of every step recorded so far
   std::uint64_t generation = 0;     ///< the request it answers
 };
 

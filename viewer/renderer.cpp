@@ -2,11 +2,13 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 
 #include "geometry/exceptions.h"
 #include "flow/colour.h"
+#include "viewer/overlay.h"
 
 namespace bubbles::viewer {
 namespace {
@@ -36,6 +38,7 @@ in vec3 v_colour;
 in vec2 v_uv;
 uniform int u_lighting;
 uniform int u_texture;
+uniform float u_alpha;
 uniform sampler2D u_checker;
 out vec4 o_colour;
 void main() {
@@ -46,7 +49,7 @@ void main() {
     if (!gl_FrontFacing) n = -n;
     c *= 0.3 + 0.7 * max(n.z, 0.0);
   }
-  o_colour = vec4(c, 1.0);
+  o_colour = vec4(c, u_alpha);
 }
 )";
 
@@ -192,9 +195,10 @@ Eigen::Matrix4f to_float(const Mat4& m) {
 struct Renderer::Impl {
   GLuint mesh_program = 0, line_program = 0, checker_texture = 0;
   int checker_squares = 0;
-  GpuMesh bubbles, obstacles, ribbons, tubes, bar;
+  GpuMesh bubbles, obstacles, walls, ribbons, tubes, bar;
+  std::shared_ptr<const Mesh> uploaded_walls;  // walls change once a scene, not every frame
   GpuLines cell_edges, domain, streamlines, bar_outline;
-  std::string colour_map = "viridis";
+  Frame summary;  // the uploaded frame's colour bar and trace range, for the overlay
 
   void make_checker(int n) {
     if (n == checker_squares) return;
@@ -215,40 +219,44 @@ struct Renderer::Impl {
     checker_squares = n;
   }
 
-  // The colour bar in normalised device coordinates: a strip at the right edge.
-  void make_bar(const Frame& frame) {
+  // The overlay's colour strips and lines, from pixels to normalised device coordinates.
+  void make_overlay_geometry(const Overlay& overlay, int width, int height) {
     Mesh m;
-    Lines outline;
+    Lines lines;
+    const auto ndc = [&](float x, float y, float* out) {
+      out[0] = 2 * x / static_cast<float>(width) - 1;
+      out[1] = 1 - 2 * y / static_cast<float>(height);
+    };
     constexpr int kSegments = 64;
-    const float x0 = 0.86f, x1 = 0.90f, y0 = -0.7f, y1 = 0.7f;
-    for (int i = 0; i <= kSegments; ++i) {
-      const double t = double(i) / kSegments;
-      const Vec3 c = flow::colour_map(t, frame.colour_map);
-      const float y = static_cast<float>(y0 + (y1 - y0) * t);
-      for (const float x : {x0, x1}) {
-        MeshVertex v{};
-        v.position[0] = x;
-        v.position[1] = y;
-        v.normal[2] = 1;
-        for (int k = 0; k < 3; ++k) v.colour[k] = static_cast<float>(c[k]);
-        m.vertices.push_back(v);
-      }
-      if (i > 0) {
-        const auto a = static_cast<std::uint32_t>(2 * (i - 1));
-        for (const std::uint32_t idx : {a, a + 1, a + 3, a, a + 3, a + 2}) m.indices.push_back(idx);
+    for (const OverlayBar& bar : overlay.bars) {
+      const auto base = static_cast<std::uint32_t>(m.vertices.size());
+      for (int i = 0; i <= kSegments; ++i) {
+        const double t = double(i) / kSegments;
+        const Vec3 c = flow::colour_map(t, bar.colour_map);
+        const float y = bar.rect.y1 - static_cast<float>(t) * bar.rect.height();
+        for (const float x : {bar.rect.x0, bar.rect.x1}) {
+          MeshVertex v{};
+          ndc(x, y, v.position);
+          v.normal[2] = 1;
+          for (int k = 0; k < 3; ++k) v.colour[k] = static_cast<float>(c[k]);
+          m.vertices.push_back(v);
+        }
+        if (i > 0) {
+          const auto a = base + static_cast<std::uint32_t>(2 * (i - 1));
+          for (const std::uint32_t idx : {a, a + 1, a + 3, a, a + 3, a + 2}) m.indices.push_back(idx);
+        }
       }
     }
-    const float corners[5][2] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}, {x0, y0}};
-    for (int i = 0; i < 4; ++i) {
-      for (int k = 0; k < 2; ++k) {
-        LineVertex v{};
-        v.position[0] = corners[i + k][0];
-        v.position[1] = corners[i + k][1];
-        outline.vertices.push_back(v);
-      }
+    for (const OverlayLine& l : overlay.lines) {
+      LineVertex a{}, b{};
+      ndc(l.x0, l.y0, a.position);
+      ndc(l.x1, l.y1, b.position);
+      for (int k = 0; k < 3; ++k) a.colour[k] = b.colour[k] = static_cast<float>(l.colour[k]);
+      lines.vertices.push_back(a);
+      lines.vertices.push_back(b);
     }
     bar.upload(m);
-    bar_outline.upload(outline);
+    bar_outline.upload(lines);
   }
 };
 
@@ -262,7 +270,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   impl_->line_program = link(kLineVertex, kLineFragment);
   glGenTextures(1, &impl_->checker_texture);
   for (GpuMesh* m :
-       {&impl_->bubbles, &impl_->obstacles, &impl_->ribbons, &impl_->tubes, &impl_->bar}) {
+       {&impl_->bubbles, &impl_->obstacles, &impl_->walls, &impl_->ribbons, &impl_->tubes, &impl_->bar}) {
     m->create();
   }
   for (GpuLines* l :
@@ -273,7 +281,7 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 
 Renderer::~Renderer() {
   for (GpuMesh* m :
-       {&impl_->bubbles, &impl_->obstacles, &impl_->ribbons, &impl_->tubes, &impl_->bar}) {
+       {&impl_->bubbles, &impl_->obstacles, &impl_->walls, &impl_->ribbons, &impl_->tubes, &impl_->bar}) {
     m->destroy();
   }
   for (GpuLines* l :
@@ -288,12 +296,23 @@ Renderer::~Renderer() {
 void Renderer::upload(const Frame& frame) {
   impl_->bubbles.upload(frame.bubbles);
   impl_->obstacles.upload(frame.obstacles);
+  if (frame.walls != impl_->uploaded_walls) {
+    impl_->walls.upload(frame.walls ? *frame.walls : Mesh());
+    impl_->uploaded_walls = frame.walls;
+  }
   impl_->ribbons.upload(frame.ribbons);
   impl_->tubes.upload(frame.tubes);
   impl_->cell_edges.upload(frame.cell_edges);
   impl_->domain.upload(frame.domain);
   impl_->streamlines.upload(frame.streamlines);
-  impl_->make_bar(frame);
+  Frame& sum = impl_->summary;
+  sum.scalar = frame.scalar;
+  sum.colour_map = frame.colour_map;
+  sum.scalar_min = frame.scalar_min;
+  sum.scalar_max = frame.scalar_max;
+  sum.has_traces = frame.has_traces;
+  sum.trace_min = frame.trace_min;
+  sum.trace_max = frame.trace_max;
 }
 
 void Renderer::draw(const Camera& camera, int width, int height, const RenderOptions& options) {
@@ -324,8 +343,16 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderOpt
   // Surfaces are pushed back a little so that lines lying on them (framed mode) stay visible.
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);
-  glUniform1i(texture, 0);
-  if (options.obstacles) r.obstacles.draw();
+  const GLint alpha = glGetUniformLocation(r.mesh_program, "u_alpha");
+  glUniform1f(alpha, 1.0f);
+  const double opacity = std::clamp(options.surroundings_opacity, 0.0, 1.0);
+  const bool translucent = opacity < 1.0;
+  const auto surroundings = [&] {
+    glUniform1i(texture, 0);
+    if (options.obstacles) r.obstacles.draw();
+    if (options.walls) r.walls.draw();
+  };
+  if (!translucent) surroundings();
   glUniform1i(texture, options.texture ? 1 : 0);
   r.bubbles.draw();
   glUniform1i(texture, 0);
@@ -339,7 +366,25 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderOpt
   if (options.framed) r.cell_edges.draw();
   if (options.streamlines) r.streamlines.draw();
 
-  if (options.colour_bar) {
+  if (translucent) {
+    // Last, blended and without depth writes: one grey blended over itself gives the same
+    // colour whatever the order of its layers, so no sorting is needed.
+    glUseProgram(r.mesh_program);
+    glEnable(GL_BLEND);
+    // The framebuffer's alpha stays 1, so PNGs stay opaque.
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    glDepthMask(GL_FALSE);
+    glUniform1f(alpha, static_cast<float>(opacity));
+    surroundings();
+    glUniform1f(alpha, 1.0f);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+  }
+
+  if (options.colour_bar || options.axes) {
+    r.make_overlay_geometry(
+        make_overlay(r.summary, camera, width, height, options.colour_bar, options.axes), width,
+        height);
     // Screen-space overlay: identity transforms, no depth test, no shading.
     glDisable(GL_DEPTH_TEST);
     const Eigen::Matrix4f id = Eigen::Matrix4f::Identity();
@@ -348,6 +393,7 @@ void Renderer::draw(const Camera& camera, int width, int height, const RenderOpt
     glUniformMatrix4fv(glGetUniformLocation(r.mesh_program, "u_view"), 1, GL_FALSE, id.data());
     glUniform1i(glGetUniformLocation(r.mesh_program, "u_lighting"), 0);
     glUniform1i(texture, 0);
+    glUniform1f(alpha, 1.0f);
     r.bar.draw();
     glUseProgram(r.line_program);
     glUniformMatrix4fv(glGetUniformLocation(r.line_program, "u_mvp"), 1, GL_FALSE, id.data());

@@ -13,11 +13,16 @@ struct RenderOptions {
   bool texture = false;  ///< checker texture on the bubbles (shows rotation and stretch)
   bool framed = false;   ///< the cells' 12 edges over the bubbles (paper Fig. 11)
   bool obstacles = true;
+  bool walls = true;  ///< the field's grid walls (Frame::walls)
+  /// Opacity of obstacles and walls in (0, 1]: below 1 they are drawn after everything else,
+  /// blended, so that bubbles behind a wall show through it.
+  double surroundings_opacity = 1.0;
   bool domain = true;
   bool streamlines = true;  ///< drawn when the frame has them
   bool ribbons = true;
   bool tubes = true;
-  bool colour_bar = true;
+  bool colour_bar = true;  ///< with numbers and title (viewer/overlay.h)
+  bool axes = true;        ///< the axes triad at the bottom left
   /// Headlight diffuse shading (ambient 0.3 + diffuse 0.7, no specular), so that a surface
   /// facing the eye shows its colour-map colour exactly. Off: the colours unshaded.
   bool lighting = true;
@@ -40,7 +45,9 @@ class Renderer {
 
   /// Copies the frame's arrays into GPU buffers (one vertex buffer for all bubbles).
   void upload(const Frame& frame);
-  /// Clears and draws the uploaded frame into the bound framebuffer's (0, 0, width, height).
+  /// Clears and draws the uploaded frame into the bound framebuffer's (0, 0, width, height),
+  /// with the overlay's bars and lines (make_overlay); its text is the caller's (draw_text in
+  /// PNGs, ImGui in the window).
   void draw(const Camera& camera, int width, int height, const RenderOptions& options);
 
  private:

@@ -1,5 +1,8 @@
 #include "viewer/scene.h"
 
+#include "flow/grid_walls.h"
+#include "flow/multiblock_field.h"
+
 namespace bubbles::viewer {
 
 Box domain_box(const ViewerScene& scene) {
@@ -11,6 +14,21 @@ Box domain_box(const ViewerScene& scene) {
     box.add(b.hi);
   }
   return box;
+}
+
+std::shared_ptr<const Mesh> wall_mesh(const ViewerScene& scene) {
+  const flow::VectorField* field = scene.objects.field.get();
+  flow::WallMesh walls;
+  if (const auto* grid = dynamic_cast<const flow::GridField*>(field)) {
+    if (!grid->has_walls()) return nullptr;
+    walls = flow::extract_wall_mesh(*grid);
+  } else if (const auto* blocks = dynamic_cast<const flow::MultiBlockField*>(field)) {
+    walls = flow::extract_wall_mesh(*blocks);
+  } else {
+    return nullptr;
+  }
+  if (walls.triangles.empty()) return nullptr;
+  return std::make_shared<const Mesh>(flat_mesh(walls.positions, walls.triangles, kWallColour));
 }
 
 Run::Run(const ViewerScene& scene) : sim_(flow::make_simulation(scene.objects)) {

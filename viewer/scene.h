@@ -38,6 +38,10 @@ using SceneLoader = std::function<ViewerScene()>;
 /// The domain box to draw (scene.domain, else the field's finite bounds), or an empty Box.
 Box domain_box(const ViewerScene& scene);
 
+/// The grid walls of the scene's field (flow::extract_wall_mesh of a grid or multi-block field)
+/// as a flat-shaded kWallColour mesh, or null when the field is not a grid or has no walls.
+std::shared_ptr<const Mesh> wall_mesh(const ViewerScene& scene);
+
 /// A run kept step by step: the simulation (flow::make_simulation of the scene's objects) and
 /// the recording of every step reached, so that any earlier step can be shown again and traces
 /// drawn up to it without re-simulating. Throws what flow::make_simulation throws.

@@ -112,7 +112,11 @@ void on_cursor(GLFWwindow* w, double x, double y) {
 
 void on_scroll_viewer(GLFWwindow* w, double, double dy) {
   if (ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse) return;
-  zoom(viewer_of(w)->camera, std::pow(1.1, dy));
+  double x = 0, y = 0;
+  int ww = 0, wh = 0;
+  glfwGetCursorPos(w, &x, &y);
+  glfwGetWindowSize(w, &ww, &wh);
+  zoom_at(viewer_of(w)->camera, ww, wh, x, y, std::pow(1.1, dy));
 }
 
 // Advances the script by one frame's worth. Returns false when it has finished.
@@ -223,20 +227,32 @@ int run_window(ViewerScene scene, const WindowOptions& options) {
   v.surface = scene.objects.surface;
   v.display = scene.display;
   v.original_seeds = scene.objects.seeds;
-  // Camera fitted to the domain, the obstacles and the seeds (the run is not known yet).
-  Box bounds = domain_box(scene);
+  // The camera frames the seeds (the run is not known yet); `r` refits it to every cell of the
+  // steps computed so far (window_state.h).
+  Box bounds;
   for (const flow::SeedCell& s : scene.objects.seeds) {
     for (const Vec3& p : s.cell.corners) bounds.add(p);
   }
-  for (const auto& obstacle : scene.objects.obstacles) {
-    bounds.add(obstacle->bounds().lo);
-    bounds.add(obstacle->bounds().hi);
-  }
-  if (options.camera) {
-    v.home_camera = fit_camera(bounds, (*options.camera)[0], (*options.camera)[1]);
-    if ((*options.camera)[2] > 0) v.home_camera.distance = (*options.camera)[2];
-  } else {
-    v.home_camera = fit_camera(bounds);
+  if (bounds.empty()) bounds = domain_box(scene);
+  v.aspect = double(options.width) / options.height;
+  v.home_camera = options.camera
+                      ? frame_box(bounds, v.aspect, (*options.camera)[0], (*options.camera)[1])
+                      : frame_box(bounds, v.aspect);
+  if (options.camera && (*options.camera)[2] > 0) v.home_camera.distance = (*options.camera)[2];
+  v.fixed_distance = options.camera && (*options.camera)[2] > 0;
+  {
+    Box drawn = bounds;
+    drawn.add(domain_box(scene));
+    for (const auto& obstacle : scene.objects.obstacles) {
+      drawn.add(obstacle->bounds().lo);
+      drawn.add(obstacle->bounds().hi);
+    }
+    if (const auto walls = wall_mesh(scene)) {
+      for (const MeshVertex& m : walls->vertices)
+        drawn.add(Vec3(m.position[0], m.position[1], m.position[2]));
+    }
+    hold_in_depth(v.home_camera, drawn);
+    v.drawn_bounds = drawn;
   }
   v.camera = v.home_camera;
   v.scene = std::move(scene);
@@ -269,6 +285,7 @@ int run_window(ViewerScene scene, const WindowOptions& options) {
     int fbw = 0, fbh = 0, ww = 0, wh = 0;
     glfwGetFramebufferSize(window, &fbw, &fbh);
     glfwGetWindowSize(window, &ww, &wh);
+    if (fbw > 0 && fbh > 0) v.aspect = double(fbw) / fbh;
     if (v.scripted) {
       try {
         if (!run_script(v, ww, wh)) v.quit = true;
@@ -297,7 +314,7 @@ int run_window(ViewerScene scene, const WindowOptions& options) {
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      panels(v, fbw);
+      panels(v, fbw, fbh);
       ImGui::Render();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "geometry/topology.h"
+#include "viewer/overlay.h"
 #include "viewer/window_state.h"
 
 namespace bubbles::viewer::window_detail {
@@ -18,12 +19,6 @@ namespace {
 const char* kScalarNames[] = {"volume", "relative volume V/V0", "speed"};
 const char* kMapNames[] = {"viridis", "coolwarm", "grey"};
 const char* kFairingNames[] = {"none", "umbrella", "curvature-weighted"};
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 void playback_panel(Viewer& v, const Frame* frame) {
   const PlaybackStatus st = v.playback->status();
@@ -291,33 +286,32 @@ void bubble_panel(Viewer& v, const Frame* frame, int fb_width) {
   ImGui::End();
 }
 
-void colour_bar_labels(const Viewer& v, const Frame* frame) {
-  // Colour bar labels beside the renderer's bar (x 0.86..0.90, y -0.7..0.7 in NDC).
-  if (frame && v.render.colour_bar) {
-    ImDrawList* dl = ImGui::GetBackgroundDrawList();
-    const ImGuiIO& io = ImGui::GetIO();
-    const float w = io.DisplaySize.x, h = io.DisplaySize.y;
-    for (int i = 0; i <= 4; ++i) {
-      const double t = i / 4.0;
-      const double value = frame->scalar_min + t * (frame->scalar_max - frame->scalar_min);
-      const float y = (1 - static_cast<float>(-0.7 + 1.4 * t)) * 0.5f * h;
-      const float x = (1 + 0.90f) * 0.5f * w + 4;
-      dl->AddText(ImVec2(x, y - 7), IM_COL32(20, 20, 20, 255), fmt("%.4g", value).c_str());
-    }
-    dl->AddText(ImVec2((1 + 0.84f) * 0.5f * w, 0.15f * 0.5f * h - 18), IM_COL32(20, 20, 20, 255),
-                to_string(frame->scalar));
+// The overlay's text (viewer/overlay.h) beside the renderer's bars and triad, in the same
+// font as the PNGs.
+void overlay_labels(const Viewer& v, const Frame* frame, int fb_width, int fb_height) {
+  if (!frame || (!v.render.colour_bar && !v.render.axes)) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const ImGuiIO& io = ImGui::GetIO();
+  const float sx = io.DisplaySize.x / std::max(fb_width, 1);
+  const float sy = io.DisplaySize.y / std::max(fb_height, 1);
+  const Overlay o =
+      make_overlay(*frame, v.camera, fb_width, fb_height, v.render.colour_bar, v.render.axes);
+  for (const OverlayText& t : o.texts) {
+    const ImU32 c = IM_COL32(static_cast<int>(255 * t.colour.x()), static_cast<int>(255 * t.colour.y()),
+                             static_cast<int>(255 * t.colour.z()), 255);
+    dl->AddText(ImVec2(t.x * sx, t.y * sy), c, t.text.c_str());
   }
 }
 
 }  // namespace
 
-void panels(Viewer& v, int fb_width) {
+void panels(Viewer& v, int fb_width, int fb_height) {
   const Frame* frame = v.shown ? &v.shown->frame : nullptr;
   playback_panel(v, frame);
   display_panel(v, frame);
   seeds_panel(v);
   bubble_panel(v, frame, fb_width);
-  colour_bar_labels(v, frame);
+  overlay_labels(v, frame, fb_width, fb_height);
 }
 
 }  // namespace bubbles::viewer::window_detail

@@ -29,6 +29,9 @@ struct Viewer {
   std::unique_ptr<Renderer> renderer;
   std::shared_ptr<const Published> shown;  // the frame on screen
   Camera camera, home_camera;
+  double aspect = 4.0 / 3.0;  // of the window, for refitting
+  bool fixed_distance = false;  // --camera gave a distance: refits keep it
+  Box drawn_bounds;            // domain, obstacles, walls and seeds: the near and far planes
   RenderOptions render;
   geometry::SurfaceOptions surface;
   FrameOptions display;
@@ -64,7 +67,20 @@ struct Viewer {
     picked = -1;
     playback->restart(scene, requested);
   }
-  void reset_camera() { camera = home_camera; }
+  // Back to the view that frames every cell of the steps computed so far (the seeds at first),
+  // from the home camera's angles.
+  void reset_camera() {
+    if (shown && !shown->run_bounds.empty()) {
+      Camera c = frame_box(shown->run_bounds, aspect, home_camera.azimuth, home_camera.elevation,
+                           home_camera.fov);
+      if (fixed_distance) c.distance = home_camera.distance;
+      Box drawn = drawn_bounds;
+      drawn.add(shown->run_bounds);
+      hold_in_depth(c, drawn);
+      home_camera = c;
+    }
+    camera = home_camera;
+  }
 
   // One key, by name (the GLFW callback and the script share this). Throws InvalidInput for a
   // key that is not bound.
@@ -120,6 +136,6 @@ struct Viewer {
 /// Draws the panels (Playback, Display, Seeds and run, Bubble and events) and the colour bar's
 /// labels into the current ImGui frame; edits go straight to `v`'s state and requests. Needs an
 /// ImGui frame begun (ImGui::NewFrame); throws nothing of its own. viewer/window_panels.cpp.
-void panels(Viewer& v, int fb_width);
+void panels(Viewer& v, int fb_width, int fb_height);
 
 }  // namespace bubbles::viewer::window_detail

@@ -470,6 +470,7 @@ TEST(ViewerHeadless, SplineBubbleOfAConcaveCellIsSeenOutsideTheCellWhereTheBubbl
   RenderOptions opt;
   opt.lighting = false;
   opt.colour_bar = false;
+  opt.axes = false;  // its red x axis would count as red pixels
   opt.domain = false;
   const Image bi = r.render(bubble, cam, opt), si = r.render(spline, cam, opt);
   const geometry::Obstacle cell = cell_solid(fig01_concave_cell());
