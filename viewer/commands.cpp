@@ -9,6 +9,7 @@
 #include "flow/colour.h"
 #include "geometry/exceptions.h"
 #include "viewer/headless.h"
+#include "viewer/run_output.h"
 #include "viewer/window.h"
 
 namespace bubbles::viewer {
@@ -111,6 +112,12 @@ const char* render_usage() {
          "  --out FILE         the PNG written (default frame.png)\n"
          "  --frames DIR       every step 0..steps as DIR/frame_00000.png, ...\n"
          "  --steps N          run length for --frames (default: the scene's)\n"
+         "  --video FILE       with --frames: also FILE (.mp4, .webm, ...) through ffmpeg\n"
+         "  --fps N            video frames a second (default 10)\n"
+         "       bubbles render RUN_DIR [--step N | --frames DIR] [--scene SCENE] [...]\n"
+         "  RUN_DIR            a `bubbles run` output directory (or its bubbles.pvd): its\n"
+         "                     written steps are drawn, not simulated again; --step names a\n"
+         "                     written step; --scene draws that scene's walls, obstacles, domain\n"
          "  --size WxH         image size (default 960x720)\n"
          "  --camera az,el[,d] azimuth and elevation in degrees about +z, distance (fitted)\n"
          "  --target x,y,z     the point the camera looks at (default: the fitted centre)\n"
@@ -222,6 +229,12 @@ CommandOptions parse_command_options(const std::string& command,
       o.spline = true;
     } else if (name == "no-obstacles") {
       o.render.obstacles = false;
+    } else if (name == "scene") {
+      o.scene_file = value();
+    } else if (name == "video" && !view) {
+      o.video = value();
+    } else if (name == "fps" && !view) {
+      o.fps = integer(name, value(), 1, 240);
     } else if (name == "range-per-step") {
       o.range_per_step = true;
     } else if (name == "no-axes") {
@@ -271,6 +284,13 @@ void apply_overrides(const CommandOptions& o, ViewerScene& scene) {
 }
 
 int run_render(const CommandOptions& o, const SceneFileLoader& load) {
+  if (!o.video.empty() && o.frames_dir.empty())
+    throw InvalidInput("--video needs --frames DIR (the frames it is made of)");
+  if (!o.video.empty() && find_program("ffmpeg").empty())
+    throw Error("--video: ffmpeg is not on PATH (install the Debian package ffmpeg)");
+  if (is_run_output(o.scene)) return run_render_output(o, load);
+  if (!o.scene_file.empty())
+    throw InvalidInput("--scene is for a run's output directory; '" + o.scene + "' is a scene");
   ViewerScene scene = load(o.scene);
   apply_overrides(o, scene);
   const bool frames = !o.frames_dir.empty();
@@ -325,6 +345,7 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
     std::snprintf(name, sizeof name, "frame_%05d.png", s);
     draw(s, (fs::path(o.frames_dir) / name).string());
   }
+  if (!o.video.empty()) write_video(o.frames_dir, o.video, o.fps);
   return 0;
 }
 

@@ -43,6 +43,10 @@ struct CommandOptions {
   int width = 960, height = 720;
   std::optional<std::array<double, 3>> camera;  ///< az, el, dist (dist <= 0: fitted)
   std::optional<std::array<double, 3>> target;  ///< render --target: the point looked at (fitted)
+  std::string scene_file;  ///< --scene: for a run output, the scene whose walls, obstacles, domain
+                           ///< and colour settings are drawn (it is not simulated)
+  std::string video;       ///< render --video FILE: the --frames also as a video through ffmpeg
+  int fps = 10;            ///< --fps
   int samples = 4;
   Framing framing = Framing::bubbles;  ///< --frame
   std::string script;     ///< view: scripted input (see window.h)
@@ -83,6 +87,19 @@ void apply_overrides(const CommandOptions& options, ViewerScene& scene);
 /// colour range is fixed over the whole run too. Prints one line per file written. Returns 0.
 int run_render(const CommandOptions& options, const SceneFileLoader& load);
 int run_render(const std::vector<std::string>& args, const SceneFileLoader& load);
+
+/// `bubbles render RUN_DIR`: the steps a `bubbles run` wrote (viewer/run_output.h), read back,
+/// not re-simulated; --step names a written step (an error naming the last one when past the
+/// end), --frames writes one PNG per written step. --scene draws that scene's walls, obstacles
+/// and domain and takes its colour settings. Called by run_render when is_run_output(scene).
+int run_render_output(const CommandOptions& options, const SceneFileLoader& load);
+
+/// The path of `program` on PATH (an executable regular file), or "" when there is none.
+std::string find_program(const std::string& program);
+/// Encodes DIR/frame_00000.png, ... as `video` with ffmpeg (`fps` frames a second, yuv420p,
+/// the size padded to even): runs it without a shell. Throws Error when ffmpeg is not on PATH
+/// (naming the Debian package) or fails (its exit status).
+void write_video(const std::string& frames_dir, const std::string& video, int fps);
 
 /// `bubbles view`: the interactive window (window.h). Returns 0 on a normal close, 2 when the
 /// script failed (its message on stderr).

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "flow/analytic.h"
@@ -18,6 +19,7 @@
 #include "viewer/frame.h"
 #include "viewer/headless.h"
 #include "viewer/overlay.h"
+#include "viewer/run_output.h"
 #include "viewer/scene.h"
 
 namespace fs = std::filesystem;
@@ -320,4 +322,103 @@ TEST_F(ViewerPictures, StepPastTheEndIsAnErrorNamingTheLastStep) {
   EXPECT_EQ(WEXITSTATUS(rc), 1) << out;
   EXPECT_NE(out.find("last step 3"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(file("x.png")));
+}
+
+namespace {
+
+std::string output_of(const std::string& args, int* rc) {
+  const std::string cmd = std::string(BUBBLES_EXE) + " " + args + " 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[512];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = p ? pclose(p) : -1;
+  *rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+}  // namespace
+
+// `render RUN_DIR` draws what `bubbles run` wrote, without simulating: the same picture as
+// rendering the scene, the written steps only, errors naming the last step.
+TEST_F(ViewerPictures, RendersARunsOutputDirectoryWithoutSimulating) {
+  const std::string scene =
+      (fs::path(BUBBLES_SOURCE_DIR) / "data" / "scenes" / "fig04-erosion.json").string();
+  int rc = 0;
+  output_of("run " + scene + " --steps 20 --out " + file("run"), &rc);
+  ASSERT_EQ(rc, 0);
+  const std::string common = " --size 240x180 --samples 0";
+  output_of("render " + scene + " --steps 20 --step 20 --out " + file("scene.png") + common, &rc);
+  ASSERT_EQ(rc, 0);
+  const std::string out = output_of("render " + file("run") + " --step 20 --scene " + scene +
+                                        " --out " + file("run.png") + common,
+                                    &rc);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("step 20 of the run"), std::string::npos) << out;
+  const Image a = read_png(file("scene.png")), b = read_png(file("run.png"));
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  std::size_t differ = 0, content = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      content += !is_background(a, x, y);
+      int d = 0;
+      for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(a.pixel(x, y)[k] - b.pixel(x, y)[k]));
+      differ += d > 12;  // float normals and positions from the file
+    }
+  EXPECT_GT(content, 2000u);
+  EXPECT_LT(differ, content / 50) << "of " << content;
+  // Past the end, and a step the run did not write (it writes every 10).
+  std::string err = output_of("render " + file("run") + " --step 30 --out " + file("x.png"), &rc);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(err.find("last step written"), std::string::npos) << err;
+  EXPECT_NE(err.find("step 20"), std::string::npos) << err;
+  err = output_of("render " + file("run") + " --step 15 --out " + file("x.png"), &rc);
+  EXPECT_EQ(rc, 1);
+  EXPECT_NE(err.find("10 and 20"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(file("x.png")));
+  // Every written step as a frame; a video only through ffmpeg, a clear error without it.
+  err = output_of("render " + file("run") + " --frames " + file("frames") + " --video " +
+                      file("run.mp4") + " --size 64x48",
+                  &rc);
+  if (find_program("ffmpeg").empty()) {
+    EXPECT_EQ(rc, 2) << err;
+    EXPECT_NE(err.find("Debian package ffmpeg"), std::string::npos) << err;
+  } else {
+    EXPECT_EQ(rc, 0) << err;
+    EXPECT_TRUE(fs::exists(file("frames/frame_00002.png")));
+    EXPECT_GT(fs::file_size(file("run.mp4")), 0u);
+  }
+  output_of("render " + file("run") + " --frames " + file("frames2") + " --size 64x48", &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_TRUE(fs::exists(file("frames2/frame_00002.png")));  // steps 0, 10, 20
+  EXPECT_FALSE(fs::exists(file("frames2/frame_00003.png")));
+}
+
+TEST_F(ViewerPictures, ReadsTheBubblesOfARunsPly) {
+  const std::string scene =
+      (fs::path(BUBBLES_SOURCE_DIR) / "data" / "scenes" / "fig07-split.json").string();
+  int rc = 0;
+  output_of("run " + scene + " --steps 10 --out " + file("run"), &rc);
+  ASSERT_EQ(rc, 0);
+  const RunOutput run = open_run_output(file("run"));
+  ASSERT_FALSE(run.steps.empty());
+  EXPECT_EQ(run.steps.front().step, 0);
+  EXPECT_TRUE(is_run_output(file("run")));
+  EXPECT_TRUE(is_run_output(file("run/bubbles.pvd")));
+  EXPECT_FALSE(is_run_output(scene));
+  const OutputBubbles b = read_output_bubbles(run.steps.front().ply);
+  ASSERT_FALSE(b.bubbles.empty());
+  EXPECT_EQ(b.positions.size(), b.vertex_bubble.size());
+  for (const flow::RecordedBubble& r : b.bubbles) {
+    EXPECT_GT(r.volume, 0);
+    EXPECT_NEAR(r.relative_volume(), 1.0, 1e-6);  // step 0: V = V0
+  }
+  // A file that is not a PLY is refused naming it.
+  { std::ofstream(file("bad.ply")) << "solid x\n"; }
+  try {
+    read_output_bubbles(file("bad.ply"));
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.ply"), std::string::npos);
+  }
 }
