@@ -240,8 +240,10 @@ void parse_integration(const Ctx& c, const json& j, const std::string& path, Sce
 
 void parse_surface_options(const Ctx& c, const json& j, const std::string& path, Scene& s) {
   const Obj o(c, j, path,
-              {"depth", "fairing", "iterations_per_level", "final_iterations", "lambda",
-               "hibernate_face_centres", "hard_rule", "containment_margin"});
+              {"depth", "fairing", "iterations_per_level", "final_iterations", "finishing_pairs",
+               "finishing_lambda", "finishing_mu", "normalised_frame", "radial_iterations",
+               "radial_threshold_deg", "radial_volume_weight", "lambda", "hibernate_face_centres",
+               "hard_rule", "containment_margin"});
   geometry::SurfaceOptions& so = s.surface;
   so.depth = o.int_range("depth", so.depth, 0, geometry::kMaxDepth);
   if (const json* f = o.find("fairing")) {
@@ -251,6 +253,26 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
   }
   so.iterations_per_level = o.int_min("iterations_per_level", so.iterations_per_level, 0);
   so.final_iterations = o.int_min("final_iterations", so.final_iterations, 0);
+  so.finishing_pairs = o.int_min("finishing_pairs", so.finishing_pairs, 0);
+  if (const json* l = o.find("finishing_lambda")) {
+    so.finishing_lambda = number(c, *l, o.key("finishing_lambda"));
+    require(c, o.key("finishing_lambda"), so.finishing_lambda > 0 && so.finishing_lambda < 1,
+            "in (0, 1)", so.finishing_lambda);
+  }
+  if (const json* m = o.find("finishing_mu")) {
+    so.finishing_mu = number(c, *m, o.key("finishing_mu"));
+    require(c, o.key("finishing_mu"), so.finishing_mu > -1 && so.finishing_mu < -so.finishing_lambda,
+            "in (-1, -finishing_lambda)", so.finishing_mu);
+  }
+  so.normalised_frame = o.flag("normalised_frame", so.normalised_frame);
+  so.radial_iterations = o.int_min("radial_iterations", so.radial_iterations, 0);
+  if (const json* t = o.find("radial_threshold_deg")) {
+    so.radial_threshold_deg = number(c, *t, o.key("radial_threshold_deg"));
+    require(c, o.key("radial_threshold_deg"),
+            so.radial_threshold_deg >= 0 && so.radial_threshold_deg < 90, "in [0, 90)",
+            so.radial_threshold_deg);
+  }
+  so.radial_volume_weight = o.nonneg("radial_volume_weight", so.radial_volume_weight);
   if (const json* l = o.find("lambda")) {
     so.lambda = number(c, *l, o.key("lambda"));
     require(c, o.key("lambda"), so.lambda > 0 && so.lambda < 1, "in (0, 1)", so.lambda);
