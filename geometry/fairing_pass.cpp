@@ -128,23 +128,6 @@ void edge_curvatures(const double* __restrict nrm, const std::array<int, 2>* __r
   for (; e < ne; ++e) k[e] = edge_curvature(nrm + 3 * edges[e][0], nrm + 3 * edges[e][1]);
 }
 
-// The point of cone k near q: q's cone coordinates clamped to >= 0 and scaled to sum to at most
-// cap = 1 - margin (the outer face). Written with selects rather than branches. out may be q.
-inline void project(const Cone& k, const double* c, double cap, const double* q, double* out) {
-  const double wx = q[0] - c[0], wy = q[1] - c[1], wz = q[2] - c[2];
-  double s[3];
-  for (int i = 0; i < 3; ++i) {
-    const double si = (k.m[3 * i] * wx + k.m[3 * i + 1] * wy) + k.m[3 * i + 2] * wz;
-    s[i] = si > 0 ? si : 0.0;
-  }
-  const double sum = (s[0] + s[1]) + s[2];
-  const double shrink = sum > cap ? cap / sum : 1.0;
-  for (int i = 0; i < 3; ++i) s[i] *= shrink;
-  for (int j = 0; j < 3; ++j) {
-    out[j] = c[j] + ((s[0] * k.d[j] + s[1] * k.d[3 + j]) + s[2] * k.d[6 + j]);
-  }
-}
-
 // The operator's proposals, one function per operator. Each writes proposed[v] for every vertex
 // of the level outside frozen_mask, reading only the previous positions p (Jacobi), and returns
 // how many it proposed. The loops work on raw pointers (the buffers are sized once per bubble)

@@ -47,6 +47,23 @@ struct Frame {
   double det_floor;  // orientation determinants at or below this are treated as flipped
 };
 
+/// The point of cone k near q: q's cone coordinates clamped to >= 0 and scaled to sum to at most
+/// cap = 1 - margin (the outer face). Written with selects rather than branches. out may be q.
+inline void project(const Cone& k, const double* c, double cap, const double* q, double* out) {
+  const double wx = q[0] - c[0], wy = q[1] - c[1], wz = q[2] - c[2];
+  double s[3];
+  for (int i = 0; i < 3; ++i) {
+    const double si = (k.m[3 * i] * wx + k.m[3 * i + 1] * wy) + k.m[3 * i + 2] * wz;
+    s[i] = si > 0 ? si : 0.0;
+  }
+  const double sum = (s[0] + s[1]) + s[2];
+  const double shrink = sum > cap ? cap / sum : 1.0;
+  for (int i = 0; i < 3; ++i) s[i] *= shrink;
+  for (int j = 0; j < 3; ++j) {
+    out[j] = c[j] + ((s[0] * k.d[j] + s[1] * k.d[3 + j]) + s[2] * k.d[6 + j]);
+  }
+}
+
 /// Builds the frame of control positions `cp` around the kernel point `c` (a point every control
 /// triangle faces away from, find_kernel_point) with relative containment `margin` in [0, 0.1].
 /// Never throws, does not allocate; thread-safe (reads only the shared depth-0 topology).
@@ -64,6 +81,8 @@ struct LevelPlan {
 struct DepthPlan {
   std::vector<LevelPlan> levels;
   std::vector<int> cone;  // cone_index of each vertex's home
+  // The two triangles of each edge of the finest level (the radial smoothing's edge angles).
+  std::vector<std::array<int, 2>> edge_triangles;
 };
 
 /// What a pass does to the vertices that may move.
@@ -112,5 +131,22 @@ struct PassPlan {
 void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPlan& pass,
                const Frame& frame, const SurfaceOptions& options, SurfaceWorkspace& work,
                Surface& out);
+
+/// The radial smoothing after the finishing (docs/fairing.md, "Radial smoothing"): every vertex
+/// of the finest level keeps its direction from frame.c and only its distance r changes, by
+/// options.radial_iterations steps of a damped descent of the energy sum over edges of
+/// max(0, cos(radial_threshold) - cos(angle))^2 (the angle between the normals of the edge's two
+/// triangles) minus radial_volume_weight * sum(r / r_max), with r in [0.2, 1] * r_max, r_max the
+/// radius at which the vertex reaches its cone's margin. Hard vertices move too (inward: they
+/// start on the boundary).
+/// Promises: every vertex stays in its home cone within the margin (so the surface stays inside
+/// the bounding volume), and no triangle's determinant about frame.c ends at or below
+/// `det_floor` unless it started there (moving a vertex along its ray from c scales the
+/// determinants of its triangles by a positive factor, so the surface stays a radial graph and
+/// free of self-intersection). Sizes its own buffers in `work`; never throws; thread-safe for
+/// distinct `work` and `out`.
+void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& frame,
+                      double det_floor, const SurfaceOptions& options, SurfaceWorkspace& work,
+                      Surface& out);
 
 }  // namespace bubbles::geometry::internal

@@ -1,6 +1,7 @@
 #include "geometry/surface.h"
 
 #include <algorithm>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <mutex>
 #include <string>
@@ -24,6 +25,7 @@ using internal::kSoft;
 using internal::LevelPlan;
 using internal::max_abs;
 using internal::PassPlan;
+using internal::radial_smoothing;
 
 namespace {
 
@@ -147,6 +149,18 @@ void validate(const SurfaceOptions& o) {
     throw InvalidInput("finishing_mu " + std::to_string(o.finishing_mu) +
                        " must lie in (-1, -finishing_lambda)");
   }
+  if (o.radial_iterations < 0 || o.radial_iterations > 10000) {
+    throw InvalidInput("radial_iterations " + std::to_string(o.radial_iterations) +
+                       " is out of range 0..10000");
+  }
+  if (!(o.radial_threshold_deg >= 0 && o.radial_threshold_deg < 90)) {
+    throw InvalidInput("radial_threshold_deg " + std::to_string(o.radial_threshold_deg) +
+                       " must lie in [0, 90)");
+  }
+  if (!(o.radial_volume_weight >= 0 && o.radial_volume_weight <= 100)) {
+    throw InvalidInput("radial_volume_weight " + std::to_string(o.radial_volume_weight) +
+                       " must lie in [0, 100]");
+  }
   if (!(o.containment_margin >= 0 && o.containment_margin <= 0.1)) {
     throw InvalidInput("containment_margin " + std::to_string(o.containment_margin) +
                        " must lie in [0, 0.1]");
@@ -189,8 +203,70 @@ const DepthPlan& depth_plan(int depth) {
         }
       }
     }
+    // The two triangles of each finest edge: an edge (a, b) is the side b -> a of one of them.
+    const TopologyLevel& F = topo.finest();
+    plan.edge_triangles.assign(F.edges.size(), {-1, -1});
+    const LevelPlan& fp = plan.levels[depth];
+    for (int t = 0; t < static_cast<int>(F.triangles.size()); ++t) {
+      for (int k = 0; k < 3; ++k) {
+        const int a = F.triangles[t][k], b = F.triangles[t][(k + 1) % 3];
+        for (int i = fp.edge_offsets[a]; i < fp.edge_offsets[a + 1]; ++i) {
+          if (fp.edge_other[i] != b) continue;
+          auto& slot = plan.edge_triangles[fp.vertex_edges[i]];
+          slot[slot[0] < 0 ? 0 : 1] = t;
+        }
+      }
+    }
   });
   return plans[depth];
+}
+
+// The normalised frame (docs/fairing.md, "The normalised frame"): x -> a (x - centre) with a the
+// inverse square root of the second-moment matrix of the control polyhedron's solid, scaled to
+// determinant 1. Symmetric positive definite, so it keeps orientation, and unique (no choice of
+// eigenvectors), so it changes continuously with the cell. False (identity) when the moments are
+// isotropic to 1e-9, where the map would only add rounding (and break the cube's exact
+// symmetry), or degenerate.
+struct AffineFrame {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Identity(), inverse = Eigen::Matrix3d::Identity();
+  Vec3 centre = Vec3::Zero();
+};
+bool normalising_map(const std::array<Vec3, kControlVertices>& cp, AffineFrame& m) {
+  const std::vector<Tri>& tris = surface_topology(0).levels[0].triangles;
+  Vec3 o = Vec3::Zero();
+  for (const Vec3& q : cp) o += q;
+  o /= static_cast<double>(kControlVertices);
+  double vol = 0;
+  Vec3 first = Vec3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const Tri& t : tris) {
+    const Vec3 a = cp[t[0]] - o, b = cp[t[1]] - o, c = cp[t[2]] - o;
+    const double v = a.dot(b.cross(c)) / 6.0;
+    const Vec3 sum = a + b + c;
+    vol += v;
+    first += v * sum / 4.0;
+    second += v / 20.0 *
+              (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+  }
+  if (!(vol > 0)) return false;
+  const Vec3 centroid = first / vol;
+  const Eigen::Matrix3d cov = second / vol - centroid * centroid.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  const Vec3 lambda = es.eigenvalues();
+  if (!(lambda.minCoeff() > 0) || !lambda.allFinite()) return false;
+  if (lambda.maxCoeff() <= (1 + 1e-9) * lambda.minCoeff()) return false;
+  const double g = std::pow(lambda[0] * lambda[1] * lambda[2], 1.0 / 6.0);
+  const Eigen::Matrix3d& vecs = es.eigenvectors();
+  Vec3 s, si;
+  for (int k = 0; k < 3; ++k) {
+    si[k] = std::sqrt(lambda[k]) / g;  // the inverse map's scale along eigenvector k
+    s[k] = 1.0 / si[k];
+  }
+  m.a = vecs * s.asDiagonal() * vecs.transpose();
+  m.inverse = vecs * si.asDiagonal() * vecs.transpose();
+  m.centre = centroid + o;
+  return m.a.allFinite() && m.inverse.allFinite();
 }
 
 void split_positions(const TopologyLevel& L, std::vector<Vec3>& p) {
@@ -294,11 +370,48 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   w.changed.resize(nv);
   compute_roles(cp, o, topo, w.fixed);
 
-  std::copy(cp.begin(), cp.end(), out.positions.begin());
+  const bool fair = o.fairing != FairingOperator::none;
+  // The schedule and the finishing run on `fp`: the control positions in the normalised frame,
+  // or the cell's own.
+  AffineFrame affine;
+  const bool normalised = fair && o.depth > 0 && o.normalised_frame && normalising_map(cp, affine);
+  std::array<Vec3, kControlVertices> fp = cp;
+  if (normalised) {
+    for (int i = 0; i < kControlVertices; ++i) fp[i] = affine.a * (cp[i] - affine.centre);
+    // The refined control positions in both frames: positions are mapped back as displacements
+    // from them, so a vertex that never moved (a hard one) comes back bit for bit.
+    w.control_cell.resize(nv);
+    w.control_normalised.resize(nv);
+    std::copy(cp.begin(), cp.end(), w.control_cell.begin());
+    std::copy(fp.begin(), fp.end(), w.control_normalised.begin());
+    for (int l = 0; l < o.depth; ++l) {
+      split_positions(topo.levels[l], w.control_cell);
+      split_positions(topo.levels[l], w.control_normalised);
+    }
+  }
+  const auto to_cell = [&](int n_live, std::vector<Vec3>& p) {
+    for (int v = 0; v < n_live; ++v) {
+      p[v] = w.control_cell[v] + affine.inverse * (p[v] - w.control_normalised[v]);
+    }
+  };
+  const auto notify = [&](int level, int pass) {
+    if (!o.observer) return;
+    if (!normalised) {
+      o.observer(level, pass, out.positions);
+      return;
+    }
+    std::vector<Vec3> shown = out.positions;
+    to_cell(topo.levels[level].n_vertices, shown);
+    o.observer(level, pass, shown);
+  };
+
+  std::copy(fp.begin(), fp.end(), out.positions.begin());
   Vec3 kernel;
-  if (!find_kernel_point(cp, kernel)) {
+  if (!find_kernel_point(fp, kernel)) {
     // Not star-shaped: no guarantee can be built; give the unfaired control surface and say so.
+    // (An affine map keeps the kernel, so the normalised frame has none either.)
     out.status = SurfaceStatus::must_break;
+    std::copy(cp.begin(), cp.end(), out.positions.begin());
     out.kernel_point = cp[0];
     for (int l = 0; l < o.depth; ++l) split_positions(topo.levels[l], out.positions);
     return;
@@ -306,10 +419,9 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   out.status = SurfaceStatus::ok;
   out.kernel_point = kernel;
   Frame frame;
-  build_frame(cp, kernel, o.containment_margin, frame);
+  build_frame(fp, kernel, o.containment_margin, frame);
 
   const DepthPlan& plan = depth_plan(o.depth);
-  const bool fair = o.fairing != FairingOperator::none;
   const bool finishing = fair && o.depth > 0 && o.finishing_pairs > 0;
   const int finest_passes = o.iterations_per_level + o.final_iterations;
   // The last pass that moves vertices also applies the margin (so the observer sees it applied
@@ -324,7 +436,7 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
       const bool last = finest && it == passes - 1;
       fair_pass(topo, plan, PassPlan::schedule_pass(l, o.depth, last && merge_final), frame, o, w,
                 out);
-      if (o.observer) o.observer(l, it, out.positions);
+      notify(l, it);
     }
   }
   if (finishing) {
@@ -332,7 +444,7 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
       const bool last = i == 2 * o.finishing_pairs - 1;
       const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
       fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), frame, o, w, out);
-      if (o.observer) o.observer(o.depth, finest_passes + i, out.positions);
+      notify(o.depth, finest_passes + i);
     }
   }
   // Final projection of every vertex into its cone with the margin, so that vertices left on
@@ -340,6 +452,21 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   // moves nothing when no fairing pass applied it.
   if (!merge_final && !finishing) {
     fair_pass(topo, plan, PassPlan::margin_pass(o.depth), frame, o, w, out);
+  }
+  bool radial_frame = true;
+  if (normalised) {
+    to_cell(nv, out.positions);
+    out.kernel_point = affine.centre + affine.inverse * kernel;
+    // Rounding could in principle take the mapped kernel point off the kernel; the surface is
+    // still contained (it is the affine image of one), but the radial smoothing needs the cones.
+    radial_frame = in_kernel(cp, topo.levels[0].triangles, out.kernel_point);
+  }
+  if (fair && o.depth > 0 && o.radial_iterations > 0 && radial_frame) {
+    // The determinant floor of the frame the guard used: the normalising map has determinant 1,
+    // so the determinants themselves carry over.
+    Frame cell_frame;
+    build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
+    radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, w, out);
   }
 }
 

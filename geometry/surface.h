@@ -41,9 +41,24 @@ struct SurfaceOptions {
   /// one shrinking by finishing_lambda and one inflating by finishing_mu, Taubin's lambda|mu
   /// smoothing. It removes the creases the coarse levels leave without shrinking the bubble.
   /// 0 gives the paper's schedule alone. Same cones and guard as every pass.
-  int finishing_pairs = 5;
+  int finishing_pairs = 2;
   double finishing_lambda = 0.5;  ///< 0 < lambda < 1
   double finishing_mu = -0.53;    ///< -1 < mu < -lambda (Taubin's condition for no shrinkage)
+  /// Run the schedule and the finishing in the cell's affinely normalised frame (not in the
+  /// paper, docs/fairing.md "The normalised frame"): the control polyhedron mapped by the inverse
+  /// square root of its second moments, so that a slab, a needle or a sheared cell is faired as
+  /// the cube-like cell it is an affine image of, then mapped back. An affine map keeps
+  /// containment and non-penetration, so the guarantees below hold unchanged.
+  bool normalised_frame = true;
+  /// Radial smoothing after the finishing (not in the paper, docs/fairing.md "Radial
+  /// smoothing"): this many descent steps that move every vertex along its ray from the kernel
+  /// point only, lowering the angles between neighbouring triangles' normals above
+  /// radial_threshold_deg, and pushing outward with radial_volume_weight. A move along a ray
+  /// keeps a vertex in its cone and every triangle facing away from the kernel point, so the
+  /// guarantees below hold unchanged. 0 turns it off.
+  int radial_iterations = 60;
+  double radial_threshold_deg = 10;  ///< angles below this cost nothing; in [0, 90)
+  double radial_volume_weight = 0.05;  ///< outward push against the smoothing; >= 0
   /// Damping lambda of the umbrella operator (eq. 2), 0 < lambda < 1.
   double lambda = 0.5;
   /// Face centres (hibernate vertices) join only the passes of the finest level.
@@ -54,8 +69,9 @@ struct SurfaceOptions {
   /// positions (io/mesh_io.h), so exported bubbles verify as contained; a float32 file needs the
   /// larger margin of geometry::float32_margin (geometry/float_margin.h).
   double containment_margin = 1e-6;
-  /// Called after every fairing pass with the level, the pass index and the positions (the
-  /// first levels[level].n_vertices are live). For studies and tests; empty by default.
+  /// Called after every pass of the schedule and the finishing (not the radial smoothing) with
+  /// the level, the pass index and the positions in the cell's frame (the first
+  /// levels[level].n_vertices are live). For studies and tests; empty by default.
   std::function<void(int level, int pass, const std::vector<Vec3>& positions)> observer;
 };
 
@@ -88,6 +104,14 @@ struct SurfaceWorkspace {
   std::vector<double> scale, kedge;
   std::vector<std::uint8_t> fixed, bad;
   std::vector<int> todo, changed;
+  // The normalised frame: the refined control positions in the cell's frame and in the
+  // normalised one.
+  std::vector<Vec3> control_cell, control_normalised;
+  // The radial smoothing.
+  std::vector<Vec3> direction, gradient, tri_grad;
+  std::vector<double> radius, radius_max, radius_start, radius_trial, velocity, precond, slope,
+      slope_trial, tri_inv_area;
+  std::vector<std::uint8_t> tri_touched;
 };
 
 /// Builds the faired surface of `cell` into `out` (reusing its memory).

@@ -88,7 +88,8 @@ TEST(Fairing, FlatRegionsDoNotDrift) {
   o.iterations_per_level = 1;
   o.containment_margin = 0;
   o.hibernate_face_centres = false;
-  o.finishing_pairs = 0;  // exactly one pass of each operator (the finishing would add ten)
+  o.finishing_pairs = 0;  // exactly one pass of each operator (the finishing would add four)
+  o.radial_iterations = 0;  // the operators alone, not the radial smoothing after them
   const auto before = refined_control_positions(unit_cube(), 1);
   const SurfaceTopology& t = surface_topology(1);
   const Surface cw = make_surface(unit_cube(), o);
@@ -143,6 +144,9 @@ TEST(Fairing, HardVerticesNeverMove) {
   ASSERT_TRUE(check_cell(cell).ok());
   SurfaceOptions o;
   o.depth = 2;
+  // The rule holds for the paper's schedule and the finishing; the radial smoothing after them
+  // moves hard vertices inward along their rays (RadialSmoothing.* below).
+  o.radial_iterations = 0;
   const auto roles = vertex_roles(cell, o);
   const auto before = refined_control_positions(cell, o.depth);
   const SurfaceTopology& t = surface_topology(o.depth);
@@ -204,8 +208,11 @@ TEST(Fairing, CubeHasNoHardVerticesAndLiteralRuleFreezesConcaveSkeleton) {
 
 TEST(Fairing, ShrinksLikeThePrototypeOnTheCube) {
   // Section 2 does not conserve volume; the prototype measured about 0.76 of the bounding
-  // volume for the cube with 2 passes a level. A change of operator reading shows up here.
-  const Surface s = make_surface(unit_cube(), {});
+  // volume for the cube with 2 passes a level. A change of operator reading shows up here. (The
+  // radial smoothing, off here, pushes the cube's bubble back out to about 0.86.)
+  SurfaceOptions o;
+  o.radial_iterations = 0;
+  const Surface s = make_surface(unit_cube(), o);
   const double ratio = enclosed_volume(s.positions, surface_topology(2).finest().triangles);
   EXPECT_GT(ratio, 0.70);
   EXPECT_LT(ratio, 0.82);
