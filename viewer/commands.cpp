@@ -144,7 +144,7 @@ const char* view_usage() {
          "  --save PATH        where \"save scene\" writes (default: SCENE-edited.json beside it)\n"
          "mouse: left drag orbit, right drag pan, wheel zoom, click pick\n"
          "keys: n/b step, p play, home start, r reset camera, t texture, f framed,\n"
-         "      o obstacles, l streamlines, c colour scalar, +/- depth, q quit\n";
+         "      o obstacles, l streamlines, c colour scalar, +/- depth, s screenshot, q quit\n";
 }
 
 CommandOptions parse_command_options(const std::string& command,

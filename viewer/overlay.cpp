@@ -108,7 +108,7 @@ std::string scalar_title(ColourScalar scalar) {
     case ColourScalar::volume:
       return "volume";
     case ColourScalar::relative_volume:
-      return "relative volume V/V0 (1)";
+      return "relative volume V/V0";
     case ColourScalar::speed:
       return "speed";
   }
@@ -127,7 +127,7 @@ Overlay make_overlay(const Frame& frame, const Camera& camera, int width, int he
     specs.push_back({scalar_title(frame.scalar), frame.colour_map, frame.scalar_min,
                      frame.scalar_max});
     if (frame.has_traces) {
-      specs.push_back({"traces: " + scalar_title(frame.scalar), frame.colour_map, frame.trace_min,
+      specs.push_back({"traces", frame.colour_map, frame.trace_min,
                        frame.trace_max});
     }
     // One label column for all bars, as wide as the widest number.
@@ -178,6 +178,7 @@ Overlay make_overlay(const Frame& frame, const Camera& camera, int width, int he
   if (axes) {
     const float len = 36 * fs;
     const float ox = m + len + th, oy = H - m - len - th;
+    o.axes_area = {ox - len - th, oy - len - th, ox + len + th, oy + len + th};
     const Vec3 f = camera.forward();
     const Vec3 sv = f.cross(Vec3::UnitZ()).normalized();
     const Vec3 uv = sv.cross(f);
@@ -194,6 +195,26 @@ Overlay make_overlay(const Frame& frame, const Camera& camera, int width, int he
     }
   }
   return o;
+}
+
+PanelLayout panel_layout(int width, int height, const Overlay& overlay) {
+  const float W = static_cast<float>(width), H = static_cast<float>(height), m = 8;
+  // The right edge left free: the colour bars and their labels.
+  const float right = overlay.bar_area.width() > 0 ? overlay.bar_area.x0 - m : W - m;
+  // The bottom of the left column: above the triad.
+  const float bottom = overlay.axes_area.height() > 0 ? overlay.axes_area.y0 - m : H - m;
+  const float free = std::max(right - m, 0.0f);
+  const float left_w = std::min(330.0f, 0.5f * (free - m));
+  const float right_w = std::min(350.0f, free - left_w - m);
+  PanelLayout l;
+  const float col = std::max(bottom - m, 0.0f);  // the left column's height
+  const float play_h = std::min(150.0f, 0.25f * col);
+  const float display_h = 0.55f * (col - play_h - 2 * m);
+  l.playback = {m, m, m + left_w, m + play_h};
+  l.display = {m, l.playback.y1 + m, m + left_w, l.playback.y1 + m + display_h};
+  l.seeds = {m, l.display.y1 + m, m + left_w, std::max(bottom, l.display.y1 + m)};
+  l.bubble = {right - right_w, m, right, m + std::min(320.0f, 0.45f * (H - 2 * m))};
+  return l;
 }
 
 void draw_text(Image& image, const std::string& text, float x, float y, const Vec3& colour,

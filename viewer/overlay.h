@@ -48,7 +48,17 @@ struct Overlay {
   /// Everything the colour bars and their labels cover (empty rect when none): the window keeps
   /// its panels out of it.
   PixelRect bar_area;
+  PixelRect axes_area;  ///< the triad and its labels (empty rect when none)
 };
+
+/// Where the window's four panels go (viewer/window_panels.cpp): a left column of Playback,
+/// Display, and Seeds and run above the axes triad, and Bubble and events at the top right, left
+/// of the colour bars. Each panel keeps its rectangle (its content scrolls), so at any size from
+/// 640x480 up they stay on screen, never cover each other, the bars, their labels or the triad.
+struct PanelLayout {
+  PixelRect playback, display, seeds, bubble;
+};
+PanelLayout panel_layout(int width, int height, const Overlay& overlay);
 
 /// Text height in pixels of draw_text at `scale` (13 px a scale unit).
 float text_height(int scale = 1);
@@ -63,14 +73,14 @@ std::vector<double> nice_ticks(double lo, double hi, int count = 5);
 /// "%.4g" of v, with -0 as 0.
 std::string tick_label(double v);
 
-/// The colour bar's title for a scalar: its name and, where the data has one, its unit
-/// ("relative volume V/V0 (1)", "volume", "speed").
+/// The colour bar's title for a scalar: its name ("relative volume V/V0", "volume", "speed"; the
+/// data carry no units, and V/V0 has none).
 std::string scalar_title(ColourScalar scalar);
 
 /// The colour bar (when `colour_bar`) at the right edge: the frame's colour map over
 /// [scalar_min, scalar_max], min and max numbered, round ticks between, the scalar's title
-/// above; below it, when the frame has traces, a shorter bar for their range titled
-/// "traces: <scalar>". The axes triad (when `axes`) at the bottom left: x, y, z as seen from the
+/// above; below it, when the frame has traces, a shorter bar for their range (of the same
+/// scalar) titled "traces". The axes triad (when `axes`) at the bottom left: x, y, z as seen from the
 /// camera, red, green, blue, labelled. Pure; no OpenGL.
 Overlay make_overlay(const Frame& frame, const Camera& camera, int width, int height,
                      bool colour_bar, bool axes);

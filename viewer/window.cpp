@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include "geometry/exceptions.h"
+#include "viewer/overlay.h"
 #include "viewer/playback.h"
 #include "viewer/script.h"
 #include "viewer/window_state.h"
@@ -301,7 +302,15 @@ int run_window(ViewerScene scene, const WindowOptions& options) {
       if (!v.pending_screenshot.empty()) {
         glReadBuffer(GL_BACK);
         try {
-          write_png(v.pending_screenshot, read_pixels(fbw, fbh));
+          // The 3D view with the overlay's text as in PNGs (the panels are not in it).
+          Image shot = read_pixels(fbw, fbh);
+          if (v.shown && (v.render.colour_bar || v.render.axes)) {
+            draw_overlay_text(shot,
+                              make_overlay(v.shown->frame, v.camera, fbw, fbh,
+                                           v.render.colour_bar, v.render.axes),
+                              text_scale(fbh));
+          }
+          write_png(v.pending_screenshot, shot);
           std::cout << "wrote " << v.pending_screenshot << " (step "
                     << (v.shown ? v.shown->frame.step : 0) << ")\n";
         } catch (const std::exception& e) {

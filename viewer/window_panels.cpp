@@ -20,10 +20,16 @@ const char* kScalarNames[] = {"volume", "relative volume V/V0", "speed"};
 const char* kMapNames[] = {"viridis", "coolwarm", "grey"};
 const char* kFairingNames[] = {"none", "umbrella", "curvature-weighted"};
 
+// Each panel in its rectangle of panel_layout (window pixels), every frame: they follow the
+// window's size and never overlap.
+void place(const PixelRect& r, float sx, float sy) {
+  ImGui::SetNextWindowPos(ImVec2(r.x0 * sx, r.y0 * sy), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(std::max(r.width(), 1.0f) * sx, std::max(r.height(), 1.0f) * sy),
+                           ImGuiCond_Always);
+}
+
 void playback_panel(Viewer& v, const Frame* frame) {
   const PlaybackStatus st = v.playback->status();
-  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("Playback");
   ImGui::Text("%s", v.scene.name.c_str());
   ImGui::Text("step %d  t = %.4g  bubbles %zu", frame ? frame->step : 0, frame ? frame->time : 0.0,
@@ -52,8 +58,6 @@ void playback_panel(Viewer& v, const Frame* frame) {
 }
 
 void display_panel(Viewer& v, const Frame* frame) {
-  ImGui::SetNextWindowPos(ImVec2(8, 200), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("Display");
   int scalar = static_cast<int>(v.display.scalar);
   if (ImGui::Combo("colour", &scalar, kScalarNames, 3)) {
@@ -176,8 +180,6 @@ void seed_editor(Viewer& v) {
 }
 
 void seeds_panel(Viewer& v) {
-  ImGui::SetNextWindowPos(ImVec2(8, 520), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("Seeds and run");
   if (!v.scene.objects.seeds.empty()) seed_editor(v);
   ImGui::InputDouble("dt", &v.scene.objects.simulation.dt, 0, 0, "%.5g");
@@ -244,9 +246,7 @@ void events_table(const Viewer& v) {
   }
 }
 
-void bubble_panel(Viewer& v, const Frame* frame, int fb_width) {
-  ImGui::SetNextWindowPos(ImVec2(fb_width - 360.0f, 8), ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(350, 300), ImGuiCond_FirstUseEver);
+void bubble_panel(Viewer& v, const Frame* frame) {
   ImGui::Begin("Bubble and events");
   if (frame && v.picked >= 0) {
     const flow::RecordedBubble* b = nullptr;
@@ -288,14 +288,9 @@ void bubble_panel(Viewer& v, const Frame* frame, int fb_width) {
 
 // The overlay's text (viewer/overlay.h) beside the renderer's bars and triad, in the same
 // font as the PNGs.
-void overlay_labels(const Viewer& v, const Frame* frame, int fb_width, int fb_height) {
+void overlay_labels(const Viewer& v, const Frame* frame, const Overlay& o, float sx, float sy) {
   if (!frame || (!v.render.colour_bar && !v.render.axes)) return;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
-  const ImGuiIO& io = ImGui::GetIO();
-  const float sx = io.DisplaySize.x / std::max(fb_width, 1);
-  const float sy = io.DisplaySize.y / std::max(fb_height, 1);
-  const Overlay o =
-      make_overlay(*frame, v.camera, fb_width, fb_height, v.render.colour_bar, v.render.axes);
   for (const OverlayText& t : o.texts) {
     const ImU32 c = IM_COL32(static_cast<int>(255 * t.colour.x()), static_cast<int>(255 * t.colour.y()),
                              static_cast<int>(255 * t.colour.z()), 255);
@@ -307,11 +302,24 @@ void overlay_labels(const Viewer& v, const Frame* frame, int fb_width, int fb_he
 
 void panels(Viewer& v, int fb_width, int fb_height) {
   const Frame* frame = v.shown ? &v.shown->frame : nullptr;
+  const ImGuiIO& io = ImGui::GetIO();
+  const float sx = io.DisplaySize.x / std::max(fb_width, 1);
+  const float sy = io.DisplaySize.y / std::max(fb_height, 1);
+  // The overlay as the renderer drew it (an empty frame before the first one arrives: the bar's
+  // place is kept free all the same).
+  const Frame none;
+  const Overlay o = make_overlay(frame ? *frame : none, v.camera, fb_width, fb_height,
+                                 v.render.colour_bar, v.render.axes);
+  const PanelLayout l = panel_layout(fb_width, fb_height, o);
+  place(l.playback, sx, sy);
   playback_panel(v, frame);
+  place(l.display, sx, sy);
   display_panel(v, frame);
+  place(l.seeds, sx, sy);
   seeds_panel(v);
-  bubble_panel(v, frame, fb_width);
-  overlay_labels(v, frame, fb_width, fb_height);
+  place(l.bubble, sx, sy);
+  bubble_panel(v, frame);
+  overlay_labels(v, frame, o, sx, sy);
 }
 
 }  // namespace bubbles::viewer::window_detail

@@ -4,7 +4,9 @@
 // Everything here runs on the window's (the UI) thread only; the background worker is reached
 // through Playback.
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -116,10 +118,27 @@ struct Viewer {
     } else if (k == "-" || k == "minus") {
       surface.depth = std::max(surface.depth - 1, 0);
       redisplay();
+    } else if (k == "s") {
+      pending_screenshot = screenshot_name();  // taken after the next 3D draw
     } else if (k == "q" || k == "escape") {
       quit = true;
     } else {
       throw InvalidInput("key '" + k + "' is not bound (see bubbles view --help)");
+    }
+  }
+
+  // "bubbles-<scene>-step<N>.png" in the working directory, "-1", "-2", ... added so that no
+  // earlier screenshot is replaced.
+  std::string screenshot_name() const {
+    std::string name = scene.name;
+    for (char& c : name)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '-';
+    const std::string stem =
+        "bubbles-" + name + "-step" + std::to_string(shown ? shown->frame.step : 0);
+    for (int i = 0;; ++i) {
+      const std::string path = stem + (i ? "-" + std::to_string(i) : std::string()) + ".png";
+      std::error_code ec;
+      if (!std::filesystem::exists(path, ec)) return path;
     }
   }
 
