@@ -93,10 +93,12 @@ const char* kRunHelp =
     "                       closed surface per bubble) with colours, normals, bubble_id and the\n"
     "                       scalars volume (the cell's), relative_volume, speed, surface_volume\n"
     "                       (the surface's own), colour_value; per-corner texcoord with the "
-    "checker\n"
+    "checker;\n"
+    "                       per vertex, the field's point arrays that colour.array and\n"
+    "                       output.point_arrays name (e.g. Pressure), interpolated there\n"
     "  bubbles_NNNNN.off    the same as OFF, when the scene asks for it\n"
     "  bubbles_NNNNN.vtp    VTK XML PolyData with bubble_id, volume, relative_volume, speed,\n"
-    "                       surface_volume, Normals\n"
+    "                       surface_volume, Normals and the same point arrays\n"
     "  bubbles.pvd          the .vtp series with the time of each step (ParaView: open this)\n"
     "  summary.csv          per output step: bubbles alive, total volume, events so far\n"
     "  events.jsonl         one JSON object per life-cycle event\n"
@@ -236,7 +238,7 @@ int run_run(Args& a) {
   // Failures from here on are failures of the run (exit 2), except a stop signal (128 + it).
   const StopSignals signals;
   try {
-    io::SeriesWriter writer(dir, scene, scene.steps);
+    io::SeriesWriter writer(dir, scene, scene.steps, objects.point_arrays);
     Progress progress(scene.steps, quiet, scene.output.every);
     std::size_t unfairable = 0;
     // Traces need every step's corners; nothing else does, so only a run with traces records.

@@ -79,9 +79,15 @@ double scalar_value(ColourScalar scalar, double volume, double initial_volume, d
 
 ColourRange colour_range(double lo, double hi, double observed_min, double observed_max,
                          ColourScalar scalar) {
+  return colour_range(lo, hi, observed_min, observed_max,
+                      scalar == ColourScalar::relative_volume ? 1.0 : 0.0);
+}
+
+ColourRange colour_range(double lo, double hi, double observed_min, double observed_max,
+                         double no_data) {
   if (std::isnan(lo) || std::isnan(hi)) {
     double a = observed_min, z = observed_max;
-    if (!(a <= z)) a = z = scalar == ColourScalar::relative_volume ? 1.0 : 0.0;
+    if (!(a <= z)) a = z = no_data;
     if (std::isnan(lo)) lo = a;
     if (std::isnan(hi)) hi = z;
   }

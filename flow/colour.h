@@ -1,6 +1,7 @@
 #pragma once
 // Colouring bubbles, in one place for every output (PLY and VTP files, PNG frames, the window):
-// which bubble scalar colours, its value for a bubble, the colour range rule and the colour maps.
+// which bubble scalar colours, its value for a bubble, the colour range rule and the colour maps
+// (a dataset's point array at the vertices, flow/point_arrays.h, is coloured by the same rule).
 // Below io and viewer so that both use the same rule (docs/architecture.md).
 #include <cstdint>
 #include <string>
@@ -30,8 +31,12 @@ struct ColourRange {
 };
 
 /// The one range rule: NaN ends are taken from the finite values seen (`observed_min`,
-/// `observed_max`; when none was seen, 1 for relative volume and 0 otherwise); then an empty or
-/// inverted range is widened about its middle by 5% of it (at least 1e-9) each way.
+/// `observed_max`; when none was seen, `no_data`); then an empty or inverted range is widened
+/// about its middle by 5% of it (at least 1e-9) each way. For any value coloured, a bubble's
+/// scalar or a point array at the vertices (flow/point_arrays.h).
+ColourRange colour_range(double requested_min, double requested_max, double observed_min,
+                         double observed_max, double no_data = 0);
+/// The rule above for a bubble scalar: `no_data` is 1 for relative volume, 0 otherwise.
 ColourRange colour_range(double requested_min, double requested_max, double observed_min,
                          double observed_max, ColourScalar scalar);
 

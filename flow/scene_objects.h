@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "flow/field.h"
+#include "flow/point_arrays.h"
 #include "flow/simulation.h"
 #include "geometry/hex_cell.h"
 #include "geometry/obstacle.h"
@@ -26,6 +27,9 @@ struct SeedCell {
 struct SceneObjects {
   std::filesystem::path source;  ///< the scene file, for messages (empty: built in code)
   std::shared_ptr<const VectorField> field;  ///< required
+  /// The field's dataset's own point arrays (flow/point_arrays.h), for colouring surface vertices
+  /// by them; null when the field has none (analytic or panel flow).
+  std::shared_ptr<const PointArrays> point_arrays;
   std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles;
   std::vector<SeedCell> seeds;  ///< all added at step 0, in order
   int steps = 100;              ///< the run's length

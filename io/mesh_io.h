@@ -62,6 +62,14 @@ struct BubbleScalar {
   std::vector<double> values;
 };
 
+/// A per-vertex scalar for write_bubbles (a point array interpolated at the vertices,
+/// flow/point_arrays.h): one value per vertex of all bubbles in order, bubble b's vertices after
+/// bubble b-1's; NaN allowed (no data there).
+struct VertexScalar {
+  std::string name;  ///< PLY property name, as BubbleScalar::name
+  std::vector<double> values;
+};
+
 /// Many bubble surfaces for one PLY file (MeshLab), every vertex tagged with its bubble.
 struct BubbleMeshes {
   /// Positions of each bubble (not null), each indexed like a level of the topology (the
@@ -72,13 +80,17 @@ struct BubbleMeshes {
   /// Written as PLY vertex properties `float <name>`, each vertex taking its bubble's value
   /// (NaN allowed, e.g. a speed with no valid sample).
   std::vector<BubbleScalar> scalars;
-  /// Name of the scalar that colours the vertices through the options' colour map and range
-  /// (which must then not be NaN); empty: no colours.
+  /// Written as PLY vertex properties `float <name>` after `scalars`, each vertex its own value.
+  std::vector<VertexScalar> vertex_scalars;
+  /// Name of the scalar (per bubble or per vertex) that colours the vertices through the
+  /// options' colour map and range; a bubble scalar must then not be NaN, a NaN vertex value is
+  /// mid grey (flow::colour_of: no data); empty: no colours.
   std::string colour_by;
 };
 
 /// Writes all bubbles to one mesh file: .ply with the standard vertex properties MeshLab reads
-/// (x y z, nx ny nz, red green blue) and then `int bubble_id` and one `float` per scalar; faces
+/// (x y z, nx ny nz, red green blue) and then `int bubble_id` and one `float` per scalar and per
+/// vertex scalar; faces
 /// as `list uchar int vertex_indices` and, with tex_coords, `list uchar float texcoord`.
 /// Bubble b's vertices follow bubble b-1's; every bubble is one closed surface. .off gets the
 /// same mesh without the bubble properties (OFF cannot hold them). options.scalar must be empty (use colour_by). Atomic;

@@ -362,27 +362,35 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
                                           "texcoord",
                                           "vertex_indices",
                                           "bubble_id"};
-  const BubbleScalar* colour = nullptr;
-  for (std::size_t k = 0; k < bubbles.scalars.size(); ++k) {
-    const BubbleScalar& sc = bubbles.scalars[k];
-    const std::string what = fn + ": scalar '" + sc.name + "'";
-    bool valid = !sc.name.empty() && !std::isdigit(static_cast<unsigned char>(sc.name[0]));
-    for (char c : sc.name)
-      valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  // Per-bubble scalars first, then per-vertex ones: one namespace of PLY properties.
+  std::vector<const std::string*> names;
+  for (const BubbleScalar& sc : bubbles.scalars) names.push_back(&sc.name);
+  for (const VertexScalar& sc : bubbles.vertex_scalars) names.push_back(&sc.name);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = *names[k];
+    const std::string what = fn + ": scalar '" + name + "'";
+    bool valid = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
+    for (char c : name) valid = valid && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
     if (!valid) throw InvalidInput(what + " is not a valid PLY property name");
     for (const char* r : kReserved) {
-      if (sc.name == r) throw InvalidInput(what + " clashes with a standard PLY property");
+      if (name == r) throw InvalidInput(what + " clashes with a standard PLY property");
     }
     for (std::size_t j = 0; j < k; ++j) {
-      if (bubbles.scalars[j].name == sc.name) throw InvalidInput(what + " is given twice");
+      if (*names[j] == name) throw InvalidInput(what + " is given twice");
     }
+  }
+  const BubbleScalar* colour = nullptr;
+  for (const BubbleScalar& sc : bubbles.scalars) {
     if (sc.values.size() != nb) {
-      throw InvalidInput(what + " has " + std::to_string(sc.values.size()) + " values for " +
-                         std::to_string(nb) + " bubbles");
+      throw InvalidInput(fn + ": scalar '" + sc.name + "' has " + std::to_string(sc.values.size()) +
+                         " values for " + std::to_string(nb) + " bubbles");
     }
     if (sc.name == bubbles.colour_by) colour = &sc;
   }
-  if (!bubbles.colour_by.empty() && colour == nullptr) {
+  const VertexScalar* vertex_colour = nullptr;
+  for (const VertexScalar& sc : bubbles.vertex_scalars)
+    if (sc.name == bubbles.colour_by) vertex_colour = &sc;
+  if (!bubbles.colour_by.empty() && colour == nullptr && vertex_colour == nullptr) {
     throw InvalidInput(fn + ": colour_by '" + bubbles.colour_by + "' names no scalar");
   }
   // One mesh of all bubbles; bubble b's vertices follow bubble b-1's.
@@ -417,11 +425,26 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
     }
     if (colour != nullptr) opts.scalar.insert(opts.scalar.end(), p->size(), colour->values[b]);
   }
+  for (const VertexScalar& sc : bubbles.vertex_scalars) {
+    if (sc.values.size() != positions.size()) {
+      throw InvalidInput(fn + ": vertex scalar '" + sc.name + "' has " +
+                         std::to_string(sc.values.size()) + " values for " +
+                         std::to_string(positions.size()) + " vertices");
+    }
+  }
   check_inputs(fn, positions, triangles, opts);
   m.positions = &positions;
   m.triangles = &triangles;
   if (options.normals && format == "ply") m.normals = vertex_normals(positions, triangles);
   if (colour != nullptr) m.colours = colours_of(opts.scalar, opts);
+  if (vertex_colour != nullptr) {
+    if (!(options.scalar_max > options.scalar_min))
+      throw InvalidInput(fn + ": scalar_max must exceed scalar_min");
+    const flow::ColourRange range{options.scalar_min, options.scalar_max};
+    m.colours.reserve(positions.size());
+    for (const double v : vertex_colour->values)
+      m.colours.push_back(to_rgb8(flow::colour_of(v, range, options.colour_map)));
+  }
   if (format == "ply") {
     m.bubble_id.reserve(positions.size());
     for (int b : vertex_bubble) m.bubble_id.push_back(static_cast<std::int32_t>(bubbles.ids[b]));
@@ -431,6 +454,8 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
       for (int b : vertex_bubble) v.push_back(static_cast<float>(sc.values[b]));
       m.scalars.emplace_back(sc.name, std::move(v));
     }
+    for (const VertexScalar& sc : bubbles.vertex_scalars)
+      m.scalars.emplace_back(sc.name, std::vector<float>(sc.values.begin(), sc.values.end()));
   }
   write_mesh_file(path, format, m, opts);
 }

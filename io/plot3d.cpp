@@ -371,7 +371,7 @@ StructuredDataset read_plot3d(const std::string& grid_path, const std::string& s
     const auto mz = qr.array(b, 3, "z momentum");
     auto energy = qr.array(b, 4, "energy");
     block.vectors.resize(bl.points);
-    block.vectors_name = "velocity";
+    block.vectors_name = "Velocity";
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::uint64_t n = 0; n < bl.points; ++n) {
       if (rho[n] > 0) {
@@ -392,8 +392,22 @@ StructuredDataset read_plot3d(const std::string& grid_path, const std::string& s
       block.iblank[n] = 0;
       block.vectors[n] = Vec3::Constant(nan);
     }
-    block.scalars["density"] = std::move(rho);
-    block.scalars["energy"] = std::move(energy);
+    // Pressure as vtkMultiBlockPLOT3DReader computes it (its ComputePressure, with its
+    // arithmetic: a zero density taken as 1, v = m * (1 / d)): p = (gamma - 1) (E - d |v|^2 / 2).
+    std::vector<double> pressure(bl.points);
+    std::vector<Vec3> momentum(bl.points);
+    for (std::uint64_t n = 0; n < bl.points; ++n) {
+      const double d = rho[n] != 0.0 ? rho[n] : 1.0;
+      const double rr = 1.0 / d;
+      const double u = mx[n] * rr, v = my[n] * rr, w = mz[n] * rr;
+      const double v2 = u * u + v * v + w * w;
+      pressure[n] = (options.gamma - 1.0) * (energy[n] - 0.5 * d * v2);
+      momentum[n] = Vec3(mx[n], my[n], mz[n]);
+    }
+    block.scalars["Density"] = std::move(rho);
+    block.scalars["StagnationEnergy"] = std::move(energy);
+    block.scalars["Pressure"] = std::move(pressure);
+    block.vector_arrays["Momentum"] = std::move(momentum);
   }
   if (formats != nullptr) formats->solution = q.format;
   return dataset;

@@ -45,6 +45,9 @@ struct Plot3dOptions {
   bool allow_non_finite = false;
   /// Upper bound on each file's size, a guard against absurd input.
   std::uint64_t max_bytes = std::uint64_t{1} << 34;
+  /// The ratio of specific heats of the "Pressure" array (vtkMultiBlockPLOT3DReader's Gamma,
+  /// whose default is 1.4, air).
+  double gamma = 1.4;
 };
 
 /// The format a file was read with (detected or forced).
@@ -65,8 +68,10 @@ struct Plot3dFormats {
 
 /// Reads the PLOT3D grid `grid_path` and, unless `solution_path` is empty, the Q file
 /// `solution_path` into curvilinear blocks: points, iblank (if the grid has it), and from the Q
-/// file vectors = velocity = momentum / density ("velocity"), scalars "density" and "energy",
-/// and parameters "fsmach", "alpha", "re" and "time" (per block).
+/// file vectors = velocity = momentum / density ("Velocity"), the scalars "Density",
+/// "StagnationEnergy" and "Pressure" = (gamma - 1) (E - density |velocity|^2 / 2), the vector
+/// array "Momentum" (the names, and the pressure's formula and arithmetic, are those of VTK's
+/// vtkMultiBlockPLOT3DReader), and parameters "fsmach", "alpha", "re" and "time" (per block).
 /// Either file may be gzip-compressed. Throws IoError naming the file and what is wrong:
 /// missing file, sizes that fit no PLOT3D variant (with what each candidate layout needs, e.g.
 /// a truncated file), several fitting variants, block counts or dimensions of the Q file that

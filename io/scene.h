@@ -125,6 +125,10 @@ struct SceneColour {
   bool auto_range = true;               ///< range from the data of each output step
   double range_min = 0, range_max = 1;  ///< used when !auto_range; range_min < range_max
   bool checker = false;                 ///< checker texture (texture coordinates in the PLY)
+  /// A point array of the field's dataset (io/point_arrays.h: "Pressure", "Density",
+  /// "Momentum_magnitude", a VTK array's name) that colours each vertex, interpolated there;
+  /// empty: the per-bubble `scalar` colours.
+  std::string array;
 };
 
 struct SceneOutput {
@@ -142,6 +146,10 @@ struct SceneOutput {
   /// Fig. 1-2: also write each live bubble's Catmull-Clark (bicubic B-spline) limit surface
   /// (geometry/spline_bubble.h) per output step, with the count of its vertices outside the cell.
   bool spline_reference = false;
+  /// Point arrays of the field's dataset written per vertex into the bubble files (PLY, VTP),
+  /// besides colour.array; `all_point_arrays`: every one the dataset has.
+  std::vector<std::string> point_arrays;
+  bool all_point_arrays = false;
   bool traces() const { return !streamlines.empty() || !ribbons.empty() || !tubes.empty(); }
 };
 

@@ -11,6 +11,7 @@
 #include "geometry/obstacle_shapes.h"
 #include "io/grid_fields.h"
 #include "io/mesh_io.h"
+#include "io/point_arrays.h"
 #include "io/scene.h"
 #include "io/scene_error.h"
 #include "io/vtk_legacy.h"
@@ -72,12 +73,18 @@ SceneObjects build_scene(const Scene& scene) {
       case SceneField::Kind::vtk: {
         VtkReadOptions options;
         options.vectors = f.vectors;
-        out.field = make_field(read_vtk_dataset(f.file.string(), options));  // legacy or XML
+        const StructuredDataset data = read_vtk_dataset(f.file.string(), options);  // or XML
+        out.field = make_field(data);
+        out.point_arrays = make_point_arrays(data, out.field);
         break;
       }
-      case SceneField::Kind::plot3d:
-        out.field = make_grid_field(read_plot3d(f.grid.string(), f.solution.string(), f.plot3d));
+      case SceneField::Kind::plot3d: {
+        const StructuredDataset data =
+            read_plot3d(f.grid.string(), f.solution.string(), f.plot3d);
+        out.field = make_grid_field(data);
+        out.point_arrays = make_point_arrays(data, out.field);
         break;
+      }
       case SceneField::Kind::panel_flow: {
         auto body = make_obstacle(f.body_name, f.body);
         out.field = std::make_shared<const flow::PanelPotentialFlow>(body, f.free_stream, f.panel);
@@ -86,6 +93,8 @@ SceneObjects build_scene(const Scene& scene) {
       }
     }
   });
+
+  select_point_arrays(scene, out.point_arrays.get());  // the arrays asked for must be there
 
   for (const SceneObstacle& ob : scene.obstacles)
     with_key(file, ob.key, [&] { out.obstacles.push_back(make_obstacle(ob.name, ob.surface)); });

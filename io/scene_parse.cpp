@@ -328,8 +328,17 @@ void parse_lifecycle(const Ctx& c, const json& j, const std::string& path, Scene
 }
 
 void parse_colour(const Ctx& c, const json& j, const std::string& path, Scene& s) {
-  const Obj o(c, j, path, {"scalar", "map", "range", "checker"});
+  const Obj o(c, j, path, {"scalar", "map", "range", "checker", "array"});
   SceneColour& col = s.colour;
+  if (const json* v = o.find("array")) {
+    if (o.find("scalar"))
+      fail(c, o.key("array"),
+           "give either scalar (a per-bubble value) or array (a point array of the field), not "
+           "both");
+    if (!v->is_string() || v->get<std::string>().empty())
+      fail(c, o.key("array"), "expected the name of a point array of the field, got " + got(*v));
+    col.array = v->get<std::string>();
+  }
   if (const json* v = o.find("scalar"))
     col.scalar = static_cast<ColourScalar>(
         choice(c, *v, o.key("scalar"), {"volume", "relative_volume", "speed"}, "colour scalar"));
@@ -359,8 +368,28 @@ void parse_colour(const Ctx& c, const json& j, const std::string& path, Scene& s
 
 void parse_output(const Ctx& c, const json& j, const std::string& path, Scene& s) {
   const Obj o(c, j, path,
-              {"formats", "every", "ply_binary", "precision", "traces", "spline_reference"});
+              {"formats", "every", "ply_binary", "precision", "traces", "spline_reference",
+               "point_arrays"});
   SceneOutput& out = s.output;
+  if (const json* v = o.find("point_arrays")) {
+    const std::string k = o.key("point_arrays");
+    if (v->is_string() && v->get<std::string>() == "all") {
+      out.all_point_arrays = true;
+    } else if (v->is_array()) {
+      for (std::size_t i = 0; i < v->size(); ++i) {
+        const json& e = (*v)[i];
+        if (!e.is_string() || e.get<std::string>().empty())
+          fail(c, at(k, i), "expected the name of a point array of the field, got " + got(e));
+        const std::string name = e.get<std::string>();
+        if (std::find(out.point_arrays.begin(), out.point_arrays.end(), name) !=
+            out.point_arrays.end())
+          fail(c, at(k, i), "names an array given before");
+        out.point_arrays.push_back(name);
+      }
+    } else {
+      fail(c, k, "expected \"all\" or an array of point-array names, got " + got(*v));
+    }
+  }
   if (const json* f = o.find("formats")) {
     const std::string k = o.key("formats");
     if (!f->is_array())

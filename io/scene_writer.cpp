@@ -207,6 +207,8 @@ json output_json(const SceneOutput& out) {
   for (const auto& r : out.ribbons) ribbons.push_back(json::array({r[0], r[1]}));
   o["traces"] = {{"streamlines", out.streamlines}, {"ribbons", ribbons}, {"tubes", out.tubes}};
   o["spline_reference"] = out.spline_reference;
+  if (out.all_point_arrays) o["point_arrays"] = "all";
+  if (!out.point_arrays.empty()) o["point_arrays"] = out.point_arrays;
   return o;
 }
 
@@ -250,6 +252,10 @@ json scene_json(const Scene& s, const fs::path& dir) {
   json range = c.auto_range ? json("auto") : json::array({c.range_min, c.range_max});
   o["colour"] = {
       {"scalar", to_string(c.scalar)}, {"map", c.map}, {"range", range}, {"checker", c.checker}};
+  if (!c.array.empty()) {  // a point array colours instead of the scalar (never both)
+    o["colour"].erase("scalar");
+    o["colour"]["array"] = c.array;
+  }
   o["output"] = output_json(s.output);
   o["threads"] = s.simulation.threads;
   return o;

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "flow/colour.h"
 #include "flow/traces.h"
@@ -113,13 +114,18 @@ std::string step_file_name(const std::string& stem, int step, const std::string&
   return stem + "_" + buf + "." + ext;
 }
 
-SeriesWriter::SeriesWriter(RunDirectory& dir, const Scene& scene, int total_steps)
+SeriesWriter::SeriesWriter(RunDirectory& dir, const Scene& scene, int total_steps,
+                           std::shared_ptr<const flow::PointArrays> arrays)
     : dir_(dir),
       scene_(scene),
       digits_(step_digits(total_steps)),
+      arrays_(std::move(arrays)),
+      selection_(select_point_arrays(scene, arrays_.get())),
       summary_(dir.file("summary.csv"), kSummaryHeader),
       events_(dir.file("events.jsonl"), "") {
   if (scene.output.vtp) pvd_.emplace(dir.file("bubbles.pvd"));
+  const bool by_array = selection_.colour != PointArraySelection::none;
+  vtp_.set_point_arrays(selection_.vtp_names, by_array ? selection_.vtp_names[0] : "");
 }
 
 std::string SeriesWriter::step_file(const char* stem, int step, const char* ext) {
@@ -142,19 +148,39 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
     warned_[alive[i]] = 1;
   }
 
+  // The point arrays at every vertex (flow/point_arrays.h), bubble after bubble; with
+  // colour.array the first of them colours.
+  const bool by_array = selection_.colour != PointArraySelection::none;
+  std::vector<std::size_t> first_vertex(alive.size() + 1, 0);
+  for (std::size_t i = 0; i < alive.size(); ++i)
+    first_vertex[i + 1] = first_vertex[i] + surfaces_[i].positions.size();
+  if (!selection_.empty()) {
+    std::vector<const std::vector<Vec3>*> sets;
+    for (std::size_t i = 0; i < alive.size(); ++i) sets.push_back(&surfaces_[i].positions);
+    arrays_->sample_surfaces(selection_.written, sets, vertex_values_,
+                             scene_.simulation.threads);
+  }
+
   // One colour rule (flow/colour.h): the scene's range, or this step's data.
   double seen_lo = std::numeric_limits<double>::infinity(), seen_hi = -seen_lo;
-  for (const std::int64_t id : alive) {
-    const double v = scalar_of(sim.bubbles()[id], scene_.colour.scalar);
+  auto see = [&](double v) {
     if (std::isfinite(v)) {
       seen_lo = std::min(seen_lo, v);
       seen_hi = std::max(seen_hi, v);
     }
+  };
+  if (by_array) {
+    for (const double v : vertex_values_[0]) see(v);
+  } else {
+    for (const std::int64_t id : alive) see(scalar_of(sim.bubbles()[id], scene_.colour.scalar));
   }
   const bool automatic = scene_.colour.auto_range;
-  const flow::ColourRange range = flow::colour_range(automatic ? NAN : scene_.colour.range_min,
-                                                     automatic ? NAN : scene_.colour.range_max,
-                                                     seen_lo, seen_hi, scene_.colour.scalar);
+  const double lo = automatic ? NAN : scene_.colour.range_min;
+  const double hi = automatic ? NAN : scene_.colour.range_max;
+  const flow::ColourRange range = by_array
+                                      ? flow::colour_range(lo, hi, seen_lo, seen_hi)
+                                      : flow::colour_range(lo, hi, seen_lo, seen_hi,
+                                                           scene_.colour.scalar);
 
   // The volume each surface encloses, once per bubble for every format of the step.
   surface_volumes_.resize(alive.size());
@@ -183,8 +209,15 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
       meshes.scalars = {{"volume", volume},
                         {"relative_volume", relative},
                         {"speed", speed},
-                        {"surface_volume", surface_volumes_},
-                        {"colour_value", colour}};
+                        {"surface_volume", surface_volumes_}};
+      // colour_value: the value that colours each vertex (the bubble's, or the point array's
+      // there, NaN where the field has no data: mid grey).
+      if (by_array)
+        meshes.vertex_scalars.push_back({"colour_value", vertex_values_[0]});
+      else
+        meshes.scalars.push_back({"colour_value", colour});
+      for (std::size_t k = 0; k < selection_.written.size(); ++k)
+        meshes.vertex_scalars.push_back({selection_.ply_names[k], vertex_values_[k]});
       meshes.colour_by = "colour_value";
       ExportOptions eo;
       eo.binary = scene_.output.ply_binary;
@@ -212,7 +245,9 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
         v.relative_volume = b.relative_volume();
         v.speed = b.speed;
         v.surface_volume = surface_volumes_[i];
-        vtp_.add(topo, surfaces_[i].positions, v);
+        std::vector<const double*> point_values;
+        for (const auto& a : vertex_values_) point_values.push_back(a.data() + first_vertex[i]);
+        vtp_.add(topo, surfaces_[i].positions, v, point_values);
       }
       written.push_back(step_file("bubbles", step, "vtp"));
       VtpOptions vo;

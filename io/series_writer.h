@@ -6,14 +6,17 @@
 // exists and the next run removes it. `bubbles run`, the Python module and the ParaView filter
 // write through this one writer.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "flow/point_arrays.h"
 #include "flow/recording.h"
 #include "flow/simulation.h"
 #include "geometry/surface.h"
 #include "io/atomic_file.h"
+#include "io/point_arrays.h"
 #include "io/run_directory.h"
 #include "io/scene.h"
 #include "io/vtk_xml.h"
@@ -39,8 +42,12 @@ class SeriesWriter {
  public:
   /// Starts the series in `dir` for `scene` (its output, surface and colour sections) of
   /// `total_steps` steps: creates summary.csv, events.jsonl and (with .vtp output) bubbles.pvd.
-  /// Throws IoError naming the file.
-  SeriesWriter(RunDirectory& dir, const Scene& scene, int total_steps);
+  /// `arrays` are the field's point arrays (flow::SceneObjects::point_arrays) that colour.array
+  /// and output.point_arrays name: each step's surfaces carry them per vertex, interpolated there
+  /// (io/point_arrays.h). Throws IoError naming the file, and InvalidInput when the scene asks
+  /// for a point array `arrays` lacks (naming the key and the arrays there are).
+  SeriesWriter(RunDirectory& dir, const Scene& scene, int total_steps,
+               std::shared_ptr<const flow::PointArrays> arrays = nullptr);
   /// Builds the live bubbles' surfaces and writes the step's files, then appends the summary
   /// row and the new events: the life-cycle events, then a "surface_warning" line for each
   /// bubble whose surface could not be built for the first time (StepReport::newly_unfairable).
@@ -64,6 +71,9 @@ class SeriesWriter {
   RunDirectory& dir_;
   const Scene& scene_;
   int digits_;
+  // Before the files below, so that a scene asking for arrays there are not creates none.
+  std::shared_ptr<const flow::PointArrays> arrays_;
+  PointArraySelection selection_;
   std::optional<PvdSeries> pvd_;
   GrowingFile summary_, events_;
   std::size_t events_written_ = 0;
@@ -72,6 +82,7 @@ class SeriesWriter {
   std::vector<double> surface_volumes_;      ///< of surfaces_, this step
   BubblePolyDataBuilder vtp_;
   std::vector<std::uint8_t> warned_;
+  std::vector<std::vector<double>> vertex_values_;  ///< per written array, this step's vertices
   std::optional<GrowingFile> spline_csv_;
   int spline_outside_ = 0, spline_vertices_ = 0;
 };

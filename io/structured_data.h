@@ -42,7 +42,7 @@ struct StructuredBlock {
   /// The vector field per point (velocity), size point_count(); empty if the file had none.
   /// Finite everywhere except at points marked invalid in `iblank` (value 0), where it may be NaN.
   std::vector<Vec3> vectors;
-  std::string vectors_name;  ///< the name the file gave the vectors ("velocity" for PLOT3D)
+  std::string vectors_name;  ///< the name the file gave the vectors ("Velocity" for PLOT3D)
 
   /// PLOT3D IBLANK per point, size point_count(), or empty when every point is valid.
   /// 0: no valid data at the point (blanked, or bad data the reader was told to blank);
@@ -50,8 +50,12 @@ struct StructuredBlock {
   std::vector<int> iblank;
 
   /// Scalars per point by name, each of size point_count() (VTK SCALARS and one-component FIELD
-  /// arrays; PLOT3D "density" and "energy").
+  /// or XML arrays; PLOT3D "Density", "StagnationEnergy" and "Pressure", VTK's
+  /// vtkMultiBlockPLOT3DReader names).
   std::map<std::string, std::vector<double>> scalars;
+  /// The other 3-component point arrays by name, each of size point_count() (VTK VECTORS and
+  /// 3-component FIELD or XML arrays besides the chosen `vectors`; PLOT3D "Momentum").
+  std::map<std::string, std::vector<Vec3>> vector_arrays;
 
   /// Per-block constants by name (PLOT3D Q header: "fsmach", "alpha", "re", "time").
   std::map<std::string, double> parameters;

@@ -272,6 +272,8 @@ StructuredDataset VtkLegacyParser::parse() {
   if (!options_.vectors.empty() && !have_vectors_) {
     fail("no point-data vectors named '" + options_.vectors + "'");
   }
+  // Every 3-component point array was kept; the chosen one is `vectors`, not a second copy.
+  if (have_vectors_) block_.vector_arrays.erase(block_.vectors_name);
   StructuredDataset dataset;
   dataset.blocks.push_back(std::move(block_));
   return dataset;

@@ -4,10 +4,11 @@
 // as VTK writes them), versions 2.0 to 5.1.
 //
 // Kept: the grid; the point-data vectors (VECTORS, or a 3-component array inside a FIELD); the
-// point-data one-component SCALARS and one-component FIELD arrays (as `scalars`). Read and
-// skipped: dataset-level FIELD data, CELL_DATA, COLOR_SCALARS, LOOKUP_TABLE, NORMALS,
+// point-data one-component SCALARS and one-component FIELD arrays (as `scalars`); the other
+// point-data VECTORS and 3-component FIELD arrays (as `vector_arrays`). Read and skipped:
+// dataset-level FIELD data, CELL_DATA, COLOR_SCALARS, LOOKUP_TABLE, NORMALS,
 // TEXTURE_COORDINATES, TENSORS, GLOBAL_IDS, PEDIGREE_IDS, multi-component SCALARS, FIELD arrays
-// of other widths, point-data vectors other than the chosen ones, and METADATA blocks.
+// of other widths, and METADATA blocks.
 // Array names are decoded (VTK writes a space as %20).
 #include <cstdint>
 #include <string>

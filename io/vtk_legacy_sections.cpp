@@ -37,6 +37,12 @@ std::string decode_name(std::string_view s) {
 
 void VtkLegacyParser::offer_vectors(const std::string& name, const std::vector<double>& xyz,
                                     bool keyword) {
+  // Each one is a point array (its magnitude can colour, flow/point_arrays.h); parse() drops the
+  // copy of the one chosen as `vectors`.
+  std::vector<Vec3>& kept = block_.vector_arrays[name];
+  kept.resize(xyz.size() / 3);
+  for (std::size_t n = 0; n < kept.size(); ++n)
+    kept[n] = Vec3(xyz[3 * n], xyz[3 * n + 1], xyz[3 * n + 2]);
   if (!options_.vectors.empty()) {
     if (name != options_.vectors || have_vectors_) return;
   } else if (have_vectors_ && (vectors_from_keyword_ || !keyword)) {

@@ -109,7 +109,8 @@ struct BubbleValues {
 /// volume), `relative_volume`, `speed`, `surface_volume` (Float64, the bubble's value at each of
 /// its points) and `Normals`
 /// (Float32, area-weighted vertex normals of the bubble's triangles, unit length, zero where a
-/// vertex has only degenerate triangles; the active normals). Stateful because the PolyData's
+/// vertex has only degenerate triangles; the active normals), then the point arrays of
+/// set_point_arrays() (per vertex). Stateful because the PolyData's
 /// memory is reused: after the first steps, clear() + add() do not allocate.
 class BubblePolyDataBuilder {
  public:
@@ -118,11 +119,19 @@ class BubblePolyDataBuilder {
   void clear();
   /// Reserves room for `bubbles` bubbles of `vertices` vertices and `triangles` triangles each.
   void reserve(std::size_t bubbles, std::size_t vertices, std::size_t triangles);
+  /// Per-vertex Float64 point arrays after the bubble arrays (a dataset's point arrays
+  /// interpolated at the vertices, flow/point_arrays.h), named `names`, and the active scalars
+  /// (`active`: one of `names`, or empty for none). Removes every bubble. Throws InvalidInput
+  /// for an empty name, one given twice or one of the bubble arrays' names, or an `active` that
+  /// is not in `names`; the builder is then unchanged.
+  void set_point_arrays(const std::vector<std::string>& names, const std::string& active = "");
   /// Appends one bubble whose positions are indexed like the level of `topology` with as many
-  /// vertices (the finest for a geometry::Surface). Throws InvalidInput when no level matches
-  /// or a position is not finite; the builder is then unchanged.
+  /// vertices (the finest for a geometry::Surface); `point_values[k]` points to the bubble's
+  /// positions.size() values of point array k of set_point_arrays() (NaN allowed). Throws
+  /// InvalidInput when no level matches, a position is not finite or `point_values` does not
+  /// have one (non-null) pointer per point array; the builder is then unchanged.
   void add(const geometry::SurfaceTopology& topology, const std::vector<Vec3>& positions,
-           const BubbleValues& values);
+           const BubbleValues& values, const std::vector<const double*>& point_values = {});
   std::size_t bubbles() const { return bubbles_; }
   const PolyData& poly_data() const { return data_; }
 

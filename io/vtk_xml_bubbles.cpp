@@ -1,5 +1,6 @@
 // The bubble and trace PolyData of io/vtk_xml.h: many bubble surfaces in one piece with their
 // per-point values and normals, and corner paths, ribbons and tubes.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -49,6 +50,26 @@ BubblePolyDataBuilder::BubblePolyDataBuilder() {
   data_.active_normals = "Normals";
 }
 
+void BubblePolyDataBuilder::set_point_arrays(const std::vector<std::string>& names,
+                                             const std::string& active) {
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string what = "BubblePolyDataBuilder::set_point_arrays: array '" + names[k] + "'";
+    if (names[k].empty()) throw InvalidInput("BubblePolyDataBuilder::set_point_arrays: empty name");
+    for (std::size_t j = 0; j < kArrays; ++j)
+      if (data_.point_data[j].name == names[k])
+        throw InvalidInput(what + " has the name of a bubble array");
+    for (std::size_t j = 0; j < k; ++j)
+      if (names[j] == names[k]) throw InvalidInput(what + " is given twice");
+  }
+  if (!active.empty() && std::find(names.begin(), names.end(), active) == names.end())
+    throw InvalidInput("BubblePolyDataBuilder::set_point_arrays: active scalars '" + active +
+                       "' is not one of the arrays");
+  clear();
+  data_.point_data.resize(kArrays);
+  for (const std::string& n : names) data_.point_data.push_back(real_array(n, {}));
+  data_.active_scalars = active;
+}
+
 void BubblePolyDataBuilder::clear() {
   data_.points.clear();
   data_.triangles.clear();
@@ -68,10 +89,20 @@ void BubblePolyDataBuilder::reserve(std::size_t bubbles, std::size_t vertices,
   for (std::size_t k : {kVolume, kRelativeVolume, kSpeed, kSurfaceVolume})
     data_.point_data[k].reals.reserve(nv);
   data_.point_data[kNormals].reals.reserve(3 * nv);
+  for (std::size_t k = kArrays; k < data_.point_data.size(); ++k)
+    data_.point_data[k].reals.reserve(nv);
 }
 
 void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
-                                const std::vector<Vec3>& positions, const BubbleValues& values) {
+                                const std::vector<Vec3>& positions, const BubbleValues& values,
+                                const std::vector<const double*>& point_values) {
+  const std::size_t extra = data_.point_data.size() - kArrays;
+  if (point_values.size() != extra ||
+      std::find(point_values.begin(), point_values.end(), nullptr) != point_values.end()) {
+    throw InvalidInput("BubblePolyDataBuilder::add: bubble " + std::to_string(values.id) + ": " +
+                       std::to_string(point_values.size()) + " point-array values given for " +
+                       std::to_string(extra) + " point arrays (or a null one)");
+  }
   const geometry::TopologyLevel* level = nullptr;
   for (const auto& l : topology.levels) {
     if (static_cast<std::size_t>(l.n_vertices) == positions.size()) level = &l;
@@ -104,6 +135,10 @@ void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
   speed.insert(speed.end(), n, values.speed);
   auto& surface_volume = data_.point_data[kSurfaceVolume].reals;
   surface_volume.insert(surface_volume.end(), n, values.surface_volume);
+  for (std::size_t k = 0; k < extra; ++k) {
+    auto& a = data_.point_data[kArrays + k].reals;
+    a.insert(a.end(), point_values[k], point_values[k] + n);
+  }
   // Area-weighted normals: the sum of the (unnormalised) triangle normals at each vertex.
   auto& normals = data_.point_data[kNormals].reals;
   normals.resize(normals.size() + 3 * n, 0.0);

@@ -9,8 +9,9 @@
 //
 // Kept, as read_vtk_legacy keeps them: the grid; the point-data vectors (a 3-component point
 // array: the one named by VtkReadOptions::vectors, else the one PointData's `Vectors` attribute
-// names, else the first); every one-component numeric point array (as `scalars`). Skipped
-// unread: cell data, field data, point arrays of other widths, String arrays.
+// names, else the first); every one-component numeric point array (as `scalars`) and every other
+// 3-component one (as `vector_arrays`). Skipped unread: cell data, field data, point arrays of
+// other widths, String arrays.
 #include <string>
 
 #include "io/structured_data.h"

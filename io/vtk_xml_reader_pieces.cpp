@@ -94,12 +94,15 @@ void FileReader::read_point_data(int piece_index, StructuredBlock& block) const 
       }
     }
   }
-  if (chosen == nullptr) return;
-  const auto xyz = values(*chosen->array, 3 * n, chosen->label, true);
-  block.vectors.resize(n);
-  for (std::size_t p = 0; p < n; ++p)
-    block.vectors[p] = Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2]);
-  block.vectors_name = chosen->name;
+  // The chosen array is `vectors`; every other 3-component array is a point array of its own
+  // (its magnitude can colour, flow/point_arrays.h).
+  for (const auto& c : three) {
+    const auto xyz = values(*c.array, 3 * n, c.label, true);
+    std::vector<Vec3>& to = &c == chosen ? block.vectors : block.vector_arrays[c.name];
+    to.resize(n);
+    for (std::size_t p = 0; p < n; ++p) to[p] = Vec3(xyz[3 * p], xyz[3 * p + 1], xyz[3 * p + 2]);
+    if (&c == chosen) block.vectors_name = c.name;
+  }
 }
 
 StructuredBlock FileReader::read_piece(int index, const Extent& ext, Kind kind) const {
@@ -159,11 +162,13 @@ StructuredBlock FileReader::assemble(const XmlElement& dataset, const Extent& wh
   out.vectors_name = first.vectors_name;
   if (!first.vectors.empty()) out.vectors.assign(n, Vec3::Zero());
   for (const auto& [name, v] : first.scalars) out.scalars[name].assign(n, 0.0);
+  for (const auto& [name, v] : first.vector_arrays) out.vector_arrays[name].assign(n, Vec3::Zero());
   if (kind == Kind::curvilinear) out.points.assign(n, Vec3::Zero());
   // Pieces that carry per-point data must cover every point; their data is in memory already, so
   // checking the sum first bounds what is allocated here by what the file held.
   const bool per_point =
-      !first.vectors.empty() || !first.scalars.empty() || kind == Kind::curvilinear;
+      !first.vectors.empty() || !first.scalars.empty() || !first.vector_arrays.empty() ||
+      kind == Kind::curvilinear;
   std::uint64_t piece_points = 0;
   for (const auto& piece : pieces) piece_points += piece.second.point_count();
   if (per_point && piece_points < n) {
@@ -188,8 +193,10 @@ StructuredBlock FileReader::assemble(const XmlElement& dataset, const Extent& wh
     }
     bool same = b.vectors_name == first.vectors_name &&
                 b.vectors.empty() == first.vectors.empty() &&
-                b.scalars.size() == first.scalars.size();
+                b.scalars.size() == first.scalars.size() &&
+                b.vector_arrays.size() == first.vector_arrays.size();
     for (const auto& s : first.scalars) same = same && b.scalars.count(s.first) == 1;
+    for (const auto& s : first.vector_arrays) same = same && b.vector_arrays.count(s.first) == 1;
     if (!same) {
       fail(dataset, which + " holds other point-data arrays than piece 0 (pieces must agree)");
     }
@@ -214,6 +221,7 @@ StructuredBlock FileReader::assemble(const XmlElement& dataset, const Extent& wh
           if (!b.vectors.empty()) out.vectors[to] = b.vectors[from];
           if (kind == Kind::curvilinear) out.points[to] = b.points[from];
           for (const auto& [name, v] : b.scalars) out.scalars[name][to] = v[from];
+          for (const auto& [name, v] : b.vector_arrays) out.vector_arrays[name][to] = v[from];
         }
       }
     }

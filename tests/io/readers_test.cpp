@@ -108,8 +108,8 @@ TEST(RealData, BluntFin) {
     x.add(b.points[n].x());
     y.add(b.points[n].y());
     z.add(b.points[n].z());
-    rho.add(b.scalars.at("density")[n]);
-    energy.add(b.scalars.at("energy")[n]);
+    rho.add(b.scalars.at("Density")[n]);
+    energy.add(b.scalars.at("StagnationEnergy")[n]);
     ASSERT_TRUE(b.vectors[n].allFinite());
     speed.add(b.vectors[n].norm());
   }
@@ -123,7 +123,7 @@ TEST(RealData, BluntFin) {
   EXPECT_EQ(b.parameters.at("alpha"), 0);
   EXPECT_NEAR(b.parameters.at("re"), 2.1e6, 0.05e6);
   EXPECT_NEAR(b.parameters.at("time"), 1.3911, 0.00005);
-  EXPECT_EQ(b.vectors_name, "velocity");
+  EXPECT_EQ(b.vectors_name, "Velocity");
   // The point accessor agrees with the array.
   EXPECT_EQ(b.point(3, 5, 7), b.points[b.index(3, 5, 7)]);
 }
@@ -139,11 +139,11 @@ TEST(RealData, Combustor) {
     x.add(b.points[n].x());
     y.add(b.points[n].y());
     z.add(b.points[n].z());
-    const double r = b.scalars.at("density")[n];
+    const double r = b.scalars.at("Density")[n];
     rho.add(r);
     speed.add(b.vectors[n].norm());
     for (int a = 0; a < 3; ++a) momentum.add(b.vectors[n][a] * r);
-    EXPECT_EQ(b.scalars.at("energy")[n], 0);
+    EXPECT_EQ(b.scalars.at("StagnationEnergy")[n], 0);
   }
   expect_range(x, 0, 0.005, 16.51, 0.005, "x");
   expect_range(y, -5.66, 0.005, 5.66, 0.005, "y");
@@ -718,8 +718,8 @@ TEST_P(Plot3dRoundTrip, DetectsTheVariantAndReadsBackExactly) {
     for (std::size_t p = 0; p < w.xyz.size(); ++p) {
       for (int a = 0; a < 3; ++a) EXPECT_EQ(r.points[p][a], as_stored(w.xyz[p][a], f.float64));
       EXPECT_EQ(r.vectors[p], velocity_of(w, p, f.float64)) << p;
-      EXPECT_EQ(r.scalars.at("density")[p], as_stored(w.q[p][0], f.float64));
-      EXPECT_EQ(r.scalars.at("energy")[p], as_stored(w.q[p][4], f.float64));
+      EXPECT_EQ(r.scalars.at("Density")[p], as_stored(w.q[p][0], f.float64));
+      EXPECT_EQ(r.scalars.at("StagnationEnergy")[p], as_stored(w.q[p][4], f.float64));
     }
     EXPECT_EQ(r.parameters.at("fsmach"), as_stored(2.95, f.float64));
     EXPECT_EQ(r.parameters.at("alpha"), 0.5 * static_cast<double>(b));
