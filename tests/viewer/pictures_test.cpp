@@ -422,3 +422,38 @@ TEST_F(ViewerPictures, ReadsTheBubblesOfARunsPly) {
     EXPECT_NE(std::string(e.what()).find("bad.ply"), std::string::npos);
   }
 }
+
+// The window's panels (panel_layout): on screen, apart, clear of the colour bars, their labels
+// and the axes triad, from 640x480 to 1920x1080 (the issue was the events panel over the bar at
+// 960x720 and the seeds panel off the screen at 1280x800).
+TEST(ViewerWindowLayout, PanelsStayOnScreenApartAndClearOfTheBars) {
+  Frame f;
+  f.scalar = ColourScalar::relative_volume;
+  f.scalar_min = 0.123456;
+  f.scalar_max = 1234.5;
+  f.has_traces = true;
+  f.trace_min = -0.5;
+  f.trace_max = 2;
+  const Camera cam = frame_box(Box(), 1.0);
+  for (const auto& [w, h] : {std::pair{640, 480}, std::pair{960, 720}, std::pair{1280, 800},
+                             std::pair{1920, 1080}}) {
+    const Overlay o = make_overlay(f, cam, w, h, true, true);
+    const PanelLayout l = panel_layout(w, h, o);
+    const PixelRect rects[4] = {l.playback, l.display, l.seeds, l.bubble};
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_TRUE(rects[i].inside(w, h)) << i << " at " << w << "x" << h;
+      EXPECT_GE(rects[i].width(), 150) << i << " at " << w;
+      EXPECT_GE(rects[i].height(), 60) << i << " at " << w;
+      EXPECT_FALSE(rects[i].overlaps(o.bar_area)) << i << " at " << w;
+      EXPECT_FALSE(rects[i].overlaps(o.axes_area)) << i << " at " << w;
+      for (int j = 0; j < i; ++j) EXPECT_FALSE(rects[i].overlaps(rects[j])) << i << j << " at " << w;
+    }
+    // Every label of the bars is inside the bar area.
+    for (const OverlayText& t : o.texts) {
+      const PixelRect r{t.x, t.y, t.x + text_width(t.text), t.y + text_height()};
+      if (t.text == "x" || t.text == "y" || t.text == "z") continue;
+      EXPECT_GE(r.x0, o.bar_area.x0 - 0.5f) << t.text;
+      EXPECT_LE(r.x1, o.bar_area.x1 + 0.5f) << t.text;
+    }
+  }
+}
