@@ -139,6 +139,7 @@ const char* render_usage() {
 
 const char* view_usage() {
   return "usage: bubbles view SCENE [--size WxH] [--step N] [--camera az,el[,dist]]\n"
+         "       bubbles view RUN_DIR [--scene SCENE] [...]   a run's written steps, not re-run\n"
          "                    [--script \"wait 5; key n; screenshot a.png\"]\n"
          "                    [--script-file PATH] [--save PATH] [display options as for render]\n"
          "  --save PATH        where \"save scene\" writes (default: SCENE-edited.json beside it)\n"
@@ -354,8 +355,26 @@ int run_render(const std::vector<std::string>& args, const SceneFileLoader& load
 }
 
 int run_view(const CommandOptions& o, const SceneFileLoader& load) {
-  ViewerScene scene = load(o.scene);
+  ViewerScene scene;
+  if (is_run_output(o.scene)) {
+    // A run's output: its written steps, read once, shown without simulating.
+    if (!o.scene_file.empty()) scene = load(o.scene_file);
+    auto run = std::make_shared<RunOutput>(open_run_output(o.scene));
+    auto steps = std::make_shared<std::vector<OutputBubbles>>();
+    for (const OutputStep& s : run->steps) steps->push_back(read_output_bubbles(s.ply));
+    scene.name = fs::path(run->directory).filename().string();
+    scene.objects.seeds.clear();
+    scene.save = nullptr;
+    scene.save_path.clear();
+    scene.output = std::move(run);
+    scene.output_steps = std::move(steps);
+  } else {
+    if (!o.scene_file.empty())
+      throw InvalidInput("--scene is for a run's output directory; '" + o.scene + "' is a scene");
+    scene = load(o.scene);
+  }
   apply_overrides(o, scene);
+  if (scene.output) scene.objects.steps = static_cast<int>(scene.output->steps.size()) - 1;
   WindowOptions w;
   w.width = o.width;
   w.height = o.height;

@@ -111,10 +111,37 @@ void Playback::work() {
           steps_done_ = 0;
           error_.clear();
         }
-        run = std::make_unique<Run>(scene_);
         walls = wall_mesh(scene_);
         run_bounds = Box();
         bounded = 0;
+        if (scene_.output) {
+          for (const OutputBubbles& b : *scene_.output_steps)
+            for (const Vec3& p : b.positions) run_bounds.add(p);
+          const std::lock_guard<std::mutex> lock(mutex_);
+          steps_done_ = static_cast<int>(scene_.output->steps.size()) - 1;
+        } else {
+          run = std::make_unique<Run>(scene_);
+        }
+      }
+      if (scene_.output) {  // a run's output: every step is there already
+        const auto& steps = *scene_.output_steps;
+        const std::size_t last = steps.size() - 1;
+        const std::size_t shown = std::min(static_cast<std::size_t>(std::max(target, 0)), last);
+        auto pub = std::make_shared<Published>();
+        output_frame(scene_.output->steps[shown], steps[shown], options,
+                     options.range_per_step ? output_range({steps[shown]}, options)
+                                            : output_range(steps, options),
+                     domain_box(scene_), scene_.objects.obstacles, pub->frame);
+        pub->frame.walls = walls;
+        pub->run_bounds = run_bounds;
+        pub->steps_done = static_cast<int>(last);
+        pub->shown = static_cast<int>(shown);
+        pub->generation = gen;
+        done = gen;
+        const std::lock_guard<std::mutex> lock(mutex_);
+        published_ = std::move(pub);
+        published_generation_ = gen;
+        continue;
       }
       if (!run) {  // the last restart failed: nothing to show until the next one
         done = gen;
@@ -148,6 +175,7 @@ void Playback::work() {
         if (e.step <= shown) pub->events.push_back(e);
       }
       pub->steps_done = run->steps_done();
+      pub->shown = shown;
       pub->generation = gen;
       done = gen;
       const std::lock_guard<std::mutex> lock(mutex_);

@@ -19,6 +19,9 @@ struct Published {
   Frame frame;
   std::vector<flow::Event> events;  ///< every event up to frame.step
   int steps_done = 0;               ///< steps recorded so far
+  /// The step shown as requested: the recorded step, or for a run's output the index of the
+  /// written step (frame.step is then the simulation step it was written at).
+  int shown = 0;
   Box run_bounds;                   ///< of every cell of every step recorded so far
   std::uint64_t generation = 0;     ///< the request it answers
 };

@@ -14,6 +14,7 @@
 #include "flow/simulation.h"
 #include "geometry/surface.h"
 #include "viewer/frame.h"
+#include "viewer/run_output.h"
 
 namespace bubbles::viewer {
 
@@ -30,6 +31,11 @@ struct ViewerScene {
   /// Optional: writes the (edited) scene back to a file; the window's "Save" calls it.
   std::function<void(const ViewerScene& scene, const std::string& path)> save;
   std::string save_path;  ///< where "Save" writes (empty: the button is hidden)
+  /// Set when the scene is a run's output shown without simulating (viewer/run_output.h): its
+  /// written steps, read back; steps 0..size-1 of the window are they, in order, and
+  /// `objects` only supplies walls, obstacles and the domain (its field may be null).
+  std::shared_ptr<const std::vector<OutputBubbles>> output_steps;
+  std::shared_ptr<const RunOutput> output;
 };
 
 /// Yields the scene to show; called again by the window's "Reload".

@@ -132,7 +132,7 @@ bool run_script(Viewer& v, int width, int height) {
     if (needs_sync) {
       // In sync when the worker has answered every request and the answer is on screen.
       const bool in_sync = v.playback->idle() && !v.playback->status().busy && v.shown &&
-                           v.shown->frame.step == std::min(v.requested, v.shown->steps_done);
+                           v.shown->shown == std::min(v.requested, v.shown->steps_done);
       if (!in_sync) {
         if (!v.syncing) {
           v.syncing = true;
@@ -233,6 +233,10 @@ int run_window(ViewerScene scene, const WindowOptions& options) {
   Box bounds;
   for (const flow::SeedCell& s : scene.objects.seeds) {
     for (const Vec3& p : s.cell.corners) bounds.add(p);
+  }
+  if (scene.output_steps) {  // a run's output: every bubble it wrote
+    for (const OutputBubbles& b : *scene.output_steps)
+      for (const Vec3& p : b.positions) bounds.add(p);
   }
   if (bounds.empty()) bounds = domain_box(scene);
   v.aspect = double(options.width) / options.height;

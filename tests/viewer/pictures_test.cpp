@@ -457,3 +457,44 @@ TEST(ViewerWindowLayout, PanelsStayOnScreenApartAndClearOfTheBars) {
     }
   }
 }
+
+// `bubbles view RUN_DIR` under Xvfb: the written steps are shown (the step keys move through
+// them), and the screenshot key writes the 3D view with the bar's numbers into the working
+// directory.
+TEST_F(ViewerPictures, WindowShowsARunsOutputAndTheScreenshotKeyWritesIt) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "xvfb-run is not installed (Debian package xvfb)";
+  }
+  const std::string scene =
+      (fs::path(BUBBLES_SOURCE_DIR) / "data" / "scenes" / "fig04-erosion.json").string();
+  int rc = 0;
+  output_of("run " + scene + " --steps 20 --out " + file("run"), &rc);
+  ASSERT_EQ(rc, 0);
+  const std::string script = "wait 3; screenshot " + file("a.png") + "; key n; key n; wait 2; " +
+                             "screenshot " + file("b.png") + "; key s; wait 3; quit";
+  const std::string cmd = "cd '" + dir_.string() + "' && xvfb-run -a -s '-screen 0 640x480x24' " +
+                          std::string(BUBBLES_EXE) + " view run --size 480x360 --script '" +
+                          script + "' 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_TRUE(p);
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  EXPECT_NE(out.find("(step 0)"), std::string::npos) << out;
+  EXPECT_NE(out.find("(step 20)"), std::string::npos) << out;  // the third written step
+  const Image a = read_png(file("a.png")), b = read_png(file("b.png"));
+  EXPECT_NE(a.rgba, b.rgba);
+  EXPECT_GT(content_share(a), 0.05);
+  const std::string key = file("bubbles-run-step20.png");
+  ASSERT_TRUE(fs::exists(key)) << out;
+  const Image k = read_png(key);
+  EXPECT_EQ(k.width, 480);
+  // The key's screenshot has the bar's numbers; the view under it is b's.
+  std::size_t text = 0;
+  const Overlay o = make_overlay(Frame(), Camera(), 480, 360, true, false);
+  for (int y = 0; y < 360; ++y)
+    for (int x = static_cast<int>(o.bars[0].rect.x1) + 6; x < 480; ++x) text += k.pixel(x, y)[0] < 100;
+  EXPECT_GT(text, 40u);
+}
