@@ -61,6 +61,10 @@ g::SurfaceOptions surface_options_from(Args& a) {
   o.iterations_per_level = a.integer("iterations", o.iterations_per_level, 0, 1000);
   o.final_iterations = a.integer("final-iterations", o.final_iterations, 0, 1000);
   o.finishing_pairs = a.integer("finishing-pairs", o.finishing_pairs, 0, 1000);
+  o.normalised_frame = !a.flag("no-normalised-frame");
+  o.radial_iterations = a.integer("radial-iterations", o.radial_iterations, 0, 10000);
+  o.radial_threshold_deg = a.number("radial-threshold", o.radial_threshold_deg, 0, 89.999);
+  o.radial_volume_weight = a.number("radial-volume-weight", o.radial_volume_weight, 0, 100);
   o.lambda = a.number("lambda", o.lambda, 1e-9, 1 - 1e-9);
   const std::string hard = a.str("hard-rule", "reflex-hex-edges");
   if (hard == "reflex-hex-edges") {
@@ -84,7 +88,11 @@ const char* const kSurfaceOptionsHelp =
     "  --iterations N         fairing passes after each split (default 2)\n"
     "  --final-iterations N   extra passes at the finest level (default 0)\n"
     "  --finishing-pairs N    Taubin lambda|mu pairs of scale-dependent umbrella passes after\n"
-    "                         them (default 5; 0 = the paper's schedule alone)\n"
+    "                         them (default 2; 0 = the paper's schedule alone)\n"
+    "  --no-normalised-frame  fair in the cell's own frame, not its affinely normalised one\n"
+    "  --radial-iterations N  radial smoothing steps after the finishing (default 60; 0 = off)\n"
+    "  --radial-threshold A   neighbour angles below A degrees cost it nothing (default 10)\n"
+    "  --radial-volume-weight W  its outward push (default 0.03)\n"
     "  --lambda L             umbrella damping, 0 < L < 1 (default 0.5)\n"
     "  --hard-rule R          reflex-hex-edges | concave-skeleton | none (default "
     "reflex-hex-edges)\n"

@@ -22,7 +22,8 @@ int run_fairing_study(Args& a) {
         << "usage: bubbles fairing-study [--cells N] [--seed S] [--depths 2,3] --out table.csv "
            "[--summary FILE.md]\n\n"
            "For each fairing operator and depth (umbrella and curvature-weighted on the paper's "
-           "schedule,\nand the default: curvature-weighted and the finishing), over N random cells "
+           "schedule,\nthe finishing alone (the earlier default) and the default: normalised frame, "
+           "finishing and\nradial smoothing), over N random cells "
            "of each kind\n(geometry::kCellKinds): containment and self-intersection rates (exact), "
            "volume ratio,\nsmoothness (medians of each bubble's largest and 95th-percentile "
            "neighbour angle),\nHausdorff distance to the Loop limit surface (relative to the "
@@ -55,17 +56,23 @@ int run_fairing_study(Args& a) {
       depths.push_back(static_cast<int>(d));
     }
   }
-  // The paper's two operators on its schedule (no finishing), then the default settings.
+  // The paper's two operators on its schedule alone (no finishing, normalised frame or radial
+  // smoothing); the finishing alone as it was the default before the normalised frame and the
+  // radial smoothing (5 pairs, docs/fairing.md); then the default settings.
   struct Config {
     const char* name;
     g::FairingOperator op;
     int finishing_pairs;
+    bool normalised_frame;
+    int radial_iterations;
   };
-  constexpr int kConfigs = 3;
+  constexpr int kConfigs = 4;
+  const g::SurfaceOptions d;
   const Config configs[kConfigs] = {
-      {"umbrella", g::FairingOperator::umbrella, 0},
-      {"curvature-weighted", g::FairingOperator::curvature_weighted, 0},
-      {"default", g::SurfaceOptions{}.fairing, g::SurfaceOptions{}.finishing_pairs}};
+      {"umbrella", g::FairingOperator::umbrella, 0, false, 0},
+      {"curvature-weighted", g::FairingOperator::curvature_weighted, 0, false, 0},
+      {"finishing-only", g::FairingOperator::curvature_weighted, 5, false, 0},
+      {"default", d.fairing, d.finishing_pairs, d.normalised_frame, d.radial_iterations}};
   const auto& kinds = g::kCellKinds;
   const auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -107,6 +114,8 @@ int run_fairing_study(Args& a) {
           o.depth = depth;
           o.fairing = configs[k].op;
           o.finishing_pairs = configs[k].finishing_pairs;
+          o.normalised_frame = configs[k].normalised_frame;
+          o.radial_iterations = configs[k].radial_iterations;
           const auto t0 = std::chrono::steady_clock::now();
           g::make_surface(cell, o, w, s);
           const auto t1 = std::chrono::steady_clock::now();

@@ -58,7 +58,7 @@ struct SurfaceOptions {
   /// guarantees below hold unchanged. 0 turns it off.
   int radial_iterations = 60;
   double radial_threshold_deg = 10;  ///< angles below this cost nothing; in [0, 90)
-  double radial_volume_weight = 0.05;  ///< outward push against the smoothing; >= 0
+  double radial_volume_weight = 0.03;  ///< outward push against the smoothing; >= 0
   /// Damping lambda of the umbrella operator (eq. 2), 0 < lambda < 1.
   double lambda = 0.5;
   /// Face centres (hibernate vertices) join only the passes of the finest level.
