@@ -80,6 +80,13 @@ io::RunEstimate estimate_run(const io::Scene& scene, std::size_t seeds, const fs
   if (scene.output.ply) per_step += vertices * 63 + triangles * 29;
   if (scene.output.off) per_step += vertices * 60 + triangles * 24;
   if (scene.output.vtp) per_step += vertices * 96 + triangles * 40;
+  // Point arrays per vertex (colour.array, which colour_value repeats in the PLY, and
+  // output.point_arrays; "all" counted as PLOT3D's 5): a PLY float, a base64 Float64.
+  const double arrays = (scene.colour.array.empty() ? 0.0 : 2.0) +
+                        static_cast<double>(scene.output.point_arrays.size()) +
+                        (scene.output.all_point_arrays ? 5.0 : 0.0);
+  if (scene.output.ply) per_step += vertices * 4 * arrays;
+  if (scene.output.vtp) per_step += vertices * 11 * arrays;
   const double steps = 1.0 + scene.steps / std::max(1, scene.output.every);
   e.disk_bytes = static_cast<std::uint64_t>(bubbles * per_step * steps);
   return e;

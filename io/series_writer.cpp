@@ -216,8 +216,10 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
         meshes.vertex_scalars.push_back({"colour_value", vertex_values_[0]});
       else
         meshes.scalars.push_back({"colour_value", colour});
+      // The arrays are lent to the PLY (moved, not copied) and taken back for the VTP below.
+      const std::size_t lent = meshes.vertex_scalars.size();
       for (std::size_t k = 0; k < selection_.written.size(); ++k)
-        meshes.vertex_scalars.push_back({selection_.ply_names[k], vertex_values_[k]});
+        meshes.vertex_scalars.push_back({selection_.ply_names[k], std::move(vertex_values_[k])});
       meshes.colour_by = "colour_value";
       ExportOptions eo;
       eo.binary = scene_.output.ply_binary;
@@ -234,6 +236,8 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
         written.push_back(step_file("bubbles", step, "off"));
         write_bubbles(written.back(), topo, meshes, eo);
       }
+      for (std::size_t k = 0; k < selection_.written.size(); ++k)
+        vertex_values_[k] = std::move(meshes.vertex_scalars[lent + k].values);
     }
     if (scene_.output.vtp) {
       vtp_.clear();

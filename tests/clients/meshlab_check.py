@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """MeshLab (meshlabserver under xvfb-run) measures every kind of bubble file the project writes:
 `bubbles surface` PLY (binary, ASCII, float32) and OFF for cells of several kinds, and the step
-PLYs of a run with the checker texture. Each must be two-manifold with no boundary edge, no hole,
+PLYs of a run with the checker texture and of one coloured by a dataset's point array. Each must be two-manifold with no boundary edge, no hole,
 one connected component per bubble, and MeshLab's volume must equal the project's (the surface
 volume bubbles reports) to 1e-6. Texture coordinates must reach MeshLab as wedge coordinates.
 
@@ -161,6 +161,36 @@ def main():
                 check_closed(f"{scene} {f}", m, len(ids), volume)
                 measured += 1
             check(most >= at_least, f"{scene}: at most {most} bubbles in a step, expected {at_least}")
+        # Step PLYs coloured per vertex by a dataset's point array (the blunt fin's Pressure) and
+        # carrying its Density: still one closed component per bubble for MeshLab, the arrays'
+        # float properties positive at every vertex.
+        with open(os.path.join(args.scenes, "real-bluntfin.json")) as f:
+            scene = json.load(f)
+        for key in ("grid", "solution"):
+            scene["field"][key] = os.path.normpath(os.path.join(args.scenes, scene["field"][key]))
+        scene["colour"] = {"array": "Pressure", "map": "coolwarm"}
+        scene["output"] = {"formats": ["ply"], "point_arrays": ["Density"]}
+        scene_path = os.path.join(work, "bluntfin-pressure.json")
+        with open(scene_path, "w") as f:
+            json.dump(scene, f)
+        run_dir = os.path.join(work, "bluntfin-pressure")
+        r = subprocess.run([args.bubbles, "run", scene_path, "--out", run_dir, "--steps", "20",
+                            "--every", "10", "--quiet"], capture_output=True, text=True)
+        if check(r.returncode == 0, f"bubbles run bluntfin-pressure: exit {r.returncode}: {r.stderr}"):
+            plys = sorted(f for f in os.listdir(run_dir) if f.startswith("bubbles_") and f.endswith(".ply"))
+            check(len(plys) == 3, f"bluntfin-pressure: {len(plys)} step PLYs, expected 3")
+            for f in plys:
+                path = os.path.join(run_dir, f)
+                table = ply_vertex_table(path)
+                for array in ("Pressure", "Density"):
+                    if check(array in table.dtype.names, f"bluntfin-pressure {f}: no {array} property"):
+                        values = table[array]
+                        check(bool(np.all(np.isfinite(values)) and np.all(values > 0)),
+                              f"bluntfin-pressure {f}: {array} not finite and positive everywhere")
+                ids = np.unique(table["bubble_id"])
+                volume = sum(float(table["surface_volume"][table["bubble_id"] == i][0]) for i in ids)
+                check_closed(f"bluntfin-pressure {f}", meshlab(path, work), len(ids), volume)
+                measured += 1
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(f"meshlab_check: {measured} files measured by MeshLab, {len(FAILURES)} checks failed")

@@ -277,12 +277,71 @@ def check_run_outputs(bubbles, scenes):
     return checked
 
 
+def check_point_array_run(bubbles, scenes):
+    """A blunt-fin run coloured by the dataset's Pressure (colour.array) and writing its Density
+    (output.point_arrays): VTK reads both as per-point arrays of every .vtp, Pressure the active
+    scalars, finite and positive at every vertex, and the PLYs name them as vertex properties."""
+    folder = tempfile.mkdtemp(prefix="bubbles_vtk_arrays_")
+    try:
+        with open(os.path.join(scenes, "real-bluntfin.json")) as f:
+            scene = json.load(f)
+        for key in ("grid", "solution"):
+            scene["field"][key] = os.path.normpath(os.path.join(scenes, scene["field"][key]))
+        scene["colour"] = {"array": "Pressure", "map": "coolwarm"}
+        scene["output"] = {"formats": ["ply", "vtp"], "every": 10, "point_arrays": ["Density"]}
+        scene_path = os.path.join(folder, "arrays.json")
+        with open(scene_path, "w") as f:
+            json.dump(scene, f)
+        out = os.path.join(folder, "out")
+        subprocess.run([bubbles, "run", scene_path, "--out", out, "--quiet", "--steps", "20"],
+                       check=True)
+        checked = 0
+        for name in sorted(os.listdir(out)):
+            path = os.path.join(out, name)
+            if name.endswith(".vtp"):
+                data = read_vtp(path)
+                pd = data.GetPointData()
+                n = data.GetNumberOfPoints()
+                active = pd.GetScalars()
+                check(active is not None and active.GetName() == "Pressure",
+                      f"{name}: the active scalars are not Pressure")
+                for array in ("Pressure", "Density"):
+                    a = pd.GetArray(array)
+                    if not check(a is not None, f"{name}: VTK found no point array {array}"):
+                        continue
+                    check(a.GetNumberOfTuples() == n and a.GetNumberOfComponents() == 1,
+                          f"{name}: {array} has {a.GetNumberOfTuples()} tuples for {n} points")
+                    values = [a.GetValue(i) for i in range(a.GetNumberOfTuples())]
+                    check(all(math.isfinite(v) and v > 0 for v in values),
+                          f"{name}: {array} is not finite and positive at every vertex")
+                    check(max(values) > min(values), f"{name}: {array} is constant")
+                checked += 1
+            elif name.endswith(".ply"):
+                with open(path, "rb") as f:
+                    header = f.read(4096).split(b"end_header")[0].decode("ascii")
+                for array in ("Pressure", "Density", "colour_value"):
+                    check(f"property float {array}\n" in header, f"{name}: no float {array} property")
+                reader = vtkPLYReader()
+                reader.SetFileName(path)
+                reader.Update()
+                messages = vtk_messages()
+                check(not messages, f"{name}: VTK said: {messages[:300]}")
+                check(reader.GetOutput().GetNumberOfPoints() > 0, f"{name}: VTK read no points")
+                checked += 1
+        check(checked >= 6, f"point-array run: {checked} files checked, expected 3 steps of 2")
+        print(f"point-array run: VTK read Pressure and Density in {checked} files")
+        return checked
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 def main(argv):
     if len(argv) == 7 and argv[1] == "--writer" and argv[3] == "--bubbles" and argv[5] == "--scenes":
         folder = tempfile.mkdtemp(prefix="bubbles_vtk_readers_")
         try:
             subprocess.run([argv[2], folder], check=True)
-            checked = check_folder(folder) + check_run_outputs(argv[4], argv[6])
+            checked = (check_folder(folder) + check_run_outputs(argv[4], argv[6]) +
+                       check_point_array_run(argv[4], argv[6]))
         finally:
             shutil.rmtree(folder, ignore_errors=True)
     elif len(argv) == 3 and argv[1] == "--writer":
