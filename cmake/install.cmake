@@ -26,6 +26,7 @@ foreach(folder geometry flow io)
           PATTERN "mesh_checks.h" EXCLUDE
           PATTERN "mesh_text.h" EXCLUDE
           PATTERN "message_text.h" EXCLUDE
+          PATTERN "obstacle_checks.h" EXCLUDE
           PATTERN "ply_read.h" EXCLUDE
           PATTERN "scene_error.h" EXCLUDE
           PATTERN "scene_json.h" EXCLUDE

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <numeric>
 #include <string>
 #include <unordered_map>
 
@@ -460,6 +462,36 @@ WallMesh extract_wall_mesh(const MultiBlockField& field) {
   for (std::size_t b = 0; b < field.block_count(); ++b)
     append_walls(field.block(b), static_cast<int>(b), mesh);
   return mesh;
+}
+
+std::shared_ptr<const geometry::Obstacle> wall_obstacle(const VectorField& field) {
+  WallMesh mesh;
+  if (const auto* grid = dynamic_cast<const GridField*>(&field))
+    mesh = extract_wall_mesh(*grid);
+  else if (const auto* blocks = dynamic_cast<const MultiBlockField*>(&field))
+    mesh = extract_wall_mesh(*blocks);
+  if (mesh.triangles.empty()) return nullptr;
+  // Weld exact duplicates, so that the closest-point queries see one surface across a seam.
+  std::vector<int> order(mesh.positions.size());
+  std::iota(order.begin(), order.end(), 0);
+  auto less = [&](int a, int b) {
+    const Vec3 &p = mesh.positions[a], &q = mesh.positions[b];
+    return std::lexicographical_compare(p.data(), p.data() + 3, q.data(), q.data() + 3);
+  };
+  std::sort(order.begin(), order.end(), less);
+  std::vector<int> weld(mesh.positions.size());
+  std::vector<Vec3> positions;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k == 0 || mesh.positions[order[k]] != mesh.positions[order[k - 1]])
+      positions.push_back(mesh.positions[order[k]]);
+    weld[order[k]] = static_cast<int>(positions.size()) - 1;
+  }
+  for (geometry::Tri& t : mesh.triangles)
+    for (int& v : t) v = weld[v];
+  geometry::ObstacleOptions options;
+  options.surface = geometry::ObstacleSurface::wall;
+  return std::make_shared<const geometry::Obstacle>("walls", std::move(positions),
+                                                    std::move(mesh.triangles), options);
 }
 
 }  // namespace bubbles::flow

@@ -2,12 +2,15 @@
 // Walls implied by gridded data (docs/flow.md): the boundary faces of a grid field that
 // WallOptions makes walls (flow/grid_field.h), as a triangle mesh for display.
 //
-// The mesh is open (a plate and the side of a fin are not a closed solid), so it is not a
-// geometry::Obstacle: the fields themselves answer Validity::inside_obstacle beyond a wall, and
-// erosion works from that validity.
+// The mesh is open (a plate and the side of a fin are not a closed solid). The fields answer
+// Validity::inside_obstacle beyond a wall, and erosion of corners works from that validity;
+// wall_obstacle() makes the same faces a geometry::Obstacle of kind wall, so that bubbles split
+// at walls and erode against them as at meshes (docs/lifecycle.md, walls).
+#include <memory>
 #include <vector>
 
 #include "flow/grid_field.h"
+#include "geometry/obstacle.h"
 #include "geometry/types.h"
 
 namespace bubbles::flow {
@@ -29,5 +32,11 @@ struct WallMesh {
 WallMesh extract_wall_mesh(const GridField& field);
 /// The wall faces of every block, in block order.
 WallMesh extract_wall_mesh(const MultiBlockField& field);
+
+/// The walls of a GridField or MultiBlockField as one obstacle named "walls"
+/// (geometry::ObstacleSurface::wall), its vertices welded where two grid points (a periodic
+/// seam, two blocks) have the same coordinates exactly; null when the field is of another kind
+/// or has no walls. Builds an AABB tree: call once per field, not per step. Thread-safe.
+std::shared_ptr<const geometry::Obstacle> wall_obstacle(const VectorField& field);
 
 }  // namespace bubbles::flow

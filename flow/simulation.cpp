@@ -12,6 +12,7 @@
 #include <string>
 
 #include "flow/bubble_surface.h"
+#include "flow/grid_walls.h"
 #include "flow/scalars.h"
 #include "flow/seeds.h"
 #include "geometry/exceptions.h"
@@ -82,7 +83,9 @@ Vec3 centroid(const HexCell& c) {
 }
 
 // Axis-aligned overlap of the cell's corners (its bounding volume is inside their hull) with an
-// obstacle's box: a cheap reject before the exact CGAL queries.
+// obstacle's box: a cheap reject before the exact CGAL queries. A grid's walls span the domain,
+// so for them the box says little; the hull also lies in the ball about the corner centroid
+// through the farthest corner, and a wall farther than that from the centroid cannot meet it.
 bool may_meet(const HexCell& c, const Obstacle& o) {
   const geometry::ObstacleBounds b = o.bounds();
   Vec3 lo = c.corners[0], hi = c.corners[0];
@@ -90,7 +93,12 @@ bool may_meet(const HexCell& c, const Obstacle& o) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  return (lo.array() <= b.hi.array()).all() && (hi.array() >= b.lo.array()).all();
+  if (!((lo.array() <= b.hi.array()).all() && (hi.array() >= b.lo.array()).all())) return false;
+  if (!o.is_wall()) return true;
+  const Vec3 m = centroid(c);
+  double radius = 0;
+  for (const Vec3& p : c.corners) radius = std::max(radius, (p - m).norm());
+  return o.distance(m) <= radius * (1 + 1e-9) + 1e-300;
 }
 
 // Degenerate or inverted (the cheap half of geometry::check_cell; a twisted cell lives on and its
@@ -388,6 +396,9 @@ Simulation::Simulation(std::shared_ptr<const VectorField> field, SimulationOptio
   check_options(options);
   impl_->field = std::move(field);
   impl_->options = options;
+  if (options.wall_obstacles) {
+    if (auto walls = wall_obstacle(*impl_->field)) impl_->obstacles.push_back(std::move(walls));
+  }
   if (options.threads > 0)
     impl_->arena.initialize(options.threads);
   else

@@ -79,6 +79,10 @@ struct SimulationOptions {
   /// that meets the field's own invalid region only erodes.
   bool split = true;
   SplitOptions split_options;
+  /// The walls of a gridded field (flow/grid_walls.h) become an obstacle named "walls", first in
+  /// obstacles(): bubbles split at them and erode against their faces as at a mesh, on top of
+  /// the erosion of corners that the field reports inside a wall (docs/lifecycle.md, walls).
+  bool wall_obstacles = true;
   bool break_enabled = false;  ///< §3.2, off by default as in the paper's Fig. 13
   BreakOptions break_options;
   /// No break (nor split into two) once this many bubbles are alive: a runaway cascade stops.
@@ -96,7 +100,8 @@ class Simulation {
   Simulation& operator=(Simulation&&) noexcept;
 
   /// Obstacle meshes in the flow: corners inside one are eroded (lifecycle erode()), cells that
-  /// meet one with all corners outside are split. Add before the first step.
+  /// meet one with all corners outside are split. Add before the first step. obstacles() holds
+  /// the field's walls first when SimulationOptions::wall_obstacles made them one.
   void add_obstacle(std::shared_ptr<const geometry::Obstacle> obstacle);
 
   /// Adds a seed bubble born at the current step. check_seed() runs first (against the field and

@@ -1,6 +1,6 @@
 #pragma once
-// A solid obstacle in the flow (paper section 3.1): a closed, outward-oriented triangle mesh held
-// in an AABB tree, answering inside / distance / closest-point-with-tangent-plane queries for
+// A solid obstacle in the flow (paper section 3.1): a closed, outward-oriented triangle mesh (or
+// the open wall of gridded data, ObstacleSurface::wall) held in an AABB tree, answering inside / distance / closest-point-with-tangent-plane queries for
 // erosion, and cell-versus-obstacle intersection for the split rule.
 //
 // The mesh is validated once, at construction; every query afterwards is const and safe to call
@@ -17,13 +17,27 @@
 
 namespace bubbles::geometry {
 
+/// What the triangles bound.
+enum class ObstacleSurface : std::uint8_t {
+  /// A closed, outward-oriented surface bounding a solid (a mesh file, a shape).
+  closed,
+  /// An open surface whose front side (the side the triangles' normals point to, i.e. counter-
+  /// clockwise seen from there) is the fluid: the walls of gridded data, whose back side is
+  /// outside the grid (docs/lifecycle.md, walls). It need not be closed, manifold or free of
+  /// self-intersection (a grid's seams and collapsed faces are not), and triangles without area
+  /// are dropped instead of refused.
+  wall,
+};
+
 struct ObstacleOptions {
+  ObstacleSurface surface = ObstacleSurface::closed;
   /// A mesh that is consistently oriented but inward (negative enclosed volume) is an error
   /// naming the volume by default, because a flipped file usually means a wrong export. With
   /// `reorient` every triangle is flipped instead (and `triangles()` returns the flipped ones).
   bool reorient = false;
   /// The exact self-intersection check (CGAL Polygon_mesh_processing) costs O(n log n) at
   /// construction; switch it off only for meshes already known to be clean.
+  /// Ignored for walls, which are never checked.
   bool check_self_intersection = true;
 };
 
@@ -67,6 +81,8 @@ class Obstacle {
   ///  - encloses a negative volume (inward orientation) unless options.reorient, or zero volume.
   /// Vertices used by no triangle are kept but ignored. Several disjoint closed components are
   /// allowed (a point is inside when it is inside an odd number of them).
+  /// For ObstacleSurface::wall only the first three checks apply (empty, index, non-finite), and
+  /// it throws when no triangle has an area; triangles() then holds the triangles kept.
   Obstacle(std::string name, std::vector<Vec3> positions, std::vector<Tri> triangles,
            const ObstacleOptions& options = {});
   ~Obstacle();
@@ -79,13 +95,19 @@ class Obstacle {
   const std::vector<Vec3>& positions() const;
   const std::vector<Tri>& triangles() const;  ///< outward-oriented (flipped if reoriented)
   ObstacleBounds bounds() const;
-  double volume() const;    ///< enclosed volume, positive
+  double volume() const;    ///< enclosed volume, positive (0 for a wall)
   bool reoriented() const;  ///< true if options.reorient flipped the mesh
+  bool is_wall() const;     ///< ObstacleSurface::wall
 
   /// Exact: is `p` in the closed solid bounded by the surface? Points exactly on the surface
   /// count as inside, so that "not inside" always means strictly in the free flow (an eroded
   /// corner must end up strictly outside). Decided by CGAL::Side_of_triangle_mesh (ray parity
   /// with exact predicates, re-shooting a random ray whenever one grazes an edge or vertex).
+  /// For a wall, "inside" means behind it, decided at the closest point: exactly (CGAL's
+  /// orientation predicate) when that is inside a triangle, by the pseudo-normal when it is on
+  /// an edge or vertex between triangles, and never when it is on the wall's rim (an edge of one
+  /// triangle, or a vertex on one): a point past the rim is beside the wall, and a point behind
+  /// a wall that reaches the grid's edge is outside the grid, which the field says.
   bool inside(const Vec3& p) const;
   /// inside() of p[0..n) into out[0..n) (1 inside or on the surface, 0 outside).
   void inside(const Vec3* p, std::size_t n, std::uint8_t* out) const;
@@ -113,6 +135,8 @@ class Obstacle {
   /// the cell, and when the cell lies inside the obstacle. This is the paper's split test: all
   /// corners valid yet the cell meets the obstacle. Meaningful for valid cells
   /// (require_valid_cell); degenerate control triangles are tested as segments or points.
+  /// For a wall: true when the surfaces touch or cross or a wall component lies inside the cell
+  /// (a cell wholly behind a wall has its corners in invalid data, which the field reports).
   bool intersects_hex(const std::array<Vec3, 8>& corners) const;
 
  private:

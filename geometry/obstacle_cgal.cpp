@@ -22,10 +22,19 @@
 #include "geometry/exceptions.h"
 #include "geometry/metrics.h"
 #include "geometry/obstacle.h"
+#include "geometry/obstacle_checks.h"
 #include "geometry/topology.h"
 
 namespace bubbles::geometry {
 namespace {
+
+using obstacle_checks::check_degenerate;
+using obstacle_checks::check_edges;
+using obstacle_checks::check_indices_and_points;
+using obstacle_checks::check_vertex_fans;
+using obstacle_checks::fail;
+using obstacle_checks::wall_edges;
+using obstacle_checks::wall_triangles;
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
@@ -39,143 +48,6 @@ using Side = CGAL::Side_of_triangle_mesh<Mesh, K, CGAL::Default, Tree>;
 
 Point to_point(const Vec3& v) {
   return Point(v.x(), v.y(), v.z());
-}
-
-[[noreturn]] void fail(const std::string& name, const std::string& what) {
-  throw InvalidInput("obstacle '" + name + "': " + what);
-}
-
-std::string edge_text(int a, int b) {
-  return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
-}
-
-void check_indices_and_points(const std::string& name, const std::vector<Vec3>& pos,
-                              const std::vector<Tri>& tris) {
-  if (tris.empty()) fail(name, "the mesh has no triangles");
-  const int nv = static_cast<int>(pos.size());
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int v = tris[t][k];
-      if (v < 0 || v >= nv) {
-        fail(name, "triangle " + std::to_string(t) + " has vertex index " + std::to_string(v) +
-                       " out of range (" + std::to_string(nv) + " vertices)");
-      }
-      if (!pos[v].allFinite()) {
-        fail(name, "vertex " + std::to_string(v) + " (of triangle " + std::to_string(t) +
-                       ") has a non-finite coordinate");
-      }
-    }
-  }
-}
-
-void check_degenerate(const std::string& name, const std::vector<Vec3>& pos,
-                      const std::vector<Tri>& tris) {
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    const Tri& f = tris[t];
-    if (f[0] == f[1] || f[1] == f[2] || f[2] == f[0]) {
-      fail(name, "triangle " + std::to_string(t) +
-                     " is degenerate (a repeated vertex: " + std::to_string(f[0]) + ", " +
-                     std::to_string(f[1]) + ", " + std::to_string(f[2]) + ")");
-    }
-    // Exact: a zero-area triangle has no normal and breaks the side and split tests.
-    if (CGAL::collinear(to_point(pos[f[0]]), to_point(pos[f[1]]), to_point(pos[f[2]]))) {
-      fail(name, "triangle " + std::to_string(t) + " is degenerate (its vertices " +
-                     std::to_string(f[0]) + ", " + std::to_string(f[1]) + ", " +
-                     std::to_string(f[2]) + " are collinear)");
-    }
-  }
-}
-
-/// Checks that every edge is used by exactly two triangles traversing it in opposite
-/// directions, and returns for each triangle the neighbour across edge k = (corner k, k+1).
-std::vector<std::array<int, 3>> check_edges(const std::string& name, const std::vector<Tri>& tris) {
-  struct Half {
-    int lo, hi, tri, k;
-    bool forward;  // traversed from lo to hi
-  };
-  std::vector<Half> halves;
-  halves.reserve(3 * tris.size());
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const int a = tris[t][k], b = tris[t][(k + 1) % 3];
-      halves.push_back({std::min(a, b), std::max(a, b), static_cast<int>(t), k, a < b});
-    }
-  }
-  std::sort(halves.begin(), halves.end(), [](const Half& x, const Half& y) {
-    if (x.lo != y.lo) return x.lo < y.lo;
-    if (x.hi != y.hi) return x.hi < y.hi;
-    return x.tri < y.tri;
-  });
-  std::vector<std::array<int, 3>> neighbour(tris.size(), {-1, -1, -1});
-  for (std::size_t i = 0; i < halves.size();) {
-    std::size_t j = i;
-    while (j < halves.size() && halves[j].lo == halves[i].lo && halves[j].hi == halves[i].hi) ++j;
-    const Half& h = halves[i];
-    const std::size_t count = j - i;
-    if (count == 1) {
-      fail(name, edge_text(h.lo, h.hi) + " of triangle " + std::to_string(h.tri) +
-                     " is a boundary edge (no other triangle uses it): the mesh is not closed");
-    }
-    if (count > 2) {
-      std::string list;
-      for (std::size_t m = i; m < j; ++m) {
-        list += (m > i ? ", " : "") + std::to_string(halves[m].tri);
-      }
-      fail(name, edge_text(h.lo, h.hi) + " is shared by " + std::to_string(count) + " triangles (" +
-                     list + "): non-manifold edge");
-    }
-    const Half& g = halves[i + 1];
-    if (h.forward == g.forward) {
-      const int from = h.forward ? h.lo : h.hi, to = h.forward ? h.hi : h.lo;
-      fail(name, "triangle " + std::to_string(h.tri) + " and triangle " + std::to_string(g.tri) +
-                     " both traverse " + edge_text(from, to) + " from " + std::to_string(from) +
-                     " to " + std::to_string(to) +
-                     ": inconsistent orientation (one of them is flipped)");
-    }
-    neighbour[h.tri][h.k] = g.tri;
-    neighbour[g.tri][g.k] = h.tri;
-    i = j;
-  }
-  return neighbour;
-}
-
-/// With every edge manifold and consistently oriented, a vertex is manifold when its triangles
-/// form a single fan: the map "next neighbour around v" is one cycle.
-void check_vertex_fans(const std::string& name, const std::vector<Tri>& tris) {
-  struct Corner {
-    int v, a, b;  // triangle (v, a, b), rotated so that v comes first
-  };
-  std::vector<Corner> corners;
-  corners.reserve(3 * tris.size());
-  for (const Tri& f : tris) {
-    for (int k = 0; k < 3; ++k) corners.push_back({f[k], f[(k + 1) % 3], f[(k + 2) % 3]});
-  }
-  auto less = [](const Corner& x, const Corner& y) { return x.v != y.v ? x.v < y.v : x.a < y.a; };
-  std::sort(corners.begin(), corners.end(), less);
-  std::vector<char> seen(corners.size(), 0);
-  for (std::size_t s = 0; s < corners.size();) {
-    std::size_t e = s;
-    while (e < corners.size() && corners[e].v == corners[s].v) ++e;
-    int fans = 0;
-    for (std::size_t i = s; i < e; ++i) {
-      if (seen[i]) continue;
-      ++fans;
-      std::size_t j = i;
-      do {
-        seen[j] = 1;
-        const Corner key{corners[j].v, corners[j].b, 0};
-        j = static_cast<std::size_t>(
-            std::lower_bound(corners.begin() + s, corners.begin() + e, key, less) -
-            corners.begin());
-      } while (j != i && j < e && !seen[j]);
-    }
-    if (fans > 1) {
-      fail(name, "vertex " + std::to_string(corners[s].v) +
-                     " is non-manifold: its triangles form " + std::to_string(fans) +
-                     " separate fans (the surface is pinched there)");
-    }
-    s = e;
-  }
 }
 
 struct Foot {
@@ -225,6 +97,8 @@ struct Obstacle::Impl {
   ObstacleBounds bounds;
   double volume = 0;
   bool reoriented = false;
+  bool wall = false;
+  std::vector<char> rim_vertex;  // walls: on an edge without a neighbour
   std::vector<Vec3> face_normal;
   std::vector<std::array<int, 3>> neighbour;  // across edge k
   std::vector<Vec3> vertex_normal;            // angle-weighted pseudo-normals
@@ -237,7 +111,29 @@ struct Obstacle::Impl {
   Tree tree;  // refers to `mesh`; Impl lives on the heap and never moves
   std::unique_ptr<Side> side;
 
-  bool inside(const Vec3& p) const { return (*side)(to_point(p)) != CGAL::ON_UNBOUNDED_SIDE; }
+  void build_closed(const ObstacleOptions& options);
+  void build_wall();
+
+  bool inside(const Vec3& p) const {
+    if (!wall) return (*side)(to_point(p)) != CGAL::ON_UNBOUNDED_SIDE;
+    const ClosestPoint c = closest(p);
+    const Tri& f = triangles[c.triangle];
+    if (c.feature == ClosestFeature::face)  // exact, also where the distance underflows
+      return CGAL::orientation(to_point(positions[f[0]]), to_point(positions[f[1]]),
+                               to_point(positions[f[2]]), to_point(p)) != CGAL::POSITIVE;
+    if (c.distance == 0) return true;
+    switch (c.feature) {
+      case ClosestFeature::face:
+        break;
+      case ClosestFeature::edge:
+        if (neighbour[c.triangle][c.feature_index] < 0) return false;
+        break;
+      case ClosestFeature::vertex:
+        if (rim_vertex[f[c.feature_index]]) return false;
+        break;
+    }
+    return (p - c.point).dot(c.normal) <= 0;
+  }
 
   ClosestPoint closest(const Vec3& p) const {
     const auto hit = tree.closest_point_and_primitive(to_point(p));
@@ -255,7 +151,12 @@ struct Obstacle::Impl {
         r.normal = face_normal[t];
         break;
       case ClosestFeature::edge: {
-        const Vec3 sum = face_normal[t] + face_normal[neighbour[t][foot.index]];
+        const int other = neighbour[t][foot.index];
+        if (other < 0) {  // a wall's rim
+          r.normal = face_normal[t];
+          break;
+        }
+        const Vec3 sum = face_normal[t] + face_normal[other];
         // Opposite normals would mean a zero-angle fold, which validation excludes.
         r.normal = sum.norm() > 0 ? sum.normalized() : face_normal[t];
         break;
@@ -268,19 +169,15 @@ struct Obstacle::Impl {
   }
 
   bool segment_hits(const Vec3& a, const Vec3& b) const {
-    if (a == b) return (*side)(to_point(a)) == CGAL::ON_BOUNDARY;
+    if (a == b) return wall ? tree.squared_distance(to_point(a)) == 0
+                            : (*side)(to_point(a)) == CGAL::ON_BOUNDARY;
     return tree.do_intersect(Segment(to_point(a), to_point(b)));
   }
 };
 
-Obstacle::Obstacle(std::string name, std::vector<Vec3> positions, std::vector<Tri> triangles,
-                   const ObstacleOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
-  m.name = std::move(name);
-  m.positions = std::move(positions);
-  m.triangles = std::move(triangles);
-  check_indices_and_points(m.name, m.positions, m.triangles);
+// A closed mesh: every check of obstacle.h, then the CGAL mesh in input order.
+void Obstacle::Impl::build_closed(const ObstacleOptions& options) {
+  Impl& m = *this;
   check_degenerate(m.name, m.positions, m.triangles);
   m.neighbour = check_edges(m.name, m.triangles);
   check_vertex_fans(m.name, m.triangles);
@@ -327,6 +224,40 @@ Obstacle::Obstacle(std::string name, std::vector<Vec3> positions, std::vector<Tr
     fail(m.name, s.str());
   }
   if (!(m.volume > 0)) fail(m.name, "the enclosed volume is zero");
+
+}
+
+// A wall: the triangles with an area, as a soup (each triangle its own three CGAL vertices), so
+// that seams, folds and flipped pairs of grid faces need no halfedge structure.
+void Obstacle::Impl::build_wall() {
+  wall = true;
+  triangles = wall_triangles(name, positions, triangles);
+  neighbour = wall_edges(triangles);
+  rim_vertex.assign(positions.size(), 0);
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (neighbour[t][k] < 0) rim_vertex[triangles[t][k]] = rim_vertex[triangles[t][(k + 1) % 3]] = 1;
+  using VI = Mesh::Vertex_index;
+  for (const Tri& f : triangles) {
+    const VI a = mesh.add_vertex(to_point(positions[f[0]]));
+    const VI b = mesh.add_vertex(to_point(positions[f[1]]));
+    const VI c = mesh.add_vertex(to_point(positions[f[2]]));
+    mesh.add_face(a, b, c);
+  }
+}
+
+Obstacle::Obstacle(std::string name, std::vector<Vec3> positions, std::vector<Tri> triangles,
+                   const ObstacleOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.name = std::move(name);
+  m.positions = std::move(positions);
+  m.triangles = std::move(triangles);
+  check_indices_and_points(m.name, m.positions, m.triangles);
+  if (options.surface == ObstacleSurface::wall)
+    m.build_wall();
+  else
+    m.build_closed(options);
 
   // Normals. A triangle that is not exactly collinear can still have a cross product that
   // rounds to zero; it has no usable normal, so it is rejected like a degenerate one.
@@ -388,7 +319,7 @@ Obstacle::Obstacle(std::string name, std::vector<Vec3> positions, std::vector<Tr
   // Built eagerly so that concurrent const queries never trigger a lazy (locked) build.
   m.tree.rebuild(faces(m.mesh).first, faces(m.mesh).second, m.mesh);
   m.tree.accelerate_distance_queries();
-  m.side = std::make_unique<Side>(m.tree);
+  if (!m.wall) m.side = std::make_unique<Side>(m.tree);
 }
 
 Obstacle::~Obstacle() = default;
@@ -412,6 +343,9 @@ double Obstacle::volume() const {
 }
 bool Obstacle::reoriented() const {
   return impl_->reoriented;
+}
+bool Obstacle::is_wall() const {
+  return impl_->wall;
 }
 
 bool Obstacle::inside(const Vec3& p) const {
@@ -474,8 +408,8 @@ bool Obstacle::intersects_hex(const std::array<Vec3, 8>& corners) const {
     }
   }
   // 2. Disjoint surfaces: each is wholly inside or wholly outside the other solid, so one
-  //    point of each decides. The cell inside the obstacle:
-  if (m.inside(corners[0])) return true;
+  //    point of each decides. The cell inside the obstacle (a wall has no inside to hold it):
+  if (!m.wall && m.inside(corners[0])) return true;
   // 3. A component of the obstacle inside the cell (only possible within the cell's box).
   Mesh cell;
   bool built = false;

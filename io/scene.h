@@ -24,6 +24,7 @@
 
 #include "flow/colour.h"
 #include "flow/field.h"
+#include "flow/grid_field.h"
 #include "flow/panel_flow.h"
 #include "flow/scene_objects.h"
 #include "flow/seeds.h"
@@ -72,6 +73,11 @@ struct SceneField {
   /// Kind::plot3d: grid (XYZ) and solution (Q) files (absolute) and the format options.
   std::filesystem::path grid, solution;
   Plot3dOptions plot3d;
+  /// Kind::vtk and Kind::plot3d: which boundary faces of the grid are walls ("walls" in the
+  /// scene, docs/scenes.md), and whether they are also an obstacle that bubbles split at
+  /// (flow::SimulationOptions::wall_obstacles).
+  flow::WallOptions walls;
+  bool walls_are_obstacles = true;
   /// Kind::panel_flow: the body, its obstacle name, the free stream and the solver options;
   /// with `add_as_obstacle` the body is also an obstacle of the simulation (erosion, split).
   SceneSurface body;

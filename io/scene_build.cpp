@@ -62,6 +62,7 @@ SceneObjects build_scene(const Scene& scene) {
   out.source = scene.source;
   out.steps = scene.steps;
   out.simulation = scene.simulation;
+  out.simulation.wall_obstacles = scene.field.walls_are_obstacles;
   out.surface = scene.surface;
 
   const SceneField& f = scene.field;
@@ -74,14 +75,14 @@ SceneObjects build_scene(const Scene& scene) {
         VtkReadOptions options;
         options.vectors = f.vectors;
         const StructuredDataset data = read_vtk_dataset(f.file.string(), options);  // or XML
-        out.field = make_field(data);
+        out.field = make_field(data, f.walls);
         out.point_arrays = make_point_arrays(data, out.field);
         break;
       }
       case SceneField::Kind::plot3d: {
         const StructuredDataset data =
             read_plot3d(f.grid.string(), f.solution.string(), f.plot3d);
-        out.field = make_grid_field(data);
+        out.field = make_grid_field(data, f.walls);
         out.point_arrays = make_point_arrays(data, out.field);
         break;
       }

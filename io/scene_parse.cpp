@@ -128,6 +128,20 @@ Plot3dOptions::Choice auto_yes_no(const Ctx& c, const json& j, const std::string
   fail(c, path, "expected \"auto\", true or false, got " + got(j));
 }
 
+// "walls": {"sides": ["i-", ...], "speed_fraction": 1e-3, "obstacle": true} of a gridded field.
+void parse_walls(const Ctx& c, const json& j, const std::string& path, SceneField& f) {
+  const Obj o(c, j, path, {"sides", "speed_fraction", "obstacle"}, "for walls");
+  f.walls = flow::WallOptions{};
+  if (const json* v = o.find("sides")) {
+    if (!v->is_array()) fail(c, o.key("sides"), "expected an array of sides, got " + got(*v));
+    const Keys sides = {"i-", "i+", "j-", "j+", "k-", "k+"};
+    for (std::size_t i = 0; i < v->size(); ++i)
+      f.walls.wall_sides[choice(c, (*v)[i], at(o.key("sides"), i), sides, "grid side")] = true;
+  }
+  f.walls.wall_speed_fraction = o.nonneg("speed_fraction", f.walls.wall_speed_fraction);
+  f.walls_are_obstacles = o.flag("obstacle", f.walls_are_obstacles);
+}
+
 SceneField parse_field(const Ctx& c, const json& j, const std::string& path, SceneField f = {}) {
   const Keys types = {"analytic", "vtk", "plot3d", "panel_flow"};
   f.kind = static_cast<SceneField::Kind>(type_of(c, j, path, types, "field type"));
@@ -160,16 +174,18 @@ SceneField parse_field(const Ctx& c, const json& j, const std::string& path, Sce
       break;
     }
     case SceneField::Kind::vtk: {
-      const Obj o(c, j, path, {"type", "file", "vectors"}, context);
+      const Obj o(c, j, path, {"type", "file", "vectors", "walls"}, context);
       f.file = file_path(c, o.need("file"), o.key("file"));
       f.vectors = o.str("vectors", "");
+      if (const json* v = o.find("walls")) parse_walls(c, *v, o.key("walls"), f);
       break;
     }
     case SceneField::Kind::plot3d: {
       const Obj o(c, j, path,
                   {"type", "grid", "solution", "byte_order", "precision", "record_markers",
-                   "multi_block", "iblank", "bad_density"},
+                   "multi_block", "iblank", "bad_density", "walls"},
                   context);
+      if (const json* v = o.find("walls")) parse_walls(c, *v, o.key("walls"), f);
       f.grid = file_path(c, o.need("grid"), o.key("grid"));
       f.solution =
           file_path(c, o.need("solution", "the Q file: it holds the velocity"), o.key("solution"));

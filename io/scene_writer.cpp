@@ -76,6 +76,17 @@ void put_surface(json& o, const SceneSurface& s, const fs::path& dir) {
   }
 }
 
+json walls_json(const SceneField& f) {
+  json sides = json::array();
+  for (std::size_t s = 0; s < 6; ++s)
+    if (f.walls.wall_sides[s]) sides.push_back(flow::to_string(static_cast<flow::GridSide>(s)));
+  json o;
+  o["sides"] = sides;
+  o["speed_fraction"] = f.walls.wall_speed_fraction;
+  o["obstacle"] = f.walls_are_obstacles;
+  return o;
+}
+
 json field_json(const SceneField& f, const fs::path& dir) {
   json o;
   o["type"] = to_string(f.kind);
@@ -93,6 +104,7 @@ json field_json(const SceneField& f, const fs::path& dir) {
     case SceneField::Kind::vtk:
       o["file"] = path_text(f.file, dir);
       o["vectors"] = f.vectors;
+      o["walls"] = walls_json(f);
       break;
     case SceneField::Kind::plot3d: {
       o["grid"] = path_text(f.grid, dir);
@@ -106,6 +118,7 @@ json field_json(const SceneField& f, const fs::path& dir) {
       o["multi_block"] = auto_yes_no(p.multi_block);
       o["iblank"] = auto_yes_no(p.iblank);
       o["bad_density"] = p.bad_density == Plot3dOptions::BadDensity::blank ? "blank" : "error";
+      o["walls"] = walls_json(f);
       break;
     }
     case SceneField::Kind::panel_flow:
