@@ -14,13 +14,16 @@
 //                 that a step of h is a step of arc length h, as vtkStreamTracer takes it with
 //                 LENGTH_UNIT (it normalises the interpolated vector at every RK4 stage); these
 //                 end points are what the VTK script compares with.
+//   curvilinear_arc  serial, hints, through the CurvilinearGridField normalised to unit speed:
+//                 the like-for-like run for vtkStreamTracer on a vtkStructuredGrid of the same
+//                 points (bench/vtk_stream_tracer.py --grid structured)
 // A corner-step is one point advanced by one RK4 step (4 field samples). Repetitions of the runs
 // are interleaved, so that the machine's slow phases hit all of them; the median is reported.
 //
 // Usage: bench_advect [--n N] [--steps S] [--h H] [--threads T] [--repeat R]
 //                     [--runs serial,blocked,parallel,curvilinear,arc] [--out DIR]
 // Writes DIR/params.txt, DIR/seeds.txt and DIR/ends_arc.txt (x y z valid, one point a line)
-// when the arc run is among the runs.
+// when the arc run is among the runs, and DIR/ends_curvilinear_arc.txt for that run.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -63,7 +66,7 @@ struct Args {
 [[noreturn]] void usage(const char* why) {
   std::fprintf(stderr,
                "bench_advect: %s\nusage: bench_advect [--n N] [--steps S] [--h H] [--threads T] "
-               "[--repeat R] [--runs serial,blocked,parallel,curvilinear,arc] [--out DIR]\n",
+               "[--repeat R] [--runs serial,blocked,parallel,curvilinear,arc,curvilinear_arc] [--out DIR]\n",
                why);
   std::exit(2);
 }
@@ -215,9 +218,11 @@ int main(int argc, char** argv) {
     for (int j = 0; j < kGrid; ++j)
       for (int i = 0; i < kGrid; ++i) positions.push_back(grid_point(i, j, k));
   std::optional<CurvilinearGridField> curvilinear;
-  if (has_run(a, "curvilinear"))
+  if (has_run(a, "curvilinear") || has_run(a, "curvilinear_arc"))
     curvilinear.emplace(GridDims{kGrid, kGrid, kGrid}, std::move(positions), vectors);
   const UnitSpeedField unit(uniform);
+  std::optional<UnitSpeedField> unit_curvilinear;
+  if (curvilinear) unit_curvilinear.emplace(*curvilinear);
   const std::vector<Vec3> seeds = make_seeds(a.n);
   const Method rk4 = Method::rk4;
 
@@ -227,14 +232,14 @@ int main(int argc, char** argv) {
   AdvanceWorkspace blocked_ws(one), arc_ws(one);
   std::optional<AdvanceWorkspace> parallel_ws;  // its arena only when used (taskset -c 0 warns)
   if (has_run(a, "parallel")) parallel_ws.emplace(many);
-  IntegratorWorkspace serial_ws, curvi_ws;
+  IntegratorWorkspace serial_ws, curvi_ws, curvi_arc_ws;
   std::vector<std::int64_t> hints;
 
   std::printf(
       "bench_advect: %s, %dx%dx%d on [%g, %g]^3, %zu seeds, %d RK4 steps of %g, "
       "%d repetitions (interleaved), median reported\n",
       analytic->describe().c_str(), kGrid, kGrid, kGrid, kLo, kHi, a.n, a.steps, a.h, a.repeat);
-  const char* names[] = {"serial", "blocked", "parallel", "curvilinear", "arc"};
+  const char* names[] = {"serial", "blocked", "parallel", "curvilinear", "arc", "curvilinear_arc"};
   std::map<std::string, Result> results;
   const auto none = [] {};
   for (int rep = 0; rep < a.repeat; ++rep) {
@@ -265,6 +270,13 @@ int main(int argc, char** argv) {
         timed(a, seeds, r, none, [&](std::vector<Vec3>& p, std::vector<Validity>& ok) {
           advance_parallel(unit, rk4, a.h, p.data(), p.size(), ok.data(), arc_ws);
         });
+      else if (n == "curvilinear_arc")
+        timed(
+            a, seeds, r, [&] { hints.assign(seeds.size(), -1); },
+            [&](std::vector<Vec3>& p, std::vector<Validity>& ok) {
+              advance(*unit_curvilinear, rk4, a.h, p.data(), p.size(), ok.data(), curvi_arc_ws,
+                      hints.data());
+            });
     }
   }
 
@@ -297,7 +309,7 @@ int main(int argc, char** argv) {
     std::printf("SPEEDUP parallel/blocked on %d threads: %.2fx\n", a.threads,
                 median(results["parallel"].rates) / median(results["blocked"].rates));
 
-  if (results.count("arc")) {
+  if (results.count("arc") || results.count("curvilinear_arc")) {
     std::filesystem::create_directories(a.out);
     std::ostringstream params;
     params.precision(17);
@@ -307,9 +319,14 @@ int main(int argc, char** argv) {
       params << "param_" << p.name << " " << p.value << "\n";
     io::write_file_atomically(a.out + "/params.txt", params.str());
     io::write_file_atomically(a.out + "/seeds.txt", points_text(seeds, nullptr));
-    io::write_file_atomically(a.out + "/ends_arc.txt",
-                              points_text(results["arc"].end, &results["arc"].validity));
-    std::printf("wrote %s/params.txt, seeds.txt, ends_arc.txt\n", a.out.c_str());
+    for (const char* run : {"arc", "curvilinear_arc"}) {
+      if (!results.count(run)) continue;
+      const std::string name = std::string("ends_") + run + ".txt";
+      io::write_file_atomically(a.out + "/" + name,
+                                points_text(results[run].end, &results[run].validity));
+      std::printf("wrote %s/%s\n", a.out.c_str(), name.c_str());
+    }
+    std::printf("wrote %s/params.txt, seeds.txt\n", a.out.c_str());
   }
   return 0;
 }

@@ -16,6 +16,11 @@ ends must then agree to rounding. VTK stores its line points as float32, so the 
 tolerance is half a float32 ulp of the coordinate (at most 3e-8 in [-1, 1]) plus 1e-9 for the
 difference of the two double computations (about 3e-8 of a cell).
 
+With --grid structured the same points and vectors are a vtkStructuredGrid instead (VTK then
+locates cells with its cell locator and inverts each hexahedron's trilinear map), and the ends are
+compared with the project's run through the same points as a curvilinear grid
+(DIR/ends_curvilinear_arc.txt): the like-for-like comparison for curvilinear data.
+
 Prints "VTK_RESULT <steps/s of wall time> <steps/s of CPU time>" and "MATCH ..." lines for scripts/bench-advect.sh.
 """
 import argparse
@@ -67,6 +72,22 @@ def make_image(params):
     return image
 
 
+def make_structured(params):
+    """The points and vectors of make_image as a vtkStructuredGrid (i fastest, as VTK)."""
+    image = make_image(params)
+    n = int(params["grid"])
+    points = vtk.vtkPoints()
+    points.SetDataTypeToDouble()
+    points.SetNumberOfPoints(n * n * n)
+    for p in range(n * n * n):
+        points.SetPoint(p, image.GetPoint(p))
+    grid = vtk.vtkStructuredGrid()
+    grid.SetDimensions(n, n, n)
+    grid.SetPoints(points)
+    grid.GetPointData().SetVectors(image.GetPointData().GetVectors())
+    return grid
+
+
 def make_seeds(points):
     vp = vtk.vtkPoints()
     vp.SetData(numpy_to_vtk(np.ascontiguousarray(points), deep=True))
@@ -106,6 +127,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dir", default="bench-advect-out")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--grid", choices=["image", "structured"], default="image")
     ap.add_argument("--step-offset", type=int, default=None,
                     help="MaximumNumberOfSteps = S + offset (default: found by a 1-seed probe)")
     args = ap.parse_args()
@@ -113,8 +135,10 @@ def main():
     params = read_params(args.dir + "/params.txt")
     steps, h = int(params["steps"]), float(params["h"])
     seeds = np.loadtxt(args.dir + "/seeds.txt", ndmin=2)
-    ends = np.loadtxt(args.dir + "/ends_arc.txt", ndmin=2)
-    image = make_image(params)
+    structured = args.grid == "structured"
+    ends = np.loadtxt(args.dir + ("/ends_curvilinear_arc.txt" if structured else "/ends_arc.txt"),
+                      ndmin=2)
+    image = make_structured(params) if structured else make_image(params)
 
     # vtkStreamTracer's step limit counts differently across versions: find the setting that
     # gives S steps on a line that stays inside (the first seed the project kept valid).
@@ -146,7 +170,8 @@ def main():
     total_steps = sum(len(ids) - 1 for _, ids in lines)
     rates = [total_steps / s for s in times]
     cpu_rates = [total_steps / s for s in cpu_times]
-    print(f"vtk_stream_tracer: VTK {vtk.vtkVersion.GetVTKVersion()}, {len(seeds)} seeds, "
+    print(f"vtk_stream_tracer: VTK {vtk.vtkVersion.GetVTKVersion()}, {image.GetClassName()}, "
+          f"{len(seeds)} seeds, "
           f"MaximumNumberOfSteps {steps + offset}, {len(lines)} lines, {total_steps} steps taken")
     # Fields 2 and 3 are what scripts/bench-advect.sh reads.
     print(f"VTK_RESULT {statistics.median(rates) / 1e6:.3f} {statistics.median(cpu_rates) / 1e6:.3f}"
