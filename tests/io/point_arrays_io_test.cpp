@@ -187,6 +187,43 @@ TEST(PointArraysReaders, OtherVectorArraysAreKeptAndGiveMagnitudes) {
   fs::remove_all(dir);
 }
 
+TEST(PointArraysReaders, MultiBlockDatasetsGiveOneArrayOverEveryBlock) {
+  // Two uniform blocks side by side (x in [0, 1] and [1, 2]); "t" = 10 x + y in both, "only0"
+  // in block 0 alone (NaN in block 1), and block 1's vectors named differently.
+  StructuredDataset d;
+  for (int b = 0; b < 2; ++b) {
+    StructuredBlock block;
+    block.dims = {3, 3, 3};
+    block.origin = Vec3(b, 0, 0);
+    block.spacing = Vec3::Constant(0.5);
+    std::vector<double> t, only;
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) {
+          const Vec3 p = block.point(i, j, k);
+          block.vectors.emplace_back(1, 0, 0);
+          t.push_back(10 * p.x() + p.y());
+          only.push_back(7);
+        }
+    block.vectors_name = b == 0 ? "v" : "u";
+    block.scalars["t"] = t;
+    if (b == 0) block.scalars["only0"] = only;
+    d.blocks.push_back(block);
+  }
+  std::shared_ptr<const flow::VectorField> field = make_field(d);
+  const auto a = make_point_arrays(d, field);
+  EXPECT_EQ(a->names_text(), "only0, t, u_magnitude, v_magnitude");
+  const std::vector<Vec3> pts{Vec3(0.3, 0.2, 0.5), Vec3(1.7, 0.9, 0.1)};
+  std::vector<std::vector<double>> v;
+  a->sample({a->find("t"), a->find("only0"), a->find("u_magnitude")}, pts.data(), 2, v);
+  EXPECT_NEAR(v[0][0], 3.2, 1e-12);
+  EXPECT_NEAR(v[0][1], 17.9, 1e-12);
+  EXPECT_NEAR(v[1][0], 7, 1e-12);
+  EXPECT_TRUE(std::isnan(v[1][1]));  // block 1 has no "only0"
+  EXPECT_TRUE(std::isnan(v[2][0]));  // nor block 0 a "u"
+  EXPECT_NEAR(v[2][1], 1, 1e-12);
+}
+
 TEST(PointArraysNames, PlyPropertyNames) {
   EXPECT_EQ(ply_property_name("Pressure"), "Pressure");
   EXPECT_EQ(ply_property_name("my scalar"), "my_scalar");
