@@ -61,7 +61,11 @@ g::SurfaceOptions surface_options_from(Args& a) {
   o.iterations_per_level = a.integer("iterations", o.iterations_per_level, 0, 1000);
   o.final_iterations = a.integer("final-iterations", o.final_iterations, 0, 1000);
   o.finishing_pairs = a.integer("finishing-pairs", o.finishing_pairs, 0, 1000);
-  o.normalised_frame = !a.flag("no-normalised-frame");
+  const std::string frame = a.str("normalised-frame", "on");
+  if (frame != "on" && frame != "off") {
+    throw InvalidInput("--normalised-frame '" + frame + "': expected on or off");
+  }
+  o.normalised_frame = frame == "on";
   o.radial_iterations = a.integer("radial-iterations", o.radial_iterations, 0, 10000);
   o.radial_threshold_deg = a.number("radial-threshold", o.radial_threshold_deg, 0, 89.999);
   o.radial_volume_weight = a.number("radial-volume-weight", o.radial_volume_weight, 0, 100);
@@ -89,7 +93,7 @@ const char* const kSurfaceOptionsHelp =
     "  --final-iterations N   extra passes at the finest level (default 0)\n"
     "  --finishing-pairs N    Taubin lambda|mu pairs of scale-dependent umbrella passes after\n"
     "                         them (default 2; 0 = the paper's schedule alone)\n"
-    "  --no-normalised-frame  fair in the cell's own frame, not its affinely normalised one\n"
+    "  --normalised-frame on|off  fair in the cell's affinely normalised frame (default on)\n"
     "  --radial-iterations N  radial smoothing steps after the finishing (default 60; 0 = off)\n"
     "  --radial-threshold A   neighbour angles below A degrees cost it nothing (default 10)\n"
     "  --radial-volume-weight W  its outward push (default 0.03)\n"
