@@ -498,3 +498,35 @@ TEST_F(ViewerPictures, WindowShowsARunsOutputAndTheScreenshotKeyWritesIt) {
     for (int x = static_cast<int>(o.bars[0].rect.x1) + 6; x < 480; ++x) text += k.pixel(x, y)[0] < 100;
   EXPECT_GT(text, 40u);
 }
+
+// --frame domain fits the domain box, obstacles and walls that are drawn; --no-domain refits
+// without the box; the default fits the bubbles alone.
+TEST(ViewerCommands, FramingFollowsWhatIsDrawn) {
+  const ViewerScene scene = floor_scene();  // a 4 x 4 x 4 grid, a floor wall, one small seed
+  const auto walls = wall_mesh(scene);
+  RenderOptions all;
+  const Box everything = drawn_surroundings(all, scene, walls.get());
+  EXPECT_NEAR((everything.hi - everything.lo).norm(), std::sqrt(48.0), 1e-9);
+  RenderOptions no_domain = all;
+  no_domain.domain = false;
+  const Box floor_only = drawn_surroundings(no_domain, scene, walls.get());
+  EXPECT_NEAR(floor_only.hi.z() - floor_only.lo.z(), 0, 1e-12);  // only the floor is left
+  no_domain.walls = false;
+  EXPECT_TRUE(drawn_surroundings(no_domain, scene, walls.get()).empty());
+
+  CommandOptions o = parse_command_options("render", {"s", "--frame", "domain", "--no-domain"});
+  EXPECT_EQ(o.framing, Framing::domain);
+  EXPECT_FALSE(o.render.domain);
+  EXPECT_THROW(parse_command_options("render", {"s", "--frame", "world"}), InvalidInput);
+  EXPECT_THROW(parse_command_options("render", {"s", "--opacity", "0"}), InvalidInput);
+  EXPECT_EQ(parse_command_options("render", {"s", "--opacity", "0.3"}).render.surroundings_opacity,
+            0.3);
+  Box seed;
+  for (const Vec3& p : scene.objects.seeds[0].cell.corners) seed.add(p);
+  const Camera bubbles = command_camera(o, seed, everything);
+  const Camera domain = command_camera(o, everything, everything);
+  const Camera floor = command_camera(o, floor_only, everything);
+  EXPECT_LT(bubbles.distance, floor.distance);
+  EXPECT_LT(floor.distance, domain.distance);
+  EXPECT_GE(bubbles.scene_radius, std::sqrt(48.0) / 2 - 1e-9);  // the planes hold the grid
+}
