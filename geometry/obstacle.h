@@ -30,7 +30,6 @@ enum class ObstacleSurface : std::uint8_t {
 };
 
 struct ObstacleOptions {
-  ObstacleSurface surface = ObstacleSurface::closed;
   /// A mesh that is consistently oriented but inward (negative enclosed volume) is an error
   /// naming the volume by default, because a flipped file usually means a wrong export. With
   /// `reorient` every triangle is flipped instead (and `triangles()` returns the flipped ones).
@@ -39,6 +38,8 @@ struct ObstacleOptions {
   /// construction; switch it off only for meshes already known to be clean.
   /// Ignored for walls, which are never checked.
   bool check_self_intersection = true;
+  /// Last, so that ObstacleOptions{reorient, check_self_intersection} still reads as before.
+  ObstacleSurface surface = ObstacleSurface::closed;
 };
 
 /// Axis-aligned bounds of the obstacle's vertices.

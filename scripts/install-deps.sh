@@ -11,8 +11,9 @@ core=(build-essential cmake libopenmesh-dev libcgal-dev libosd-dev libeigen3-dev
       libglfw3-dev libimgui-dev libstb-dev libepoxy-dev libegl-dev libegl-mesa0
       libgl1-mesa-dri libpng-dev xvfb xauth pkg-config libexpat1-dev liblz4-dev)
 # The clients that tests and scripts check files with, the benchmarks' baselines, the gallery
-# script's plots (matplotlib) and the fuzzers' compiler and runtime (clang, libFuzzer).
-clients=(meshlab python3-numpy python3-matplotlib clang libclang-rt-14-dev)
+# script's plots (matplotlib), the fuzzers' compiler and runtime (clang, libFuzzer) and ffmpeg
+# for `render --video`.
+clients=(meshlab python3-numpy python3-matplotlib clang libclang-rt-14-dev ffmpeg)
 # The Python module and its tests and worked example.
 python=(pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-meshio)
 # ParaView (the plugin; python3-paraview replaces python3-vtk9 and provides `import vtk`), the

@@ -92,14 +92,18 @@ class Surface:
     stats: Dict[str, int]
 
 def surface(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted",
-            iterations_per_level: int = 2, final_iterations: int = 0, finishing_pairs: int = 5,
-            finishing_lambda: float = 0.5, finishing_mu: float = -0.53, lambda_: float = 0.5,
+            iterations_per_level: int = 2, final_iterations: int = 0, finishing_pairs: int = 2,
+            finishing_lambda: float = 0.5, finishing_mu: float = -0.53, normalised_frame: bool = True,
+            radial_iterations: int = 60, radial_threshold_deg: float = 10.0,
+            radial_volume_weight: float = 0.03, lambda_: float = 0.5,
             hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
             containment_margin: float = 1e-6, observer: Optional[Observer] = None) -> Surface: ...
 def vertex_roles(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted",
                  iterations_per_level: int = 2, final_iterations: int = 0,
-                 finishing_pairs: int = 5, finishing_lambda: float = 0.5,
-                 finishing_mu: float = -0.53, lambda_: float = 0.5,
+                 finishing_pairs: int = 2, finishing_lambda: float = 0.5,
+                 finishing_mu: float = -0.53, normalised_frame: bool = True,
+            radial_iterations: int = 60, radial_threshold_deg: float = 10.0,
+            radial_volume_weight: float = 0.03, lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
                  containment_margin: float = 1e-6,
                  observer: Optional[Observer] = None) -> npt.NDArray[np.uint8]: ...
@@ -164,6 +168,7 @@ class Obstacle:
     triangles: I32
     volume: float
     reoriented: bool
+    is_wall: bool
     bounds: Tuple[F64, F64]
     def __init__(self, name: str, vertices: ArrayLike, triangles: ArrayLike,
                  reorient: bool = False, check_self_intersection: bool = True) -> None: ...
@@ -233,10 +238,12 @@ class Simulation:
     def __init__(self, field: Field, method: str = "rk4", dt: float = 0.01, erode: bool = True,
                  erode_clearance: float = 1e-3, erode_max_iterations: int = 8, split: bool = True,
                  split_clearance: float = 1e-2, split_min_child_fraction: float = 0.1,
+                 wall_obstacles: bool = True,
                  break_enabled: bool = False, break_min_size: float = 0.0,
                  break_max_aspect_ratio: float = 4.0, max_bubbles: int = 100000,
                  threads: int = 0) -> None: ...
     field: Field
+    obstacles: List[Obstacle]
     step_index: int
     time: float
     total_volume: float
@@ -260,8 +267,10 @@ class Simulation:
     def run(self, n: int) -> None: ...
     def surfaces(self, depth: int = 2, fairing: str = "curvature-weighted",
                  iterations_per_level: int = 2, final_iterations: int = 0,
-                 finishing_pairs: int = 5, finishing_lambda: float = 0.5,
-                 finishing_mu: float = -0.53, lambda_: float = 0.5,
+                 finishing_pairs: int = 2, finishing_lambda: float = 0.5,
+                 finishing_mu: float = -0.53, normalised_frame: bool = True,
+            radial_iterations: int = 60, radial_threshold_deg: float = 10.0,
+            radial_volume_weight: float = 0.03, lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
                  containment_margin: float = 1e-6, observer: None = None) -> SurfaceBatch: ...
     def __len__(self) -> int: ...

@@ -59,7 +59,10 @@ py::dict surface_kwargs(const geometry::SurfaceOptions& o) {
                   "iterations_per_level"_a = o.iterations_per_level,
                   "final_iterations"_a = o.final_iterations,
                   "finishing_pairs"_a = o.finishing_pairs, "finishing_lambda"_a = o.finishing_lambda,
-                  "finishing_mu"_a = o.finishing_mu, "lambda_"_a = o.lambda,
+                  "finishing_mu"_a = o.finishing_mu, "normalised_frame"_a = o.normalised_frame,
+                  "radial_iterations"_a = o.radial_iterations,
+                  "radial_threshold_deg"_a = o.radial_threshold_deg,
+                  "radial_volume_weight"_a = o.radial_volume_weight, "lambda_"_a = o.lambda,
                   "hibernate_face_centres"_a = o.hibernate_face_centres,
                   "hard_rule"_a = hard_rule_name(o.hard_rule),
                   "containment_margin"_a = o.containment_margin);

@@ -45,6 +45,8 @@ void bind_obstacle(py::module_& m) {
                              [](const Obstacle& o) { return triangles_array(o.triangles()); })
       .def_property_readonly("volume", &Obstacle::volume)
       .def_property_readonly("reoriented", &Obstacle::reoriented)
+      .def_property_readonly("is_wall", &Obstacle::is_wall,
+                             "True for the open wall of gridded data (a simulation's 'walls').")
       .def_property_readonly("bounds",
                              [](const Obstacle& o) {
                                const ObstacleBounds b = o.bounds();

@@ -81,7 +81,7 @@ SurfaceBatch build_batch(SimulationHandle& s, const geometry::SurfaceOptions& op
 SimulationOptions simulation_options(const std::string& method, double dt, bool erode,
                                      double erode_clearance, int erode_max_iterations, bool split,
                                      double split_clearance, double split_min_child_fraction,
-                                     bool break_enabled, double break_min_size,
+                                     bool wall_obstacles, bool break_enabled, double break_min_size,
                                      double break_max_aspect_ratio, int max_bubbles, int threads) {
   SimulationOptions o;
   o.method = parse_method(method);
@@ -92,6 +92,7 @@ SimulationOptions simulation_options(const std::string& method, double dt, bool 
   o.split = split;
   o.split_options.clearance = split_clearance;
   o.split_options.min_child_fraction = split_min_child_fraction;
+  o.wall_obstacles = wall_obstacles;
   o.break_enabled = break_enabled;
   o.break_options.min_size = break_min_size;
   o.break_options.max_aspect_ratio = break_max_aspect_ratio;
@@ -128,8 +129,9 @@ void bind_simulation_steps(SimulationClass& cls) {
   const SimulationOptions& d = kSimulationDefaults;
   cls.def(py::init([](FieldPtr field, const std::string& method, double dt, bool erode,
                       double erode_clearance, int erode_max_iterations, bool split,
-                      double split_clearance, double split_min_child_fraction, bool break_enabled,
-                      double break_min_size, double break_max_aspect_ratio, int max_bubbles,
+                      double split_clearance, double split_min_child_fraction, bool wall_obstacles,
+                      bool break_enabled, double break_min_size, double break_max_aspect_ratio,
+                      int max_bubbles,
                       int threads) {
             if (!field) throw InvalidInput("Simulation: field must not be None");
             auto h = std::make_shared<SimulationHandle>();
@@ -137,7 +139,8 @@ void bind_simulation_steps(SimulationClass& cls) {
             h->sim = std::make_unique<Simulation>(
                 field,
                 simulation_options(method, dt, erode, erode_clearance, erode_max_iterations, split,
-                                   split_clearance, split_min_child_fraction, break_enabled,
+                                   split_clearance, split_min_child_fraction, wall_obstacles,
+                                   break_enabled,
                                    break_min_size, break_max_aspect_ratio, max_bubbles, threads));
             return h;
           }),
@@ -146,12 +149,23 @@ void bind_simulation_steps(SimulationClass& cls) {
           "erode_max_iterations"_a = d.erode_options.max_iterations, "split"_a = d.split,
           "split_clearance"_a = d.split_options.clearance,
           "split_min_child_fraction"_a = d.split_options.min_child_fraction,
-          "break_enabled"_a = d.break_enabled, "break_min_size"_a = d.break_options.min_size,
+          "wall_obstacles"_a = d.wall_obstacles, "break_enabled"_a = d.break_enabled, "break_min_size"_a = d.break_options.min_size,
           "break_max_aspect_ratio"_a = d.break_options.max_aspect_ratio,
           "max_bubbles"_a = d.max_bubbles, "threads"_a = d.threads,
           "One keyword per SimulationOptions field (nested erode/split/break options "
           "flattened), with the C++ defaults. Raises InvalidInput for bad options, naming it.")
       .def_property_readonly("field", [](const SimulationHandle& s) { return s.field; })
+      .def_property_readonly(
+          "obstacles",
+          [](SimulationHandle& s) {
+            auto held = lock(s);
+            std::vector<std::shared_ptr<geometry::Obstacle>> out;
+            for (const auto& o : s.sim->obstacles())
+              out.push_back(std::const_pointer_cast<geometry::Obstacle>(o));
+            return out;
+          },
+          "The obstacles in order: the field's walls first (named 'walls', is_wall) unless "
+          "wall_obstacles=False, then those added.")
       .def(
           "add_obstacle",
           [](SimulationHandle& s, std::shared_ptr<geometry::Obstacle> obstacle) {
@@ -329,15 +343,16 @@ void bind_simulation_surfaces(SimulationClass& cls) {
       "surfaces",
       [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
          int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
-         double lambda, bool hibernate, const std::string& hard_rule, double margin,
-         py::object observer) {
+         bool frame, int radial, double radial_threshold, double radial_weight, double lambda,
+         bool hibernate, const std::string& hard_rule, double margin, py::object observer) {
         if (!observer.is_none())
           throw InvalidInput(
               "surfaces: observer is not supported (surfaces are built in parallel)");
         return build_batch(
             s, surface_options(depth, fairing, iterations_per_level, final_iterations,
-                               finishing_pairs, finishing_lambda, finishing_mu, lambda, hibernate,
-                               hard_rule, margin, py::none()));
+                               finishing_pairs, finishing_lambda, finishing_mu, frame, radial,
+                               radial_threshold, radial_weight, lambda, hibernate, hard_rule,
+                               margin, py::none()));
       },
       BUBBLES_SURFACE_KWARGS,
       "The surfaces of the live bubbles, in alive order, built in parallel (surface()'s "

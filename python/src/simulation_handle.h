@@ -29,7 +29,8 @@ inline std::unique_lock<std::mutex> lock(SimulationHandle& s) {
 flow::SimulationOptions simulation_options(const std::string& method, double dt, bool erode,
                                            double erode_clearance, int erode_max_iterations,
                                            bool split, double split_clearance,
-                                           double split_min_child_fraction, bool break_enabled,
+                                           double split_min_child_fraction, bool wall_obstacles,
+                                           bool break_enabled,
                                            double break_min_size, double break_max_aspect_ratio,
                                            int max_bubbles, int threads);
 

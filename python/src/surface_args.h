@@ -19,7 +19,10 @@ geometry::HardRule parse_hard_rule(const std::string& name);
 geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
                                          int iterations_per_level, int final_iterations,
                                          int finishing_pairs, double finishing_lambda,
-                                         double finishing_mu, double lambda, bool hibernate_face_centres,
+                                         double finishing_mu, bool normalised_frame,
+                                         int radial_iterations, double radial_threshold_deg,
+                                         double radial_volume_weight, double lambda,
+                                         bool hibernate_face_centres,
                                          const std::string& hard_rule, double containment_margin,
                                          pybind11::object observer);
 
@@ -37,6 +40,12 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
   pybind11::arg("finishing_pairs") = ::bubbles::python::kSurfaceDefaults.finishing_pairs,      \
   pybind11::arg("finishing_lambda") = ::bubbles::python::kSurfaceDefaults.finishing_lambda,    \
   pybind11::arg("finishing_mu") = ::bubbles::python::kSurfaceDefaults.finishing_mu,            \
+  pybind11::arg("normalised_frame") = ::bubbles::python::kSurfaceDefaults.normalised_frame,    \
+  pybind11::arg("radial_iterations") = ::bubbles::python::kSurfaceDefaults.radial_iterations,  \
+  pybind11::arg("radial_threshold_deg") =                                                      \
+      ::bubbles::python::kSurfaceDefaults.radial_threshold_deg,                                \
+  pybind11::arg("radial_volume_weight") =                                                      \
+      ::bubbles::python::kSurfaceDefaults.radial_volume_weight,                                \
   pybind11::arg("lambda_") = ::bubbles::python::kSurfaceDefaults.lambda,                       \
   pybind11::arg("hibernate_face_centres") =                                                    \
       ::bubbles::python::kSurfaceDefaults.hibernate_face_centres,                              \

@@ -232,3 +232,15 @@ def test_a_field_view_outlives_its_simulation_and_field():
     del sim
     gc.collect()
     assert np.array_equal(view, vec.reshape(-1, 3)) and not view.flags.writeable
+
+
+def test_a_grids_walls_are_an_obstacle_of_the_simulation(source_dir):
+    grid, q = (str(source_dir / "data/real" / n) for n in ("bluntfinxyz.bin", "bluntfinq.bin"))
+    field = bubbles.read_plot3d_field(grid, q)
+    sim = bubbles.Simulation(field, dt=0.02)
+    assert [o.name for o in sim.obstacles] == ["walls"]
+    walls = sim.obstacles[0]
+    assert walls.is_wall and walls.volume == 0.0
+    # Inside the fin's flat part; in the flow beside it.
+    assert walls.inside([[3.0, 0.25, 2.0], [3.0, 1.0, 2.0]]).tolist() == [True, False]
+    assert not bubbles.Simulation(field, wall_obstacles=False).obstacles

@@ -29,9 +29,11 @@ def test_surface_is_bit_identical_to_cpp(reference, kind, seed, depth, fairing, 
 def test_surface_defaults_are_the_cpp_defaults(reference):
     cell = bubbles.random_cell("concave", 5)
     explicit = bubbles.surface(cell, depth=2, fairing="curvature-weighted", iterations_per_level=2,
-                               final_iterations=0, finishing_pairs=5, finishing_lambda=0.5,
-                               finishing_mu=-0.53, lambda_=0.5, hibernate_face_centres=True,
-                               hard_rule="reflex-hex-edges", containment_margin=1e-6)
+                               final_iterations=0, finishing_pairs=2, finishing_lambda=0.5,
+                               finishing_mu=-0.53, normalised_frame=True, radial_iterations=60,
+                               radial_threshold_deg=10.0, radial_volume_weight=0.03, lambda_=0.5,
+                               hibernate_face_centres=True, hard_rule="reflex-hex-edges",
+                               containment_margin=1e-6)
     assert same_bits(bubbles.surface(cell).vertices, explicit.vertices)
     assert same_bits(explicit.vertices,
                      reference("surface", "concave", 5, 2, "curvature-weighted", 2, 0)["vertices"])
@@ -41,6 +43,8 @@ def test_surface_defaults_are_the_cpp_defaults(reference):
     assert same_bits(paper.vertices, reference("surface", "concave", 5, 2, "curvature-weighted", 2, 0,
                                                0)["vertices"])
     assert not same_bits(bubbles.surface(cell, finishing_mu=-0.6).vertices, explicit.vertices)
+    assert not same_bits(bubbles.surface(cell, normalised_frame=False).vertices, explicit.vertices)
+    assert not same_bits(bubbles.surface(cell, radial_iterations=0).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, containment_margin=0.05).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, lambda_=0.2, fairing="umbrella").vertices,
                          bubbles.surface(cell, fairing="umbrella").vertices)
