@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Renders the gallery of the paper's figures (docs/gallery.md) from the bundled scenes with
-# `bubbles render` into docs/images/gallery/figNN*.png. Every picture is small (400x300 or
+# Renders the gallery of the paper's figures and of the real data (docs/gallery.md) from the
+# bundled scenes with `bubbles render` into docs/images/gallery/figNN*.png and real-*.png. Every picture is small (400x300 or
 # 300x225, 4x MSAA); the set stays well under 1.5 MB.
 #
 #   scripts/make-gallery.sh [BUBBLES_EXE]     default: build/apps/bubbles (or $BUBBLES)
@@ -96,4 +96,10 @@ for s in 150 300 450; do
     --step $s --camera 60,25,9 --target -1,0,2.5
 done
 
-du -ch "$OUT"/fig*.png | tail -1
+# Real data: walls drawn translucent, the default camera framing the run's bubbles.
+real=(--size 480x360 --streamlines)
+render real-bluntfin.json real-bluntfin.png "${real[@]}" --step 250 --camera 200,55 --opacity 0.45
+render real-combustor.json real-combustor.png "${real[@]}" --step 500 --opacity 0.35
+render real-carotid.json real-carotid.png "${real[@]}" --step 250 --opacity 0.35
+
+du -ch "$OUT"/fig*.png "$OUT"/real-*.png | tail -1
