@@ -35,12 +35,12 @@ double bounding_volume(const HexCell& cell) {
   return enclosed_volume(cp.data(), cp.size(), surface_topology(0).levels[0].triangles);
 }
 
-ShapeAxes principal_axes(const std::vector<Vec3>& p, const std::vector<Tri>& tris) {
-  ShapeAxes s;
-  if (p.empty()) return s;
+SolidMoments solid_moments(const Vec3* p, std::size_t n, const std::vector<Tri>& tris) {
+  SolidMoments m;
+  if (n == 0) return m;
   Vec3 o = Vec3::Zero();
-  for (const Vec3& q : p) o += q;
-  o /= static_cast<double>(p.size());
+  for (std::size_t i = 0; i < n; ++i) o += p[i];
+  o /= static_cast<double>(n);
   double vol = 0;
   Vec3 first = Vec3::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
@@ -53,11 +53,20 @@ ShapeAxes principal_axes(const std::vector<Vec3>& p, const std::vector<Tri>& tri
     second += v / 20.0 *
               (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
   }
-  if (!(std::abs(vol) > 0)) return s;
+  m.volume = vol;
+  if (!(std::abs(vol) > 0)) return m;
   const Vec3 c = first / vol;
-  const Eigen::Matrix3d cov = second / vol - c * c.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  s.centroid = c + o;
+  m.covariance = second / vol - c * c.transpose();
+  m.centroid = c + o;
+  return m;
+}
+
+ShapeAxes principal_axes(const std::vector<Vec3>& p, const std::vector<Tri>& tris) {
+  ShapeAxes s;
+  const SolidMoments m = solid_moments(p.data(), p.size(), tris);
+  if (!(std::abs(m.volume) > 0)) return s;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.covariance);
+  s.centroid = m.centroid;
   for (int k = 0; k < 3; ++k) {
     const int j = 2 - k;  // eigenvalues ascend; longest first
     s.axes[k] = es.eigenvectors().col(j).normalized();

@@ -13,6 +13,17 @@ double enclosed_volume(const std::vector<Vec3>& positions, const std::vector<Tri
 /// Signed volume of the cell's bounding volume (the 48-triangle control polyhedron).
 double bounding_volume(const HexCell& cell);
 
+/// The solid's volume (signed), centroid and covariance (second central moments of volume
+/// divided by the volume), enclosed by the closed, outward-oriented triangles over p[0..n)
+/// (divergence theorem, tetrahedra from the vertices' mean). Without volume (0 or not finite)
+/// only `volume` is set. Pure; thread-safe.
+struct SolidMoments {
+  double volume = 0;
+  Vec3 centroid = Vec3::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+SolidMoments solid_moments(const Vec3* p, std::size_t n, const std::vector<Tri>& triangles);
+
 struct ShapeAxes {
   Vec3 centroid = Vec3::Zero();
   std::array<Vec3, 3> axes;         ///< unit principal axes, longest first

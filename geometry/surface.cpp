@@ -9,6 +9,7 @@
 #include "geometry/exceptions.h"
 #include "geometry/fairing_pass.h"
 #include "geometry/kernel_lp.h"
+#include "geometry/metrics.h"
 
 namespace bubbles::geometry {
 
@@ -232,25 +233,10 @@ struct AffineFrame {
   Vec3 centre = Vec3::Zero();
 };
 bool normalising_map(const std::array<Vec3, kControlVertices>& cp, AffineFrame& m) {
-  const std::vector<Tri>& tris = surface_topology(0).levels[0].triangles;
-  Vec3 o = Vec3::Zero();
-  for (const Vec3& q : cp) o += q;
-  o /= static_cast<double>(kControlVertices);
-  double vol = 0;
-  Vec3 first = Vec3::Zero();
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
-  for (const Tri& t : tris) {
-    const Vec3 a = cp[t[0]] - o, b = cp[t[1]] - o, c = cp[t[2]] - o;
-    const double v = a.dot(b.cross(c)) / 6.0;
-    const Vec3 sum = a + b + c;
-    vol += v;
-    first += v * sum / 4.0;
-    second += v / 20.0 *
-              (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
-  }
-  if (!(vol > 0)) return false;
-  const Vec3 centroid = first / vol;
-  const Eigen::Matrix3d cov = second / vol - centroid * centroid.transpose();
+  const SolidMoments moments =
+      solid_moments(cp.data(), cp.size(), surface_topology(0).levels[0].triangles);
+  if (!(moments.volume > 0)) return false;
+  const Eigen::Matrix3d& cov = moments.covariance;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(cov);
   const Vec3 lambda = es.eigenvalues();
@@ -265,7 +251,7 @@ bool normalising_map(const std::array<Vec3, kControlVertices>& cp, AffineFrame& 
   }
   m.a = vecs * s.asDiagonal() * vecs.transpose();
   m.inverse = vecs * si.asDiagonal() * vecs.transpose();
-  m.centre = centroid + o;
+  m.centre = moments.centroid;
   return m.a.allFinite() && m.inverse.allFinite();
 }
 
