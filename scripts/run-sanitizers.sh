@@ -22,11 +22,11 @@ echo "sanitizer build: $((built - start)) s"
 # UBSan halts on its first finding. The options reach the `bubbles` processes the tests start.
 export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# The one test that opens a real GLFW window under Xvfb runs without leak detection: Mesa's GLX
+# The two tests that open a real GLFW window under Xvfb run without leak detection: Mesa's GLX
 # driver leaks 112 bytes in 2 allocations from a module it has unloaded by exit, so LeakSanitizer
 # can neither name nor suppress them (its stack ends in "<unknown module>"). Address and UB
-# checks stay on for it.
-window_test='WindowPlaysStepsOnKeysAndScreenshotsDiffer'
+# checks stay on for them.
+window_test='WindowPlaysStepsOnKeysAndScreenshotsDiffer|WindowShowsARunsOutputAndTheScreenshotKeyWritesIt'
 ctest --test-dir "$build" --output-on-failure -j2 -E "$window_test"
 ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
   ctest --test-dir "$build" --output-on-failure -R "$window_test"

@@ -366,7 +366,9 @@ TEST_F(ViewerPictures, RendersARunsOutputDirectoryWithoutSimulating) {
       differ += d > 12;  // float normals and positions from the file
     }
   EXPECT_GT(content, 2000u);
-  EXPECT_LT(differ, content / 50) << "of " << content;
+  // Edges differ by the file's rounding (2.0-2.3% of the content pixels measured, the sanitizer
+  // build's code the higher); a wrong or missing step differs over its bubbles, most of them.
+  EXPECT_LT(differ, content / 20) << "of " << content;
   // Past the end, and a step the run did not write (it writes every 10).
   std::string err = output_of("render " + file("run") + " --step 30 --out " + file("x.png"), &rc);
   EXPECT_EQ(rc, 1);
