@@ -4,8 +4,10 @@
 //   BM_Loop_OpenMesh_LoopT          OpenMesh mesh filled per bubble + Uniform::LoopT
 //   BM_Loop_Project                 the project's composed stencils (loop_positions)
 //   BM_Loop_Project_Limit           the same for the limit positions (loop_limit_positions)
-//   BM_Surface_Faired               the faired bubble (make_surface, reused workspace), with
-//                                   and without the finishing (second argument, pairs)
+//   BM_Surface_Faired               the faired bubble (make_surface, reused workspace): the
+//                                   default (2 finishing pairs in the normalised frame, 60 radial
+//                                   steps), the earlier default (5 pairs, own frame, no radial
+//                                   steps) and the paper's schedule alone
 // The argument is the depth. Each iteration is one bubble of a jittered cube (64 cells in turn).
 #include <benchmark/benchmark.h>
 #include <opensubdiv/far/primvarRefiner.h>
@@ -173,6 +175,8 @@ void BM_Surface_Faired(benchmark::State& state) {
   SurfaceOptions options;
   options.depth = static_cast<int>(state.range(0));
   options.finishing_pairs = static_cast<int>(state.range(1));
+  options.radial_iterations = static_cast<int>(state.range(2));
+  options.normalised_frame = state.range(3) != 0;
   const auto& cells = jittered_cubes();
   SurfaceWorkspace work;
   Surface out;
@@ -189,13 +193,16 @@ BENCHMARK(BM_Loop_OpenSubdiv_CachedStencil)->Arg(2)->Arg(3)->Unit(benchmark::kMi
 BENCHMARK(BM_Loop_OpenMesh_LoopT)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project_Limit)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
-// Second argument: finishing pairs (5 is the default, 0 the paper's schedule alone).
+// Arguments: depth, finishing pairs, radial steps, normalised frame (1 on). {d, 2, 60, 1} is the
+// default, {d, 5, 0, 0} the earlier default, {d, 0, 0, 0} the paper's schedule alone.
 BENCHMARK(BM_Surface_Faired)
-    ->ArgNames({"depth", "finishing"})
-    ->Args({2, 5})
-    ->Args({2, 0})
-    ->Args({3, 5})
-    ->Args({3, 0})
+    ->ArgNames({"depth", "finishing", "radial", "frame"})
+    ->Args({2, 2, 60, 1})
+    ->Args({2, 5, 0, 0})
+    ->Args({2, 0, 0, 0})
+    ->Args({3, 2, 60, 1})
+    ->Args({3, 5, 0, 0})
+    ->Args({3, 0, 0, 0})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
