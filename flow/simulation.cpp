@@ -86,6 +86,8 @@ Vec3 centroid(const HexCell& c) {
 // obstacle's box: a cheap reject before the exact CGAL queries. A grid's walls span the domain,
 // so for them the box says little; the hull also lies in the ball about the corner centroid
 // through the farthest corner, and a wall farther than that from the centroid cannot meet it.
+// Walls only: a cell wholly inside a closed obstacle is also far from its surface yet must be
+// eroded away, while one wholly behind a wall is invalid data, which the field erodes.
 bool may_meet(const HexCell& c, const Obstacle& o) {
   const geometry::ObstacleBounds b = o.bounds();
   Vec3 lo = c.corners[0], hi = c.corners[0];

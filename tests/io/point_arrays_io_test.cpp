@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flow/colour.h"
@@ -254,16 +255,7 @@ class PointArraysScene : public bubbles::testing::TempDirTest {
   // The message of the InvalidInput `f` throws.
   template <class F>
   std::string invalid(F&& f) {
-    try {
-      f();
-    } catch (const InvalidInput& e) {
-      return e.what();
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << "not InvalidInput: " << e.what();
-      return {};
-    }
-    ADD_FAILURE() << "no exception";
-    return {};
+    return bubbles::testing::error_message<InvalidInput>(std::forward<F>(f));
   }
 };
 

@@ -12,6 +12,7 @@
 #include "geometry/exceptions.h"
 #include "io/scene.h"
 #include "io/scene_writer.h"
+#include "tests/support/io_test_files.h"
 #include "tests/support/temp_dir_test.h"
 
 namespace bubbles::io {
@@ -70,12 +71,7 @@ TEST_F(SceneWallsTest, SidesFractionAndObstacleReachTheFieldAndTheSimulation) {
 TEST_F(SceneWallsTest, ABadSideOrKeyNamesTheKey) {
   auto error = [&](const std::string& walls) {
     const std::string path = write(fin(walls));
-    try {
-      load_scene(path);
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return bubbles::testing::error_message<InvalidInput>([&] { load_scene(path); });
   };
   const std::string side = error(R"({"sides": ["i-", "x+"]})");
   EXPECT_NE(side.find("field.walls.sides[1]"), std::string::npos) << side;

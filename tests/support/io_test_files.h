@@ -9,6 +9,7 @@
 #include <ios>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "geometry/exceptions.h"
 #include "tests/support/temp_dir_test.h"
@@ -23,19 +24,26 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
-/// The message of the IoError `f` throws (fails the test if it throws nothing or another type).
-template <class F>
-std::string io_error(F&& f) {
+/// The message of the exception of type E that `f` throws (fails the test if it throws nothing
+/// or another type).
+template <class E, class F>
+std::string error_message(F&& f) {
   try {
     f();
-  } catch (const IoError& e) {
+  } catch (const E& e) {
     return e.what();
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an IoError: " << e.what();
+    ADD_FAILURE() << "not the expected exception type: " << e.what();
     return {};
   }
   ADD_FAILURE() << "no exception";
   return {};
+}
+
+/// The message of the IoError `f` throws (fails the test if it throws nothing or another type).
+template <class F>
+std::string io_error(F&& f) {
+  return error_message<IoError>(std::forward<F>(f));
 }
 
 /// TempDirTest with `write`: files of exact bytes in the test's directory.
