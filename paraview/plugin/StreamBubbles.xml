@@ -117,6 +117,18 @@
         <BooleanDomain name="bool"/>
         <Documentation>Points inside the data's bounds but in no cell (holes cut around solids) erode bubbles instead of retiring them.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="WallObstacles" label="Wall Obstacles" command="SetWallObstacles" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Structured Input (image, rectilinear, structured grids, multiblocks of them): the boundary faces at rest (every point slower than Wall Speed Fraction of the largest speed) and the Wall Sides are walls, as in bubbles run: bubbles split at them and erode against them.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="WallSpeedFraction" label="Wall Speed Fraction" command="SetWallSpeedFraction" number_of_elements="1" default_values="0.001" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>A boundary face is a wall when the speed at each of its 4 points is below this fraction of the largest speed; 0 turns the rule off.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="WallSides" label="Wall Sides" command="SetWallSides" number_of_elements="6" default_values="0 0 0 0 0 0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Whole grid boundaries that are walls whatever the speed: i-, i+, j-, j+, k-, k+ (1: a wall).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="NumberOfThreads" label="Number Of Threads" command="SetNumberOfThreads" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
       </IntVectorProperty>
@@ -134,6 +146,7 @@
       </IntVectorProperty>
       <IntVectorProperty name="InterpolateFlowArrays" label="Interpolate Flow Arrays" command="SetInterpolateFlowArrays" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
+        <Documentation>Every point array of Input (the Vectors too, with their 3 components) interpolated at the bubble vertices with the containing cell's weights; vertices in no cell get 0 and vtkValidPointMask = 0.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Streamlines" command="SetStreamlines" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
@@ -150,6 +163,10 @@
       <IntVectorProperty name="NumberOfRuns" command="GetNumberOfRuns" information_only="1">
         <SimpleIntInformationHelper/>
         <Documentation>How many times the simulation has run (time requests do not run it).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfWallTriangles" command="GetNumberOfWallTriangles" information_only="1">
+        <SimpleIntInformationHelper/>
+        <Documentation>Triangles of the last run's wall obstacle, 2 per wall face (0: no walls).</Documentation>
       </IntVectorProperty>
       <StringVectorProperty name="LastError" command="GetLastError" information_only="1">
         <SimpleStringInformationHelper/>

@@ -111,6 +111,54 @@ def with_spherical_hole(img, centre, radius):
     return t.GetOutput()
 
 
+def add_point_array(dataset, name, function):
+    """A point array function(x, y, z) (a number, or a tuple for several components)."""
+    first = function(*dataset.GetPoint(0))
+    n = len(first) if isinstance(first, tuple) else 1
+    a = vtkDoubleArray()
+    a.SetName(name)
+    a.SetNumberOfComponents(n)
+    a.SetNumberOfTuples(dataset.GetNumberOfPoints())
+    for i in range(dataset.GetNumberOfPoints()):
+        v = function(*dataset.GetPoint(i))
+        a.SetTuple(i, v if n > 1 else (v,))
+    dataset.GetPointData().AddArray(a)
+    return dataset
+
+
+def post_o_grid(radius=0.5, radial=25, around=97, height=3, no_slip=True):
+    """An O-grid vtkStructuredGrid around a cylindrical post of `radius` on the z axis (as in
+    tests/flow/wall_obstacle_test.cpp): i radial from the post to 5 radii (geometric spacing), j
+    around (the seam j = around - 1 repeats j = 0), k along the axis from z = 0 to 1. Vectors
+    "velocity": potential flow past the cylinder in a unit stream along +x, set to zero on the
+    post's ring (i = 0) when `no_slip`, so that the post's faces are at rest (a no-slip wall)."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkStructuredGrid
+    k, j, i = np.meshgrid(np.arange(height), np.arange(around), np.arange(radial), indexing="ij")
+    r = radius * 5.0 ** (i / (radial - 1))
+    t = np.where(j == around - 1, 0.0, 2 * np.pi * j / (around - 1))
+    z = k / (height - 1)
+    q = radius ** 2 / r ** 2
+    ur, ut = (1 - q) * np.cos(t), -(1 + q) * np.sin(t)
+    v = np.stack([ur * np.cos(t) - ut * np.sin(t), ur * np.sin(t) + ut * np.cos(t),
+                  np.zeros_like(r)], axis=-1)
+    if no_slip:
+        v[i == 0] = 0.0
+    xyz = np.stack([r * np.cos(t), r * np.sin(t), z], axis=-1).reshape(-1, 3)
+    g = vtkStructuredGrid()
+    g.SetDimensions(radial, around, height)
+    points = vtkPoints()
+    points.SetData(numpy_to_vtk(np.ascontiguousarray(xyz), deep=True))
+    g.SetPoints(points)
+    velocity = numpy_to_vtk(np.ascontiguousarray(v.reshape(-1, 3)), deep=True)
+    velocity.SetName("velocity")
+    g.GetPointData().AddArray(velocity)
+    g.GetPointData().SetActiveVectors("velocity")
+    return g
+
+
 def write(dataset, path):
     from vtkmodules.vtkIOXML import vtkXMLRectilinearGridWriter, vtkXMLStructuredGridWriter
     w = {"vtkImageData": vtkXMLImageDataWriter, "vtkRectilinearGrid": vtkXMLRectilinearGridWriter,

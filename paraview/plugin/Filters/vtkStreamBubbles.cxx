@@ -19,6 +19,7 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <tuple>
@@ -26,6 +27,7 @@
 
 #include "bubble_run.h"
 #include "geometry/exceptions.h"
+#include "vtk_grid_walls.h"
 #include "vtk_inputs.h"
 #include "vtk_outputs.h"
 #include "vtk_vector_field.h"
@@ -41,12 +43,14 @@ struct RunKey {
   std::string array;
   int method = 0, steps = 0, max_bubbles = 0, threads = 0, seed_type = 0, piece = 0, pieces = 1;
   double dt = 0, erode_clearance = 0, split_clearance = 0, split_fraction = 0, break_size = 0,
-         break_ratio = 0, seed_size = 0;
-  bool erode = false, split = false, break_on = false, holes = false;
+         break_ratio = 0, seed_size = 0, wall_fraction = 0;
+  bool erode = false, split = false, break_on = false, holes = false, walls = false;
+  std::array<bool, 6> wall_sides{};
   auto tie() const {
     return std::tie(input, seeds, obstacles, array, method, steps, max_bubbles, threads, seed_type,
                     piece, pieces, dt, erode_clearance, split_clearance, split_fraction, break_size,
-                    break_ratio, seed_size, erode, split, break_on, holes);
+                    break_ratio, seed_size, wall_fraction, erode, split, break_on, holes, walls,
+                    wall_sides);
   }
   bool operator==(const RunKey& o) const { return tie() == o.tie(); }
 };
@@ -237,17 +241,36 @@ int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs
   key.split = this->Split;
   key.break_on = this->Break;
   key.holes = this->HolesAreWalls;
+  key.walls = this->WallObstacles;
+  key.wall_fraction = this->WallSpeedFraction;
+  for (int s = 0; s < 6; ++s) key.wall_sides[s] = this->WallSides[s] != 0;
 
   try {
     if (!(I.valid && I.key == key)) {
       I.valid = false;
       I.record = {};
       I.field.reset();
+      this->NumberOfWallTriangles = 0;
       vtkSmartPointer<vtkDataSet> data = flow_data(input);
       auto obstacle_list = bp::obstacles_from_vtk(obstacles);
+      // The grid's walls, built by the library as for `bubbles run`; the VTK-backed field has
+      // none of its own, so the obstacle goes first into the run's obstacles here, where
+      // SimulationOptions::wall_obstacles would put it for a grid field (flow/simulation.h).
+      bp::GridWalls walls;
+      if (this->WallObstacles) {
+        bp::WallSettings wall_settings;
+        wall_settings.speed_fraction = this->WallSpeedFraction;
+        wall_settings.sides = key.wall_sides;
+        walls = bp::grid_walls(input, key.array, wall_settings);
+      }
       bp::VtkFieldOptions field_options;
       field_options.holes_are_walls = this->HolesAreWalls;
+      field_options.walls = walls.grid;
       I.field = std::make_shared<bp::VtkVectorField>(data, key.array, obstacle_list, field_options);
+      if (walls.obstacle) {
+        obstacle_list.insert(obstacle_list.begin(), walls.obstacle);
+        this->NumberOfWallTriangles = static_cast<int>(walls.obstacle->triangles().size());
+      }
       bp::SeedOptions seed_options;
       seed_options.mode = static_cast<bp::SeedMode>(this->SeedType);
       seed_options.size = this->SeedSize;

@@ -12,9 +12,11 @@
 //
 // In parallel (pvbatch / pvserver under MPI) every rank is given the whole Input, Seeds and
 // Obstacles (piece 0 of 1) and advances its share of the seeds; the result is the same bubbles,
-// bitwise, as on one rank. Errors (no vector array, seeds that are not hexahedra, seeds outside
-// the data, open obstacles) are reported with vtkErrorMacro and GetLastError(), and leave the
-// outputs empty.
+// bitwise, as on one rank. Structured Input data (image, rectilinear, structured grids, and
+// multiblocks of them) has walls as `bubbles run` does: boundary faces at rest, and the sides
+// WallSides names, become a wall obstacle (Wall Obstacles, docs/paraview.md). Errors (no vector
+// array, seeds that are not hexahedra, seeds outside the data, open obstacles) are reported with
+// vtkErrorMacro and GetLastError(), and leave the outputs empty.
 #include <memory>
 
 #include "BubblesStreamBubblesModule.h"  // for export macro
@@ -60,6 +62,13 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   vtkGetMacro(HolesAreWalls, bool);
   vtkSetClampMacro(NumberOfThreads, int, 0, 1024);  ///< 0: all cores
   vtkGetMacro(NumberOfThreads, int);
+  // Walls of structured Input data (vtk_grid_walls.h; flow::WallOptions, flow::wall_obstacle).
+  vtkSetMacro(WallObstacles, bool);  ///< on: the grid's wall faces are the first obstacle
+  vtkGetMacro(WallObstacles, bool);
+  vtkSetMacro(WallSpeedFraction, double);  ///< 1e-3: faces whose 4 points are this slow
+  vtkGetMacro(WallSpeedFraction, double);
+  vtkSetVector6Macro(WallSides, int);  ///< i-, i+, j-, j+, k-, k+ (non-zero: a wall); all 0
+  vtkGetVector6Macro(WallSides, int);
   // Seeds.
   vtkSetClampMacro(SeedType, int, 0, 2);  ///< 0 automatic, 1 hexahedral cells, 2 points
   vtkGetMacro(SeedType, int);
@@ -82,6 +91,8 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
 
   /// How many times the simulation has run (a time request does not run it).
   vtkGetMacro(NumberOfRuns, int);
+  /// Triangles of the last run's wall obstacle (2 per wall face; 0 without walls).
+  vtkGetMacro(NumberOfWallTriangles, int);
   /// The last error message, empty after a successful update.
   const char* GetLastError() const;
 
@@ -108,6 +119,9 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   int MaxBubbles = 100000;
   bool HolesAreWalls = true;
   int NumberOfThreads = 0;
+  bool WallObstacles = true;
+  double WallSpeedFraction = 1e-3;
+  int WallSides[6] = {0, 0, 0, 0, 0, 0};
   int SeedType = 0;
   double SeedSize = 0.1;
   int SurfaceDepth = 2;
@@ -117,6 +131,7 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   int RibbonEdge = -1;
   int TubeFace = -1;
   int NumberOfRuns = 0;
+  int NumberOfWallTriangles = 0;
 
  private:
   vtkStreamBubbles(const vtkStreamBubbles&) = delete;

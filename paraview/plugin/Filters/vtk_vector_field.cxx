@@ -1,10 +1,5 @@
 #include "vtk_vector_field.h"
 
-#include <algorithm>
-#include <atomic>
-#include <cmath>
-#include <sstream>
-
 #include <vtkCellData.h>
 #include <vtkCharArray.h>
 #include <vtkDataArray.h>
@@ -14,6 +9,11 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStaticCellLocator.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
 
 #include "geometry/exceptions.h"
 
@@ -39,7 +39,8 @@ VtkVectorField::VtkVectorField(vtkDataSet* data, const std::string& array_name,
     std::string what = array_name.empty() ? std::string("no vector array is selected")
                                           : "there is no point array '" + array_name + "'";
     if (data->GetCellData()->GetArray(array_name.c_str()) != nullptr)
-      what = "'" + array_name + "' is a cell array; the filter needs point vectors "
+      what = "'" + array_name +
+             "' is a cell array; the filter needs point vectors "
              "(apply Cell Data to Point Data first)";
     throw InvalidInput("Input: " + what);
   }
@@ -105,8 +106,8 @@ vtkIdType VtkVectorField::locate(const double x[3], std::int64_t hint, ThreadCac
   if (locator_) {
     return locator_->FindCell(const_cast<double*>(x), tolerance2_, c.cell, sub_id, pcoords, w);
   }
-  const vtkIdType id = data_->FindCell(const_cast<double*>(x), nullptr, c.cell, -1, tolerance2_,
-                                       sub_id, pcoords, w);
+  const vtkIdType id =
+      data_->FindCell(const_cast<double*>(x), nullptr, c.cell, -1, tolerance2_, sub_id, pcoords, w);
   if (id >= 0) data_->GetCell(id, c.cell);  // vtkImageData::FindCell leaves the cell unset
   return id;
 }
@@ -114,6 +115,12 @@ vtkIdType VtkVectorField::locate(const double x[3], std::int64_t hint, ThreadCac
 flow::Validity VtkVectorField::classify_miss(const flow::Vec3& p) const {
   for (const auto& o : obstacles_)
     if (o->inside(p)) return flow::Validity::inside_obstacle;
+  if (options_.walls) {
+    flow::Vec3 v;
+    flow::Validity w = flow::Validity::outside_domain;
+    options_.walls->sample(&p, 1, &v, &w);
+    if (w == flow::Validity::inside_obstacle) return w;
+  }
   if (options_.holes_are_walls && bounds_.contains(p)) return flow::Validity::inside_obstacle;
   return flow::Validity::outside_domain;
 }
@@ -144,7 +151,9 @@ void VtkVectorField::sample(const flow::Vec3* points, std::size_t n, flow::Vec3*
   }
 }
 
-flow::Bounds VtkVectorField::bounds() const { return bounds_; }
+flow::Bounds VtkVectorField::bounds() const {
+  return bounds_;
+}
 
 std::string VtkVectorField::describe() const {
   std::ostringstream s;

@@ -4,6 +4,9 @@
 // with VTK's own machinery (vtkImageData's structured lookup, vtkStaticCellLocator for every
 // other dataset) and interpolated with the cell's own weights (vtkGenericCell), so the field is
 // exactly what ParaView's probe or stream tracer would see there.
+#include <vtkDataSet.h>
+#include <vtkSmartPointer.h>
+
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -11,9 +14,6 @@
 #include <thread>
 #include <unordered_map>
 #include <vector>
-
-#include <vtkDataSet.h>
-#include <vtkSmartPointer.h>
 
 #include "flow/field.h"
 #include "geometry/obstacle.h"
@@ -31,15 +31,20 @@ struct VtkFieldOptions {
   /// Validity::inside_obstacle, so bubbles erode against it instead of leaving the domain
   /// (docs/paraview.md). Points outside the bounds are always outside_domain.
   bool holes_are_walls = true;
+  /// The library's grid field of the same data with its walls (vtk_grid_walls.h), or null: a
+  /// point in no cell that it reports inside_obstacle (it left the grid through a wall face)
+  /// is inside_obstacle, also outside the data's bounds (a plate on the grid's boundary), as in
+  /// `bubbles run`. Asked only for points in no cell, so it costs nothing on the hot path.
+  std::shared_ptr<const flow::VectorField> walls;
 };
 
 class VtkVectorField final : public flow::VectorField {
  public:
   /// Keeps a reference to `data` (which must not be modified afterwards) and copies the vector
   /// array. `obstacles`: a point outside every cell that is inside one of them is
-  /// inside_obstacle. Throws InvalidInput, naming the array, when the data has no cells, has no
-  /// point array `array_name` or the array does not have 3 components. Builds the cell locator
-  /// (serial, once).
+  /// inside_obstacle; then options.walls and options.holes_are_walls decide. Throws InvalidInput,
+  /// naming the array, when the data has no cells, has no point array `array_name` or the array
+  /// does not have 3 components. Builds the cell locator (serial, once).
   VtkVectorField(vtkDataSet* data, const std::string& array_name,
                  std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles,
                  const VtkFieldOptions& options = {});
