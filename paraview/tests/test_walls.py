@@ -100,4 +100,46 @@ for fraction, sides, expected in ((0.0, [0] * 6, 0), (0.0, [1, 0, 0, 0, 0, 0], 3
              "Wall Speed Fraction %g, Wall Sides %s: %d wall triangles (got %d)"
              % (fraction, sides, expected, wall_triangles(sb)))
     Delete(sb)
+
+# A plate on the boundary of an image, a rectilinear grid and a multiblock of the image's two
+# halves (sub-extents, so each block's origin is offset by its extent; a flow::MultiBlockField,
+# the halves' walls welded along x = 0): uniform
+# flow (1, 0, -1) into the k- side, made a wall by Wall Sides. Corners that cross it are beyond
+# the data's bounds, where the grid field (not the bounds) says they are in the wall: they erode
+# and no vertex goes below the plate; without walls the bubble leaves through it.
+img = td.image(lambda x, y, z: (1.0, 0.0, -1.0), (-1, -1, 0), (1, 1, 1), (21, 21, 11))
+image_reader = XMLImageDataReader(FileName=[td.write(img, os.path.join(work, "plate.vti"))])
+rect_reader = XMLRectilinearGridReader(
+    FileName=[td.write(td.rectilinear(img), os.path.join(work, "plate.vtr"))])
+for name, source, walls in (("image", image_reader, 1), ("rectilinear", rect_reader, 1),
+                            ("multiblock of two halves", GroupDatasets(Input=[
+                                ExtractSubset(Input=image_reader, VOI=[0, 10, 0, 20, 0, 10]),
+                                ExtractSubset(Input=image_reader, VOI=[10, 20, 0, 20, 0, 10])]),
+                             1),
+                            ("image without walls", image_reader, 0)):
+    seeds = PointSource(Center=[-0.5, 0, 0.3], NumberOfPoints=1, Radius=0)
+    sb = StreamBubbles(Input=source, Seeds=seeds, SeedSize=0.2, NumberOfSteps=50,
+                       TimeStepSize=0.01, WallObstacles=walls, WallSides=[0, 0, 0, 0, 1, 0])
+    sb.Vectors = ["POINTS", "velocity"]
+    algo = sb.GetClientSideObject()
+    lowest = np.inf
+    for k in range(0, 51, 5):
+        sb.UpdatePipeline(k * 0.01)
+        out = algo.GetOutputDataObject(0)
+        if out.GetNumberOfPoints():
+            lowest = min(lowest, td.points_of(out)[:, 2].min())
+    td.check(td.last_error(sb) == "", "plate, %s: no error (got '%s')" % (name, td.last_error(sb)))
+    counts = [algo.GetOutputDataObject(0).GetFieldData().GetArray("event_counts").GetValue(i)
+              for i in range(6)]
+    if walls:
+        td.check(wall_triangles(sb) == 2 * 20 * 20 and counts[0] >= 1 and counts[4] == 0 and
+                 lowest >= -1e-12,
+                 "plate, %s: the k- side is a wall of 800 triangles (%d); the bubble erodes on it "
+                 "(%d erode, %d leave events) and no vertex goes below it (lowest z %.3g)"
+                 % (name, wall_triangles(sb), counts[0], counts[4], lowest))
+    else:
+        td.check(counts[4] >= 1 and counts[0] == 0,
+                 "plate, %s: the bubble leaves through the plate (%d leave, %d erode events)"
+                 % (name, counts[4], counts[0]))
+    Delete(sb)
 print("PASSED")
