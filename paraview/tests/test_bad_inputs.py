@@ -1,5 +1,6 @@
 """paraview.bad_inputs: no vector array, a cell vector array, seeds that are not hexahedra, seeds
-outside the data and an open obstacle each give a ParaView error naming the problem and empty
+outside the data, an open obstacle, a bad wall speed fraction and a grid the walls cannot be
+built on each give a ParaView error naming the problem and empty
 outputs, never a crash; the filter works again once the input is fixed."""
 import os
 
@@ -13,6 +14,14 @@ work = os.getcwd()
 img = td.image(td.rotation, (-2, -2, -1), (2, 2, 1), (11, 11, 6))
 good = td.write(img, os.path.join(work, "good.vti"))
 tets = td.write(td.tetrahedra(img), os.path.join(work, "tets.vtu"))
+# A rectilinear grid whose x coordinates decrease: VTK draws it, the library's grid (for its
+# walls) refuses it, with a message that says how to run without walls.
+flipped = td.rectilinear(img)
+xs = flipped.GetXCoordinates()
+values = [xs.GetValue(i) for i in range(xs.GetNumberOfTuples())]
+for i, v in enumerate(reversed(values)):
+    xs.SetValue(i, v)
+decreasing = td.write(flipped, os.path.join(work, "decreasing.vtr"))
 img.GetPointData().RemoveArray("velocity")
 novec = td.write(img, os.path.join(work, "novectors.vti"))
 
@@ -44,6 +53,13 @@ cases = [
      dict(Input=good_reader, Seeds=point_seed, Obstacles=Plane()), "not closed"),
     ("a zero seed size", dict(Input=good_reader, Seeds=point_seed, SeedSize=0.0),
      "Seed Size must be finite and > 0"),
+    ("a negative wall speed fraction",
+     dict(Input=good_reader, Seeds=point_seed, WallSpeedFraction=-1.0),
+     "Wall Speed Fraction must be finite and >= 0, got -1"),
+    ("a rectilinear grid with decreasing x, with walls",
+     dict(Input=XMLRectilinearGridReader(FileName=[decreasing]), Seeds=point_seed),
+     "Input: the walls of vtkRectilinearGrid: rectilinear grid field: x coordinates must be "
+     "strictly increasing"),
 ]
 for name, props, expected in cases:
     log = vtkStringOutputWindow()
@@ -59,6 +75,8 @@ for name, props, expected in cases:
     td.check(algo.GetOutputDataObject(0).GetNumberOfPoints() == 0 and
              algo.GetOutputDataObject(1).GetNumberOfPoints() == 0,
              "%s: outputs are empty" % name)
+    if name == "a rectilinear grid with decreasing x, with walls":
+        td.check("turn Wall Obstacles off" in error, "the message says how to run without walls")
     if name == "a seed outside the data":
         sb.Seeds = point_seed
         sb.UpdatePipeline(0.0)
