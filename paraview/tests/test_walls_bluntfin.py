@@ -65,6 +65,9 @@ td.check(counts[1] >= 1, "with walls the bubbles split at the nose (%d splits)" 
 td.check(invalid == 0 and vertices > 5000,
          "with walls every vertex is in a cell (%d of %d in none)" % (invalid, vertices))
 triangles, counts, invalid, vertices = results[0]
-td.check(triangles == 0 and counts[1] == 0 and invalid > 0,
-         "without walls no bubble splits and %d vertices are in no cell (inside the fin)" % invalid)
+td.check(triangles == 0 and counts[1] == 0 and invalid > 0 and counts[4] == 0,
+         "without walls no bubble splits and %d vertices are in no cell (behind the fin or the "
+         "plate: the grid's other sides are open and no bubble left through them, %d leave "
+         "events)"
+         % (invalid, counts[4]))
 print("PASSED")
