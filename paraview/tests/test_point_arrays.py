@@ -4,7 +4,8 @@ axis-aligned) cells, arrays affine in space are interpolated exactly by the cell
 weights, so at every bubble vertex, at every step, the scalar "p" = 2x + 3y - z, the
 3-component "g" = (x - y, 2z, x + y + z) and the selected vectors themselves equal their affine
 values at the vertex to 1e-9 relative; every vertex is in a cell (vtkValidPointMask 1); the
-names are the Input's; with the property off only the bubble arrays are left. (Vertices in no
+names are the Input's (an Input array named as a bubble array, "speed", as "input_speed", the
+bubble's own "speed" kept); with the property off only the bubble arrays are left. (Vertices in no
 cell: paraview.walls, mask 0 and the array 0.)"""
 import os
 
@@ -56,6 +57,7 @@ grids = {"image": img, "structured": stretched(img)}
 for name, grid in grids.items():
     td.add_point_array(grid, "p", p_exact)
     td.add_point_array(grid, "g", g_exact)
+    td.add_point_array(grid, "speed", p_exact)  # the name of a bubble array
     path = td.write(grid, os.path.join(work, "affine_%s.%s" % (name, "vti" if name == "image"
                                                                  else "vts")))
     reader = (XMLImageDataReader if name == "image" else XMLStructuredGridReader)(FileName=[path])
@@ -73,15 +75,20 @@ for name, grid in grids.items():
         vertices += len(x)
         names = {out.GetPointData().GetArrayName(a)
                  for a in range(out.GetPointData().GetNumberOfArrays())}
-        td.check({"p", "g", "velocity", "vtkValidPointMask", "bubble_id"} <= names,
+        td.check({"p", "g", "velocity", "input_speed", "speed", "vtkValidPointMask",
+                  "bubble_id"} <= names,
                  "%s: the Input's arrays by their names, and the mask (%s)"
                  % (name, sorted(names)))
         td.check(out.GetPointData().GetArray("g").GetNumberOfComponents() == 3 and
                  out.GetPointData().GetArray("velocity").GetNumberOfComponents() == 3,
                  "%s: 3-component arrays keep their 3 components" % name)
+        ids, speed = td.point_array(out, "bubble_id"), td.point_array(out, "speed")
+        td.check(all(np.ptp(speed[ids == b]) == 0 for b in set(ids)),
+                 "%s: 'speed' is still the bubble's, one value per bubble" % name)
         td.check(np.all(td.point_array(out, "vtkValidPointMask") == 1),
                  "%s, t = %g: every vertex is in a cell" % (name, t))
         expected = {"p": p_exact(x[:, 0], x[:, 1], x[:, 2]),
+                    "input_speed": p_exact(x[:, 0], x[:, 1], x[:, 2]),
                     "g": np.stack(g_exact(x[:, 0], x[:, 1], x[:, 2]), axis=1),
                     "velocity": np.stack([-x[:, 1], x[:, 0], 0 * x[:, 2]], axis=1)}
         for array, want in expected.items():

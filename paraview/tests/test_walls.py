@@ -44,7 +44,7 @@ def sweep(sb):
     """Over every other step: the closest vertex to the axis, the vertices there in no cell, the
     bubbles at the end, and the event counts."""
     algo = sb.GetClientSideObject()
-    closest, invalid, invalid_ok = np.inf, 0, True
+    closest, invalid, invalid_ok, worst = np.inf, 0, True, 0.0
     for k in range(0, steps + 1, 2):
         sb.UpdatePipeline(k * dt)
         out = algo.GetOutputDataObject(0)
@@ -61,8 +61,14 @@ def sweep(sb):
         # (the grid's cells reach the chords, beyond r = inner): mask 1.
         invalid_ok = invalid_ok and np.all(mask[in_post] == 0) and np.all(pressure[in_post] == 0)
         invalid_ok = invalid_ok and np.all(mask[r > radius + 1e-9] == 1)
+        # In a cell, the affine pressure is exact on these curved hexahedra too.
+        want = 2 * p[:, 0] + 3 * p[:, 1] - p[:, 2]
+        err = np.abs(pressure - want)[mask == 1] / np.maximum(np.abs(want[mask == 1]), 1.0)
+        worst = max(worst, float(err.max(initial=0.0)))
     counts = [algo.GetOutputDataObject(0).GetFieldData().GetArray("event_counts").GetValue(i)
               for i in range(6)]
+    td.check(worst < 1e-9, "walls %d: the affine pressure at the vertices in a cell to 1e-9 "
+             "relative (worst %.2e)" % (sb.WallObstacles, worst))
     return closest, invalid, invalid_ok, counts
 
 

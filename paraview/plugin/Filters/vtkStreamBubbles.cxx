@@ -324,10 +324,14 @@ int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs
     if (this->InterpolateFlowArrays) {
       vtkNew<vtkPointData> flow_arrays;
       I.field->interpolate_point_data(surfaces->GetPoints(), flow_arrays);
+      // Under their own names, except where a bubble array has the name (an Input array
+      // "speed"): then as "input_<name>", so that neither hides the other (docs/paraview.md).
       for (int a = 0; a < flow_arrays->GetNumberOfArrays(); ++a) {
         vtkAbstractArray* array = flow_arrays->GetAbstractArray(a);
-        if (!surfaces->GetPointData()->HasArray(array->GetName()))
-          surfaces->GetPointData()->AddArray(array);
+        const std::string name = array->GetName() ? array->GetName() : "";
+        if (surfaces->GetPointData()->HasArray(name.c_str()))
+          array->SetName(("input_" + name).c_str());
+        surfaces->GetPointData()->AddArray(array);
       }
     }
     bubbles_out->ShallowCopy(surfaces);
