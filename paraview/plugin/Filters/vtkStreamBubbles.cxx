@@ -132,6 +132,41 @@ std::string active_vectors(vtkDataObject* input) {
   return v && v->GetName() ? v->GetName() : "";
 }
 
+// The run's key from the filter's simulation properties and its inputs' fingerprints.
+RunKey run_key(vtkStreamBubbles* f, vtkDataObject* input, vtkDataObject* seeds,
+               vtkDataObject* obstacles, int piece, int pieces) {
+  RunKey key;
+  key.input = fingerprint(input);
+  key.seeds = fingerprint(seeds);
+  key.obstacles = fingerprint(obstacles);
+  vtkInformation* array_info = f->GetInputArrayInformation(0);
+  if (array_info && array_info->Has(vtkDataObject::FIELD_NAME()))
+    key.array = array_info->Get(vtkDataObject::FIELD_NAME());
+  if (key.array.empty()) key.array = active_vectors(input);
+  key.method = f->GetIntegrationMethod();
+  key.steps = f->GetNumberOfSteps();
+  key.max_bubbles = f->GetMaxBubbles();
+  key.threads = f->GetNumberOfThreads();
+  key.seed_type = f->GetSeedType();
+  key.piece = piece;
+  key.pieces = pieces;
+  key.dt = f->GetTimeStepSize();
+  key.erode_clearance = f->GetErodeClearance();
+  key.split_clearance = f->GetSplitClearance();
+  key.split_fraction = f->GetSplitMinChildFraction();
+  key.break_size = f->GetBreakMinSize();
+  key.break_ratio = f->GetBreakMaxAspectRatio();
+  key.seed_size = f->GetSeedSize();
+  key.erode = f->GetErode();
+  key.split = f->GetSplit();
+  key.break_on = f->GetBreak();
+  key.holes = f->GetHolesAreWalls();
+  key.walls = f->GetWallObstacles();
+  key.wall_fraction = f->GetWallSpeedFraction();
+  for (int s = 0; s < 6; ++s) key.wall_sides[s] = f->GetWallSides()[s] != 0;
+  return key;
+}
+
 }  // namespace
 
 struct vtkStreamBubbles::Internals {
@@ -215,35 +250,7 @@ int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs
                           controller->GetLocalProcessId() == piece && pieces > 1;
   if (!collective) piece = 0, pieces = 1;
 
-  RunKey key;
-  key.input = fingerprint(input);
-  key.seeds = fingerprint(seeds);
-  key.obstacles = fingerprint(obstacles);
-  vtkInformation* array_info = this->GetInputArrayInformation(0);
-  if (array_info && array_info->Has(vtkDataObject::FIELD_NAME()))
-    key.array = array_info->Get(vtkDataObject::FIELD_NAME());
-  if (key.array.empty()) key.array = active_vectors(input);
-  key.method = this->IntegrationMethod;
-  key.steps = this->NumberOfSteps;
-  key.max_bubbles = this->MaxBubbles;
-  key.threads = this->NumberOfThreads;
-  key.seed_type = this->SeedType;
-  key.piece = piece;
-  key.pieces = pieces;
-  key.dt = this->TimeStepSize;
-  key.erode_clearance = this->ErodeClearance;
-  key.split_clearance = this->SplitClearance;
-  key.split_fraction = this->SplitMinChildFraction;
-  key.break_size = this->BreakMinSize;
-  key.break_ratio = this->BreakMaxAspectRatio;
-  key.seed_size = this->SeedSize;
-  key.erode = this->Erode;
-  key.split = this->Split;
-  key.break_on = this->Break;
-  key.holes = this->HolesAreWalls;
-  key.walls = this->WallObstacles;
-  key.wall_fraction = this->WallSpeedFraction;
-  for (int s = 0; s < 6; ++s) key.wall_sides[s] = this->WallSides[s] != 0;
+  const RunKey key = run_key(this, input, seeds, obstacles, piece, pieces);
 
   try {
     if (!(I.valid && I.key == key)) {
