@@ -10,6 +10,7 @@ import os
 
 import numpy as np
 from paraview.simple import *
+from vtkmodules.vtkCommonDataModel import vtkImageData
 
 import test_data as td
 
@@ -107,7 +108,7 @@ for fraction, sides, expected in ((0.0, [0] * 6, 0), (0.0, [1, 0, 0, 0, 0, 0], 3
              % (fraction, sides, expected, wall_triangles(sb)))
     Delete(sb)
 
-# A plate on the boundary of an image, a rectilinear grid and a multiblock of the image's two
+# A plate on the boundary of an image, a rectilinear grid, a turned image and a multiblock of the image's two
 # halves (sub-extents, so each block's origin is offset by its extent; a flow::MultiBlockField,
 # the halves' walls welded along x = 0): uniform
 # flow (1, 0, -1) into the k- side, made a wall by Wall Sides. Corners that cross it are beyond
@@ -117,7 +118,18 @@ img = td.image(lambda x, y, z: (1.0, 0.0, -1.0), (-1, -1, 0), (1, 1, 1), (21, 21
 image_reader = XMLImageDataReader(FileName=[td.write(img, os.path.join(work, "plate.vti"))])
 rect_reader = XMLRectilinearGridReader(
     FileName=[td.write(td.rectilinear(img), os.path.join(work, "plate.vtr"))])
+# The same box as an image turned by 90 degrees about z (i along +y, j along -x): its points are
+# a curvilinear grid for the walls.
+turned = vtkImageData()
+turned.SetDimensions(21, 21, 11)
+turned.SetSpacing(0.1, 0.1, 0.1)
+turned.SetOrigin(1, -1, 0)
+turned.SetDirectionMatrix(0, -1, 0, 1, 0, 0, 0, 0, 1)
+td.add_point_array(turned, "velocity", lambda x, y, z: (1.0, 0.0, -1.0))
+turned_reader = XMLImageDataReader(
+    FileName=[td.write(turned, os.path.join(work, "plate_turned.vti"))])
 for name, source, walls in (("image", image_reader, 1), ("rectilinear", rect_reader, 1),
+                            ("turned image", turned_reader, 1),
                             ("multiblock of two halves", GroupDatasets(Input=[
                                 ExtractSubset(Input=image_reader, VOI=[0, 10, 0, 20, 0, 10]),
                                 ExtractSubset(Input=image_reader, VOI=[10, 20, 0, 20, 0, 10])]),
