@@ -123,10 +123,16 @@
       </IntVectorProperty>
       <DoubleVectorProperty name="WallSpeedFraction" label="Wall Speed Fraction" command="SetWallSpeedFraction" number_of_elements="1" default_values="0.001" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="WallObstacles" value="1"/>
+        </Hints>
         <Documentation>A boundary face is a wall when the speed at each of its 4 points is below this fraction of the largest speed; 0 turns the rule off.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="WallSides" label="Wall Sides" command="SetWallSides" number_of_elements="6" default_values="0 0 0 0 0 0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="1"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="WallObstacles" value="1"/>
+        </Hints>
         <Documentation>Whole grid boundaries that are walls whatever the speed: i-, i+, j-, j+, k-, k+ (1: a wall).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfThreads" label="Number Of Threads" command="SetNumberOfThreads" number_of_elements="1" default_values="0" panel_visibility="advanced">
