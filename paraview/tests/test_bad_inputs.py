@@ -22,6 +22,9 @@ values = [xs.GetValue(i) for i in range(xs.GetNumberOfTuples())]
 for i, v in enumerate(reversed(values)):
     xs.SetValue(i, v)
 decreasing = td.write(flipped, os.path.join(work, "decreasing.vtr"))
+# A NaN vector: the flow field names the point (the walls, built first, leave it to it).
+img.GetPointData().GetArray("velocity").SetTuple3(7, float("nan"), 0, 0)
+nan_vectors = td.write(img, os.path.join(work, "nan.vti"))
 img.GetPointData().RemoveArray("velocity")
 novec = td.write(img, os.path.join(work, "novectors.vti"))
 
@@ -53,6 +56,9 @@ cases = [
      dict(Input=good_reader, Seeds=point_seed, Obstacles=Plane()), "not closed"),
     ("a zero seed size", dict(Input=good_reader, Seeds=point_seed, SeedSize=0.0),
      "Seed Size must be finite and > 0"),
+    ("a NaN vector",
+     dict(Input=XMLImageDataReader(FileName=[nan_vectors]), Seeds=point_seed),
+     "Input: point array 'velocity' is not finite at point 7"),
     ("a negative wall speed fraction",
      dict(Input=good_reader, Seeds=point_seed, WallSpeedFraction=-1.0),
      "Wall Speed Fraction must be finite and >= 0, got -1"),

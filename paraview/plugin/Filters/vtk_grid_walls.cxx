@@ -42,12 +42,22 @@ std::vector<flow::Vec3> dataset_points(vtkDataSet* ds) {
   return p;
 }
 
+// Whether every component of the array is finite (the field's own check names the point).
+bool finite(vtkDataArray* array) {
+  for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
+    for (int c = 0; c < array->GetNumberOfComponents(); ++c)
+      if (!std::isfinite(array->GetComponent(i, c))) return false;
+  return true;
+}
+
 // One structured leaf as the library's grid field with the walls' options; null for a leaf of
-// another type, without the array, or flat (a grid field needs 2 points along each axis).
+// another type, without the array, with non-finite vectors (VtkVectorField reports those), or
+// flat (a grid field needs 2 points along each axis).
 std::unique_ptr<flow::GridField> grid_of(vtkDataSet* ds, const std::string& array,
                                          const flow::WallOptions& walls) {
   vtkDataArray* vectors = ds->GetPointData()->GetArray(array.c_str());
-  if (vectors == nullptr || vectors->GetNumberOfComponents() != 3) return nullptr;
+  if (vectors == nullptr || vectors->GetNumberOfComponents() != 3 || !finite(vectors))
+    return nullptr;
   int dims[3] = {0, 0, 0};
   if (auto* img = vtkImageData::SafeDownCast(ds)) {
     img->GetDimensions(dims);

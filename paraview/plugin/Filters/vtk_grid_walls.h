@@ -38,10 +38,11 @@ struct GridWalls {
 /// The walls of `input` with the point vectors `array` (the filter's Vectors): every leaf that
 /// is a vtkImageData (axis-aligned, or any orientation through its points), vtkRectilinearGrid
 /// or vtkStructuredGrid with at least 2 points along each axis is one grid; other leaves (and
-/// leaves without the array) have no walls. Blanking is not read. Throws InvalidInput naming
-/// the block and what is wrong (a bad speed fraction, a rectilinear axis not strictly
-/// increasing, non-finite points or vectors): the message says to turn Wall Obstacles off for
-/// such data. Builds the grids' locators and the obstacle's AABB tree: call once per run.
+/// leaves without the array or with non-finite vectors, which the flow field itself reports)
+/// have no walls. Blanking is not read. Throws InvalidInput for a bad speed fraction, and,
+/// naming the block, for data the library's grid refuses (a rectilinear axis not strictly
+/// increasing, non-finite points): the message says to turn Wall Obstacles off for such data.
+/// Builds the grids' locators and the obstacle's AABB tree: call once per run.
 GridWalls grid_walls(vtkDataObject* input, const std::string& array, const WallSettings& settings);
 
 }  // namespace bubbles::paraview
