@@ -71,6 +71,7 @@ io::Scene edited_scene(const io::Scene& original, const std::vector<flow::SeedCe
 
   const viewer::FrameOptions& d = edited.display;
   s.colour.scalar = d.scalar;
+  s.colour.array = d.colour_array;  // a point array colours instead of the scalar, or none
   s.colour.map = d.colour_map;
   s.colour.auto_range = std::isnan(d.scalar_min) || std::isnan(d.scalar_max);
   if (!s.colour.auto_range) {
@@ -102,6 +103,10 @@ viewer::ViewerScene make_viewer_scene(const io::Scene& scene) {
   viewer::ViewerScene v;
   v.name = scene.source.stem().string();
   v.objects = io::build_scene(scene);
+  // colour.array: build_scene has checked that the field has it (io::select_point_arrays, the
+  // error `bubbles run` gives); the frames sample it at the drawn vertices.
+  v.display.colour_array = scene.colour.array;
+  v.display.point_arrays = v.objects.point_arrays;
   v.display.scalar = scene.colour.scalar;
   v.display.colour_map = scene.colour.map;
   if (!scene.colour.auto_range) {

@@ -12,6 +12,8 @@ foreach(folder geometry flow io apps viewer)
       BUBBLES_EXE="$<TARGET_FILE:bubbles>")
     add_dependencies(test_${folder} bubbles)
     if(folder STREQUAL "viewer")
+      # Scenes with colour.array loaded as render and view load them (apps/view_scene.h).
+      target_sources(test_${folder} PRIVATE ${PROJECT_SOURCE_DIR}/apps/view_scene.cpp)
       target_link_libraries(test_${folder} PRIVATE bubbles::viewer)
     endif()
     if(folder STREQUAL "apps")

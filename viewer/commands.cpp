@@ -86,8 +86,8 @@ Box drawn_surroundings(const RenderOptions& render, const ViewerScene& scene, co
 
 Camera command_camera(const CommandOptions& o, const Box& fit, const Box& drawn) {
   const double aspect = double(o.width) / o.height;
-  Camera c = o.camera ? frame_box(fit, aspect, (*o.camera)[0], (*o.camera)[1])
-                      : frame_box(fit, aspect);
+  Camera c =
+      o.camera ? frame_box(fit, aspect, (*o.camera)[0], (*o.camera)[1]) : frame_box(fit, aspect);
   if (o.camera && (*o.camera)[2] > 0) c.distance = (*o.camera)[2];
   if (o.target) c.target = Vec3((*o.target)[0], (*o.target)[1], (*o.target)[2]);
   hold_in_depth(c, drawn);
@@ -102,7 +102,30 @@ Framing parse_framing(const std::string& name) {
 }
 
 namespace {
+
+// --array on a scene: the field must have that point array (the scene's own colour.array was
+// checked when it was built, io::select_point_arrays).
+void check_colour_array(const CommandOptions& o, const ViewerScene& scene) {
+  if (!o.array) return;
+  const flow::PointArrays* arrays = scene.display.point_arrays.get();
+  if (arrays == nullptr || arrays->find(*o.array) == arrays->size()) {
+    throw InvalidInput("--array '" + *o.array + "': the field of '" + o.scene +
+                       "' has no such point array (" +
+                       (arrays ? "its point arrays: " + arrays->names_text()
+                               : std::string("it has none: only a gridded field read from a "
+                                             "file has them")) +
+                       ")");
+  }
+}
+
 }  // namespace
+
+std::string output_colour_array(const CommandOptions& o, bool have_scene,
+                                const std::string& scene_array, const RunOutput& run) {
+  if (o.array) return *o.array;
+  if (o.scalar) return "";
+  return have_scene ? scene_array : run.colour_array;
+}
 
 const char* render_usage() {
   return "usage: bubbles render SCENE [--step N] [--out frame.png] [--size WxH]\n"
@@ -123,6 +146,9 @@ const char* render_usage() {
          "  --target x,y,z     the point the camera looks at (default: the fitted centre)\n"
          "display options:\n"
          "  --scalar volume|relative_volume|speed   colour scalar (default: the scene's)\n"
+         "  --array NAME       colour each vertex by this point array of the field's dataset\n"
+         "                     (default: the scene's colour.array); for RUN_DIR a point array\n"
+         "                     its PLYs hold per vertex (default: the one the run coloured by)\n"
          "  --colour-map viridis|coolwarm|grey      --range lo,hi (default: automatic)\n"
          "  --range-per-step   the automatic range of each step's bubbles (default: one range\n"
          "                     for the whole run; traces always have their own)\n"
@@ -131,7 +157,8 @@ const char* render_usage() {
          "  --spline   the bicubic B-spline bubble through the corners instead (Fig. 1)\n"
          "  --no-obstacles  --no-walls  --no-domain  --no-colour-bar  --no-axes  --unlit\n"
          "  --samples 0|1|2|4|8  multisampling (default 4)\n"
-         "  --opacity A        obstacles and grid walls drawn with opacity A in (0, 1] (default 1)\n"
+         "  --opacity A        obstacles and grid walls drawn with opacity A in (0, 1] (default "
+         "1)\n"
          "  --frame bubbles|step|domain   what the camera frames: every cell of the run\n"
          "                     (default), the drawn step's cells, or also the domain, obstacles\n"
          "                     and walls that are drawn\n";
@@ -205,6 +232,9 @@ CommandOptions parse_command_options(const std::string& command,
       std::fclose(f);
     } else if (name == "scalar") {
       o.scalar = parse_colour_scalar(value());
+    } else if (name == "array") {
+      o.array = value();
+      if (o.array->empty()) throw InvalidInput("--array needs a point array's name");
     } else if (name == "colour-map" || name == "color-map") {
       o.colour_map = value();
       flow::colour_map(0.0, *o.colour_map);
@@ -260,6 +290,8 @@ CommandOptions parse_command_options(const std::string& command,
     }
   }
   if (o.scene.empty()) throw InvalidInput(command + ": no scene given");
+  if (o.scalar && o.array)
+    throw InvalidInput("--scalar and --array both choose the colour: give one of them");
   if (o.samples == 3 || o.samples == 5 || o.samples == 6 || o.samples == 7) {
     throw InvalidInput("--samples " + std::to_string(o.samples) + " is not 0, 1, 2, 4 or 8");
   }
@@ -267,7 +299,11 @@ CommandOptions parse_command_options(const std::string& command,
 }
 
 void apply_overrides(const CommandOptions& o, ViewerScene& scene) {
-  if (o.scalar) scene.display.scalar = *o.scalar;
+  if (o.scalar) {
+    scene.display.scalar = *o.scalar;
+    scene.display.colour_array.clear();
+  }
+  if (o.array) scene.display.colour_array = *o.array;
   if (o.colour_map) scene.display.colour_map = *o.colour_map;
   if (o.range) {
     scene.display.scalar_min = (*o.range)[0];
@@ -294,6 +330,7 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
     throw InvalidInput("--scene is for a run's output directory; '" + o.scene + "' is a scene");
   ViewerScene scene = load(o.scene);
   apply_overrides(o, scene);
+  check_colour_array(o, scene);
   const bool frames = !o.frames_dir.empty();
   if (!frames && o.step > scene.objects.steps) {
     throw InvalidInput("--step " + std::to_string(o.step) + " is beyond the run's last step " +
@@ -322,8 +359,8 @@ int run_render(const CommandOptions& o, const SceneFileLoader& load) {
     builder.build(run.recording(), step, scene.objects.obstacles, domain, scene.objects.surface,
                   display, frame);
     frame.walls = walls;
-    write_png(path, renderer.render(
-                        frame, o.framing == Framing::step ? camera_for(step) : camera, render));
+    write_png(path, renderer.render(frame, o.framing == Framing::step ? camera_for(step) : camera,
+                                    render));
     std::cout << "wrote " << path << " (" << o.width << "x" << o.height << ", step " << step << ", "
               << frame.drawn_bubbles.size() << " bubbles"
               << (frame.surface_kind == SurfaceKind::spline
@@ -360,8 +397,12 @@ int run_view(const CommandOptions& o, const SceneFileLoader& load) {
     // A run's output: its written steps, read once, shown without simulating.
     if (!o.scene_file.empty()) scene = load(o.scene_file);
     auto run = std::make_shared<RunOutput>(open_run_output(o.scene));
+    const std::string array =
+        output_colour_array(o, !o.scene_file.empty(), scene.display.colour_array, *run);
     auto steps = std::make_shared<std::vector<OutputBubbles>>();
-    for (const OutputStep& s : run->steps) steps->push_back(read_output_bubbles(s.ply));
+    for (const OutputStep& s : run->steps) steps->push_back(read_output_bubbles(s.ply, array));
+    scene.display.colour_array = array;
+    scene.display.point_arrays = nullptr;
     scene.name = fs::path(run->directory).filename().string();
     scene.objects.seeds.clear();
     scene.save = nullptr;
@@ -373,7 +414,8 @@ int run_view(const CommandOptions& o, const SceneFileLoader& load) {
       throw InvalidInput("--scene is for a run's output directory; '" + o.scene + "' is a scene");
     scene = load(o.scene);
   }
-  apply_overrides(o, scene);
+  apply_overrides(o, scene);  // for a run's output, the array chosen above stays
+  if (!scene.output) check_colour_array(o, scene);
   if (scene.output) scene.objects.steps = static_cast<int>(scene.output->steps.size()) - 1;
   WindowOptions w;
   w.width = o.width;

@@ -7,7 +7,8 @@
 //                  [--size WxH] [--camera az,el[,dist]] [--target x,y,z] [display options]
 //   bubbles view SCENE [--size WxH] [--step N] [--camera az,el[,dist]] [--script "..."]
 //                [--script-file PATH] [--save PATH] [display options]
-//   display options: --scalar volume|relative_volume|speed  --colour-map viridis|coolwarm|grey
+//   display options: --scalar volume|relative_volume|speed  --array NAME
+//                    --colour-map viridis|coolwarm|grey
 //                    --range lo,hi  --depth D  --fairing none|umbrella|curvature-weighted
 //                    --texture  --framed  --streamlines  --ribbons  --tubes  --spline
 //                    --no-obstacles  --no-walls  --no-domain  --no-colour-bar  --unlit
@@ -49,18 +50,21 @@ struct CommandOptions {
   int fps = 10;            ///< --fps
   int samples = 4;
   Framing framing = Framing::bubbles;  ///< --frame
-  std::string script;     ///< view: scripted input (see window.h)
+  std::string script;                  ///< view: scripted input (see window.h)
   std::string save_path;  ///< view --save: where the window's Save writes (empty: the loader's)
   RenderOptions render;
   // Display overrides, applied over the scene's own settings when set.
   std::optional<ColourScalar> scalar;
+  /// --array NAME: colour each vertex by this point array (FrameOptions::colour_array): of the
+  /// scene's field, or for a run's output the array its PLYs carry per vertex. Not with --scalar.
+  std::optional<std::string> array;
   std::optional<std::string> colour_map;
   std::optional<std::array<double, 2>> range;
   std::optional<int> depth;
   std::optional<geometry::FairingOperator> fairing;
   bool streamlines = false, ribbons = false, tubes = false;
   bool range_per_step = false;  ///< --range-per-step (FrameOptions::range_per_step)
-  bool spline = false;  ///< --spline: draw the spline bubble (SurfaceKind::spline)
+  bool spline = false;          ///< --spline: draw the spline bubble (SurfaceKind::spline)
 };
 
 /// Parses the words after `render` / `view` (command is "render" or "view", for messages).
@@ -78,7 +82,8 @@ Box drawn_surroundings(const RenderOptions& render, const ViewerScene& scene, co
 /// planes hold `drawn`.
 Camera command_camera(const CommandOptions& options, const Box& fit, const Box& drawn);
 
-/// Applies the display overrides of `options` (and --save) to `scene`.
+/// Applies the display overrides of `options` (and --save) to `scene`: --scalar colours by that
+/// scalar (no point array), --array by that point array.
 void apply_overrides(const CommandOptions& options, ViewerScene& scene);
 
 /// `bubbles render`: runs the scene headless and writes one PNG (--out) or one per step
@@ -91,8 +96,15 @@ int run_render(const std::vector<std::string>& args, const SceneFileLoader& load
 /// `bubbles render RUN_DIR`: the steps a `bubbles run` wrote (viewer/run_output.h), read back,
 /// not re-simulated; --step names a written step (an error naming the last one when past the
 /// end), --frames writes one PNG per written step. --scene draws that scene's walls, obstacles
-/// and domain and takes its colour settings. Called by run_render when is_run_output(scene).
+/// and domain and takes its colour settings. The vertices are coloured by output_colour_array's
+/// point array when there is one. Called by run_render when is_run_output(scene).
 int run_render_output(const CommandOptions& options, const SceneFileLoader& load);
+
+/// The point array a run's output is drawn coloured by: --array; none with --scalar; with
+/// --scene (`have_scene`) the scene's colour.array (scene_array); else the array the run
+/// coloured by (RunOutput::colour_array). Empty: the bubbles' scalar.
+std::string output_colour_array(const CommandOptions& options, bool have_scene,
+                                const std::string& scene_array, const RunOutput& run);
 
 /// The path of `program` on PATH (an executable regular file), or "" when there is none.
 std::string find_program(const std::string& program);

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <tuple>
 
 #include "flow/colour.h"
 #include "geometry/exceptions.h"
@@ -40,9 +41,14 @@ int run_render_output(const CommandOptions& o, const SceneFileLoader& load) {
   const bool have_scene = !o.scene_file.empty();
   if (have_scene) scene = load(o.scene_file);
   if (o.spline || o.streamlines || o.ribbons || o.tubes || o.render.framed || o.depth || o.fairing)
-    throw InvalidInput("a run's output holds the bubbles' surfaces only: --spline, traces, "
-                       "--framed, --depth and --fairing need the scene (render the scene file)");
+    throw InvalidInput(
+        "a run's output holds the bubbles' surfaces only: --spline, traces, "
+        "--framed, --depth and --fairing need the scene (render the scene file)");
+  // The point array the vertices are coloured by, chosen before the overrides clear the scene's.
+  scene.display.colour_array = output_colour_array(o, have_scene, scene.display.colour_array, run);
+  scene.display.point_arrays = nullptr;
   apply_overrides(o, scene);
+  const std::string& array = scene.display.colour_array;
   const bool frames = !o.frames_dir.empty();
   const std::size_t shown = frames ? 0 : run.index_of(o.step);
 
@@ -50,12 +56,9 @@ int run_render_output(const CommandOptions& o, const SceneFileLoader& load) {
   Box all;
   double lo = INFINITY, hi = -INFINITY;
   for (std::size_t i = 0; i < run.steps.size(); ++i) {
-    const OutputBubbles b = read_output_bubbles(run.steps[i].ply);
+    const OutputBubbles b = read_output_bubbles(run.steps[i].ply, array);
     for (const Vec3& p : b.positions) summary[i].bounds.add(p);
-    for (const flow::RecordedBubble& r : b.bubbles) {
-      const double v = bubble_scalar(r, scene.display.scalar);
-      if (std::isfinite(v)) summary[i].lo = std::min(summary[i].lo, v), summary[i].hi = std::max(summary[i].hi, v);
-    }
+    std::tie(summary[i].lo, summary[i].hi) = output_values(b, scene.display);
     all.add(summary[i].bounds);
     lo = std::min(lo, summary[i].lo);
     hi = std::max(hi, summary[i].hi);
@@ -77,17 +80,15 @@ int run_render_output(const CommandOptions& o, const SceneFileLoader& load) {
   HeadlessRenderer renderer(o.width, o.height, o.samples);
   Frame frame;
   const auto draw = [&](std::size_t i, const std::string& path) {
-    const OutputBubbles b = read_output_bubbles(run.steps[i].ply);
+    const OutputBubbles b = read_output_bubbles(run.steps[i].ply, array);
     const flow::ColourRange range =
         scene.display.range_per_step
-            ? flow::colour_range(scene.display.scalar_min, scene.display.scalar_max, summary[i].lo,
-                                 summary[i].hi, scene.display.scalar)
-            : flow::colour_range(scene.display.scalar_min, scene.display.scalar_max, lo, hi,
-                                 scene.display.scalar);
+            ? output_colour_range(summary[i].lo, summary[i].hi, scene.display)
+            : output_colour_range(lo, hi, scene.display);
     output_frame(run.steps[i], b, scene.display, range, domain, scene.objects.obstacles, frame);
     frame.walls = walls;
-    write_png(path, renderer.render(frame, o.framing == Framing::step ? camera_for(i) : camera,
-                                    render));
+    write_png(path,
+              renderer.render(frame, o.framing == Framing::step ? camera_for(i) : camera, render));
     std::cout << "wrote " << path << " (" << o.width << "x" << o.height << ", step "
               << run.steps[i].step << " of the run in " << run.directory << ", "
               << frame.drawn_bubbles.size() << " bubbles)\n";
@@ -132,9 +133,13 @@ void write_video(const std::string& frames_dir, const std::string& video, int fp
   if (ffmpeg.empty())
     throw Error("--video: ffmpeg is not on PATH (install the Debian package ffmpeg)");
   const std::string pattern = (fs::path(frames_dir) / "frame_%05d.png").string();
-  std::vector<std::string> args = {ffmpeg, "-y", "-loglevel", "error", "-framerate",
-                                   std::to_string(fps), "-i", pattern, "-vf",
-                                   "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p", video};
+  std::vector<std::string> args = {ffmpeg,       "-y",
+                                   "-loglevel",  "error",
+                                   "-framerate", std::to_string(fps),
+                                   "-i",         pattern,
+                                   "-vf",        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                   "-pix_fmt",   "yuv420p",
+                                   video};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

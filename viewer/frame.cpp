@@ -15,6 +15,7 @@
 #include "geometry/spline_bubble.h"
 #include "geometry/topology.h"
 #include "geometry/verify.h"
+#include "viewer/frame_arrays.h"
 
 namespace bubbles::viewer {
 namespace {
@@ -120,10 +121,15 @@ void fill_cell_edges(const std::vector<flow::RecordedBubble>& bubbles, Frame& ou
 // size, so bubble b's triangles start at b * ni.
 void fill_splines(const std::vector<flow::RecordedBubble>& bubbles, int depth,
                   const std::vector<geometry::SplineBubble>& splines,
-                  const std::vector<std::vector<int>>& outside, Frame& out) {
+                  const std::vector<std::vector<int>>& outside, Frame& out,
+                  const std::vector<double>* values) {
   const std::size_t nb = bubbles.size();
   const std::size_t nv = nb ? splines[0].positions.size() : 0;
   const std::size_t ni = nb ? 3 * splines[0].triangles.size() : 0;
+  if (values && values->size() < nb * nv) {
+    throw InvalidInput("fill_splines: " + std::to_string(values->size()) + " vertex values for " +
+                       std::to_string(nb * nv) + " vertices");
+  }
   out.depth = depth;
   out.surface_kind = SurfaceKind::spline;
   out.drawn_bubbles = bubbles;
@@ -145,7 +151,7 @@ void fill_splines(const std::vector<flow::RecordedBubble>& bubbles, int depth,
       set3(dst[i].position, s.positions[i]);
       const double len = normals[i].norm();
       set3(dst[i].normal, len > 0 ? Vec3(normals[i] / len) : Vec3(Vec3::UnitZ()));
-      set3(dst[i].colour, colour);
+      set3(dst[i].colour, values ? frame_colour(out, (*values)[b * nv + i]) : colour);
       dst[i].uv[0] = dst[i].uv[1] = 0.0f;
     }
     for (const int v : outside[b]) std::copy(kOutsideColour, kOutsideColour + 3, dst[v].colour);
@@ -260,6 +266,12 @@ struct FrameBuilder::Impl {
   std::vector<geometry::SplineBubble> splines;
   std::vector<std::vector<int>> outside;    // per spline: its vertices outside the cell
   std::vector<std::uint32_t> first_vertex;  // per drawn bubble, then the total
+  std::vector<std::size_t> first_value;     // per drawn bubble: its first surface vertex's value
+  // Colouring by a point array: the drawn surfaces, their sampled values, the run's ranges.
+  std::vector<const std::vector<Vec3>*> sampled;
+  std::vector<std::size_t> one_array;
+  std::vector<std::vector<double>> vertex_values;
+  ArrayRanges array_ranges;
 
   const Layout& layout(int depth) {
     const std::lock_guard<std::mutex> lock(layout_mutex);
@@ -277,10 +289,19 @@ const std::vector<geometry::Surface>& FrameBuilder::surfaces() const {
 }
 
 void FrameBuilder::fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles, int depth,
-                                const std::vector<geometry::Surface>& surfaces, Frame& out) {
+                                const std::vector<geometry::Surface>& surfaces, Frame& out,
+                                const std::vector<double>* values) {
   if (surfaces.size() < bubbles.size()) {
     throw InvalidInput("FrameBuilder::fill_bubbles: " + std::to_string(surfaces.size()) +
                        " surfaces for " + std::to_string(bubbles.size()) + " bubbles");
+  }
+  std::vector<std::size_t>& first_value = impl_->first_value;
+  first_value.assign(1, 0);
+  for (std::size_t b = 0; b < bubbles.size(); ++b)
+    first_value.push_back(first_value.back() + surfaces[b].positions.size());
+  if (values && values->size() < first_value.back()) {
+    throw InvalidInput("FrameBuilder::fill_bubbles: " + std::to_string(values->size()) +
+                       " vertex values for " + std::to_string(first_value.back()) + " vertices");
   }
   // Each bubble at its own surface's depth (multi-resolution): offsets by prefix sums.
   const std::size_t nb = bubbles.size();
@@ -315,13 +336,14 @@ void FrameBuilder::fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles
       normals[t[2]] += n;
     }
     const Vec3 colour = frame_colour(out, bubble_scalar(bubbles[b], out.scalar));
+    const double* value = values ? values->data() + first_value[b] : nullptr;
     MeshVertex* dst = out.bubbles.vertices.data() + impl_->first_vertex[b];
     for (std::size_t i = 0; i < nv; ++i) {
       const int v = layout.source[i];
       set3(dst[i].position, p[v]);
       const double len = normals[v].norm();
       set3(dst[i].normal, len > 0 ? Vec3(normals[v] / len) : Vec3(Vec3::UnitZ()));
-      set3(dst[i].colour, colour);
+      set3(dst[i].colour, value ? frame_colour(out, value[v]) : colour);
       dst[i].uv[0] = static_cast<float>(layout.uv[i].x());
       dst[i].uv[1] = static_cast<float>(layout.uv[i].y());
     }
@@ -391,9 +413,7 @@ void fill_traces(const flow::Recording& recording, int step,
     const flow::ColourRange tr = flow::colour_range(NAN, NAN, ta, tz, options.scalar);
     out.trace_min = tr.min;
     out.trace_max = tr.max;
-    const auto trace_colour = [&](double v) {
-      return flow::colour_of(v, tr, options.colour_map);
-    };
+    const auto trace_colour = [&](double v) { return flow::colour_of(v, tr, options.colour_map); };
     std::vector<Vec3> colours;
     for (const Traced& t : traces) {
       for (const flow::TracePolyline& line : t.lines) {
@@ -417,6 +437,33 @@ void fill_traces(const flow::Recording& recording, int step,
 }
 
 }  // namespace
+
+const std::vector<double>& FrameBuilder::colour_by_array(const flow::Recording& recording, int step,
+                                                         const geometry::SurfaceOptions& surface,
+                                                         const FrameOptions& options, Frame& out) {
+  // Point array colouring (docs/scenes.md, colour.array): the drawn surfaces' vertex values,
+  // and the range of the step or, kept per step in array_ranges, of the run.
+  Impl& m = *impl_;
+  const std::size_t k = colour_array_index(options);
+  m.sampled.clear();
+  if (options.surface_kind == SurfaceKind::spline) {
+    for (const geometry::SplineBubble& s : m.splines) m.sampled.push_back(&s.positions);
+  } else {
+    for (const geometry::Surface& s : m.surfaces) m.sampled.push_back(&s.positions);
+  }
+  m.one_array.assign(1, k);
+  options.point_arrays->sample_surfaces(m.one_array, m.sampled, m.vertex_values);
+  ValueRange seen;
+  for (const double v : m.vertex_values[0]) seen.see(v);
+  if (!options.range_per_step)
+    seen =
+        m.array_ranges.run_range(recording, options.point_arrays, k, surface, options, step, seen);
+  const flow::ColourRange range =
+      flow::colour_range(options.scalar_min, options.scalar_max, seen.lo, seen.hi);
+  out.scalar_min = range.min;
+  out.scalar_max = range.max;
+  return m.vertex_values[0];
+}
 
 void FrameBuilder::build(const flow::Recording& recording, int step,
                          const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
@@ -488,28 +535,30 @@ void FrameBuilder::build(const flow::Recording& recording, int step,
   // Colour range.
   out.scalar = options.scalar;
   out.colour_map = options.colour_map;
-  double a = INFINITY, z = -INFINITY;
-  const auto observe = [&](const flow::RecordedBubble& b) {
-    const double v = bubble_scalar(b, options.scalar);
-    if (std::isfinite(v)) a = std::min(a, v), z = std::max(z, v);
-  };
-  if (options.range_per_step) {
-    for (const flow::RecordedBubble& b : drawn) observe(b);
-  } else {
-    // The run's range: O(bubbles recorded) a frame, a few ms for a million recorded bubbles.
-    for (int k = 0; k < recording.size(); ++k)
-      for (const flow::RecordedBubble& b : recording.step(k)) observe(b);
+  const std::vector<double>* values =
+      options.colour_array.empty() ? nullptr
+                                   : &colour_by_array(recording, step, surface, options, out);
+  out.colour_array = options.colour_array;
+  if (!values) {
+    ValueRange seen;
+    if (options.range_per_step) {
+      for (const flow::RecordedBubble& b : drawn) seen.see(bubble_scalar(b, options.scalar));
+    } else {
+      // The run's range: O(bubbles recorded) a frame, a few ms for a million recorded bubbles.
+      for (int k = 0; k < recording.size(); ++k)
+        for (const flow::RecordedBubble& b : recording.step(k))
+          seen.see(bubble_scalar(b, options.scalar));
+    }
+    const flow::ColourRange range = flow::colour_range(options.scalar_min, options.scalar_max,
+                                                       seen.lo, seen.hi, options.scalar);
+    out.scalar_min = range.min;
+    out.scalar_max = range.max;
   }
-  const flow::ColourRange range =
-      flow::colour_range(options.scalar_min, options.scalar_max, a, z, options.scalar);
-  const double lo = range.min, hi = range.max;
-  out.scalar_min = lo;
-  out.scalar_max = hi;
 
   if (spline) {
-    fill_splines(drawn, surface.depth, impl_->splines, impl_->outside, out);
+    fill_splines(drawn, surface.depth, impl_->splines, impl_->outside, out, values);
   } else {
-    fill_bubbles(drawn, surface.depth, impl_->surfaces, out);
+    fill_bubbles(drawn, surface.depth, impl_->surfaces, out, values);
   }
 
   // Static layers.

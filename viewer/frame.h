@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "flow/colour.h"
+#include "flow/point_arrays.h"
 #include "flow/recording.h"
 #include "geometry/surface.h"
 #include "viewer/camera.h"
@@ -54,6 +55,16 @@ struct FrameOptions {
   /// options' (0..geometry::kMaxDepth; each costs 48 * 4^d triangles).
   std::map<std::int64_t, int> bubble_depth;
   SurfaceKind surface_kind = SurfaceKind::bubble;  ///< the surface drawn for each bubble
+  /// Colour each vertex by this point array of the field's dataset instead of its bubble's
+  /// `scalar` (docs/scenes.md, colour.array): the array of `point_arrays` named so, interpolated
+  /// at the drawn surfaces' vertices (flow::PointArrays::sample_surfaces), a NaN value (no data
+  /// there) mid grey as flow::colour_of gives. Range as for `scalar` (scalar_min, scalar_max,
+  /// range_per_step) over the vertex values: by default of every recorded step's surfaces, built
+  /// as the drawn ones are; the bar's title is the name. Traces keep `scalar` and their own
+  /// range. Empty (the default): colour by `scalar`.
+  std::string colour_array;
+  /// The field's point arrays (flow::SceneObjects::point_arrays) that `colour_array` names.
+  std::shared_ptr<const flow::PointArrays> point_arrays;
 };
 
 /// Interleaved mesh vertex (44 bytes).
@@ -106,13 +117,16 @@ struct Frame {
   std::shared_ptr<const Mesh> walls;
   Mesh ribbons, tubes;
   ColourScalar scalar = ColourScalar::relative_volume;
+  /// The point array that coloured the vertices (FrameOptions::colour_array; the bar's title),
+  /// or empty: `scalar` coloured each bubble.
+  std::string colour_array;
   std::string colour_map = "viridis";
   double scalar_min = 0, scalar_max = 1;  ///< the colour bar's range
   /// Traces are coloured on their own range: the values along the traces drawn (the same rule).
   bool has_traces = false;
   double trace_min = 0, trace_max = 1;
-  Box bounds;                             ///< of everything FrameBuilder built (not the walls)
-  Box bubble_bounds;                      ///< of the drawn bubbles' cells only
+  Box bounds;         ///< of everything FrameBuilder built (not the walls)
+  Box bubble_bounds;  ///< of the drawn bubbles' cells only
 };
 
 /// A flat-shaded mesh of one colour (obstacles, grid walls): every triangle its own 3 vertices
@@ -128,8 +142,9 @@ Vec3 frame_colour(const Frame& frame, double value);
 /// The scalar of a bubble that FrameOptions::scalar names.
 double bubble_scalar(const flow::RecordedBubble& b, ColourScalar s);
 
-/// Builds frames; keeps per-thread surface workspaces and the per-depth vertex layout between
-/// calls, so that a warm builder allocates only to grow.
+/// Builds frames; keeps per-thread surface workspaces, the per-depth vertex layout, the sampled
+/// vertex values and the point-array ranges between calls, so that a warm builder allocates only
+/// to grow. Not thread-safe: one builder per thread.
 class FrameBuilder {
  public:
   FrameBuilder();
@@ -138,7 +153,11 @@ class FrameBuilder {
   FrameBuilder& operator=(const FrameBuilder&) = delete;
 
   /// The frame of recorded step `step` of `recording` (InvalidInput when it has no such step;
-  /// the earlier steps feed the traces). Surfaces are built with `surface` (its observer is
+  /// the earlier steps feed the traces, and with options.colour_array the run's range). With
+  /// options.colour_array, InvalidInput when options.point_arrays is null or lacks the array
+  /// (naming it and the arrays there are); the run's range is kept per recorded step (keyed by
+  /// the step's bubbles, the arrays and the surface options), so each step's surfaces are built
+  /// and sampled for it once, not per frame. Surfaces are built with `surface` (its observer is
   /// ignored) in parallel over bubbles
   /// - or, with options.surface_kind == spline, the spline bubbles of depth surface.depth + 1;
   /// `obstacles` and `domain` are added as they are. Deterministic: same inputs, same arrays.
@@ -152,10 +171,18 @@ class FrameBuilder {
   const std::vector<geometry::Surface>& surfaces() const;
   /// Only the vertex-buffer part of build(): bubble vertices, indices and cell edges of
   /// `bubbles` from surfaces already built (surfaces()[i] for bubbles[i]) - measured apart.
+  /// Colours come from out's colour fields: each bubble's scalar, or with `vertex_values` (one
+  /// value per surface vertex, surface after surface, as PointArrays::sample_surfaces gives)
+  /// each vertex's value. InvalidInput when there are fewer surfaces or values than needed.
   void fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles, int depth,
-                    const std::vector<geometry::Surface>& surfaces, Frame& out);
+                    const std::vector<geometry::Surface>& surfaces, Frame& out,
+                    const std::vector<double>* vertex_values = nullptr);
 
  private:
+  // FrameOptions::colour_array: samples the drawn surfaces, sets out's range, returns the values.
+  const std::vector<double>& colour_by_array(const flow::Recording& recording, int step,
+                                             const geometry::SurfaceOptions& surface,
+                                             const FrameOptions& options, Frame& out);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

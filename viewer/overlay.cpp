@@ -124,17 +124,18 @@ Overlay make_overlay(const Frame& frame, const Camera& camera, int width, int he
   bool any = false;
   if (colour_bar) {
     std::vector<BarSpec> specs;
-    specs.push_back({scalar_title(frame.scalar), frame.colour_map, frame.scalar_min,
-                     frame.scalar_max});
+    // A point array colouring the vertices is titled by its name (docs/scenes.md colour.array).
+    specs.push_back({frame.colour_array.empty() ? scalar_title(frame.scalar) : frame.colour_array,
+                     frame.colour_map, frame.scalar_min, frame.scalar_max});
     if (frame.has_traces) {
-      specs.push_back({"traces", frame.colour_map, frame.trace_min,
-                       frame.trace_max});
+      specs.push_back({"traces", frame.colour_map, frame.trace_min, frame.trace_max});
     }
     // One label column for all bars, as wide as the widest number.
     float label_w = 0;
     for (const BarSpec& b : specs) {
       std::vector<double> values;
-      for (const std::string& l : bar_labels(b, values)) label_w = std::max(label_w, text_width(l, s));
+      for (const std::string& l : bar_labels(b, values))
+        label_w = std::max(label_w, text_width(l, s));
     }
     const float bar_w = 14 * fs, gap = 4 * fs;
     const float x1 = W - m - label_w - 2 * gap, x0 = x1 - bar_w;
@@ -186,7 +187,8 @@ Overlay make_overlay(const Frame& frame, const Camera& camera, int width, int he
     const char* names[3] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k) {
       const Vec3 e = Vec3::Unit(k);
-      const float dx = static_cast<float>(e.dot(sv)) * len, dy = -static_cast<float>(e.dot(uv)) * len;
+      const float dx = static_cast<float>(e.dot(sv)) * len,
+                  dy = -static_cast<float>(e.dot(uv)) * len;
       o.lines.push_back({ox, oy, ox + dx, oy + dy, colours[k]});
       const float n = std::max(std::hypot(dx, dy), 1e-3f);
       const float lx = ox + dx + dx / n * 0.6f * th - text_width(names[k], s) / 2;
@@ -239,7 +241,8 @@ void draw_text(Image& image, const std::string& text, float x, float y, const Ve
           if (px < 0 || px >= image.width) continue;
           const double a = f.pixels[(v0 + gy / s) * f.width + u0 + gx / s] / 255.0;
           if (a <= 0) continue;
-          std::uint8_t* p = image.rgba.data() + 4 * (static_cast<std::size_t>(py) * image.width + px);
+          std::uint8_t* p =
+              image.rgba.data() + 4 * (static_cast<std::size_t>(py) * image.width + px);
           for (int k = 0; k < 3; ++k) {
             p[k] = static_cast<std::uint8_t>(std::lround((1 - a) * p[k] + a * 255.0 * colour[k]));
           }

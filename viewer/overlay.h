@@ -79,9 +79,10 @@ std::string scalar_title(ColourScalar scalar);
 
 /// The colour bar (when `colour_bar`) at the right edge: the frame's colour map over
 /// [scalar_min, scalar_max], min and max numbered, round ticks between, the scalar's title
-/// above; below it, when the frame has traces, a shorter bar for their range (of the same
-/// scalar) titled "traces". The axes triad (when `axes`) at the bottom left: x, y, z as seen from the
-/// camera, red, green, blue, labelled. Pure; no OpenGL.
+/// (or the point array's name, Frame::colour_array) above; below it, when the frame has traces, a
+/// shorter bar for their range (of the same scalar) titled "traces". The axes triad (when `axes`)
+/// at the bottom left: x, y, z as seen from the camera, red, green, blue, labelled. Pure; no
+/// OpenGL.
 Overlay make_overlay(const Frame& frame, const Camera& camera, int width, int height,
                      bool colour_bar, bool axes);
 

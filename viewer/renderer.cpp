@@ -6,8 +6,8 @@
 #include <cstddef>
 #include <string>
 
-#include "geometry/exceptions.h"
 #include "flow/colour.h"
+#include "geometry/exceptions.h"
 #include "viewer/overlay.h"
 
 namespace bubbles::viewer {
@@ -243,7 +243,8 @@ struct Renderer::Impl {
         }
         if (i > 0) {
           const auto a = base + static_cast<std::uint32_t>(2 * (i - 1));
-          for (const std::uint32_t idx : {a, a + 1, a + 3, a, a + 3, a + 2}) m.indices.push_back(idx);
+          for (const std::uint32_t idx : {a, a + 1, a + 3, a, a + 3, a + 2})
+            m.indices.push_back(idx);
         }
       }
     }
@@ -269,8 +270,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   impl_->mesh_program = link(kMeshVertex, kMeshFragment);
   impl_->line_program = link(kLineVertex, kLineFragment);
   glGenTextures(1, &impl_->checker_texture);
-  for (GpuMesh* m :
-       {&impl_->bubbles, &impl_->obstacles, &impl_->walls, &impl_->ribbons, &impl_->tubes, &impl_->bar}) {
+  for (GpuMesh* m : {&impl_->bubbles, &impl_->obstacles, &impl_->walls, &impl_->ribbons,
+                     &impl_->tubes, &impl_->bar}) {
     m->create();
   }
   for (GpuLines* l :
@@ -280,8 +281,8 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
 }
 
 Renderer::~Renderer() {
-  for (GpuMesh* m :
-       {&impl_->bubbles, &impl_->obstacles, &impl_->walls, &impl_->ribbons, &impl_->tubes, &impl_->bar}) {
+  for (GpuMesh* m : {&impl_->bubbles, &impl_->obstacles, &impl_->walls, &impl_->ribbons,
+                     &impl_->tubes, &impl_->bar}) {
     m->destroy();
   }
   for (GpuLines* l :
@@ -307,6 +308,7 @@ void Renderer::upload(const Frame& frame) {
   impl_->streamlines.upload(frame.streamlines);
   Frame& sum = impl_->summary;
   sum.scalar = frame.scalar;
+  sum.colour_array = frame.colour_array;
   sum.colour_map = frame.colour_map;
   sum.scalar_min = frame.scalar_min;
   sum.scalar_max = frame.scalar_max;

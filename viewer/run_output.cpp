@@ -12,6 +12,7 @@
 #include "flow/colour.h"
 #include "geometry/exceptions.h"
 #include "geometry/hex_cell.h"
+#include "io/point_arrays.h"
 #include "io/vtk_xml.h"
 
 namespace bubbles::viewer {
@@ -42,8 +43,7 @@ struct Element {
 int type_size(const std::string& t) {
   if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
   if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" ||
-      t == "float32")
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32")
     return 4;
   if (t == "double" || t == "float64") return 8;
   return 0;
@@ -58,7 +58,8 @@ class Reader {
   double value(const std::string& type) {
     if (ascii_) {
       double v = 0;
-      if (!(text_ >> v)) throw IoError("'" + path_ + "': PLY data ends early or holds a non-number");
+      if (!(text_ >> v))
+        throw IoError("'" + path_ + "': PLY data ends early or holds a non-number");
       return v;
     }
     const int n = type_size(type);
@@ -159,7 +160,8 @@ RunOutput open_run_output(const std::string& path) {
   } else {
     for (const auto& e : fs::directory_iterator(out.directory, ec)) {
       const int step = step_of(e.path());
-      if (e.path().extension() == ".ply" && step >= 0) out.steps.push_back({step, 0, e.path().string()});
+      if (e.path().extension() == ".ply" && step >= 0)
+        out.steps.push_back({step, 0, e.path().string()});
     }
   }
   std::sort(out.steps.begin(), out.steps.end(),
@@ -167,10 +169,49 @@ RunOutput open_run_output(const std::string& path) {
   if (out.steps.empty()) {
     throw IoError("'" + path + "' holds no bubble steps (bubbles_NNNNN.ply of a `bubbles run`)");
   }
+  // What the run coloured by: colour.array is the .vtp's active scalars (io/series_writer.cpp).
+  const fs::path vtp = fs::path(out.steps.front().ply).replace_extension(".vtp");
+  if (fs::exists(vtp, ec)) out.colour_array = vtp_active_scalars(vtp.string());
   return out;
 }
 
-OutputBubbles read_output_bubbles(const std::string& path) {
+std::string vtp_active_scalars(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot read '" + path + "'");
+  // The PointData tag opens the piece (io/vtk_xml.cpp): the head of the file holds it.
+  std::string head(1 << 16, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const std::size_t tag = head.find("<PointData");
+  if (tag == std::string::npos) return "";
+  const std::size_t end = head.find('>', tag);
+  const std::size_t at = head.find(" Scalars=\"", tag);
+  if (at == std::string::npos || end == std::string::npos || at > end) return "";
+  const std::size_t first = at + 10, last = head.find('"', first);
+  if (last == std::string::npos || last > end) return "";
+  std::string name;
+  for (std::size_t i = first; i < last; ++i) {  // undo xml_escape
+    if (head[i] != '&') {
+      name += head[i];
+      continue;
+    }
+    static const std::pair<const char*, char> kEntities[] = {
+        {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}};
+    bool known = false;
+    for (const auto& [entity, c] : kEntities) {
+      if (head.compare(i, std::strlen(entity), entity) == 0) {
+        name += c;
+        i += std::strlen(entity) - 1;
+        known = true;
+        break;
+      }
+    }
+    if (!known) name += '&';
+  }
+  return name;
+}
+
+OutputBubbles read_output_bubbles(const std::string& path, const std::string& array) {
   const std::string bytes = read_all(path);
   const auto fail = [&](const std::string& what) { return IoError("'" + path + "': " + what); };
   if (bytes.rfind("ply", 0) != 0) throw fail("not a PLY file");
@@ -216,6 +257,7 @@ OutputBubbles read_output_bubbles(const std::string& path) {
 
   OutputBubbles out;
   bool has_vertices = false;
+  std::string array_property;
   std::map<std::int64_t, flow::RecordedBubble> bubbles;
   for (const Element& e : elements) {
     const bool vertex = e.name == "vertex", face = e.name == "face";
@@ -225,7 +267,22 @@ OutputBubbles read_output_bubbles(const std::string& path) {
     if (vertex) {
       has_vertices = true;
       for (const char* need : {"x", "y", "z", "bubble_id", "volume", "relative_volume", "speed"})
-        if (!at.count(need)) throw fail(std::string("PLY vertices have no '") + need + "' property");
+        if (!at.count(need))
+          throw fail(std::string("PLY vertices have no '") + need + "' property");
+      if (!array.empty()) {
+        // The array by its own name, else by the name the run gave its PLY property.
+        array_property = at.count(array) ? array : io::ply_property_name(array);
+        if (!at.count(array_property)) {
+          std::string names;
+          for (const Property& p : e.properties) names += (names.empty() ? "" : ", ") + p.name;
+          throw fail("PLY vertices have no property '" + array_property +
+                     "' for the point array '" + array + "' (its vertex properties: " + names +
+                     "; a run writes a point array per vertex when its scene names it in "
+                     "colour.array or output.point_arrays)");
+        }
+        out.vertex_array = array;
+        out.vertex_values.reserve(e.count);
+      }
       if (e.count > bytes.size()) throw fail("PLY vertex count exceeds the file");
       out.positions.reserve(e.count);
       out.vertex_bubble.reserve(e.count);
@@ -251,6 +308,7 @@ OutputBubbles read_output_bubbles(const std::string& path) {
         const Vec3 pos(v[at["x"]], v[at["y"]], v[at["z"]]);
         if (!pos.allFinite()) throw fail("vertex " + std::to_string(k) + " is not finite");
         out.positions.push_back(pos);
+        if (!array_property.empty()) out.vertex_values.push_back(v[at[array_property]]);
         if (at.count("nx") && at.count("ny") && at.count("nz"))
           out.normals.emplace_back(v[at["nx"]], v[at["ny"]], v[at["nz"]]);
         const auto id = static_cast<std::int64_t>(v[at["bubble_id"]]);
@@ -289,14 +347,50 @@ OutputBubbles read_output_bubbles(const std::string& path) {
   return out;
 }
 
-flow::ColourRange output_range(const std::vector<OutputBubbles>& steps, const FrameOptions& options) {
+namespace {
+
+// The vertex values that colour `in` under `options`, or null when its bubbles' scalar does.
+const std::vector<double>* colouring_values(const OutputBubbles& in, const FrameOptions& options) {
+  if (options.colour_array.empty()) return nullptr;
+  if (in.vertex_array != options.colour_array) {
+    throw InvalidInput("a run's step coloured by the point array '" + options.colour_array +
+                       "' was read " +
+                       (in.vertex_array.empty() ? std::string("without point arrays")
+                                                : "with '" + in.vertex_array + "'"));
+  }
+  return &in.vertex_values;
+}
+
+}  // namespace
+
+std::pair<double, double> output_values(const OutputBubbles& in, const FrameOptions& options) {
   double lo = INFINITY, hi = -INFINITY;
-  for (const OutputBubbles& s : steps)
-    for (const flow::RecordedBubble& b : s.bubbles) {
-      const double v = bubble_scalar(b, options.scalar);
-      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
-    }
+  const auto see = [&](double v) {
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  };
+  if (const std::vector<double>* values = colouring_values(in, options)) {
+    for (const double v : *values) see(v);
+  } else {
+    for (const flow::RecordedBubble& b : in.bubbles) see(bubble_scalar(b, options.scalar));
+  }
+  return {lo, hi};
+}
+
+flow::ColourRange output_colour_range(double lo, double hi, const FrameOptions& options) {
+  if (!options.colour_array.empty())
+    return flow::colour_range(options.scalar_min, options.scalar_max, lo, hi);
   return flow::colour_range(options.scalar_min, options.scalar_max, lo, hi, options.scalar);
+}
+
+flow::ColourRange output_range(const std::vector<OutputBubbles>& steps,
+                               const FrameOptions& options) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const OutputBubbles& s : steps) {
+    const auto [a, z] = output_values(s, options);
+    lo = std::min(lo, a);
+    hi = std::max(hi, z);
+  }
+  return output_colour_range(lo, hi, options);
 }
 
 void output_frame(const OutputStep& step, const OutputBubbles& in, const FrameOptions& options,
@@ -304,10 +398,12 @@ void output_frame(const OutputStep& step, const OutputBubbles& in, const FrameOp
                   const std::vector<std::shared_ptr<const geometry::Obstacle>>& obstacles,
                   Frame& out) {
   flow::colour_map(0.0, options.colour_map);  // an unknown map is refused first
+  const std::vector<double>* values = colouring_values(in, options);
   out = Frame();
   out.step = step.step;
   out.time = step.time;
   out.scalar = options.scalar;
+  out.colour_array = options.colour_array;
   out.colour_map = options.colour_map;
   out.scalar_min = range.min;
   out.scalar_max = range.max;
@@ -329,18 +425,21 @@ void output_frame(const OutputStep& step, const OutputBubbles& in, const FrameOp
   if (normals.empty()) {
     normals.assign(in.positions.size(), Vec3::Zero());
     for (const geometry::Tri& t : in.triangles) {
-      const Vec3 n = (in.positions[t[1]] - in.positions[t[0]]).cross(in.positions[t[2]] - in.positions[t[0]]);
+      const Vec3 n =
+          (in.positions[t[1]] - in.positions[t[0]]).cross(in.positions[t[2]] - in.positions[t[0]]);
       for (const int i : t) normals[static_cast<std::size_t>(i)] += n;
     }
   }
   std::vector<Vec3> colours(in.bubbles.size());
   for (std::size_t b = 0; b < in.bubbles.size(); ++b)
-    colours[b] = flow::colour_of(bubble_scalar(in.bubbles[b], options.scalar), range, options.colour_map);
+    colours[b] =
+        flow::colour_of(bubble_scalar(in.bubbles[b], options.scalar), range, options.colour_map);
   out.bubbles.vertices.resize(in.positions.size());
   for (std::size_t v = 0; v < in.positions.size(); ++v) {
     MeshVertex& m = out.bubbles.vertices[v];
     const Vec3 n = normals[v].norm() > 0 ? Vec3(normals[v].normalized()) : Vec3(Vec3::UnitZ());
-    const Vec3& c = colours[slot[in.vertex_bubble[v]]];
+    const Vec3 c = values ? flow::colour_of((*values)[v], range, options.colour_map)
+                          : colours[slot[in.vertex_bubble[v]]];
     for (int k = 0; k < 3; ++k) {
       m.position[k] = static_cast<float>(in.positions[v][k]);
       m.normal[k] = static_cast<float>(n[k]);
@@ -371,7 +470,8 @@ void output_frame(const OutputStep& step, const OutputBubbles& in, const FrameOp
   for (const auto& obstacle : obstacles) {
     const Mesh m = flat_mesh(obstacle->positions(), obstacle->triangles(), kObstacleColour);
     const auto base = static_cast<std::uint32_t>(out.obstacles.vertices.size());
-    out.obstacles.vertices.insert(out.obstacles.vertices.end(), m.vertices.begin(), m.vertices.end());
+    out.obstacles.vertices.insert(out.obstacles.vertices.end(), m.vertices.begin(),
+                                  m.vertices.end());
     for (const std::uint32_t i : m.indices) out.obstacles.indices.push_back(base + i);
     out.bounds.add(obstacle->bounds().lo);
     out.bounds.add(obstacle->bounds().hi);

@@ -59,9 +59,28 @@ void playback_panel(Viewer& v, const Frame* frame) {
 
 void display_panel(Viewer& v, const Frame* frame) {
   ImGui::Begin("Display");
-  int scalar = static_cast<int>(v.display.scalar);
-  if (ImGui::Combo("colour", &scalar, kScalarNames, 3)) {
-    v.display.scalar = static_cast<ColourScalar>(scalar);
+  // A bubble scalar, or a point array at the vertices (docs/scenes.md colour.array): the field's
+  // arrays, or for a run's output the one its steps were read with.
+  std::vector<std::string> arrays;
+  if (v.display.point_arrays) {
+    arrays = v.display.point_arrays->names();
+  } else if (v.scene.output_steps && !v.scene.output_steps->empty() &&
+             !v.scene.output_steps->front().vertex_array.empty()) {
+    arrays.push_back(v.scene.output_steps->front().vertex_array);
+  }
+  std::vector<const char*> items(kScalarNames, kScalarNames + 3);
+  int colour = static_cast<int>(v.display.scalar);
+  for (std::size_t i = 0; i < arrays.size(); ++i) {
+    items.push_back(arrays[i].c_str());
+    if (arrays[i] == v.display.colour_array) colour = static_cast<int>(3 + i);
+  }
+  if (ImGui::Combo("colour", &colour, items.data(), static_cast<int>(items.size()))) {
+    if (colour < 3) {
+      v.display.scalar = static_cast<ColourScalar>(colour);
+      v.display.colour_array.clear();
+    } else {
+      v.display.colour_array = arrays[static_cast<std::size_t>(colour - 3)];
+    }
     v.redisplay();
   }
   int map = 0;
@@ -292,8 +311,9 @@ void overlay_labels(const Viewer& v, const Frame* frame, const Overlay& o, float
   if (!frame || (!v.render.colour_bar && !v.render.axes)) return;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
   for (const OverlayText& t : o.texts) {
-    const ImU32 c = IM_COL32(static_cast<int>(255 * t.colour.x()), static_cast<int>(255 * t.colour.y()),
-                             static_cast<int>(255 * t.colour.z()), 255);
+    const ImU32 c =
+        IM_COL32(static_cast<int>(255 * t.colour.x()), static_cast<int>(255 * t.colour.y()),
+                 static_cast<int>(255 * t.colour.z()), 255);
     dl->AddText(ImVec2(t.x * sx, t.y * sy), c, t.text.c_str());
   }
 }

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,9 +31,9 @@ struct Viewer {
   std::unique_ptr<Renderer> renderer;
   std::shared_ptr<const Published> shown;  // the frame on screen
   Camera camera, home_camera;
-  double aspect = 4.0 / 3.0;  // of the window, for refitting
+  double aspect = 4.0 / 3.0;    // of the window, for refitting
   bool fixed_distance = false;  // --camera gave a distance: refits keep it
-  Box drawn_bounds;            // domain, obstacles, walls and seeds: the near and far planes
+  Box drawn_bounds;             // domain, obstacles, walls and seeds: the near and far planes
   RenderOptions render;
   geometry::SurfaceOptions surface;
   FrameOptions display;
@@ -110,7 +110,11 @@ struct Viewer {
       display.streamlines = !display.streamlines;
       redisplay();
     } else if (k == "c") {
-      display.scalar = static_cast<ColourScalar>((static_cast<int>(display.scalar) + 1) % 3);
+      // The next bubble scalar (from a point array: the first).
+      display.scalar = display.colour_array.empty()
+                           ? static_cast<ColourScalar>((static_cast<int>(display.scalar) + 1) % 3)
+                           : ColourScalar::volume;
+      display.colour_array.clear();
       redisplay();
     } else if (k == "+" || k == "plus") {
       surface.depth = std::min(surface.depth + 1, 5);
