@@ -1,5 +1,5 @@
 """paraview.parallel_equal: the bubbles (and traces) written by the -np 1 and -np 2 runs are the
-same, bitwise (also the run that reaches Max Bubbles): the same ids, and for every id the same vertices with the same arrays, whatever
+same, bitwise (also the run that reaches Max Bubbles, and the one split at an O-grid's walls): the same ids, and for every id the same vertices with the same arrays, whatever
 order the ranks' pieces were gathered in. Arguments: the two bubble files."""
 import sys
 
@@ -23,7 +23,7 @@ def read(path):
     return {k: v[order] for k, v in arrays.items()}, d
 
 
-for suffix in ("", "_traces", "_capped"):
+for suffix in ("", "_traces", "_capped", "_walls"):
     a, da = read(sys.argv[1].replace(".vtp", suffix + ".vtp"))
     b, db = read(sys.argv[2].replace(".vtp", suffix + ".vtp"))
     td.check(sorted(a) == sorted(b), "%s: same arrays %s" % (suffix or "bubbles", sorted(a)))

@@ -3,7 +3,7 @@ in `mpirun -np N pvserver` driven by this script in `pvpython` (ABC flow on imag
 reader partitions, eight seeds along a line, break on, down to the seed size): every rank advances
 its share of the seeds; the bubbles of the last step, gathered to this process, are written to the
 file named by the argument for compare_outputs.py, and the same run with Max Bubbles low enough to
-be reached. Arguments: output file, expected number of ranks, and for pvserver its port."""
+be reached, and bubbles split at the walls of an O-grid post. Arguments: output file, expected number of ranks, and for pvserver its port."""
 import math
 import os
 import sys
@@ -66,7 +66,18 @@ td.check(8 < len(capped_ids) <= 2 * 12,
          "the cap stopped breaking: %d bubbles alive (cap 12)" % len(capped_ids))
 td.check(len(capped_ids) < len(set(ids)), "the cap was reached (%d < %d bubbles)"
          % (len(capped_ids), len(set(ids))))
-for data, suffix in ((bubbles, ""), (traces, "_traces"), (capped, "_capped")):
+# Walls (docs/paraview.md, "Walls of structured data"): every rank builds the same wall obstacle
+# from the whole O-grid around a post at rest, so the bubbles that split at it are the same too.
+post = td.write(td.post_o_grid(), os.path.join(os.getcwd(), "post_np%d.vts" % ranks))
+walled_filter = StreamBubbles(Input=XMLStructuredGridReader(FileName=[post]),
+                              Seeds=Line(Point1=[-1.3, -0.2, 0.5], Point2=[-1.3, 0.2, 0.5],
+                                         Resolution=3),
+                              SeedSize=0.3, NumberOfSteps=150, TimeStepSize=0.02, SurfaceDepth=1)
+walled_filter.Vectors = ["POINTS", "velocity"]
+walled = td.fetch(walled_filter, 0, 3.0)
+splits = walled.GetFieldData().GetArray("event_counts").GetValue(1)
+td.check(splits >= 4, "the 4 bubbles split at the post's walls (%d splits)" % splits)
+for data, suffix in ((bubbles, ""), (traces, "_traces"), (capped, "_capped"), (walled, "_walls")):
     w = vtkXMLPolyDataWriter()
     w.SetInputData(data)
     w.SetDataModeToBinary()
