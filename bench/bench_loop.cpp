@@ -8,6 +8,8 @@
 //                                   default (2 finishing pairs in the normalised frame, 60 radial
 //                                   steps), the earlier default (5 pairs, own frame, no radial
 //                                   steps) and the paper's schedule alone
+//   BM_Surface_Faired_Portable      the default with the radial smoothing's portable kernels
+//                                   instead of its AVX2 ones (the same bubbles)
 // The argument is the depth. Each iteration is one bubble of a jittered cube (64 cells in turn).
 #include <benchmark/benchmark.h>
 #include <opensubdiv/far/primvarRefiner.h>
@@ -21,6 +23,7 @@
 #include <memory>
 #include <vector>
 
+#include "geometry/fairing_pass.h"
 #include "geometry/hex_cell.h"
 #include "geometry/loop_reference.h"
 #include "geometry/surface.h"
@@ -188,21 +191,41 @@ void BM_Surface_Faired(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+void BM_Surface_Faired_Portable(benchmark::State& state) {
+  namespace in = bubbles::geometry::internal;
+  in::set_radial_kernels(in::RadialKernels::portable);
+  SurfaceOptions options;
+  options.depth = static_cast<int>(state.range(0));
+  const auto& cells = jittered_cubes();
+  SurfaceWorkspace work;
+  Surface out;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    make_surface(cells[i++ % cells.size()], options, work, out);
+    benchmark::DoNotOptimize(out.positions.data());
+  }
+  in::set_radial_kernels(in::RadialKernels::automatic);
+  state.SetItemsProcessed(state.iterations());
+}
+
 BENCHMARK(BM_Loop_OpenSubdiv_FromScratch)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_OpenSubdiv_CachedStencil)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_OpenMesh_LoopT)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project_Limit)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 // Arguments: depth, finishing pairs, radial steps, normalised frame (1 on). {d, 2, 60, 1} is the
-// default, {d, 5, 0, 0} the earlier default, {d, 0, 0, 0} the paper's schedule alone.
+// default, {2, 2, 0, 1} the default without its radial smoothing, {d, 5, 0, 0} the earlier
+// default, {d, 0, 0, 0} the paper's schedule alone.
 BENCHMARK(BM_Surface_Faired)
     ->ArgNames({"depth", "finishing", "radial", "frame"})
     ->Args({2, 2, 60, 1})
+    ->Args({2, 2, 0, 1})
     ->Args({2, 5, 0, 0})
     ->Args({2, 0, 0, 0})
     ->Args({3, 2, 60, 1})
     ->Args({3, 5, 0, 0})
     ->Args({3, 0, 0, 0})
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Surface_Faired_Portable)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

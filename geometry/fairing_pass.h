@@ -83,6 +83,13 @@ struct DepthPlan {
   std::vector<int> cone;  // cone_index of each vertex's home
   // The two triangles of each edge of the finest level (the radial smoothing's edge angles).
   std::vector<std::array<int, 2>> edge_triangles;
+  // The radial smoothing's index tables of the finest level, as structures of arrays (entry
+  // k * n_triangles + t is about corner or side k of triangle t): the corner's vertex, the edge
+  // of side k (corners k, k + 1) and the triangle across it; and per vertex the entries
+  // k * n_triangles + t of its corners in increasing t, corner_stride slots a vertex (the
+  // largest valence), unused slots holding 3 * n_triangles.
+  std::vector<int> tri_corner, tri_side_edge, tri_side_nbr, vertex_corners;
+  int corner_stride = 0;
 };
 
 /// What a pass does to the vertices that may move.
@@ -148,5 +155,14 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
 void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& frame,
                       double det_floor, const SurfaceOptions& options, SurfaceWorkspace& work,
                       Surface& out);
+
+/// Which code runs the radial smoothing's energy and slope: AVX2 where the processor has it
+/// (decided at run time, so the library runs on any x86-64), or the portable code. Both give the
+/// same bits, which RadialSmoothing.Avx2AndPortableKernelsGiveTheSameBubbles checks. Process-wide;
+/// for tests and benchmarks.
+enum class RadialKernels : std::uint8_t { automatic, portable };
+void set_radial_kernels(RadialKernels kernels);
+/// Whether radial_smoothing runs the AVX2 kernels now.
+bool radial_kernels_avx2();
 
 }  // namespace bubbles::geometry::internal

@@ -1,9 +1,20 @@
 // The radial smoothing of make_surface (geometry/fairing_pass.h; docs/fairing.md, "Radial
 // smoothing"): after the schedule and the finishing, every vertex keeps its direction from the
 // kernel point and only its distance changes, chosen to lower the angles between the normals of
-// neighbouring triangles.
+// neighbouring triangles. The descent evaluates the energy about 60 times a bubble, which made it
+// most of make_surface's time: the loops below are the cheap form of it (docs/fairing.md, "Cost").
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// AVX2 kernels compiled for that target alone and chosen at run time (radial_kernels_avx2).
+#define BUBBLES_RADIAL_AVX2 1
+#include <immintrin.h>
+#endif
 
 #include "geometry/fairing_pass.h"
 
@@ -18,80 +29,292 @@ constexpr double kFirstStep = 0.1;
 constexpr double kStepGrowth = 1.3;
 constexpr double kMinRadius = 0.2;
 
-// Positions c + radius * direction, unit triangle normals and their inverse doubled areas, the
-// energy sum over edges of max(0, 1 - cos(theta) - (1 - cos(theta0)))^2 - volume_weight *
-// sum(radius / radius_max), and its derivative by each radius into `slope`. Reads the radii in
-// `radius`, writes w.candidate, w.face_normals, w.tri_inv_area, w.tri_grad and w.gradient.
-double energy(const TopologyLevel& L, const DepthPlan& plan, const Vec3& c, double cos_floor,
-              double volume_weight, const std::vector<double>& radius, SurfaceWorkspace& w,
-              std::vector<double>& slope) {
-  const int n = L.n_vertices;
-  const int nt = static_cast<int>(L.triangles.size());
-  const int ne = static_cast<int>(L.edges.size());
-  Vec3* __restrict p = w.candidate.data();
-  const Vec3* __restrict u = w.direction.data();
-  for (int v = 0; v < n; ++v) p[v] = c + radius[v] * u[v];
-  Vec3* __restrict nrm = w.face_normals.data();
-  double* __restrict inv_area = w.tri_inv_area.data();
-  for (int t = 0; t < nt; ++t) {
-    const Tri& tri = L.triangles[t];
-    const Vec3 a = (p[tri[1]] - p[tri[0]]).cross(p[tri[2]] - p[tri[0]]);
-    const double len = a.norm();
-    inv_area[t] = len > 0 ? 1.0 / len : 0.0;
-    nrm[t] = a * inv_area[t];
+// The descent's state as structures of arrays (one array per coordinate, so that the loops over
+// triangles and edges read contiguous data and the index tables of DepthPlan), viewed in the
+// workspace's scratch buffers: a std::vector<Vec3> of m entries holds 3 m doubles.
+//
+// Every vertex is c + r_i u_i with u_i fixed, so the area vector of a triangle (i0, i1, i2),
+// (p1 - p0) x (p2 - p0), is r1 r2 W0 + r2 r0 W1 + r0 r1 W2 with W0 = u1 x u2, W1 = u2 x u0,
+// W2 = u0 x u1: computed once a bubble, they leave three radii to gather per triangle instead of
+// nine coordinates, and the derivative by r0 is exactly r2 W1 + r1 W2.
+struct State {
+  int n, nt, ne;
+  double cos_floor;
+  const double* __restrict push;   // volume_weight / radius_max of each vertex (w.gradient)
+  const double* __restrict wx[3];  // W_k of each triangle, by coordinate (w.proposed)
+  const double* __restrict wy[3];
+  const double* __restrict wz[3];
+  double* __restrict nx;  // unit triangle normals (w.face_normals)
+  double* __restrict ny;
+  double* __restrict nz;
+  double* __restrict inv_area;  // 1 / |area vector| (w.tri_inv_area)
+  double* __restrict de;        // dE / dcos of each edge, 0 at or below the threshold (w.kedge)
+  double* __restrict corner;    // each corner's part of dE / dr of its vertex (w.tri_grad)
+  const int* __restrict tri;    // DepthPlan::tri_corner
+  const int* __restrict side_edge;
+  const int* __restrict side_nbr;
+  const std::array<int, 2>* __restrict edge_tris;
+  const int* __restrict vertex_corners;  // corner_stride slots a vertex
+  int corner_stride;
+  bool avx2;  // run the AVX2 kernels
+};
+
+inline double* soa(std::vector<Vec3>& b) {
+  return b.data()->data();
+}
+
+// The energy and its slope, one triangle, edge or corner at a time (the portable code, and the
+// tails of the AVX2 code, which does the same operations in the same order four at a time, so
+// that both give the same bits; docs/fairing.md, "Cost"). Callers copy the State into a local
+// first, so that its pointers stay in registers across the stores.
+
+// The unit normal and inverse area-vector length of triangle t at the radii r.
+inline void triangle_normal(const State& s, const double* __restrict r, int t) {
+  const int nt = s.nt;
+  const double r0 = r[s.tri[t]], r1 = r[s.tri[nt + t]], r2 = r[s.tri[2 * nt + t]];
+  const double a = r1 * r2, b = r2 * r0, d = r0 * r1;
+  const double cx = (a * s.wx[0][t] + b * s.wx[1][t]) + d * s.wx[2][t];
+  const double cy = (a * s.wy[0][t] + b * s.wy[1][t]) + d * s.wy[2][t];
+  const double cz = (a * s.wz[0][t] + b * s.wz[1][t]) + d * s.wz[2][t];
+  const double len = std::sqrt((cx * cx + cy * cy) + cz * cz);
+  const double inv = len > 0 ? 1.0 / len : 0.0;
+  s.inv_area[t] = inv;
+  s.nx[t] = cx * inv;
+  s.ny[t] = cy * inv;
+  s.nz[t] = cz * inv;
+}
+
+// Edge k: keeps dE / dcos and returns its energy, max(0, cos(theta0) - cos(theta))^2 (edges below
+// the threshold cost nothing).
+inline double edge_energy(const State& s, int k) {
+  const int f = s.edge_tris[k][0], h = s.edge_tris[k][1];
+  const double cs = (s.nx[f] * s.nx[h] + s.ny[f] * s.ny[h]) + s.nz[f] * s.nz[h];
+  const double x = std::max(s.cos_floor - cs, 0.0);
+  s.de[k] = -2 * x;
+  return x * x;
+}
+
+// Triangle t's parts of dE / dr of its three vertices: the gradient g of E by its area vector
+// (dE / dcos through the unit normals of its three sides), dotted with d(area vector) / dr.
+inline void triangle_corners(const State& s, const double* __restrict r, int t) {
+  const int nt = s.nt;
+  const double mx = s.nx[t], my = s.ny[t], mz = s.nz[t], ia = s.inv_area[t];
+  double gx = 0, gy = 0, gz = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int h = s.side_nbr[k * nt + t];
+    const double d = s.de[s.side_edge[k * nt + t]] * ia;
+    const double hx = s.nx[h], hy = s.ny[h], hz = s.nz[h];
+    const double cs = (mx * hx + my * hy) + mz * hz;
+    gx = gx + d * (hx - cs * mx);
+    gy = gy + d * (hy - cs * my);
+    gz = gz + d * (hz - cs * mz);
   }
-  Vec3* __restrict g = w.tri_grad.data();
-  std::fill(g, g + nt, Vec3::Zero());
-  std::uint8_t* __restrict touched = w.tri_touched.data();
-  std::fill(touched, touched + nt, 0);
-  double e = 0;
-  for (int k = 0; k < ne; ++k) {
-    const int f = plan.edge_triangles[k][0], h = plan.edge_triangles[k][1];
-    const double cs = nrm[f].dot(nrm[h]);
-    const double x = cos_floor - cs;  // (1 - cs) - (1 - cos(theta0))
-    if (!(x > 0)) continue;
-    e += x * x;
-    const double de = -2 * x;  // dE / d cos
-    g[f] += (de * inv_area[f]) * (nrm[h] - cs * nrm[f]);
-    g[h] += (de * inv_area[h]) * (nrm[f] - cs * nrm[h]);
-    touched[f] = touched[h] = 1;
+  const double s0 = (gx * s.wx[0][t] + gy * s.wy[0][t]) + gz * s.wz[0][t];
+  const double s1 = (gx * s.wx[1][t] + gy * s.wy[1][t]) + gz * s.wz[1][t];
+  const double s2 = (gx * s.wx[2][t] + gy * s.wy[2][t]) + gz * s.wz[2][t];
+  const double r0 = r[s.tri[t]], r1 = r[s.tri[nt + t]], r2 = r[s.tri[2 * nt + t]];
+  s.corner[t] = r2 * s1 + r1 * s2;
+  s.corner[nt + t] = r0 * s2 + r2 * s0;
+  s.corner[2 * nt + t] = r1 * s0 + r0 * s1;
+}
+
+// The outward push's part of the energy, -sum(push * r), in four interleaved partial sums.
+inline double push_energy(const State& s, const double* __restrict r) {
+  double vol[4] = {0, 0, 0, 0};
+  for (int v = 0; v < s.n; ++v) vol[v & 3] += s.push[v] * r[v];
+  return -((vol[0] + vol[1]) + (vol[2] + vol[3]));
+}
+
+// dE / dr of every vertex from the corners: a fixed number of slots a vertex (the padding
+// slots read a zero), so the loop has no exit to mispredict.
+inline void vertex_slopes(const State& s, double* __restrict out) {
+  const int stride = s.corner_stride;
+  for (int v = 0; v < s.n; ++v) {
+    const int* slots = s.vertex_corners + v * stride;
+    double sum = 0;
+    for (int i = 0; i < stride; ++i) sum += s.corner[slots[i]];
+    out[v] = sum - s.push[v];
   }
-  Vec3* __restrict grad = w.gradient.data();
-  std::fill(grad, grad + n, Vec3::Zero());
-  for (int t = 0; t < nt; ++t) {
-    if (!touched[t]) continue;
-    const Tri& tri = L.triangles[t];
-    // d(a x b area vector) / d p_i . delta = delta x (p_next - p_prev).
-    for (int k = 0; k < 3; ++k) {
-      grad[tri[k]] += (p[tri[(k + 1) % 3]] - p[tri[(k + 2) % 3]]).cross(g[t]);
+}
+
+inline double sum4(const double* e) {
+  return (e[0] + e[1]) + (e[2] + e[3]);
+}
+
+// The energy at the radii r (unit triangle normals, inverse area-vector lengths and dE / dcos
+// of each edge kept for slope()). The edge sum runs in four interleaved partial sums, lane
+// k & 3 for edge k. About half the edges are above the threshold, in no order, so the clamp
+// must not be a branch: SSE2's max.
+double energy_portable(const State& state, const double* __restrict r) {
+  const State s = state;
+  for (int t = 0; t < s.nt; ++t) triangle_normal(s, r, t);
+  double e[4] = {0, 0, 0, 0};
+  int k = 0;
+#if defined(__SSE2__)
+  const __m128d floor2 = _mm_set1_pd(s.cos_floor), zero = _mm_setzero_pd();
+  const __m128d minus_two = _mm_set1_pd(-2.0);
+  __m128d acc[2] = {zero, zero};
+  for (; k + 4 <= s.ne; k += 4) {
+    for (int j = 0; j < 2; ++j) {
+      const int f0 = s.edge_tris[k + 2 * j][0], h0 = s.edge_tris[k + 2 * j][1];
+      const int f1 = s.edge_tris[k + 2 * j + 1][0], h1 = s.edge_tris[k + 2 * j + 1][1];
+      const __m128d cs = _mm_add_pd(
+          _mm_add_pd(_mm_mul_pd(_mm_set_pd(s.nx[f1], s.nx[f0]), _mm_set_pd(s.nx[h1], s.nx[h0])),
+                     _mm_mul_pd(_mm_set_pd(s.ny[f1], s.ny[f0]), _mm_set_pd(s.ny[h1], s.ny[h0]))),
+          _mm_mul_pd(_mm_set_pd(s.nz[f1], s.nz[f0]), _mm_set_pd(s.nz[h1], s.nz[h0])));
+      const __m128d x = _mm_max_pd(_mm_sub_pd(floor2, cs), zero);
+      _mm_storeu_pd(s.de + k + 2 * j, _mm_mul_pd(minus_two, x));
+      acc[j] = _mm_add_pd(acc[j], _mm_mul_pd(x, x));
     }
   }
-  const double* __restrict rmax = w.radius_max.data();
-  for (int v = 0; v < n; ++v) {
-    e -= volume_weight * radius[v] / rmax[v];
-    slope[v] = grad[v].dot(u[v]) - volume_weight / rmax[v];
+  _mm_storeu_pd(e, acc[0]);
+  _mm_storeu_pd(e + 2, acc[1]);
+#endif
+  for (; k < s.ne; ++k) e[k & 3] += edge_energy(s, k);
+  return sum4(e) + push_energy(s, r);
+}
+
+void slope_portable(const State& state, const double* __restrict r, double* __restrict out) {
+  const State s = state;
+  for (int t = 0; t < s.nt; ++t) triangle_corners(s, r, t);
+  vertex_slopes(s, out);
+}
+
+#if defined(BUBBLES_RADIAL_AVX2)
+// The same four triangles or edges at a time with AVX2 (gathers), chosen at run time
+// (radial_kernels_avx2). No FMA: a fused multiply-add rounds once where the portable code rounds
+// twice, and the bubbles would then depend on the processor.
+#define BUBBLES_AVX2 __attribute__((target("avx2"), always_inline)) inline
+// base[p[0..3]]. Loaded one by one: the processor's gather instruction was slower here.
+BUBBLES_AVX2 __m256d gather4(const double* base, const int* p) {
+  return _mm256_set_pd(base[p[3]], base[p[2]], base[p[1]], base[p[0]]);
+}
+// (a w0 + b w1) + d w2 of four consecutive entries, as the portable code sums it.
+BUBBLES_AVX2 __m256d combine(__m256d a, __m256d b, __m256d d, const double* w0, const double* w1,
+                             const double* w2) {
+  return _mm256_add_pd(
+      _mm256_add_pd(_mm256_mul_pd(a, _mm256_loadu_pd(w0)), _mm256_mul_pd(b, _mm256_loadu_pd(w1))),
+      _mm256_mul_pd(d, _mm256_loadu_pd(w2)));
+}
+__attribute__((target("avx2"))) double energy_avx2(const State& state, const double* __restrict r) {
+  const State s = state;
+  const int nt = s.nt;
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+  int t = 0;
+  for (; t + 4 <= nt; t += 4) {
+    const __m256d r0 = gather4(r, s.tri + t);
+    const __m256d r1 = gather4(r, s.tri + nt + t);
+    const __m256d r2 = gather4(r, s.tri + 2 * nt + t);
+    const __m256d a = _mm256_mul_pd(r1, r2), b = _mm256_mul_pd(r2, r0), d = _mm256_mul_pd(r0, r1);
+    const __m256d cx = combine(a, b, d, s.wx[0] + t, s.wx[1] + t, s.wx[2] + t);
+    const __m256d cy = combine(a, b, d, s.wy[0] + t, s.wy[1] + t, s.wy[2] + t);
+    const __m256d cz = combine(a, b, d, s.wz[0] + t, s.wz[1] + t, s.wz[2] + t);
+    const __m256d len = _mm256_sqrt_pd(_mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(cx, cx), _mm256_mul_pd(cy, cy)), _mm256_mul_pd(cz, cz)));
+    const __m256d inv =
+        _mm256_and_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ), _mm256_div_pd(one, len));
+    _mm256_storeu_pd(s.inv_area + t, inv);
+    _mm256_storeu_pd(s.nx + t, _mm256_mul_pd(cx, inv));
+    _mm256_storeu_pd(s.ny + t, _mm256_mul_pd(cy, inv));
+    _mm256_storeu_pd(s.nz + t, _mm256_mul_pd(cz, inv));
   }
-  return e;
+  for (; t < nt; ++t) triangle_normal(s, r, t);
+  const __m256d floor4 = _mm256_set1_pd(s.cos_floor), minus_two = _mm256_set1_pd(-2.0);
+  __m256d acc = zero;
+  int k = 0;
+  for (; k + 4 <= s.ne; k += 4) {
+    const int f[4] = {s.edge_tris[k][0], s.edge_tris[k + 1][0], s.edge_tris[k + 2][0],
+                      s.edge_tris[k + 3][0]};
+    const int h[4] = {s.edge_tris[k][1], s.edge_tris[k + 1][1], s.edge_tris[k + 2][1],
+                      s.edge_tris[k + 3][1]};
+    const __m256d cs =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gather4(s.nx, f), gather4(s.nx, h)),
+                                    _mm256_mul_pd(gather4(s.ny, f), gather4(s.ny, h))),
+                      _mm256_mul_pd(gather4(s.nz, f), gather4(s.nz, h)));
+    const __m256d x = _mm256_max_pd(_mm256_sub_pd(floor4, cs), zero);
+    _mm256_storeu_pd(s.de + k, _mm256_mul_pd(minus_two, x));
+    acc = _mm256_add_pd(acc, _mm256_mul_pd(x, x));
+  }
+  double e[4];
+  _mm256_storeu_pd(e, acc);
+  for (; k < s.ne; ++k) e[k & 3] += edge_energy(s, k);
+  return sum4(e) + push_energy(s, r);
+}
+
+__attribute__((target("avx2"))) void slope_avx2(const State& state, const double* __restrict r,
+                                                double* __restrict out) {
+  const State s = state;
+  const int nt = s.nt;
+  int t = 0;
+  for (; t + 4 <= nt; t += 4) {
+    const __m256d mx = _mm256_loadu_pd(s.nx + t), my = _mm256_loadu_pd(s.ny + t),
+                  mz = _mm256_loadu_pd(s.nz + t), ia = _mm256_loadu_pd(s.inv_area + t);
+    __m256d gx = _mm256_setzero_pd(), gy = gx, gz = gx;
+    for (int k = 0; k < 3; ++k) {
+      const int* h = s.side_nbr + k * nt + t;
+      const __m256d d = _mm256_mul_pd(gather4(s.de, s.side_edge + k * nt + t), ia);
+      const __m256d hx = gather4(s.nx, h), hy = gather4(s.ny, h), hz = gather4(s.nz, h);
+      const __m256d cs = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(mx, hx), _mm256_mul_pd(my, hy)),
+                                       _mm256_mul_pd(mz, hz));
+      gx = _mm256_add_pd(gx, _mm256_mul_pd(d, _mm256_sub_pd(hx, _mm256_mul_pd(cs, mx))));
+      gy = _mm256_add_pd(gy, _mm256_mul_pd(d, _mm256_sub_pd(hy, _mm256_mul_pd(cs, my))));
+      gz = _mm256_add_pd(gz, _mm256_mul_pd(d, _mm256_sub_pd(hz, _mm256_mul_pd(cs, mz))));
+    }
+    __m256d sk[3];
+    for (int k = 0; k < 3; ++k) {
+      sk[k] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gx, _mm256_loadu_pd(s.wx[k] + t)),
+                                          _mm256_mul_pd(gy, _mm256_loadu_pd(s.wy[k] + t))),
+                            _mm256_mul_pd(gz, _mm256_loadu_pd(s.wz[k] + t)));
+    }
+    const __m256d s0 = sk[0], s1 = sk[1], s2 = sk[2];
+    const __m256d r0 = gather4(r, s.tri + t);
+    const __m256d r1 = gather4(r, s.tri + nt + t);
+    const __m256d r2 = gather4(r, s.tri + 2 * nt + t);
+    _mm256_storeu_pd(s.corner + t, _mm256_add_pd(_mm256_mul_pd(r2, s1), _mm256_mul_pd(r1, s2)));
+    _mm256_storeu_pd(s.corner + nt + t,
+                     _mm256_add_pd(_mm256_mul_pd(r0, s2), _mm256_mul_pd(r2, s0)));
+    _mm256_storeu_pd(s.corner + 2 * nt + t,
+                     _mm256_add_pd(_mm256_mul_pd(r1, s0), _mm256_mul_pd(r0, s1)));
+  }
+  for (; t < nt; ++t) triangle_corners(s, r, t);
+  vertex_slopes(s, out);
+}
+#undef BUBBLES_AVX2
+#endif
+
+double energy(const State& s, const double* __restrict r) {
+#if defined(BUBBLES_RADIAL_AVX2)
+  if (s.avx2) return energy_avx2(s, r);
+#endif
+  return energy_portable(s, r);
+}
+
+void slope(const State& s, const double* __restrict r, double* __restrict out) {
+#if defined(BUBBLES_RADIAL_AVX2)
+  if (s.avx2) return slope_avx2(s, r, out);
+#endif
+  slope_portable(s, r, out);
 }
 
 // The orientation guard of the radial result: a triangle whose determinant about the kernel
 // point is at or below `det_floor` gets its vertices' start radii back, until none is left.
 // Scaling one vertex of a triangle toward c multiplies the determinant by a positive factor, so
 // in exact arithmetic no triangle can fail; this catches what rounding might flip.
-void guard(const TopologyLevel& L, const Vec3& c, double det_floor, SurfaceWorkspace& w) {
-  const int n = L.n_vertices;
-  const int nt = static_cast<int>(L.triangles.size());
+void guard(const State& s, const Vec3& c, const double* u, double det_floor, SurfaceWorkspace& w) {
+  const int n = s.n;
+  const auto at = [&](int v) -> Vec3 {
+    return Vec3(c[0] + w.radius[v] * u[v], c[1] + w.radius[v] * u[n + v],
+                c[2] + w.radius[v] * u[2 * n + v]) -
+           c;
+  };
   for (bool again = true; again;) {
     again = false;
-    for (int t = 0; t < nt; ++t) {
-      const Tri& tri = L.triangles[t];
-      const Vec3 a = c + w.radius[tri[0]] * w.direction[tri[0]] - c;
-      const Vec3 b = c + w.radius[tri[1]] * w.direction[tri[1]] - c;
-      const Vec3 d = c + w.radius[tri[2]] * w.direction[tri[2]] - c;
+    for (int t = 0; t < s.nt; ++t) {
+      const int i[3] = {s.tri[t], s.tri[s.nt + t], s.tri[2 * s.nt + t]};
+      const Vec3 a = at(i[0]), b = at(i[1]), d = at(i[2]);
       if (a.dot(b.cross(d)) > det_floor) continue;
-      for (int k = 0; k < 3; ++k) {
-        const int v = tri[k];
-        if (v < n && w.radius[v] != w.radius_start[v]) {
+      for (int v : i) {
+        if (w.radius[v] != w.radius_start[v]) {
           w.radius[v] = w.radius_start[v];
           again = true;
         }
@@ -100,16 +323,14 @@ void guard(const TopologyLevel& L, const Vec3& c, double det_floor, SurfaceWorks
   }
 }
 
-}  // namespace
-
-void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& f,
-                      double det_floor, const SurfaceOptions& o, SurfaceWorkspace& w,
-                      Surface& out) {
-  const TopologyLevel& L = topo.finest();
+// Sizes the radial smoothing's buffers in `w` and points `s` at them and at the plan's tables.
+State make_state(const TopologyLevel& L, const DepthPlan& plan, const SurfaceOptions& o,
+                 SurfaceWorkspace& w) {
   const int n = L.n_vertices;
   const int nt = static_cast<int>(L.triangles.size());
   w.direction.resize(n);
   w.gradient.resize(n);
+  w.proposed.resize(3 * nt);
   w.radius.resize(n);
   w.radius_max.resize(n);
   w.radius_start.resize(n);
@@ -117,12 +338,48 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
   w.velocity.assign(n, 0.0);
   w.precond.resize(n);
   w.slope.resize(n);
-  w.slope_trial.resize(n);
-  w.tri_grad.resize(nt);
+  w.face_normals.resize(nt);
+  w.tri_grad.resize(nt + 1);  // 3 nt corners and the zero that padding slots point at
   w.tri_inv_area.resize(nt);
-  w.tri_touched.resize(nt);
+  w.kedge.resize(L.edges.size());
+  State s;
+  s.n = n;
+  s.nt = nt;
+  s.ne = static_cast<int>(L.edges.size());
+  s.cos_floor = std::cos(o.radial_threshold_deg * M_PI / 180.0);
+  s.push = soa(w.gradient);
+  double* wk = soa(w.proposed);
+  for (int k = 0; k < 3; ++k) {
+    s.wx[k] = wk + (3 * k) * nt;
+    s.wy[k] = wk + (3 * k + 1) * nt;
+    s.wz[k] = wk + (3 * k + 2) * nt;
+  }
+  s.nx = soa(w.face_normals);
+  s.ny = s.nx + nt;
+  s.nz = s.nx + 2 * nt;
+  s.inv_area = w.tri_inv_area.data();
+  s.de = w.kedge.data();
+  s.corner = soa(w.tri_grad);
+  s.corner[3 * nt] = 0.0;
+  s.tri = plan.tri_corner.data();
+  s.side_edge = plan.tri_side_edge.data();
+  s.side_nbr = plan.tri_side_nbr.data();
+  s.edge_tris = plan.edge_triangles.data();
+  s.vertex_corners = plan.vertex_corners.data();
+  s.corner_stride = plan.corner_stride;
+  s.avx2 = radial_kernels_avx2();
+  return s;
+}
+
+// The start of the descent: each vertex's direction u (into `u`, by coordinate), its radius,
+// the radius at which it reaches its cone's margin, its outward push and its step scale; then
+// W0, W1, W2 of every triangle.
+void start(const TopologyLevel& L, const DepthPlan& plan, const Frame& f, const SurfaceOptions& o,
+           const Surface& out, const State& s, double* u, SurfaceWorkspace& w) {
+  const int n = s.n, nt = s.nt;
   const Vec3 c = f.c;
   const double cap = 1.0 - f.margin;
+  double* push = soa(w.gradient);
   for (int v = 0; v < n; ++v) {
     // Into the cone first (the positions may come from the normalised frame, mapped back), then
     // the radius at which the cone coordinates sum to the cap.
@@ -131,20 +388,21 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
     project(k, c.data(), cap, out.positions[v].data(), q);
     const Vec3 d = Vec3(q[0], q[1], q[2]) - c;
     const double r = d.norm();
-    w.direction[v] = d / r;
-    const Vec3& dir = w.direction[v];
+    const Vec3 dir = d / r;
+    for (int i = 0; i < 3; ++i) u[i * n + v] = dir[i];
     double sum = 0;
     for (int i = 0; i < 3; ++i) {
-      sum += std::max(0.0, (k.m[3 * i] * dir[0] + k.m[3 * i + 1] * dir[1]) + k.m[3 * i + 2] * dir[2]);
+      sum +=
+          std::max(0.0, (k.m[3 * i] * dir[0] + k.m[3 * i + 1] * dir[1]) + k.m[3 * i + 2] * dir[2]);
     }
     w.radius_max[v] = sum > 0 ? cap / sum : r;
     w.radius[v] = w.radius_start[v] = std::min(r, w.radius_max[v]);
+    push[v] = o.radial_volume_weight / w.radius_max[v];
   }
   // Per vertex step scale: the squared length of its shortest edge, so that a slab's rim and a
   // cube's face move by the same fraction of their own edges. Hard vertices move too: they sit
   // on the boundary, so their rays only take them inward, which rounds the acute wedges beside a
   // valley edge (docs/fairing.md, "Radial smoothing").
-  const double thr = 1.0 - std::cos(o.radial_threshold_deg * M_PI / 180.0);
   for (int v = 0; v < n; ++v) {
     double m = INFINITY;
     for (int k = L.ring_offsets[v]; k < L.ring_offsets[v + 1]; ++k) {
@@ -152,8 +410,46 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
     }
     w.precond[v] = m;
   }
-  const double cos_floor = 1.0 - thr;
-  double e = energy(L, plan, c, cos_floor, o.radial_volume_weight, w.radius, w, w.slope);
+  double* wk = soa(w.proposed);
+  for (int t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = s.tri[((k + 1) % 3) * nt + t], b = s.tri[((k + 2) % 3) * nt + t];
+      const Vec3 ua(u[a], u[n + a], u[2 * n + a]), ub(u[b], u[n + b], u[2 * n + b]);
+      const Vec3 x = ua.cross(ub);
+      for (int i = 0; i < 3; ++i) wk[(3 * k + i) * nt + t] = x[i];
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+std::atomic<RadialKernels> g_kernels{RadialKernels::automatic};
+}  // namespace
+
+void set_radial_kernels(RadialKernels k) {
+  g_kernels.store(k, std::memory_order_relaxed);
+}
+
+bool radial_kernels_avx2() {
+#if defined(BUBBLES_RADIAL_AVX2)
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has && g_kernels.load(std::memory_order_relaxed) == RadialKernels::automatic;
+#else
+  return false;
+#endif
+}
+
+void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& f,
+                      double det_floor, const SurfaceOptions& o, SurfaceWorkspace& w,
+                      Surface& out) {
+  const TopologyLevel& L = topo.finest();
+  const int n = L.n_vertices;
+  const State s = make_state(L, plan, o, w);
+  double* u = soa(w.direction);
+  start(L, plan, f, o, out, s, u, w);
+  double e = energy(s, w.radius.data());
+  slope(s, w.radius.data(), w.slope.data());
   double step = kFirstStep;
   for (int it = 0; it < o.radial_iterations && step > 1e-8; ++it) {
     for (int v = 0; v < n; ++v) {
@@ -161,12 +457,12 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
       w.radius_trial[v] =
           std::clamp(w.radius[v] + move, kMinRadius * w.radius_max[v], w.radius_max[v]);
     }
-    const double e_trial =
-        energy(L, plan, c, cos_floor, o.radial_volume_weight, w.radius_trial, w, w.slope_trial);
+    const double e_trial = energy(s, w.radius_trial.data());
     if (e_trial < e) {
+      // The slope only at accepted points: a rejected trial costs the energy alone.
+      slope(s, w.radius_trial.data(), w.slope.data());
       for (int v = 0; v < n; ++v) w.velocity[v] = w.radius_trial[v] - w.radius[v];
       w.radius.swap(w.radius_trial);
-      w.slope.swap(w.slope_trial);
       e = e_trial;
       step *= kStepGrowth;
     } else {
@@ -174,8 +470,12 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
       step *= 0.5;
     }
   }
-  guard(L, c, det_floor, w);
-  for (int v = 0; v < n; ++v) out.positions[v] = c + w.radius[v] * w.direction[v];
+  const Vec3 c = f.c;
+  guard(s, c, u, det_floor, w);
+  for (int v = 0; v < n; ++v) {
+    out.positions[v] = Vec3(c[0] + w.radius[v] * u[v], c[1] + w.radius[v] * u[n + v],
+                            c[2] + w.radius[v] * u[2 * n + v]);
+  }
 }
 
 }  // namespace bubbles::geometry::internal

@@ -1,7 +1,7 @@
 #include "geometry/surface.h"
 
-#include <algorithm>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <string>
@@ -168,6 +168,42 @@ void validate(const SurfaceOptions& o) {
   }
 }
 
+// The radial smoothing's index tables of DepthPlan for the finest level F (its LevelPlan fp and
+// plan.edge_triangles already built).
+void radial_tables(const TopologyLevel& F, const LevelPlan& fp, DepthPlan& plan) {
+  const int nt = static_cast<int>(F.triangles.size());
+  plan.tri_corner.resize(3 * nt);
+  plan.tri_side_edge.resize(3 * nt);
+  plan.tri_side_nbr.resize(3 * nt);
+  std::vector<int> valence(F.n_vertices, 0);
+  for (int t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = F.triangles[t][k], b = F.triangles[t][(k + 1) % 3];
+      plan.tri_corner[k * nt + t] = a;
+      ++valence[a];
+      for (int i = fp.edge_offsets[a]; i < fp.edge_offsets[a + 1]; ++i) {
+        if (fp.edge_other[i] != b) continue;
+        const int e = fp.vertex_edges[i];
+        plan.tri_side_edge[k * nt + t] = e;
+        const auto& two = plan.edge_triangles[e];
+        plan.tri_side_nbr[k * nt + t] = two[0] == t ? two[1] : two[0];
+      }
+    }
+  }
+  const int stride = *std::max_element(valence.begin(), valence.end());
+  // Every vertex gets `stride` slots, the unused ones pointing at entry 3 nt (kept zero): a
+  // loop of fixed length has no exit to mispredict.
+  plan.corner_stride = stride;
+  plan.vertex_corners.assign(static_cast<std::size_t>(stride) * F.n_vertices, 3 * nt);
+  std::vector<int> next(F.n_vertices, 0);
+  for (int t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = F.triangles[t][k];
+      plan.vertex_corners[v * stride + next[v]++] = k * nt + t;
+    }
+  }
+}
+
 // The per-depth facts of internal::DepthPlan, built on first use for each depth; thread-safe.
 const DepthPlan& depth_plan(int depth) {
   static std::array<std::once_flag, kMaxDepth + 1> once;
@@ -218,6 +254,7 @@ const DepthPlan& depth_plan(int depth) {
         }
       }
     }
+    radial_tables(F, fp, plan);
   });
   return plans[depth];
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/fairing_pass.h"
 #include "geometry/metrics.h"
 #include "geometry/surface.h"
 #include "geometry/verify.h"
@@ -61,6 +62,42 @@ TEST(RadialSmoothing, MovesEveryVertexAlongItsRayFromTheKernelPointOnly) {
   EXPECT_GT(hard_seen, 100);  // the reflex kind has hard vertices
 }
 
+TEST(RadialSmoothing, Avx2AndPortableKernelsGiveTheSameBubbles) {
+  // The AVX2 kernels of the energy and its slope do the portable code's operations in the same
+  // order and without fused multiply-adds, so a bubble does not depend on the processor: the
+  // same bits, not only close ones. Depths 1 to 3, every kind.
+  namespace in = bubbles::geometry::internal;
+  struct Restore {
+    ~Restore() { in::set_radial_kernels(in::RadialKernels::automatic); }
+  } restore;
+  const bool avx2 = in::radial_kernels_avx2();
+  SurfaceWorkspace w;
+  Surface a, b;
+  int moved = 0;
+  for (int depth : {1, 2, 3}) {
+    SurfaceOptions o;
+    o.depth = depth;
+    SurfaceOptions off = o;
+    off.radial_iterations = 0;
+    for (CellKind kind : kCellKinds) {
+      for (int i = 0; i < (depth == 2 ? 10 : 3); ++i) {
+        const HexCell cell = random_cell(kind, 900 + i);
+        in::set_radial_kernels(in::RadialKernels::portable);
+        ASSERT_FALSE(in::radial_kernels_avx2());
+        make_surface(cell, o, w, a);
+        in::set_radial_kernels(in::RadialKernels::automatic);
+        make_surface(cell, o, w, b);
+        EXPECT_EQ(a.positions, b.positions)
+            << to_string(kind) << " seed " << 900 + i << " depth " << depth;
+        // The comparison is of smoothed bubbles: the radial step moved them.
+        moved += make_surface(cell, off).positions != a.positions;
+      }
+    }
+  }
+  EXPECT_EQ(moved, 9 * (10 + 3 + 3));
+  if (!avx2) GTEST_SKIP() << "no AVX2 on this processor: only the portable kernels ran";
+}
+
 TEST(RadialSmoothing, LowersTheLargestAngleOfEveryKind) {
   SurfaceOptions off;
   off.radial_iterations = 0;
@@ -85,7 +122,8 @@ TEST(NormalisedFrame, AnAffineImageOfACellHasTheAffineImageOfItsBubble) {
   SurfaceOptions own = o;
   own.normalised_frame = false;
   const Eigen::Matrix3d r1 = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  const Eigen::Matrix3d r2 = Eigen::AngleAxisd(-1.1, Vec3(3, -1, 2).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d r2 =
+      Eigen::AngleAxisd(-1.1, Vec3(3, -1, 2).normalized()).toRotationMatrix();
   const Eigen::Matrix3d m = r1 * Vec3(1.0, 0.6, 0.03).asDiagonal() * r2;  // a slab
   const Vec3 t(0.3, -2.0, 5.0);
   double worst = 0, own_gap = 0;
