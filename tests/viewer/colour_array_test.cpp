@@ -20,6 +20,7 @@
 #include "apps/view_scene.h"
 #include "flow/bubble_surface.h"
 #include "geometry/exceptions.h"
+#include "geometry/spline_bubble.h"
 #include "io/scene.h"
 #include "tests/support/temp_dir_test.h"
 #include "viewer/commands.h"
@@ -181,6 +182,48 @@ TEST_F(ColourArray, VertexColoursAreTheAffineValuesOnTheRunsRange) {
   EXPECT_EQ(g.scalar_min, -1);
   EXPECT_EQ(g.scalar_max, 1);
   EXPECT_LT(worst_colour_error(g), 2e-5);
+}
+
+// Bubbles at their own depths (multi-resolution) and the spline display sample their own
+// vertices: each bubble's values are found at its own offset.
+TEST_F(ColourArray, OwnDepthsAndSplinesAreColouredAtTheirVertices) {
+  const ViewerScene s = scene();
+  viewer::Run run(s);
+  run.advance_to(3);
+  FrameBuilder builder;
+  Frame f;
+  FrameOptions own = s.display;
+  own.bubble_depth[run.recording().step(2)[0].id] = 3;  // 3072 triangles beside 192
+  builder.build(run.recording(), 2, {}, Box(), s.objects.surface, own, f);
+  EXPECT_GT(f.first_index[1] - f.first_index[0], 10 * (f.first_index[2] - f.first_index[1]));
+  EXPECT_LT(worst_colour_error(f), 2e-5);
+
+  FrameOptions spline = s.display;
+  spline.surface_kind = SurfaceKind::spline;
+  builder.build(run.recording(), 2, {}, Box(), s.objects.surface, spline, f);
+  ASSERT_EQ(f.surface_kind, SurfaceKind::spline);
+  EXPECT_EQ(f.vertices_outside, 0);  // cubes: the spline stays in its cell
+  EXPECT_LT(worst_colour_error(f), 2e-5);
+  double lo = INFINITY, hi = -INFINITY;  // the splines' extremes over the recorded steps
+  for (int k = 0; k < run.recording().size(); ++k)
+    for (const flow::RecordedBubble& b : run.recording().step(k))
+      for (const Vec3& p : geometry::spline_bubble(b.cell, s.objects.surface.depth + 1).positions)
+        lo = std::min(lo, pressure(p)), hi = std::max(hi, pressure(p));
+  EXPECT_NEAR(f.scalar_min, lo, 1e-9 * (hi - lo));
+  EXPECT_NEAR(f.scalar_max, hi, 1e-9 * (hi - lo));
+}
+
+// The viewer's Save keeps the point array, or the scalar chosen instead.
+TEST_F(ColourArray, SaveWritesTheColourArray) {
+  const io::Scene original = io::load_scene(file("scene.json"));
+  ViewerScene v = apps::make_viewer_scene(original);
+  const std::vector<flow::SeedCell> seeds = v.objects.seeds;
+  EXPECT_EQ(apps::edited_scene(original, seeds, v).colour.array, "Pressure");
+  v.display.colour_array.clear();
+  v.display.scalar = ColourScalar::speed;
+  const io::Scene edited = apps::edited_scene(original, seeds, v);
+  EXPECT_EQ(edited.colour.array, "");
+  EXPECT_EQ(edited.colour.scalar, ColourScalar::speed);
 }
 
 TEST_F(ColourArray, KeptRangesFollowTheSurfaceAndANewRun) {
