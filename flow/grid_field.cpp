@@ -213,7 +213,7 @@ void UniformGridField::sample(const Vec3* points, std::size_t n, Vec3* velocity,
 
 std::string UniformGridField::describe() const {
   return "uniform grid field " + dims_text() + ", origin " + vec_text(origin_) + ", spacing " +
-         vec_text(spacing_) + (iblank_.empty() ? "" : ", with blanked points");
+         vec_text(spacing_) + (iblank_.empty() ? "" : ", with blanked points") + walls_text();
 }
 
 // ---- RectilinearGridField ----------------------------------------------------------------------

@@ -70,6 +70,12 @@ struct WallOptions {
   /// Whole boundaries that are walls whatever the speed, indexed by GridSide (i-, i+, j-, j+,
   /// k-, k+).
   std::array<bool, 6> wall_sides{};
+  /// The faces between a live cell (no blanked corner) and a cell with a blanked corner are walls
+  /// too: an IBLANK hole in one grid holds a solid body (docs/flow.md, "Walls"). A point inside
+  /// the hole is Validity::blanked either way; this makes the hole's faces part of the wall mesh
+  /// and so of the wall obstacle (flow/grid_walls.h). In a multi-block field a hole that another
+  /// block covers is not a wall (extract_wall_mesh). Default true.
+  bool blanked_walls = true;
 };
 
 /// What the three grids share: dims, per-point vectors, optional iblank and the interpolation.
@@ -99,6 +105,9 @@ class GridField : public VectorField {
   /// Wall faces on `side`, of boundary_cells(side) product faces.
   std::size_t wall_face_count(GridSide side) const;
   bool has_walls() const { return has_walls_; }
+  /// Faces between a live cell and a cell with a blanked corner (0 without iblank, or with
+  /// WallOptions::blanked_walls off): the IBLANK hole walls, each face counted once.
+  std::size_t hole_face_count() const { return hole_faces_; }
   /// For a point that no cell holds: the boundary face through which it left the grid (each grid
   /// says how it finds it); false when there is none (a NaN point). `hint` as in sample().
   virtual bool exit_face(const Vec3& p, std::int64_t hint, BoundaryFace& face) const = 0;
@@ -113,7 +122,8 @@ class GridField : public VectorField {
   /// the boundary faces by `walls`. `what` names the grid in messages.
   GridField(const char* what, GridDims dims, std::vector<Vec3> vectors, std::vector<int> iblank,
             const WallOptions& walls = {});
-  /// ", walls on j- (1209 of 1209 faces), k- (...)", or "" without walls; for describe().
+  /// ", walls on j- (1209 of 1209 faces), k- (...)", then ", IBLANK hole walls (N faces)", or
+  /// "" without walls; for describe().
   std::string walls_text() const;
   /// Blends the 8 corner vectors of `loc`'s cell; Validity::blanked (v = 0) when any corner is
   /// blanked.
@@ -151,6 +161,7 @@ class GridField : public VectorField {
   // Per GridSide, one flag per boundary face, index cell[0] + boundary_cells[0] * cell[1].
   std::array<std::vector<std::uint8_t>, 6> walls_;
   std::array<std::size_t, 6> wall_counts_{};
+  std::size_t hole_faces_ = 0;
 };
 
 /// A uniform grid: point (i, j, k) at origin + (i sx, j sy, k sz). O(1) point location; hints

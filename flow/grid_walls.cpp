@@ -57,6 +57,53 @@ std::size_t point_index(const GridDims& d, const std::array<int, 3>& ijk) {
 // The 4 corners of a face in quad order (0,0), (1,0), (1,1), (0,1).
 constexpr int kQuad[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
 
+// One flag per cell (index i + (nx - 1) (j + (ny - 1) k)): 1 when none of its 8 corners is
+// blanked. Empty when `iblank` is.
+std::vector<std::uint8_t> live_cells(const GridDims& d, const std::vector<int>& iblank) {
+  if (iblank.empty()) return {};
+  const int cx = d[0] - 1, cy = d[1] - 1, cz = d[2] - 1;
+  std::vector<std::uint8_t> live(static_cast<std::size_t>(cx) * cy * cz, 1);
+  for (int k = 0; k < cz; ++k)
+    for (int j = 0; j < cy; ++j)
+      for (int i = 0; i < cx; ++i) {
+        std::uint8_t& l = live[static_cast<std::size_t>(i) +
+                               static_cast<std::size_t>(cx) * (static_cast<std::size_t>(j) +
+                                                               static_cast<std::size_t>(cy) * k)];
+        for (int c = 0; c < 8 && l; ++c)
+          if (iblank[point_index(d, {i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)})] == 0)
+            l = 0;
+      }
+  return live;
+}
+
+// Calls visit(cell, axis, to_max) for every face between a live cell `cell` and its neighbour
+// along `axis` (toward larger index when to_max) whose cell is not live: the IBLANK hole faces,
+// each once, seen from the live side.
+template <class Visit>
+void for_each_hole_face(const GridDims& d, const std::vector<std::uint8_t>& live, Visit visit) {
+  if (live.empty()) return;
+  const std::array<int, 3> n{d[0] - 1, d[1] - 1, d[2] - 1};
+  auto at = [&](const std::array<int, 3>& c) {
+    return live[static_cast<std::size_t>(c[0]) +
+                static_cast<std::size_t>(n[0]) *
+                    (static_cast<std::size_t>(c[1]) + static_cast<std::size_t>(n[1]) * c[2])];
+  };
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        const std::array<int, 3> cell{i, j, k};
+        if (!at(cell)) continue;
+        for (int a = 0; a < 3; ++a)
+          for (int to_max = 0; to_max < 2; ++to_max) {
+            std::array<int, 3> next = cell;
+            next[static_cast<std::size_t>(a)] += to_max ? 1 : -1;
+            const int m = next[static_cast<std::size_t>(a)];
+            if (m < 0 || m >= n[static_cast<std::size_t>(a)] || at(next)) continue;
+            visit(cell, a, to_max != 0);
+          }
+      }
+}
+
 // Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
@@ -150,6 +197,10 @@ void GridField::classify_walls(const char* what) {
     else
       has_walls_ = true;
   }
+  hole_faces_ = 0;
+  if (wall_options_.blanked_walls)
+    for_each_hole_face(dims_, live_cells(dims_, iblank_),
+                       [&](const std::array<int, 3>&, int, bool) { ++hole_faces_; });
 }
 
 std::string GridField::walls_text() const {
@@ -162,6 +213,7 @@ std::string GridField::walls_text() const {
            std::to_string(static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1])) +
            " faces)";
   }
+  if (hole_faces_ > 0) out += ", IBLANK hole walls (" + std::to_string(hole_faces_) + " faces)";
   return out;
 }
 
@@ -407,8 +459,10 @@ bool CurvilinearGridField::exit_face(const Vec3& p, std::int64_t hint, BoundaryF
 
 namespace {
 
-void append_walls(const GridField& field, int block, WallMesh& mesh) {
-  if (!field.has_walls()) return;
+// Appends the wall faces of one block: its boundary wall faces, then its IBLANK hole faces
+// except those whose blanked neighbour cell's centre `covered` says another block holds.
+template <class Covered>
+void append_walls(const GridField& field, int block, const Covered& covered, WallMesh& mesh) {
   const GridDims& dims = field.dims();
   std::unordered_map<std::size_t, int> vertex_of;  // grid point index -> mesh vertex
   auto vertex = [&](const std::array<int, 3>& ijk) {
@@ -417,7 +471,27 @@ void append_walls(const GridField& field, int block, WallMesh& mesh) {
     if (added) mesh.positions.push_back(field.grid_point(ijk));
     return it->second;
   };
-  for (std::size_t s = 0; s < 6; ++s) {
+  // The quad of grid points `ijk` (in quad order) as two triangles whose normals point toward
+  // `inner` (the fluid side).
+  auto add_quad = [&](std::array<std::array<int, 3>, 4> ijk, const Vec3& inner,
+                      const BoundaryFace& f, const std::array<int, 3>& hole_cell) {
+    Vec3 q[4];
+    for (std::size_t c = 0; c < 4; ++c) q[c] = field.grid_point(ijk[c]);
+    const Vec3 centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    if ((q[2] - q[0]).cross(q[3] - q[1]).dot(inner - centre) < 0) {
+      std::swap(ijk[1], ijk[3]);
+      std::swap(q[1], q[3]);
+    }
+    const std::size_t tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    for (const auto& t : tri) {
+      if (!((q[t[1]] - q[t[0]]).cross(q[t[2]] - q[t[0]]).squaredNorm() > 0)) continue;
+      mesh.triangles.push_back({vertex(ijk[t[0]]), vertex(ijk[t[1]]), vertex(ijk[t[2]])});
+      mesh.faces.push_back(f);
+      mesh.hole_cells.push_back(hole_cell);
+      mesh.blocks.push_back(block);
+    }
+  };
+  for (std::size_t s = 0; s < 6 && field.has_walls(); ++s) {
     const auto side = static_cast<GridSide>(s);
     if (field.wall_face_count(side) == 0) continue;
     const auto n = field.boundary_cells(side);
@@ -426,41 +500,66 @@ void append_walls(const GridField& field, int block, WallMesh& mesh) {
         const BoundaryFace f{side, {u, v}};
         if (!field.is_wall(f)) continue;
         std::array<std::array<int, 3>, 4> ijk;
-        Vec3 q[4], inner = Vec3::Zero();
+        Vec3 inner = Vec3::Zero();  // toward the next layer of points
         for (std::size_t c = 0; c < 4; ++c) {
           ijk[c] = face_point(dims, f, kQuad[c][0], kQuad[c][1]);
-          q[c] = field.grid_point(ijk[c]);
           inner += 0.25 * field.grid_point(face_point(dims, f, kQuad[c][0], kQuad[c][1], 1));
         }
-        // Normals into the grid: toward the next layer of points.
-        const Vec3 centre = 0.25 * (q[0] + q[1] + q[2] + q[3]);
-        if ((q[2] - q[0]).cross(q[3] - q[1]).dot(inner - centre) < 0) {
-          std::swap(ijk[1], ijk[3]);
-          std::swap(q[1], q[3]);
-        }
-        const std::size_t tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
-        for (const auto& t : tri) {
-          if (!((q[t[1]] - q[t[0]]).cross(q[t[2]] - q[t[0]]).squaredNorm() > 0)) continue;
-          mesh.triangles.push_back({vertex(ijk[t[0]]), vertex(ijk[t[1]]), vertex(ijk[t[2]])});
-          mesh.faces.push_back(f);
-          mesh.blocks.push_back(block);
-        }
+        add_quad(ijk, inner, f, {-1, -1, -1});
       }
   }
+  if (field.hole_face_count() == 0) return;
+  auto cell_centre = [&](const std::array<int, 3>& cell) -> Vec3 {
+    Vec3 sum = Vec3::Zero();
+    for (int c = 0; c < 8; ++c)
+      sum +=
+          field.grid_point({cell[0] + (c & 1), cell[1] + ((c >> 1) & 1), cell[2] + ((c >> 2) & 1)});
+    return 0.125 * sum;
+  };
+  for_each_hole_face(dims, live_cells(dims, field.iblank()),
+                     [&](const std::array<int, 3>& cell, int a, bool to_max) {
+                       std::array<int, 3> next = cell;
+                       next[static_cast<std::size_t>(a)] += to_max ? 1 : -1;
+                       if (covered(cell_centre(next))) return;
+                       const auto o = other_axes(a);
+                       std::array<std::array<int, 3>, 4> ijk;
+                       for (std::size_t c = 0; c < 4; ++c) {
+                         ijk[c] = cell;
+                         ijk[c][static_cast<std::size_t>(a)] += to_max ? 1 : 0;
+                         ijk[c][static_cast<std::size_t>(o[0])] += kQuad[c][0];
+                         ijk[c][static_cast<std::size_t>(o[1])] += kQuad[c][1];
+                       }
+                       add_quad(ijk, cell_centre(cell),
+                                {static_cast<GridSide>(2 * a + (to_max ? 1 : 0)), {-1, -1}}, cell);
+                     });
 }
 
 }  // namespace
 
 WallMesh extract_wall_mesh(const GridField& field) {
   WallMesh mesh;
-  append_walls(field, 0, mesh);
+  append_walls(
+      field, 0, [](const Vec3&) { return false; }, mesh);
   return mesh;
 }
 
 WallMesh extract_wall_mesh(const MultiBlockField& field) {
   WallMesh mesh;
-  for (std::size_t b = 0; b < field.block_count(); ++b)
-    append_walls(field.block(b), static_cast<int>(b), mesh);
+  for (std::size_t b = 0; b < field.block_count(); ++b) {
+    // An overset grid's hole is a wall only where no other block has data (flow/grid_field.h,
+    // WallOptions::blanked_walls).
+    auto covered = [&](const Vec3& p) {
+      for (std::size_t other = 0; other < field.block_count(); ++other) {
+        if (other == b) continue;
+        Vec3 v;
+        Validity valid;
+        field.block(other).sample(&p, 1, &v, &valid);
+        if (valid == Validity::valid) return true;
+      }
+      return false;
+    };
+    append_walls(field.block(b), static_cast<int>(b), covered, mesh);
+  }
   return mesh;
 }
 

@@ -6,6 +6,7 @@
 // Validity::inside_obstacle beyond a wall, and erosion of corners works from that validity;
 // wall_obstacle() makes the same faces a geometry::Obstacle of kind wall, so that bubbles split
 // at walls and erode against them as at meshes (docs/lifecycle.md, walls).
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -19,18 +20,24 @@ class MultiBlockField;
 
 /// Wall faces as an indexed triangle mesh: each wall face (a bilinear quad) as its two triangles,
 /// vertices shared between faces of one block. Triangles are counter-clockwise seen from the
-/// fluid, i.e. their normals point into the grid, as an obstacle's outward normals would;
-/// triangles of zero area (a collapsed face) are left out.
+/// fluid, i.e. their normals point into the grid (at an IBLANK hole: into the live cell), as an
+/// obstacle's outward normals would; triangles of zero area (a collapsed face) are left out.
+/// The boundary wall faces come first, then the hole faces (WallOptions::blanked_walls).
 struct WallMesh {
   std::vector<Vec3> positions;
   std::vector<geometry::Tri> triangles;
-  std::vector<BoundaryFace> faces;  ///< per triangle: the face it comes from
-  std::vector<int> blocks;          ///< per triangle: the block (0 for a single grid)
+  /// Per triangle: the boundary face it comes from; for a hole face, the side of the live cell
+  /// that faces the hole, with cell {-1, -1}.
+  std::vector<BoundaryFace> faces;
+  /// Per triangle: the live cell (i, j, k) beside the hole, or {-1, -1, -1} for a boundary face.
+  std::vector<std::array<int, 3>> hole_cells;
+  std::vector<int> blocks;  ///< per triangle: the block (0 for a single grid)
 };
 
 /// The wall faces of `field`; empty when it has none.
 WallMesh extract_wall_mesh(const GridField& field);
-/// The wall faces of every block, in block order.
+/// The wall faces of every block, in block order; a block's hole face is left out when the
+/// centre of the blanked cell beyond it is valid data in another block (an overset hole).
 WallMesh extract_wall_mesh(const MultiBlockField& field);
 
 /// The walls of a GridField or MultiBlockField as one obstacle named "walls"

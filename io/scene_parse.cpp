@@ -128,9 +128,10 @@ Plot3dOptions::Choice auto_yes_no(const Ctx& c, const json& j, const std::string
   fail(c, path, "expected \"auto\", true or false, got " + got(j));
 }
 
-// "walls": {"sides": ["i-", ...], "speed_fraction": 1e-3, "obstacle": true} of a gridded field.
+// "walls": {"sides": ["i-", ...], "speed_fraction": 1e-3, "blanked": true, "obstacle": true} of
+// a gridded field.
 void parse_walls(const Ctx& c, const json& j, const std::string& path, SceneField& f) {
-  const Obj o(c, j, path, {"sides", "speed_fraction", "obstacle"}, "for walls");
+  const Obj o(c, j, path, {"sides", "speed_fraction", "blanked", "obstacle"}, "for walls");
   f.walls = flow::WallOptions{};
   if (const json* v = o.find("sides")) {
     if (!v->is_array()) fail(c, o.key("sides"), "expected an array of sides, got " + got(*v));
@@ -139,6 +140,7 @@ void parse_walls(const Ctx& c, const json& j, const std::string& path, SceneFiel
       f.walls.wall_sides[choice(c, (*v)[i], at(o.key("sides"), i), sides, "grid side")] = true;
   }
   f.walls.wall_speed_fraction = o.nonneg("speed_fraction", f.walls.wall_speed_fraction);
+  f.walls.blanked_walls = o.flag("blanked", f.walls.blanked_walls);
   f.walls_are_obstacles = o.flag("obstacle", f.walls_are_obstacles);
 }
 
@@ -277,7 +279,8 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
   }
   if (const json* m = o.find("finishing_mu")) {
     so.finishing_mu = number(c, *m, o.key("finishing_mu"));
-    require(c, o.key("finishing_mu"), so.finishing_mu > -1 && so.finishing_mu < -so.finishing_lambda,
+    require(c, o.key("finishing_mu"),
+            so.finishing_mu > -1 && so.finishing_mu < -so.finishing_lambda,
             "in (-1, -finishing_lambda)", so.finishing_mu);
   }
   so.normalised_frame = o.flag("normalised_frame", so.normalised_frame);

@@ -83,6 +83,7 @@ json walls_json(const SceneField& f) {
   json o;
   o["sides"] = sides;
   o["speed_fraction"] = f.walls.wall_speed_fraction;
+  o["blanked"] = f.walls.blanked_walls;
   o["obstacle"] = f.walls_are_obstacles;
   return o;
 }

@@ -46,9 +46,12 @@ TEST_F(SceneWallsTest, SidesFractionAndObstacleReachTheFieldAndTheSimulation) {
   }
   // The speed rule off, the symmetry plane (i-) named: that side only; not an obstacle.
   const Scene s =
-      load_scene(write(fin(R"({"sides": ["i-"], "speed_fraction": 0, "obstacle": false})")));
+      load_scene(write(fin(R"({"sides": ["i-"], "speed_fraction": 0, "blanked": false,
+                               "obstacle": false})")));
   EXPECT_TRUE(s.field.walls.wall_sides[static_cast<std::size_t>(flow::GridSide::i_min)]);
   EXPECT_EQ(s.field.walls.wall_speed_fraction, 0.0);
+  EXPECT_TRUE(flow::WallOptions{}.blanked_walls);
+  EXPECT_FALSE(s.field.walls.blanked_walls);
   EXPECT_FALSE(s.field.walls_are_obstacles);
   const flow::SceneObjects objects = build_scene(s);
   const auto& grid = dynamic_cast<const flow::GridField&>(*objects.field);
@@ -65,6 +68,7 @@ TEST_F(SceneWallsTest, SidesFractionAndObstacleReachTheFieldAndTheSimulation) {
   const Scene t = load_scene(saved);
   EXPECT_EQ(t.field.walls.wall_sides, s.field.walls.wall_sides);
   EXPECT_EQ(t.field.walls.wall_speed_fraction, 0.0);
+  EXPECT_FALSE(t.field.walls.blanked_walls);
   EXPECT_FALSE(t.field.walls_are_obstacles);
 }
 
