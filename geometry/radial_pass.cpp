@@ -126,8 +126,20 @@ inline double push_energy(const State& s, const double* __restrict r) {
 }
 
 // dE / dr of every vertex from the corners: a fixed number of slots a vertex (the padding
-// slots read a zero), so the loop has no exit to mispredict.
+// slots read a zero), so the loop has no exit to mispredict; unrolled for the usual stride 8
+// (the valence of a face centre, the largest at every depth).
+template <int kStride>
+inline void vertex_slopes_fixed(const State& s, double* __restrict out) {
+  for (int v = 0; v < s.n; ++v) {
+    const int* slots = s.vertex_corners + v * kStride;
+    double sum = 0;
+    for (int i = 0; i < kStride; ++i) sum += s.corner[slots[i]];
+    out[v] = sum - s.push[v];
+  }
+}
+
 inline void vertex_slopes(const State& s, double* __restrict out) {
+  if (s.corner_stride == 8) return vertex_slopes_fixed<8>(s, out);
   const int stride = s.corner_stride;
   for (int v = 0; v < s.n; ++v) {
     const int* slots = s.vertex_corners + v * stride;
