@@ -16,9 +16,13 @@
 #include "geometry/topology.h"
 #include "geometry/verify.h"
 #include "viewer/frame_arrays.h"
+#include "viewer/frame_parts.h"
 
 namespace bubbles::viewer {
 namespace {
+
+using detail::add_line;
+using detail::set3;
 
 // The finest level of a depth split along the texture atlas's chart seams: GPU vertices carry
 // one uv each, so a topology vertex on a seam appears once per chart (files instead keep one
@@ -54,22 +58,6 @@ Layout make_layout(int depth) {
   return l;
 }
 
-void set3(float* dst, const Vec3& v) {
-  dst[0] = static_cast<float>(v.x());
-  dst[1] = static_cast<float>(v.y());
-  dst[2] = static_cast<float>(v.z());
-}
-
-void add_line(Lines& lines, const Vec3& a, const Vec3& b, const Vec3& colour) {
-  LineVertex va, vb;
-  set3(va.position, a);
-  set3(va.colour, colour);
-  set3(vb.position, b);
-  set3(vb.colour, colour);
-  lines.vertices.push_back(va);
-  lines.vertices.push_back(vb);
-}
-
 void add_box_edges(Lines& lines, const Box& box, const Vec3& colour) {
   std::array<Vec3, 8> c;
   for (std::size_t i = 0; i < 8; ++i) {
@@ -79,29 +67,6 @@ void add_box_edges(Lines& lines, const Box& box, const Vec3& colour) {
                 uvw[2] ? box.hi.z() : box.lo.z());
   }
   for (const auto& e : geometry::kHexEdges) add_line(lines, c[e[0]], c[e[1]], colour);
-}
-
-// A triangle mesh with smooth area-weighted normals and per-vertex colours.
-void add_smooth_mesh(Mesh& mesh, const std::vector<Vec3>& positions,
-                     const std::vector<geometry::Tri>& triangles,
-                     const std::vector<Vec3>& colours) {
-  std::vector<Vec3> normals(positions.size(), Vec3::Zero());
-  for (const auto& t : triangles) {
-    const Vec3 n = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
-    for (int k = 0; k < 3; ++k) normals[t[k]] += n;
-  }
-  const auto base = static_cast<std::uint32_t>(mesh.vertices.size());
-  for (std::size_t v = 0; v < positions.size(); ++v) {
-    MeshVertex mv{};
-    set3(mv.position, positions[v]);
-    const double len = normals[v].norm();
-    set3(mv.normal, len > 0 ? Vec3(normals[v] / len) : Vec3(Vec3::UnitZ()));
-    set3(mv.colour, colours[v]);
-    mesh.vertices.push_back(mv);
-  }
-  for (const auto& t : triangles) {
-    for (int k = 0; k < 3; ++k) mesh.indices.push_back(base + static_cast<std::uint32_t>(t[k]));
-  }
 }
 
 // The 12 hex edges of every bubble (framed mode).
@@ -355,89 +320,6 @@ void FrameBuilder::fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles
   fill_cell_edges(bubbles, out);
 }
 
-namespace {
-
-// Traces of the first max_traced drawn bubbles from their recorded steps up to `step`: first
-// the traces and their range, then their colours on it (their own range, not the bubbles').
-void fill_traces(const flow::Recording& recording, int step,
-                 const std::vector<flow::RecordedBubble>& drawn, const FrameOptions& options,
-                 Frame& out) {
-  out.has_traces = false;
-  if (options.streamlines || options.ribbons || options.tubes) {
-    const std::size_t traced = std::min<std::size_t>(
-        drawn.size(), static_cast<std::size_t>(std::max(0, options.max_traced)));
-    // First the traces and their range, then their colours on it.
-    struct Traced {
-      double initial_volume = 0;
-      std::vector<flow::TracePolyline> lines;
-      flow::TraceMesh ribbon, tube;
-    };
-    std::vector<Traced> traces;
-    // Trace vertices carry per-vertex scalars; volume is V/V0 times the bubble's V0.
-    const auto scalar_of = [&](double v0, double speed, double rel) {
-      switch (options.scalar) {
-        case ColourScalar::speed:
-          return speed;
-        case ColourScalar::relative_volume:
-          return rel;
-        case ColourScalar::volume:
-          return rel * v0;
-      }
-      return rel;
-    };
-    double ta = INFINITY, tz = -INFINITY;
-    const auto see = [&](double v) {
-      if (std::isfinite(v)) ta = std::min(ta, v), tz = std::max(tz, v);
-    };
-    for (std::size_t b = 0; b < traced; ++b) {
-      const flow::RecordedBubble& bs = drawn[b];
-      const flow::BubbleHistory h = recording.history(bs.id, step);
-      if (h.corners_per_step.size() < 2) continue;
-      Traced t;
-      t.initial_volume = bs.initial_volume;
-      if (options.streamlines) t.lines = flow::streamlines(h);
-      if (options.ribbons) {
-        const auto& e = geometry::kHexEdges[static_cast<std::size_t>(options.ribbon_edge)];
-        t.ribbon = flow::stream_ribbon(h, e[0], e[1]);
-      }
-      if (options.tubes) t.tube = flow::stream_tube(h, options.tube_face);
-      for (const flow::TracePolyline& line : t.lines)
-        for (std::size_t i = 0; i < line.positions.size(); ++i)
-          see(scalar_of(t.initial_volume, line.speed[i], line.relative_volume[i]));
-      for (const flow::TraceMesh* m : {&t.ribbon, &t.tube})
-        for (std::size_t v = 0; v < m->positions.size(); ++v)
-          see(scalar_of(t.initial_volume, m->speed[v], m->relative_volume[v]));
-      traces.push_back(std::move(t));
-    }
-    out.has_traces = !traces.empty();
-    const flow::ColourRange tr = flow::colour_range(NAN, NAN, ta, tz, options.scalar);
-    out.trace_min = tr.min;
-    out.trace_max = tr.max;
-    const auto trace_colour = [&](double v) { return flow::colour_of(v, tr, options.colour_map); };
-    std::vector<Vec3> colours;
-    for (const Traced& t : traces) {
-      for (const flow::TracePolyline& line : t.lines) {
-        for (std::size_t i = 0; i + 1 < line.positions.size(); ++i) {
-          const Vec3 c =
-              trace_colour(scalar_of(t.initial_volume, line.speed[i], line.relative_volume[i]));
-          add_line(out.streamlines, line.positions[i], line.positions[i + 1], c);
-        }
-      }
-      const auto add_trace = [&](const flow::TraceMesh& m, Mesh& dst) {
-        if (m.positions.empty()) return;
-        colours.resize(m.positions.size());
-        for (std::size_t v = 0; v < m.positions.size(); ++v)
-          colours[v] = trace_colour(scalar_of(t.initial_volume, m.speed[v], m.relative_volume[v]));
-        add_smooth_mesh(dst, m.positions, m.triangles, colours);
-      };
-      if (options.ribbons) add_trace(t.ribbon, out.ribbons);
-      if (options.tubes) add_trace(t.tube, out.tubes);
-    }
-  }
-}
-
-}  // namespace
-
 const std::vector<double>& FrameBuilder::colour_by_array(const flow::Recording& recording, int step,
                                                          const geometry::SurfaceOptions& surface,
                                                          const FrameOptions& options, Frame& out) {
@@ -577,7 +459,7 @@ void FrameBuilder::build(const flow::Recording& recording, int step,
   out.streamlines.vertices.clear();
   out.ribbons.clear();
   out.tubes.clear();
-  fill_traces(recording, step, drawn, options, out);
+  detail::fill_traces(recording, step, drawn, options, out);
 
   // Bounds of everything drawn.
   out.bubble_bounds = Box();

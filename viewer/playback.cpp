@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <exception>
+#include <optional>
+#include <utility>
 
 namespace bubbles::viewer {
 
@@ -85,6 +87,9 @@ void Playback::work() {
       for (const flow::RecordedBubble& b : run->recording().step(bounded))
         for (const Vec3& c : b.cell.corners) run_bounds.add(c);
   };
+  // A run's output: the extremes of what colours it over every written step, per colouring.
+  std::optional<std::pair<std::pair<std::string, ColourScalar>, std::pair<double, double>>>
+      output_seen;
   std::uint64_t done = 0;
   for (;;) {
     std::uint64_t gen = 0;
@@ -112,6 +117,7 @@ void Playback::work() {
           error_.clear();
         }
         walls = wall_mesh(scene_);
+        output_seen.reset();
         run_bounds = Box();
         bounded = 0;
         if (scene_.output) {
@@ -128,10 +134,15 @@ void Playback::work() {
         const std::size_t last = steps.size() - 1;
         const std::size_t shown = std::min(static_cast<std::size_t>(std::max(target, 0)), last);
         auto pub = std::make_shared<Published>();
+        // The run's observed extremes, scanned once per colouring (every vertex of every step).
+        const auto key = std::make_pair(options.colour_array, options.scalar);
+        if (!output_seen || output_seen->first != key)
+          output_seen.emplace(key, output_values_of(steps, options));
+        const auto [lo, hi] =
+            options.range_per_step ? output_values(steps[shown], options) : output_seen->second;
         output_frame(scene_.output->steps[shown], steps[shown], options,
-                     options.range_per_step ? output_range({steps[shown]}, options)
-                                            : output_range(steps, options),
-                     domain_box(scene_), scene_.objects.obstacles, pub->frame);
+                     output_colour_range(lo, hi, options), domain_box(scene_),
+                     scene_.objects.obstacles, pub->frame);
         pub->frame.walls = walls;
         pub->run_bounds = run_bounds;
         pub->steps_done = static_cast<int>(last);

@@ -382,14 +382,20 @@ flow::ColourRange output_colour_range(double lo, double hi, const FrameOptions& 
   return flow::colour_range(options.scalar_min, options.scalar_max, lo, hi, options.scalar);
 }
 
-flow::ColourRange output_range(const std::vector<OutputBubbles>& steps,
-                               const FrameOptions& options) {
+std::pair<double, double> output_values_of(const std::vector<OutputBubbles>& steps,
+                                           const FrameOptions& options) {
   double lo = INFINITY, hi = -INFINITY;
   for (const OutputBubbles& s : steps) {
     const auto [a, z] = output_values(s, options);
     lo = std::min(lo, a);
     hi = std::max(hi, z);
   }
+  return {lo, hi};
+}
+
+flow::ColourRange output_range(const std::vector<OutputBubbles>& steps,
+                               const FrameOptions& options) {
+  const auto [lo, hi] = output_values_of(steps, options);
   return output_colour_range(lo, hi, options);
 }
 

@@ -73,6 +73,9 @@ std::string vtp_active_scalars(const std::string& vtp);
 /// values with options.colour_array, else its bubbles' scalar): {INFINITY, -INFINITY} when there
 /// is none. InvalidInput as output_frame.
 std::pair<double, double> output_values(const OutputBubbles& bubbles, const FrameOptions& options);
+/// output_values over every step: the extremes of them all.
+std::pair<double, double> output_values_of(const std::vector<OutputBubbles>& steps,
+                                           const FrameOptions& options);
 /// The colour range rule (flow::colour_range) on observed ends under `options`.
 flow::ColourRange output_colour_range(double lo, double hi, const FrameOptions& options);
 
