@@ -4,6 +4,7 @@
 // a run's output gives the same colours from its PLYs; bad names are clear errors.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -412,4 +413,55 @@ TEST_F(ColourArray, APictureShowsTheArrayAcrossEachBubble) {
   FrameOptions by_scalar = s.display;
   by_scalar.colour_array.clear();
   EXPECT_LE(colours(by_scalar), 2u);
+}
+
+// Real data: the blunt fin's PLOT3D pressure (computed as VTK does, docs/flow.md) on bubbles in
+// front of the fin. Every vertex's colour is the pressure the field's arrays give there, on a
+// range inside the dataset's own, and bubbles in the shock's gradient show many colours.
+TEST(ColourArrayRealData, TheBluntFinsPressure) {
+  const std::string dir = std::string(BUBBLES_SOURCE_DIR) + "/data/real/";
+  const fs::path scene_file = fs::path(::testing::TempDir()) /
+                              ("bubbles_fin_pressure_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(scene_file)
+      << "{\"field\": {\"type\": \"plot3d\", \"grid\": \"" << dir << "bluntfinxyz.bin\", "
+      << "\"solution\": \"" << dir << "bluntfinq.bin\"},\n"
+      << " \"seeds\": [{\"type\": \"rake\", \"name\": \"high\", \"start\": [-2, 0.3, 0.6], "
+         "\"end\": [-2, 0.3, 2.5], \"sizes\": [0.25, 0.25, 0.25]}],\n"
+         " \"integration\": {\"method\": \"rk4\", \"dt\": 0.02, \"steps\": 40},\n"
+         " \"surface\": {\"depth\": 2}, \"colour\": {\"array\": \"Pressure\", \"map\": "
+         "\"coolwarm\"}}\n";
+  const ViewerScene s = apps::load_for_viewer(scene_file.string());
+  fs::remove(scene_file);
+  ASSERT_TRUE(s.display.point_arrays);
+  const flow::PointArrays& arrays = *s.display.point_arrays;
+  const std::size_t k = arrays.find("Pressure");
+  ASSERT_LT(k, arrays.size());
+  double data_lo = INFINITY, data_hi = -INFINITY;
+  for (std::size_t b = 0; b < arrays.block_count(); ++b)
+    for (const double v : arrays.values(k, b))
+      data_lo = std::min(data_lo, v), data_hi = std::max(data_hi, v);
+  viewer::Run run(s);
+  run.advance_to(40);
+  FrameBuilder builder;
+  Frame f;
+  builder.build(run.recording(), 40, {}, Box(), s.objects.surface, s.display, f);
+  EXPECT_EQ(f.colour_array, "Pressure");
+  EXPECT_GE(f.scalar_min, data_lo);
+  EXPECT_LE(f.scalar_max, data_hi);
+  EXPECT_GT(f.scalar_max - f.scalar_min, 0.5);  // the bubbles pass through the shock
+  double worst = 0;
+  std::vector<Vec3> at;
+  for (const MeshVertex& v : f.bubbles.vertices)
+    at.emplace_back(v.position[0], v.position[1], v.position[2]);
+  const std::vector<double> p = arrays.sample(k, at);
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    const Vec3 want = flow::colour_of(p[i], {f.scalar_min, f.scalar_max}, "coolwarm");
+    for (int c = 0; c < 3; ++c)
+      worst = std::max(worst, double(std::abs(f.bubbles.vertices[i].colour[c] - want[c])));
+  }
+  EXPECT_LT(worst, 1e-4);  // float positions against the frame's doubles
+  std::size_t most = 0;
+  for (std::size_t b = 0; b < f.drawn_bubbles.size(); ++b)
+    most = std::max(most, distinct_colours(f, b).size());
+  EXPECT_GT(most, 100u);
 }
