@@ -157,8 +157,8 @@ const char* render_usage() {
          "  --spline   the bicubic B-spline bubble through the corners instead (Fig. 1)\n"
          "  --no-obstacles  --no-walls  --no-domain  --no-colour-bar  --no-axes  --unlit\n"
          "  --samples 0|1|2|4|8  multisampling (default 4)\n"
-         "  --opacity A        obstacles and grid walls drawn with opacity A in (0, 1] (default "
-         "1)\n"
+         "  --opacity A        obstacles and grid walls drawn with opacity A in (0, 1]\n"
+         "                     (default 1)\n"
          "  --frame bubbles|step|domain   what the camera frames: every cell of the run\n"
          "                     (default), the drawn step's cells, or also the domain, obstacles\n"
          "                     and walls that are drawn\n";
