@@ -119,9 +119,18 @@ inline void triangle_corners(const State& s, const double* __restrict r, int t) 
 }
 
 // The outward push's part of the energy, -sum(push * r), in four interleaved partial sums.
+// Named accumulators rather than an array indexed by v & 3, which the compiler kept in memory.
 inline double push_energy(const State& s, const double* __restrict r) {
-  double vol[4] = {0, 0, 0, 0};
-  for (int v = 0; v < s.n; ++v) vol[v & 3] += s.push[v] * r[v];
+  double v0 = 0, v1 = 0, v2 = 0, v3 = 0;
+  int v = 0;
+  for (; v + 4 <= s.n; v += 4) {
+    v0 += s.push[v] * r[v];
+    v1 += s.push[v + 1] * r[v + 1];
+    v2 += s.push[v + 2] * r[v + 2];
+    v3 += s.push[v + 3] * r[v + 3];
+  }
+  double vol[4] = {v0, v1, v2, v3};
+  for (; v < s.n; ++v) vol[v & 3] += s.push[v] * r[v];
   return -((vol[0] + vol[1]) + (vol[2] + vol[3]));
 }
 
