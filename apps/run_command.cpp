@@ -1,5 +1,6 @@
 // `bubbles run SCENE --out DIR`: the scene's simulation written step by step through the one
-// series writer (io/series_writer.h) into a directory the run owns (io/run_directory.h).
+// series writer (io/run_series.h, io/series_writer.h) into a directory the run owns
+// (io/run_directory.h).
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,8 +19,8 @@
 #include "geometry/exceptions.h"
 #include "geometry/topology.h"
 #include "io/run_directory.h"
+#include "io/run_series.h"
 #include "io/scene.h"
-#include "io/series_writer.h"
 
 namespace bubbles::apps {
 namespace {
@@ -245,30 +246,15 @@ int run_run(Args& a) {
   // Failures from here on are failures of the run (exit 2), except a stop signal (128 + it).
   const StopSignals signals;
   try {
-    io::SeriesWriter writer(dir, scene, scene.steps, objects.point_arrays);
     Progress progress(scene.steps, quiet, scene.output.every);
-    std::size_t unfairable = 0;
-    // Traces need every step's corners; nothing else does, so only a run with traces records.
-    flow::Recording recording;
-    const bool record = scene.output.traces();
-    if (record) recording.record(*sim);
-    auto write_step = [&] {
-      const io::StepReport r = writer.write_step(*sim);
-      unfairable += r.newly_unfairable.size();
-    };
-    write_step();
-    progress.update(0, sim->alive().size());
-    bool extinct = sim->alive().empty();
-    for (int s = 1; s <= scene.steps && !extinct; ++s) {
-      if (g_stop_signal) break;
-      sim->step();
-      if (record) recording.record(*sim);
-      if (g_stop_signal) break;  // the step's files are not started: none is half-written
-      extinct = sim->alive().empty();
-      if (s % scene.output.every == 0 || s == scene.steps || extinct) write_step();
-      progress.update(s, sim->alive().size());
-    }
-    if (const int signal = g_stop_signal) {
+    io::RunHooks hooks;
+    hooks.stop = [] { return g_stop_signal != 0; };
+    hooks.progress = [&](int step, std::size_t alive) { progress.update(step, alive); };
+    const io::RunResult result = io::run_series(*sim, dir, scene, objects.point_arrays, hooks);
+    const std::size_t unfairable = result.unfairable;
+    const bool extinct = result.extinct;
+    if (result.stopped) {
+      const int signal = g_stop_signal;
       progress.finish_line();
       print_warnings(unfairable);
       std::fprintf(stderr,
@@ -278,7 +264,6 @@ int run_run(Args& a) {
       return 128 + signal;
     }
     if (extinct) progress.finish_line();
-    writer.write_traces(*sim, recording);
     print_warnings(unfairable);  // even with --quiet: a warning is not progress
     if (!quiet) {
       int n[6] = {0, 0, 0, 0, 0, 0};
@@ -297,7 +282,7 @@ int run_run(Args& a) {
         std::fprintf(stderr,
                      "bubbles run: spline reference (bicubic B-spline bubbles, Fig. 1-2): %d of "
                      "%d vertices outside their cells at step %d (spline_reference.csv)\n",
-                     writer.spline_outside(), writer.spline_vertices(), sim->step_index());
+                     result.spline_outside, result.spline_vertices, sim->step_index());
     }
     return 0;
   } catch (const std::bad_alloc&) {

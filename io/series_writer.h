@@ -3,8 +3,9 @@
 // (io/mesh_io.h) and .vtp listed in bubbles.pvd (io/vtk_xml.h), summary.csv and events.jsonl
 // (grown in place, time linear in the run), the spline reference of Fig. 1-2, and at the end the
 // traces. Every file goes through the run's RunDirectory, so the manifest lists it before it
-// exists and the next run removes it. `bubbles run`, the Python module and the ParaView filter
-// write through this one writer.
+// exists and the next run removes it. `bubbles run` and the Python module's run_scene(output=)
+// write through this one writer, by io/run_series.h's loop; the ParaView filter hands its
+// bubbles to ParaView, whose writers write them.
 #include <cstdint>
 #include <memory>
 #include <optional>

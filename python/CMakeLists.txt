@@ -83,7 +83,8 @@ if(BUBBLES_BUILD_TESTS)
   enable_testing()
   set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
       "BUBBLES_PY_REFERENCE=$<TARGET_FILE:bubbles_python_reference>"
-      "BUBBLES_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "PYTHONDONTWRITEBYTECODE=1")
+      "BUBBLES_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "PYTHONDONTWRITEBYTECODE=1"
+      "BUBBLES_EXE=$<TARGET_FILE:bubbles>")
   add_test(NAME python.pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

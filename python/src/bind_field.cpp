@@ -46,9 +46,11 @@ std::vector<int> grid_iblank(py::object iblank) {
 
 }  // namespace
 
-WallOptions wall_options(double wall_speed_fraction, const std::vector<std::string>& wall_sides) {
+WallOptions wall_options(double wall_speed_fraction, const std::vector<std::string>& wall_sides,
+                         bool blanked_walls) {
   WallOptions w;
   w.wall_speed_fraction = wall_speed_fraction;
+  w.blanked_walls = blanked_walls;
   for (const std::string& s : wall_sides) {
     bool found = false;
     for (int i = 0; i < 6; ++i)
@@ -86,12 +88,13 @@ void bind_field_classes(py::module_& m) {
           "(velocity (n, 3), validity (n,) uint8) at the points; velocity is zero where "
           "validity != 0 (VALIDITY names the codes: valid, outside_domain, inside_obstacle, "
           "blanked).")
-      .def_property_readonly("bounds",
-                             [](const VectorField& f) {
-                               const Bounds b = f.bounds();
-                               return py::make_tuple(vec3_array(b.lo), vec3_array(b.hi));
-                             },
-                             "(lo, hi) of the domain (infinite for unbounded analytic fields).")
+      .def_property_readonly(
+          "bounds",
+          [](const VectorField& f) {
+            const Bounds b = f.bounds();
+            return py::make_tuple(vec3_array(b.lo), vec3_array(b.hi));
+          },
+          "(lo, hi) of the domain (infinite for unbounded analytic fields).")
       .def("describe", &VectorField::describe, "One line naming the field and its parameters.")
       .def("__repr__", [](const VectorField& f) { return "Field(" + f.describe() + ")"; });
 
@@ -102,7 +105,8 @@ void bind_field_classes(py::module_& m) {
       .def_property_readonly("parameters",
                              [](const AnalyticVectorField& f) {
                                py::dict d;
-                               for (const FieldParameter& p : f.parameters()) d[py::str(p.name)] = p.value;
+                               for (const FieldParameter& p : f.parameters())
+                                 d[py::str(p.name)] = p.value;
                                return d;
                              })
       .def(
@@ -129,6 +133,9 @@ void bind_field_classes(py::module_& m) {
           "alive.")
       .def_property_readonly("max_speed", &GridField::max_speed)
       .def_property_readonly("has_walls", &GridField::has_walls)
+      .def_property_readonly("hole_face_count", &GridField::hole_face_count,
+                             "Faces between live cells and cells with a blanked corner that are "
+                             "walls (0 without iblank or with blanked_walls=False).")
       .def_property_readonly("cell_count", &GridField::cell_count);
 
   m.def("analytic_field_names", &analytic_field_names,
@@ -160,53 +167,52 @@ void bind_grid_fields(py::module_& m) {
       "uniform_grid_field",
       [](const DoubleArray& vectors, const DoubleArray& origin, const DoubleArray& spacing,
          py::object dims, py::object iblank, double wall_speed_fraction,
-         const std::vector<std::string>& wall_sides) -> FieldPtr {
+         const std::vector<std::string>& wall_sides, bool blanked_walls) -> FieldPtr {
         GridDims d{};
         std::vector<Vec3> v = grid_vectors(vectors, dims, d, "vectors");
-        return std::make_shared<UniformGridField>(d, to_vec3(origin, "origin"),
-                                                  to_vec3(spacing, "spacing"), std::move(v),
-                                                  grid_iblank(iblank),
-                                                  wall_options(wall_speed_fraction, wall_sides));
+        return std::make_shared<UniformGridField>(
+            d, to_vec3(origin, "origin"), to_vec3(spacing, "spacing"), std::move(v),
+            grid_iblank(iblank), wall_options(wall_speed_fraction, wall_sides, blanked_walls));
       },
       "vectors"_a, "origin"_a, "spacing"_a, "dims"_a = py::none(), "iblank"_a = py::none(),
       "wall_speed_fraction"_a = WallOptions{}.wall_speed_fraction,
-      "wall_sides"_a = std::vector<std::string>{},
+      "wall_sides"_a = std::vector<std::string>{}, "blanked_walls"_a = true,
       "A uniform grid: point (i, j, k) at origin + (i, j, k) * spacing. vectors is "
       "(nk, nj, ni, 3), or (n, 3) with dims=(ni, nj, nk). wall_sides lists boundaries that are "
-      "walls ('i-', 'i+', 'j-', 'j+', 'k-', 'k+'). Raises InvalidInput for bad sizes or values.");
+      "walls ('i-', 'i+', 'j-', 'j+', 'k-', 'k+'); blanked_walls makes the faces of IBLANK holes "
+      "walls too. Raises InvalidInput for bad sizes or values.");
   m.def(
       "rectilinear_grid_field",
       [](std::vector<double> x, std::vector<double> y, std::vector<double> z,
          const DoubleArray& vectors, py::object iblank, double wall_speed_fraction,
-         const std::vector<std::string>& wall_sides) -> FieldPtr {
+         const std::vector<std::string>& wall_sides, bool blanked_walls) -> FieldPtr {
         GridDims d{static_cast<int>(x.size()), static_cast<int>(y.size()),
                    static_cast<int>(z.size())};
         std::vector<Vec3> v = grid_vectors(vectors, py::cast(d), d, "vectors");
-        return std::make_shared<RectilinearGridField>(std::move(x), std::move(y), std::move(z),
-                                                      std::move(v), grid_iblank(iblank),
-                                                      wall_options(wall_speed_fraction, wall_sides));
+        return std::make_shared<RectilinearGridField>(
+            std::move(x), std::move(y), std::move(z), std::move(v), grid_iblank(iblank),
+            wall_options(wall_speed_fraction, wall_sides, blanked_walls));
       },
       "x"_a, "y"_a, "z"_a, "vectors"_a, "iblank"_a = py::none(),
       "wall_speed_fraction"_a = WallOptions{}.wall_speed_fraction,
-      "wall_sides"_a = std::vector<std::string>{},
+      "wall_sides"_a = std::vector<std::string>{}, "blanked_walls"_a = true,
       "A rectilinear grid: point (i, j, k) at (x[i], y[j], z[k]) (strictly increasing).");
   m.def(
       "curvilinear_grid_field",
-      [](const DoubleArray& points, const DoubleArray& vectors, py::object dims,
-         py::object iblank, double wall_speed_fraction,
-         const std::vector<std::string>& wall_sides) -> FieldPtr {
+      [](const DoubleArray& points, const DoubleArray& vectors, py::object dims, py::object iblank,
+         double wall_speed_fraction, const std::vector<std::string>& wall_sides,
+         bool blanked_walls) -> FieldPtr {
         GridDims d{}, dp{};
         std::vector<Vec3> v = grid_vectors(vectors, dims, d, "vectors");
         std::vector<Vec3> p = grid_vectors(points, py::cast(d), dp, "points");
-        return std::make_shared<CurvilinearGridField>(d, std::move(p), std::move(v),
-                                                      grid_iblank(iblank),
-                                                      wall_options(wall_speed_fraction, wall_sides));
+        return std::make_shared<CurvilinearGridField>(
+            d, std::move(p), std::move(v), grid_iblank(iblank),
+            wall_options(wall_speed_fraction, wall_sides, blanked_walls));
       },
       "points"_a, "vectors"_a, "dims"_a = py::none(), "iblank"_a = py::none(),
       "wall_speed_fraction"_a = WallOptions{}.wall_speed_fraction,
-      "wall_sides"_a = std::vector<std::string>{},
+      "wall_sides"_a = std::vector<std::string>{}, "blanked_walls"_a = true,
       "A curvilinear grid: one position per point, arrays as for uniform_grid_field.");
-
 }
 
 void bind_seeds(py::module_& m) {
@@ -233,10 +239,12 @@ void bind_seeds(py::module_& m) {
       [](const DoubleArray& start, const DoubleArray& end, const std::vector<double>& sizes) {
         const std::vector<HexCell> cells =
             seed_rake(to_vec3(start, "start"), to_vec3(end, "end"), sizes);
-        py::array_t<double> out({static_cast<py::ssize_t>(cells.size()), py::ssize_t{8}, py::ssize_t{3}});
+        py::array_t<double> out(
+            {static_cast<py::ssize_t>(cells.size()), py::ssize_t{8}, py::ssize_t{3}});
         for (std::size_t i = 0; i < cells.size(); ++i)
           for (int c = 0; c < 8; ++c)
-            for (int k = 0; k < 3; ++k) out.mutable_data()[24 * i + 3 * c + k] = cells[i].corners[c][k];
+            for (int k = 0; k < 3; ++k)
+              out.mutable_data()[24 * i + 3 * c + k] = cells[i].corners[c][k];
         return out;
       },
       "start"_a, "end"_a, "sizes"_a,

@@ -6,8 +6,8 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 #include <typeinfo>
+#include <vector>
 
 #include "flow/analytic.h"
 #include "flow/field.h"
@@ -41,8 +41,9 @@ inline FieldPtr mutable_field(std::shared_ptr<const flow::VectorField> f) {
 }
 
 /// WallOptions from the keyword arguments of the grid-field functions; wall_sides are names
-/// "i-", "i+", "j-", "j+", "k-", "k+" (InvalidInput otherwise).
+/// "i-", "i+", "j-", "j+", "k-", "k+" (InvalidInput otherwise); blanked_walls as
+/// WallOptions::blanked_walls.
 flow::WallOptions wall_options(double wall_speed_fraction,
-                               const std::vector<std::string>& wall_sides);
+                               const std::vector<std::string>& wall_sides, bool blanked_walls);
 
 }  // namespace bubbles::python

@@ -244,3 +244,24 @@ def test_a_grids_walls_are_an_obstacle_of_the_simulation(source_dir):
     # Inside the fin's flat part; in the flow beside it.
     assert walls.inside([[3.0, 0.25, 2.0], [3.0, 1.0, 2.0]]).tolist() == [True, False]
     assert not bubbles.Simulation(field, wall_obstacles=False).obstacles
+
+
+def test_iblank_holes_are_walls_unless_turned_off():
+    # A 6 x 6 x 3 grid with the 2 x 2 points at its centre blanked through its height: the hole is
+    # the 3 x 3 cells with a blanked corner per layer, 12 side faces per layer between them and the
+    # live cells, 2 layers.
+    n = (6, 6, 3)
+    vec = np.zeros((n[2], n[1], n[0], 3))
+    vec[..., 0] = 1.0
+    iblank = np.ones((n[2], n[1], n[0]), dtype=np.int32)
+    iblank[:, 2:4, 2:4] = 0
+    walled = bubbles.uniform_grid_field(vec, (0.0, 0.0, 0.0), (1.0, 1.0, 1.0), iblank=iblank,
+                                        wall_speed_fraction=0)
+    assert walled.hole_face_count == 2 * 12
+    assert not walled.has_walls  # no boundary walls: the hole's faces only
+    sim = bubbles.Simulation(walled)
+    assert [o.is_wall for o in sim.obstacles] == [True]
+    open_hole = bubbles.uniform_grid_field(vec, (0.0, 0.0, 0.0), (1.0, 1.0, 1.0), iblank=iblank,
+                                           wall_speed_fraction=0, blanked_walls=False)
+    assert open_hole.hole_face_count == 0
+    assert bubbles.Simulation(open_hole).obstacles == []

@@ -1,5 +1,7 @@
 """Mesh files, field files and scenes through the bindings, against the C++ results."""
 import json
+import os
+import subprocess
 
 import numpy as np
 import pytest
@@ -137,3 +139,88 @@ def test_plot3d_field_samples_as_in_cpp(reference, source_dir):
     assert bubbles.check_cell(cell).ok
     with pytest.raises(bubbles.IoError, match="nothing.bin"):
         bubbles.read_plot3d_field(str(source_dir / "nothing.bin"), q)
+
+
+def _read_binary_ply_vertices(path):
+    """The vertex properties of a binary little-endian PLY as a numpy structured array."""
+    data = path.read_bytes()
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    header = data[:end].decode("ascii").splitlines()
+    assert header[1] == "format binary_little_endian 1.0", header[1]
+    types = {"double": "<f8", "float": "<f4", "int": "<i4", "uint": "<u4", "uchar": "u1",
+             "int64": "<i8", "uint8": "u1", "int32": "<i4", "float32": "<f4", "float64": "<f8"}
+    fields, count, in_vertex = [], 0, False
+    for line in header:
+        words = line.split()
+        if words[:2] == ["element", "vertex"]:
+            count, in_vertex = int(words[2]), True
+        elif words[:1] == ["element"]:
+            in_vertex = False
+        elif in_vertex and words[0] == "property":
+            fields.append((words[2], types[words[1]]))
+    return np.frombuffer(data, dtype=np.dtype(fields), count=count, offset=end)
+
+
+def _fin_scene(tmp_path, source_dir):
+    """A small blunt-fin scene (PLOT3D) coloured by Pressure, with Density written too."""
+    real = source_dir / "data" / "real"
+    scene = {
+        "field": {"type": "plot3d", "grid": str(real / "bluntfinxyz.bin"),
+                  "solution": str(real / "bluntfinq.bin")},
+        "seeds": [{"type": "box", "name": "nose", "centre": [-1.0, 0.3, 0.3],
+                   "size": [0.2, 0.2, 0.2]}],
+        "integration": {"method": "rk4", "dt": 0.02, "steps": 12},
+        "surface": {"depth": 1},
+        "colour": {"array": "Pressure", "map": "coolwarm"},
+        "output": {"formats": ["ply", "vtp"], "every": 4, "point_arrays": ["Density"],
+                   "traces": {"streamlines": True}},
+    }
+    path = tmp_path / "fin.json"
+    path.write_text(json.dumps(scene))
+    return path
+
+
+def test_run_scene_with_output_writes_the_files_bubbles_run_writes(tmp_path, source_dir):
+    scene = _fin_scene(tmp_path, source_dir)
+    sim = bubbles.run_scene(str(scene), output=tmp_path / "py")
+    assert sim.step_index == 12
+    exe = os.environ.get("BUBBLES_EXE")
+    assert exe, "BUBBLES_EXE is not set: run the suite through ctest"
+    subprocess.run([exe, "run", str(scene), "--out", str(tmp_path / "cli"), "--quiet"],
+                   check=True, capture_output=True)
+    names = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == names
+    assert "bubbles_00012.ply" in names and "bubbles.pvd" in names
+    assert any(n.startswith("streamlines") for n in names), names
+    for name in names:
+        if name.startswith(".bubbles-lock"):
+            continue
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    # A second run into the same directory replaces exactly the first run's files.
+    (tmp_path / "py" / "mine.txt").write_text("a user's file")
+    bubbles.run_scene(str(scene), steps=4, output=tmp_path / "py")
+    assert (tmp_path / "py" / "mine.txt").read_text() == "a user's file"
+    assert not (tmp_path / "py" / "bubbles_00012.ply").exists()
+
+
+def test_scene_point_arrays_are_sampled_as_the_files_carry_them(tmp_path, source_dir):
+    scene = _fin_scene(tmp_path, source_dir)
+    objects = bubbles.build_scene(bubbles.load_scene(str(scene)))
+    assert set(objects.point_arrays) >= {"Density", "StagnationEnergy", "Pressure"}
+    bubbles.run_scene(str(scene), output=tmp_path / "out")
+    # The file's own Pressure property (a float per vertex) against the sampling at its vertices.
+    ply = _read_binary_ply_vertices(tmp_path / "out" / "bubbles_00012.ply")
+    vertices = np.stack([ply["x"], ply["y"], ply["z"]], axis=1).astype(np.float64)
+    pressure = objects.sample_point_array("Pressure", vertices)
+    assert pressure.shape == (vertices.shape[0],) and vertices.shape[0] == 98  # one bubble at depth 1
+    assert np.all(np.isfinite(pressure))
+    assert np.array_equal(pressure.astype(ply["Pressure"].dtype), ply["Pressure"])
+    assert np.array_equal(objects.sample_point_array("Density", vertices).astype(
+        ply["Density"].dtype), ply["Density"])
+    far = objects.sample_point_array("Pressure", np.array([[100.0, 100.0, 100.0]]))
+    assert np.isnan(far[0])
+    with pytest.raises(bubbles.InvalidInput, match="no point array 'Vorticity'.*Pressure"):
+        objects.sample_point_array("Vorticity", vertices)
+    analytic = bubbles.build_scene(bubbles.load_scene(str(source_dir / "data" / "scenes" /
+                                                          "fig13-vortical.json")))
+    assert analytic.point_arrays == []
