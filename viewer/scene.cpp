@@ -20,8 +20,7 @@ std::shared_ptr<const Mesh> wall_mesh(const ViewerScene& scene) {
   const flow::VectorField* field = scene.objects.field.get();
   flow::WallMesh walls;
   if (const auto* grid = dynamic_cast<const flow::GridField*>(field)) {
-    if (!grid->has_walls()) return nullptr;
-    walls = flow::extract_wall_mesh(*grid);
+    walls = flow::extract_wall_mesh(*grid);  // boundary walls and IBLANK hole walls
   } else if (const auto* blocks = dynamic_cast<const flow::MultiBlockField*>(field)) {
     walls = flow::extract_wall_mesh(*blocks);
   } else {
