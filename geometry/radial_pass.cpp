@@ -44,13 +44,13 @@ struct State {
   const double* __restrict wx[3];  // W_k of each triangle, by coordinate (w.proposed)
   const double* __restrict wy[3];
   const double* __restrict wz[3];
-  double* __restrict nx;  // unit triangle normals (w.face_normals)
-  double* __restrict ny;
-  double* __restrict nz;
-  double* __restrict inv_area;  // 1 / |area vector| (w.tri_inv_area)
-  double* __restrict de;        // dE / dcos of each edge, 0 at or below the threshold (w.kedge)
-  double* __restrict corner;    // each corner's part of dE / dr of its vertex (w.tri_grad)
-  const int* __restrict tri;    // DepthPlan::tri_corner
+  // Per triangle t, nrm[4 t .. 4 t + 3]: its unit normal and 1 / |area vector| (w.face_normals).
+  // Together rather than by coordinate: the edges and the slope read them at their neighbours'
+  // indices, one 32-byte block a triangle instead of four cache lines.
+  double* __restrict nrm;
+  double* __restrict de;      // dE / dcos of each edge, 0 at or below the threshold (w.kedge)
+  double* __restrict corner;  // each corner's part of dE / dr of its vertex (w.tri_grad)
+  const int* __restrict tri;  // DepthPlan::tri_corner
   const int* __restrict side_edge;
   const int* __restrict side_nbr;
   const std::array<int, 2>* __restrict edge_tris;
@@ -78,17 +78,20 @@ inline void triangle_normal(const State& s, const double* __restrict r, int t) {
   const double cz = (a * s.wz[0][t] + b * s.wz[1][t]) + d * s.wz[2][t];
   const double len = std::sqrt((cx * cx + cy * cy) + cz * cz);
   const double inv = len > 0 ? 1.0 / len : 0.0;
-  s.inv_area[t] = inv;
-  s.nx[t] = cx * inv;
-  s.ny[t] = cy * inv;
-  s.nz[t] = cz * inv;
+  double* n = s.nrm + 4 * t;
+  n[0] = cx * inv;
+  n[1] = cy * inv;
+  n[2] = cz * inv;
+  n[3] = inv;
 }
 
 // Edge k: keeps dE / dcos and returns its energy, max(0, cos(theta0) - cos(theta))^2 (edges below
 // the threshold cost nothing).
 inline double edge_energy(const State& s, int k) {
   const int f = s.edge_tris[k][0], h = s.edge_tris[k][1];
-  const double cs = (s.nx[f] * s.nx[h] + s.ny[f] * s.ny[h]) + s.nz[f] * s.nz[h];
+  const double* a = s.nrm + 4 * f;
+  const double* b = s.nrm + 4 * h;
+  const double cs = (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
   const double x = std::max(s.cos_floor - cs, 0.0);
   s.de[k] = -2 * x;
   return x * x;
@@ -98,12 +101,14 @@ inline double edge_energy(const State& s, int k) {
 // (dE / dcos through the unit normals of its three sides), dotted with d(area vector) / dr.
 inline void triangle_corners(const State& s, const double* __restrict r, int t) {
   const int nt = s.nt;
-  const double mx = s.nx[t], my = s.ny[t], mz = s.nz[t], ia = s.inv_area[t];
+  const double* m = s.nrm + 4 * t;
+  const double mx = m[0], my = m[1], mz = m[2], ia = m[3];
   double gx = 0, gy = 0, gz = 0;
   for (int k = 0; k < 3; ++k) {
     const int h = s.side_nbr[k * nt + t];
     const double d = s.de[s.side_edge[k * nt + t]] * ia;
-    const double hx = s.nx[h], hy = s.ny[h], hz = s.nz[h];
+    const double* q = s.nrm + 4 * h;
+    const double hx = q[0], hy = q[1], hz = q[2];
     const double cs = (mx * hx + my * hy) + mz * hz;
     gx = gx + d * (hx - cs * mx);
     gy = gy + d * (hy - cs * my);
@@ -179,10 +184,12 @@ double energy_portable(const State& state, const double* __restrict r) {
     for (int j = 0; j < 2; ++j) {
       const int f0 = s.edge_tris[k + 2 * j][0], h0 = s.edge_tris[k + 2 * j][1];
       const int f1 = s.edge_tris[k + 2 * j + 1][0], h1 = s.edge_tris[k + 2 * j + 1][1];
-      const __m128d cs = _mm_add_pd(
-          _mm_add_pd(_mm_mul_pd(_mm_set_pd(s.nx[f1], s.nx[f0]), _mm_set_pd(s.nx[h1], s.nx[h0])),
-                     _mm_mul_pd(_mm_set_pd(s.ny[f1], s.ny[f0]), _mm_set_pd(s.ny[h1], s.ny[h0]))),
-          _mm_mul_pd(_mm_set_pd(s.nz[f1], s.nz[f0]), _mm_set_pd(s.nz[h1], s.nz[h0])));
+      const double *a0 = s.nrm + 4 * f0, *a1 = s.nrm + 4 * f1;
+      const double *b0 = s.nrm + 4 * h0, *b1 = s.nrm + 4 * h1;
+      const __m128d cs =
+          _mm_add_pd(_mm_add_pd(_mm_mul_pd(_mm_set_pd(a1[0], a0[0]), _mm_set_pd(b1[0], b0[0])),
+                                _mm_mul_pd(_mm_set_pd(a1[1], a0[1]), _mm_set_pd(b1[1], b0[1]))),
+                     _mm_mul_pd(_mm_set_pd(a1[2], a0[2]), _mm_set_pd(b1[2], b0[2])));
       const __m128d x = _mm_max_pd(_mm_sub_pd(floor2, cs), zero);
       _mm_storeu_pd(s.de + k + 2 * j, _mm_mul_pd(minus_two, x));
       acc[j] = _mm_add_pd(acc[j], _mm_mul_pd(x, x));
@@ -210,6 +217,21 @@ void slope_portable(const State& state, const double* __restrict r, double* __re
 BUBBLES_AVX2 __m256d gather4(const double* base, const int* p) {
   return _mm256_set_pd(base[p[3]], base[p[2]], base[p[1]], base[p[0]]);
 }
+// The 4 x 4 transpose of rows r[0..3] (in place): four triangles' (x, y, z, 1 / |area|) to
+// four vectors of x, y, z and 1 / |area|, and back.
+BUBBLES_AVX2 void transpose4(__m256d* r) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  r[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+// The normals and inverse lengths of triangles p[0..3], by coordinate, into v[0..3].
+BUBBLES_AVX2 void load_normals(const double* nrm, const int* p, __m256d* v) {
+  for (int i = 0; i < 4; ++i) v[i] = _mm256_loadu_pd(nrm + 4 * p[i]);
+  transpose4(v);
+}
 // (a w0 + b w1) + d w2 of four consecutive entries, as the portable code sums it.
 BUBBLES_AVX2 __m256d combine(__m256d a, __m256d b, __m256d d, const double* w0, const double* w1,
                              const double* w2) {
@@ -234,10 +256,9 @@ __attribute__((target("avx2"))) double energy_avx2(const State& state, const dou
         _mm256_add_pd(_mm256_mul_pd(cx, cx), _mm256_mul_pd(cy, cy)), _mm256_mul_pd(cz, cz)));
     const __m256d inv =
         _mm256_and_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ), _mm256_div_pd(one, len));
-    _mm256_storeu_pd(s.inv_area + t, inv);
-    _mm256_storeu_pd(s.nx + t, _mm256_mul_pd(cx, inv));
-    _mm256_storeu_pd(s.ny + t, _mm256_mul_pd(cy, inv));
-    _mm256_storeu_pd(s.nz + t, _mm256_mul_pd(cz, inv));
+    __m256d rows[4] = {_mm256_mul_pd(cx, inv), _mm256_mul_pd(cy, inv), _mm256_mul_pd(cz, inv), inv};
+    transpose4(rows);
+    for (int i = 0; i < 4; ++i) _mm256_storeu_pd(s.nrm + 4 * (t + i), rows[i]);
   }
   for (; t < nt; ++t) triangle_normal(s, r, t);
   const __m256d floor4 = _mm256_set1_pd(s.cos_floor), minus_two = _mm256_set1_pd(-2.0);
@@ -248,10 +269,12 @@ __attribute__((target("avx2"))) double energy_avx2(const State& state, const dou
                       s.edge_tris[k + 3][0]};
     const int h[4] = {s.edge_tris[k][1], s.edge_tris[k + 1][1], s.edge_tris[k + 2][1],
                       s.edge_tris[k + 3][1]};
+    __m256d a[4], b[4];
+    load_normals(s.nrm, f, a);
+    load_normals(s.nrm, h, b);
     const __m256d cs =
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(gather4(s.nx, f), gather4(s.nx, h)),
-                                    _mm256_mul_pd(gather4(s.ny, f), gather4(s.ny, h))),
-                      _mm256_mul_pd(gather4(s.nz, f), gather4(s.nz, h)));
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+                      _mm256_mul_pd(a[2], b[2]));
     const __m256d x = _mm256_max_pd(_mm256_sub_pd(floor4, cs), zero);
     _mm256_storeu_pd(s.de + k, _mm256_mul_pd(minus_two, x));
     acc = _mm256_add_pd(acc, _mm256_mul_pd(x, x));
@@ -268,13 +291,17 @@ __attribute__((target("avx2"))) void slope_avx2(const State& state, const double
   const int nt = s.nt;
   int t = 0;
   for (; t + 4 <= nt; t += 4) {
-    const __m256d mx = _mm256_loadu_pd(s.nx + t), my = _mm256_loadu_pd(s.ny + t),
-                  mz = _mm256_loadu_pd(s.nz + t), ia = _mm256_loadu_pd(s.inv_area + t);
+    __m256d m[4];
+    for (int i = 0; i < 4; ++i) m[i] = _mm256_loadu_pd(s.nrm + 4 * (t + i));
+    transpose4(m);
+    const __m256d mx = m[0], my = m[1], mz = m[2], ia = m[3];
     __m256d gx = _mm256_setzero_pd(), gy = gx, gz = gx;
     for (int k = 0; k < 3; ++k) {
       const int* h = s.side_nbr + k * nt + t;
       const __m256d d = _mm256_mul_pd(gather4(s.de, s.side_edge + k * nt + t), ia);
-      const __m256d hx = gather4(s.nx, h), hy = gather4(s.ny, h), hz = gather4(s.nz, h);
+      __m256d q[4];
+      load_normals(s.nrm, h, q);
+      const __m256d hx = q[0], hy = q[1], hz = q[2];
       const __m256d cs = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(mx, hx), _mm256_mul_pd(my, hy)),
                                        _mm256_mul_pd(mz, hz));
       gx = _mm256_add_pd(gx, _mm256_mul_pd(d, _mm256_sub_pd(hx, _mm256_mul_pd(cs, mx))));
@@ -359,9 +386,8 @@ State make_state(const TopologyLevel& L, const DepthPlan& plan, const SurfaceOpt
   w.velocity.assign(n, 0.0);
   w.precond.resize(n);
   w.slope.resize(n);
-  w.face_normals.resize(nt);
-  w.tri_grad.resize(nt + 1);  // 3 nt corners and the zero that padding slots point at
-  w.tri_inv_area.resize(nt);
+  w.tri_grad.resize(nt + 1);                // 3 nt corners and the zero that padding slots point at
+  w.face_normals.resize((4 * nt + 2) / 3);  // 4 doubles a triangle
   w.kedge.resize(L.edges.size());
   State s;
   s.n = n;
@@ -375,10 +401,7 @@ State make_state(const TopologyLevel& L, const DepthPlan& plan, const SurfaceOpt
     s.wy[k] = wk + (3 * k + 1) * nt;
     s.wz[k] = wk + (3 * k + 2) * nt;
   }
-  s.nx = soa(w.face_normals);
-  s.ny = s.nx + nt;
-  s.nz = s.nx + 2 * nt;
-  s.inv_area = w.tri_inv_area.data();
+  s.nrm = soa(w.face_normals);
   s.de = w.kedge.data();
   s.corner = soa(w.tri_grad);
   s.corner[3 * nt] = 0.0;
