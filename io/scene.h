@@ -104,6 +104,7 @@ struct SceneSeed {
   std::string name;                   ///< default: the key; rake cube k is named "<name>[k]"
   flow::BoxSeed box;                  ///< Kind::box; Kind::grid: the box the grid fills
   std::array<int, 3> index{0, 0, 0};  ///< Kind::grid_cell: (i, j, k)
+  int block = 0;  ///< Kind::grid_cell: the block of a multi-block field (0 for one grid)
   Vec3 start = Vec3::Zero(), end = Vec3::Zero();  ///< Kind::rake
   std::vector<double> sizes;                      ///< Kind::rake: one cube edge per cube
   /// Kind::rake: given as `count` + `size` (then every entry of `sizes` is that size); written

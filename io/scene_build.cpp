@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "flow/analytic.h"
+#include "flow/multiblock_field.h"
 #include "geometry/exceptions.h"
 #include "geometry/obstacle_shapes.h"
 #include "io/grid_fields.h"
@@ -80,9 +81,8 @@ SceneObjects build_scene(const Scene& scene) {
         break;
       }
       case SceneField::Kind::plot3d: {
-        const StructuredDataset data =
-            read_plot3d(f.grid.string(), f.solution.string(), f.plot3d);
-        out.field = make_grid_field(data, f.walls);
+        const StructuredDataset data = read_plot3d(f.grid.string(), f.solution.string(), f.plot3d);
+        out.field = make_field(data, f.walls);  // several blocks: a multi-block field
         out.point_arrays = make_point_arrays(data, out.field);
         break;
       }
@@ -109,12 +109,23 @@ SceneObjects build_scene(const Scene& scene) {
           cells.push_back({s.key, s.name, flow::seed_box(s.box)});
           break;
         case SceneSeed::Kind::grid_cell: {
-          const auto* grid = dynamic_cast<const flow::CurvilinearGridField*>(out.field.get());
+          // One grid, or block `block` of a multi-block field (PLOT3D or a .vtm).
+          const flow::VectorField* field = out.field.get();
+          if (const auto* blocks = dynamic_cast<const flow::MultiBlockField*>(field)) {
+            if (s.block >= static_cast<int>(blocks->block_count()))
+              throw InvalidInput("block " + std::to_string(s.block) + " is past the field's " +
+                                 std::to_string(blocks->block_count()) + " blocks");
+            field = &blocks->block(static_cast<std::size_t>(s.block));
+          } else if (s.block != 0) {
+            throw InvalidInput("block " + std::to_string(s.block) +
+                               " given, but the field is one grid (block 0)");
+          }
+          const auto* grid = dynamic_cast<const flow::CurvilinearGridField*>(field);
           if (!grid)
             throw InvalidInput(
                 "a grid_cell seed needs a curvilinear grid field (PLOT3D, or VTK "
                 "STRUCTURED_GRID); the field is " +
-                out.field->describe());
+                field->describe());
           cells.push_back(
               {s.key, s.name, flow::seed_grid_cell(*grid, s.index[0], s.index[1], s.index[2])});
           break;

@@ -211,7 +211,7 @@ SceneSeed parse_seed(const Ctx& c, const json& j, const std::string& path) {
       keys.insert(keys.end(), {"centre", "size", "orientation"});
       break;
     case SceneSeed::Kind::grid_cell:
-      keys.insert(keys.end(), {"i", "j", "k"});
+      keys.insert(keys.end(), {"i", "j", "k", "block"});
       break;
     case SceneSeed::Kind::rake:
       keys.insert(keys.end(), {"start", "end", "sizes", "count", "size"});
@@ -242,6 +242,7 @@ SceneSeed parse_seed(const Ctx& c, const json& j, const std::string& path) {
         const std::string k(1, "ijk"[a]);
         s.index[a] = int_at_least(c, o.need(k), o.key(k), 0);
       }
+      if (const json* b = o.find("block")) s.block = int_at_least(c, *b, o.key("block"), 0);
       break;
     case SceneSeed::Kind::rake:
       s.start = vec3(c, o.need("start"), o.key("start"));

@@ -154,6 +154,7 @@ json seed_json(const SceneSeed& s, const fs::path& dir) {
       o["i"] = s.index[0];
       o["j"] = s.index[1];
       o["k"] = s.index[2];
+      if (s.block != 0) o["block"] = s.block;
       break;
     case SceneSeed::Kind::rake:
       o["start"] = vec(s.start);

@@ -16,8 +16,13 @@
 #include <vector>
 
 #include "flow/grid_walls.h"
+#include "flow/multiblock_field.h"
+#include "flow/scene_objects.h"
+#include "flow/simulation.h"
 #include "geometry/exceptions.h"
 #include "io/plot3d.h"
+#include "io/scene.h"
+#include "io/scene_writer.h"
 #include "io/vtk_legacy.h"
 #include "tests/support/plot3d_writer.h"
 #include "tests/support/temp_dir_test.h"
@@ -380,4 +385,58 @@ TEST_F(MultiBlockPlot3d, LinearFieldAcrossTwoBlocks) {
 }
 
 }  // namespace
+// A scene of a multi-block PLOT3D file: the field is the multi-block field, a grid_cell seed
+// names its block, the point arrays span both blocks, and save_scene writes the block back.
+TEST_F(MultiBlockPlot3d, ASceneOfSeveralBlocksRunsAndSeedsByBlock) {
+  const std::vector<bubbles::testing::Plot3dBlockData> blocks = {linear_block(0, {5, 4, 6}, 0.06),
+                                                                 linear_block(1, {3, 5, 4}, 0.0)};
+  Plot3dFormat format;
+  format.float64 = true;
+  format.multi_block = true;
+  std::ofstream(file("two.xyz"), std::ios::binary)
+      << bubbles::testing::plot3d_grid_bytes(blocks, format);
+  std::ofstream(file("two.q"), std::ios::binary)
+      << bubbles::testing::plot3d_q_bytes(blocks, format);
+  auto scene_with = [&](const std::string& seed) {
+    const std::string path = file("two.json");
+    std::ofstream(path) << R"({"field": {"type": "plot3d", "grid": "two.xyz", "solution": "two.q"},
+      "seeds": [)" << seed
+                        << R"(], "integration": {"dt": 0.01, "steps": 3},
+      "colour": {"array": "Density"}})";
+    return load_scene(path);
+  };
+  const Scene scene = scene_with(R"({"type": "grid_cell", "name": "b1", "i": 0, "j": 1, "k": 1,
+                                      "block": 1})");
+  const flow::SceneObjects objects = build_scene(scene);
+  const auto* mb = dynamic_cast<const flow::MultiBlockField*>(objects.field.get());
+  ASSERT_NE(mb, nullptr) << objects.field->describe();
+  ASSERT_EQ(objects.seeds.size(), 1u);
+  // The seed is block 1's cell (0, 1, 1): its lowest corner is that block's point (0, 1, 1).
+  const Vec3 lowest = blocks[1].xyz[0 + 3 * (1 + 5 * 1)];
+  EXPECT_EQ(objects.seeds[0].cell.corners[0], lowest);
+  // Density = 1 + 0.3 x + 0.1 y is affine: sampled exactly in both blocks.
+  ASSERT_TRUE(objects.point_arrays);
+  const std::size_t density = objects.point_arrays->find("Density");
+  ASSERT_LT(density, objects.point_arrays->size());
+  const std::vector<Vec3> pts = {Vec3(0.3, 0.4, 0.5), Vec3(1.6, 0.7, 0.2)};
+  const std::vector<double> rho = objects.point_arrays->sample(density, pts);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    EXPECT_NEAR(rho[i], 1 + 0.3 * pts[i].x() + 0.1 * pts[i].y(), 1e-12) << i;
+  auto sim = flow::make_simulation(objects);
+  sim->run(3);
+  EXPECT_EQ(sim->alive().size(), 1u);
+  // Written back: the block survives.
+  save_scene(scene, dir_ / "saved.json");
+  EXPECT_EQ(load_scene(dir_ / "saved.json").seeds[0].block, 1);
+  // A block past the last is an error naming the seed and the count.
+  try {
+    build_scene(scene_with(R"({"type": "grid_cell", "i": 0, "j": 0, "k": 0, "block": 2})"));
+    FAIL() << "no throw";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("seeds[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("block 2 is past the field's 2 blocks"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace bubbles::io
