@@ -92,7 +92,8 @@ inline double edge_energy(const State& s, int k) {
   const double* a = s.nrm + 4 * f;
   const double* b = s.nrm + 4 * h;
   const double cs = (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
-  const double x = std::max(s.cos_floor - cs, 0.0);
+  const double y = s.cos_floor - cs;
+  const double x = y > 0 ? y : 0.0;  // as SSE2's and AVX2's max(y, 0), for NaN too
   s.de[k] = -2 * x;
   return x * x;
 }
