@@ -146,11 +146,25 @@ int propose_scale_dependent(const TopologyLevel& L, const LevelPlan& lp, double 
   const std::uint8_t* __restrict role = w.fixed.data();
   const std::array<int, 2>* __restrict edges = L.edges.data();
   double* __restrict inv_len = w.kedge.data();
-  for (int e = 0; e < ne; ++e) {
+  const auto squared_length = [&](int e) {
     const double* a = pp + 3 * edges[e][0];
     const double* b = pp + 3 * edges[e][1];
     const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
-    const double len2 = (dx * dx + dy * dy) + dz * dz;
+    return (dx * dx + dy * dy) + dz * dz;
+  };
+  int e = 0;
+#if defined(__SSE2__)
+  // Two edges at a time: the scalar square root and division are a latency chain the compiler
+  // does not vectorize (errno). The same correctly rounded operations, so the same bits.
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+  for (; e + 2 <= ne; e += 2) {
+    const __m128d len2 = _mm_set_pd(squared_length(e + 1), squared_length(e));
+    const __m128d inv = _mm_div_pd(one, _mm_sqrt_pd(len2));
+    _mm_storeu_pd(inv_len + e, _mm_and_pd(_mm_cmpgt_pd(len2, zero), inv));
+  }
+#endif
+  for (; e < ne; ++e) {
+    const double len2 = squared_length(e);
     inv_len[e] = len2 > 0 ? 1.0 / std::sqrt(len2) : 0.0;
   }
   const int* __restrict edge_off = lp.edge_offsets.data();
