@@ -240,6 +240,7 @@ BUBBLES_AVX2 __m256d combine(__m256d a, __m256d b, __m256d d, const double* w0, 
       _mm256_add_pd(_mm256_mul_pd(a, _mm256_loadu_pd(w0)), _mm256_mul_pd(b, _mm256_loadu_pd(w1))),
       _mm256_mul_pd(d, _mm256_loadu_pd(w2)));
 }
+
 __attribute__((target("avx2"))) double energy_avx2(const State& state, const double* __restrict r) {
   const State s = state;
   const int nt = s.nt;
