@@ -328,7 +328,9 @@ TEST(HexCell, ConcaveTwoCellsHaveTwoCornersPulledIn) {
       const auto d = corner_distance_ratios(random_cell(k, s));
       two_nearest += (d[0] + d[1]) / 1000;
       third += d[2] / 500;
-      if (k == CellKind::concave_two) EXPECT_LT(d[1], 0.95) << "seed " << s;
+      if (k == CellKind::concave_two) {
+        EXPECT_LT(d[1], 0.95) << "seed " << s;
+      }
     }
     return std::pair<double, double>(two_nearest, third);
   };
