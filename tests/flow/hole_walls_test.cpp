@@ -17,6 +17,7 @@
 #include "flow/simulation.h"
 #include "geometry/hex_cell.h"
 #include "geometry/surface.h"
+#include "tests/support/simulation_helpers.h"
 
 namespace bubbles::flow {
 namespace {
@@ -62,20 +63,8 @@ bool in_hole(const VectorField& field, const Vec3& p) {
   return valid == Validity::blanked;
 }
 
-geometry::HexCell box(const Vec3& lo, const Vec3& hi) {
-  geometry::HexCell c;
-  for (int i = 0; i < 8; ++i) {
-    const auto& u = geometry::kUnitCubeCorners[i];
-    c.corners[i] = lo + (hi - lo).cwiseProduct(Vec3(u[0], u[1], u[2]));
-  }
-  return c;
-}
-
-int count(const Simulation& sim, EventKind kind) {
-  int n = 0;
-  for (const Event& e : sim.events()) n += e.kind == kind;
-  return n;
-}
+using testing::box_between;
+using testing::event_count;
 
 SimulationOptions serial() {
   SimulationOptions o;
@@ -142,7 +131,7 @@ TEST(HoleWalls, ABubbleAcrossTheHoleSplitsAndNothingEntersIt) {
   Simulation sim(field, serial());
   ASSERT_EQ(sim.obstacles().size(), 1u);
   const auto& walls = *sim.obstacles()[0];
-  sim.add_seed(box(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
+  sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
   geometry::SurfaceOptions so;
   so.depth = 1;
   std::vector<geometry::Surface> surfaces;
@@ -166,15 +155,15 @@ TEST(HoleWalls, ABubbleAcrossTheHoleSplitsAndNothingEntersIt) {
   bool two = false;
   for (const Event& e : sim.events())
     two = two || (e.kind == EventKind::split && e.children[1] >= 0);
-  EXPECT_TRUE(two) << count(sim, EventKind::split) << " splits, " << count(sim, EventKind::erode)
-                   << " erosions";
+  EXPECT_TRUE(two) << event_count(sim, EventKind::split) << " splits, "
+                   << event_count(sim, EventKind::erode) << " erosions";
 }
 
 TEST(HoleWalls, WithoutThemTheSameBubbleCrossesTheHole) {
   SimulationOptions o = serial();
   Simulation sim(holed_grid(false), o);
   EXPECT_TRUE(sim.obstacles().empty());
-  sim.add_seed(box(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
+  sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
   const auto walls = wall_obstacle(*holed_grid());
   bool crossed = false;
   for (int step = 0; step < 200 && !sim.alive().empty() && !crossed; ++step) {
@@ -183,7 +172,7 @@ TEST(HoleWalls, WithoutThemTheSameBubbleCrossesTheHole) {
       crossed = crossed || walls->intersects_hex(sim.bubbles()[id].cell.corners);
   }
   EXPECT_TRUE(crossed);
-  EXPECT_EQ(count(sim, EventKind::split), 0);
+  EXPECT_EQ(event_count(sim, EventKind::split), 0);
 }
 
 TEST(HoleWalls, AHoleAnotherBlockCoversIsNotAWall) {

@@ -14,6 +14,7 @@
 #include "flow/simulation.h"
 #include "geometry/hex_cell.h"
 #include "geometry/surface.h"
+#include "tests/support/simulation_helpers.h"
 
 namespace bubbles::flow {
 namespace {
@@ -40,8 +41,8 @@ std::shared_ptr<CurvilinearGridField> post_grid(bool wall = true, double suction
         const double q = kRadius * kRadius / (r * r);
         const double ur = (1 - q) * std::cos(t) - suction * kRadius / r;
         const double ut = -(1 + q) * std::sin(t);
-        vectors.emplace_back(ur * std::cos(t) - ut * std::sin(t), ur * std::sin(t) + ut * std::cos(t),
-                             0);
+        vectors.emplace_back(ur * std::cos(t) - ut * std::sin(t),
+                             ur * std::sin(t) + ut * std::cos(t), 0);
       }
   WallOptions walls;
   walls.wall_speed_fraction = 0;
@@ -62,20 +63,8 @@ bool in_post(const Vec3& p) {
   return true;
 }
 
-geometry::HexCell box(const Vec3& lo, const Vec3& hi) {
-  geometry::HexCell c;
-  for (int i = 0; i < 8; ++i) {
-    const auto& u = geometry::kUnitCubeCorners[i];
-    c.corners[i] = lo + (hi - lo).cwiseProduct(Vec3(u[0], u[1], u[2]));
-  }
-  return c;
-}
-
-int count(const Simulation& sim, EventKind kind) {
-  int n = 0;
-  for (const Event& e : sim.events()) n += e.kind == kind;
-  return n;
-}
+using testing::box_between;
+using testing::event_count;
 
 TEST(WallObstacle, IsTheGridsWallFacesWeldedAcrossTheSeam) {
   const auto field = post_grid();
@@ -139,11 +128,11 @@ SimulationOptions serial() {
 TEST(WallObstacle, ABubbleAcrossThePostSplitsAndNothingEntersIt) {
   Simulation sim(post_grid(), serial());
   // Upstream, straddling the stagnation line: its corners go round either side of the post.
-  sim.add_seed(box(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
+  sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
   EXPECT_GT(run_clear_of_the_post(sim, 200), 10000u);
   // Measured: 19 splits (the first into two children, one each side; then trims as the halves
   // slide round the post), 21 bubbles.
-  EXPECT_GE(count(sim, EventKind::split), 1);
+  EXPECT_GE(event_count(sim, EventKind::split), 1);
   bool two = false;
   for (const Event& e : sim.events())
     two = two || (e.kind == EventKind::split && e.children[1] >= 0);
@@ -152,9 +141,9 @@ TEST(WallObstacle, ABubbleAcrossThePostSplitsAndNothingEntersIt) {
 
 TEST(WallObstacle, CornersCarriedIntoTheWallErodeAndNothingEntersIt) {
   Simulation sim(post_grid(true, 0.4), serial());
-  sim.add_seed(box(Vec3(-1.3, 0.1, 0.2), Vec3(-0.8, 0.6, 0.8)), "sucked");
+  sim.add_seed(box_between(Vec3(-1.3, 0.1, 0.2), Vec3(-0.8, 0.6, 0.8)), "sucked");
   EXPECT_GT(run_clear_of_the_post(sim, 150), 1000u);
-  EXPECT_GE(count(sim, EventKind::erode), 1);
+  EXPECT_GE(event_count(sim, EventKind::erode), 1);
 }
 
 TEST(WallObstacle, WithoutItTheSameBubbleCrossesThePostAsABar) {
@@ -163,15 +152,16 @@ TEST(WallObstacle, WithoutItTheSameBubbleCrossesThePostAsABar) {
   SimulationOptions o = serial();
   o.wall_obstacles = false;
   Simulation sim(field, o);
-  sim.add_seed(box(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
+  sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
   const auto walls = wall_obstacle(*field);
   bool crossed = false;
   for (int step = 0; step < 200 && !sim.alive().empty() && !crossed; ++step) {
     sim.step();
-    for (std::int64_t id : sim.alive()) crossed = crossed || walls->intersects_hex(sim.bubbles()[id].cell.corners);
+    for (std::int64_t id : sim.alive())
+      crossed = crossed || walls->intersects_hex(sim.bubbles()[id].cell.corners);
   }
   EXPECT_TRUE(crossed);
-  EXPECT_EQ(count(sim, EventKind::split), 0);
+  EXPECT_EQ(event_count(sim, EventKind::split), 0);
 }
 
 }  // namespace
