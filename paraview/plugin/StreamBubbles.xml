@@ -135,6 +135,13 @@
         </Hints>
         <Documentation>Whole grid boundaries that are walls whatever the speed: i-, i+, j-, j+, k-, k+ (1: a wall).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="WallBlanked" label="Wall Blanked" command="SetWallBlanked" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="WallObstacles" value="1"/>
+        </Hints>
+        <Documentation>The faces between live cells and cells with a blanked (hidden) point, such as a PLOT3D IBLANK hole, are walls too, unless another block's data covers the hole. Points in blanked cells erode bubbles either way.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="NumberOfThreads" label="Number Of Threads" command="SetNumberOfThreads" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
       </IntVectorProperty>

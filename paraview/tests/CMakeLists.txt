@@ -18,6 +18,7 @@ bubbles_pvbatch_test(matches_cli test_matches_cli.py $<TARGET_FILE:bubbles>)
 bubbles_pvbatch_test(obstacle_hole test_obstacle_hole.py)
 bubbles_pvbatch_test(bad_inputs test_bad_inputs.py)
 bubbles_pvbatch_test(walls test_walls.py)
+bubbles_pvbatch_test(blanked test_blanked.py)
 bubbles_pvbatch_test(walls_bluntfin test_walls_bluntfin.py ${PROJECT_SOURCE_DIR}/data/real)
 bubbles_pvbatch_test(point_arrays test_point_arrays.py)
 

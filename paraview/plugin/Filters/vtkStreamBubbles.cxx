@@ -44,13 +44,14 @@ struct RunKey {
   int method = 0, steps = 0, max_bubbles = 0, threads = 0, seed_type = 0, piece = 0, pieces = 1;
   double dt = 0, erode_clearance = 0, split_clearance = 0, split_fraction = 0, break_size = 0,
          break_ratio = 0, seed_size = 0, wall_fraction = 0;
-  bool erode = false, split = false, break_on = false, holes = false, walls = false;
+  bool erode = false, split = false, break_on = false, holes = false, walls = false,
+       wall_blanked = false;
   std::array<bool, 6> wall_sides{};
   auto tie() const {
     return std::tie(input, seeds, obstacles, array, method, steps, max_bubbles, threads, seed_type,
                     piece, pieces, dt, erode_clearance, split_clearance, split_fraction, break_size,
                     break_ratio, seed_size, wall_fraction, erode, split, break_on, holes, walls,
-                    wall_sides);
+                    wall_blanked, wall_sides);
   }
   bool operator==(const RunKey& o) const { return tie() == o.tie(); }
 };
@@ -163,6 +164,7 @@ RunKey run_key(vtkStreamBubbles* f, vtkDataObject* input, vtkDataObject* seeds,
   key.holes = f->GetHolesAreWalls();
   key.walls = f->GetWallObstacles();
   key.wall_fraction = f->GetWallSpeedFraction();
+  key.wall_blanked = f->GetWallBlanked();
   for (int s = 0; s < 6; ++s) key.wall_sides[s] = f->GetWallSides()[s] != 0;
   return key;
 }
@@ -268,6 +270,7 @@ int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs
         bp::WallSettings wall_settings;
         wall_settings.speed_fraction = this->WallSpeedFraction;
         wall_settings.sides = key.wall_sides;
+        wall_settings.blanked_walls = this->WallBlanked;
         walls = bp::grid_walls(input, key.array, wall_settings);
       }
       bp::VtkFieldOptions field_options;

@@ -14,7 +14,9 @@
 // Obstacles (piece 0 of 1) and advances its share of the seeds; the result is the same bubbles,
 // bitwise, as on one rank. Structured Input data (image, rectilinear, structured grids, and
 // multiblocks of them) has walls as `bubbles run` does: boundary faces at rest, and the sides
-// WallSides names, become a wall obstacle (Wall Obstacles, docs/paraview.md). Errors (no vector
+// WallSides names, and the faces of holes of hidden points (WallBlanked), become a wall obstacle
+// (Wall Obstacles, docs/paraview.md); points in hidden cells, or cells with a hidden point, are
+// blanked data, where bubbles erode. Errors (no vector
 // array, seeds that are not hexahedra, seeds outside the data, open obstacles) are reported with
 // vtkErrorMacro and GetLastError(), and leave the outputs empty.
 #include <memory>
@@ -69,6 +71,8 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   vtkGetMacro(WallSpeedFraction, double);
   vtkSetVector6Macro(WallSides, int);  ///< i-, i+, j-, j+, k-, k+ (non-zero: a wall); all 0
   vtkGetVector6Macro(WallSides, int);
+  vtkSetMacro(WallBlanked, bool);  ///< on: faces between live and blanked cells are walls
+  vtkGetMacro(WallBlanked, bool);
   // Seeds.
   vtkSetClampMacro(SeedType, int, 0, 2);  ///< 0 automatic, 1 hexahedral cells, 2 points
   vtkGetMacro(SeedType, int);
@@ -122,6 +126,7 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   bool WallObstacles = true;
   double WallSpeedFraction = 1e-3;
   int WallSides[6] = {0, 0, 0, 0, 0, 0};
+  bool WallBlanked = true;
   int SeedType = 0;
   double SeedSize = 0.1;
   int SurfaceDepth = 2;

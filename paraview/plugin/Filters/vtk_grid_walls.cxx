@@ -1,8 +1,10 @@
 #include "vtk_grid_walls.h"
 
+#include <vtkCellData.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataArray.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkImageData.h>
 #include <vtkMatrix3x3.h>
 #include <vtkPointData.h>
@@ -10,7 +12,9 @@
 #include <vtkSmartPointer.h>
 #include <vtkStructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "flow/grid_field.h"
@@ -42,11 +46,64 @@ std::vector<flow::Vec3> dataset_points(vtkDataSet* ds) {
   return p;
 }
 
-// Whether every component of the array is finite (the field's own check names the point).
-bool finite(vtkDataArray* array) {
-  for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
+// Per entry 1 where the ghost array of `attributes` has `bit`; empty when there is no ghost
+// array of `count` values or no entry has the bit.
+std::vector<std::uint8_t> hidden(vtkDataSetAttributes* attributes, vtkIdType count,
+                                 unsigned char bit) {
+  vtkDataArray* ghost = attributes->GetArray(vtkDataSetAttributes::GhostArrayName());
+  if (ghost == nullptr || ghost->GetNumberOfComponents() != 1 ||
+      ghost->GetNumberOfTuples() != count)
+    return {};
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(count), 0);
+  bool any = false;
+  for (vtkIdType i = 0; i < count; ++i)
+    if (static_cast<unsigned>(ghost->GetTuple1(i)) & bit) out[i] = 1, any = true;
+  if (!any) out.clear();
+  return out;
+}
+
+// The leaf's iblank (flow/grid_field.h; empty when no point is blanked): 0 at a point hidden by
+// the point ghost array (HIDDENPOINT: vtkStructuredGrid::BlankPoint), or whose every cell is
+// hidden (HIDDENCELL: ParaView's PLOT3D reader hides each cell with an IBLANK 0 corner and hides
+// no point), so the library's cells with a blanked corner are exactly the hidden ones there. A
+// lone hidden cell among live points blanks no point (docs/paraview.md, "Blanked points").
+std::vector<int> iblank_of(vtkDataSet* ds, const int dims[3]) {
+  const vtkIdType n = ds->GetNumberOfPoints();
+  const auto points = hidden(ds->GetPointData(), n, vtkDataSetAttributes::HIDDENPOINT);
+  const auto cells =
+      hidden(ds->GetCellData(), ds->GetNumberOfCells(), vtkDataSetAttributes::HIDDENCELL);
+  if (points.empty() && cells.empty()) return {};
+  std::vector<int> iblank(static_cast<std::size_t>(n), cells.empty() ? 1 : 0);
+  if (!cells.empty()) {
+    // A point is live when any of its cells is (cell (i, j, k) has corners (i..i+1, ...)).
+    const int cx = dims[0] - 1, cy = dims[1] - 1, cz = dims[2] - 1;
+    for (int k = 0; k < cz; ++k)
+      for (int j = 0; j < cy; ++j)
+        for (int i = 0; i < cx; ++i) {
+          if (cells[static_cast<std::size_t>(i) +
+                    static_cast<std::size_t>(cx) * (j + static_cast<std::size_t>(cy) * k)])
+            continue;
+          for (int c = 0; c < 8; ++c)
+            iblank[static_cast<std::size_t>(i + (c & 1)) +
+                   static_cast<std::size_t>(dims[0]) *
+                       (j + ((c >> 1) & 1) + static_cast<std::size_t>(dims[1]) * (k + (c >> 2)))] =
+                1;
+        }
+  }
+  for (std::size_t p = 0; p < points.size(); ++p)
+    if (points[p]) iblank[p] = 0;
+  if (std::find(iblank.begin(), iblank.end(), 0) == iblank.end()) iblank.clear();
+  return iblank;
+}
+
+// Whether every component of the array is finite at the points not blanked (the field's own
+// check names the point; blanked data may be NaN).
+bool finite(vtkDataArray* array, const std::vector<int>& iblank) {
+  for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i) {
+    if (!iblank.empty() && iblank[static_cast<std::size_t>(i)] == 0) continue;
     for (int c = 0; c < array->GetNumberOfComponents(); ++c)
       if (!std::isfinite(array->GetComponent(i, c))) return false;
+  }
   return true;
 }
 
@@ -56,8 +113,7 @@ bool finite(vtkDataArray* array) {
 std::unique_ptr<flow::GridField> grid_of(vtkDataSet* ds, const std::string& array,
                                          const flow::WallOptions& walls) {
   vtkDataArray* vectors = ds->GetPointData()->GetArray(array.c_str());
-  if (vectors == nullptr || vectors->GetNumberOfComponents() != 3 || !finite(vectors))
-    return nullptr;
+  if (vectors == nullptr || vectors->GetNumberOfComponents() != 3) return nullptr;
   int dims[3] = {0, 0, 0};
   if (auto* img = vtkImageData::SafeDownCast(ds)) {
     img->GetDimensions(dims);
@@ -69,6 +125,8 @@ std::unique_ptr<flow::GridField> grid_of(vtkDataSet* ds, const std::string& arra
     return nullptr;
   }
   if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2) return nullptr;
+  std::vector<int> iblank = iblank_of(ds, dims);
+  if (!finite(vectors, iblank)) return nullptr;
   const flow::GridDims gd{dims[0], dims[1], dims[2]};
   if (auto* img = vtkImageData::SafeDownCast(ds)) {
     vtkMatrix3x3* direction = img->GetDirectionMatrix();
@@ -79,12 +137,12 @@ std::unique_ptr<flow::GridField> grid_of(vtkDataSet* ds, const std::string& arra
       const double* s = img->GetSpacing();
       const flow::Vec3 origin(o[0] + e[0] * s[0], o[1] + e[2] * s[1], o[2] + e[4] * s[2]);
       return std::make_unique<flow::UniformGridField>(gd, origin, flow::Vec3(s[0], s[1], s[2]),
-                                                      point_vectors(vectors), std::vector<int>{},
+                                                      point_vectors(vectors), std::move(iblank),
                                                       walls);
     }
     // An oriented image: its points are a curvilinear grid.
     return std::make_unique<flow::CurvilinearGridField>(
-        gd, dataset_points(ds), point_vectors(vectors), std::vector<int>{}, walls);
+        gd, dataset_points(ds), point_vectors(vectors), std::move(iblank), walls);
   }
   if (auto* rg = vtkRectilinearGrid::SafeDownCast(ds)) {
     std::array<std::vector<double>, 3> c;
@@ -94,10 +152,10 @@ std::unique_ptr<flow::GridField> grid_of(vtkDataSet* ds, const std::string& arra
       for (int i = 0; i < dims[a]; ++i) c[a].push_back(axes[a]->GetComponent(i, 0));
     }
     return std::make_unique<flow::RectilinearGridField>(c[0], c[1], c[2], point_vectors(vectors),
-                                                        std::vector<int>{}, walls);
+                                                        std::move(iblank), walls);
   }
   return std::make_unique<flow::CurvilinearGridField>(
-      gd, dataset_points(ds), point_vectors(vectors), std::vector<int>{}, walls);
+      gd, dataset_points(ds), point_vectors(vectors), std::move(iblank), walls);
 }
 
 }  // namespace
@@ -109,6 +167,7 @@ GridWalls grid_walls(vtkDataObject* input, const std::string& array, const WallS
   flow::WallOptions walls;
   walls.wall_speed_fraction = settings.speed_fraction;
   walls.wall_sides = settings.sides;
+  walls.blanked_walls = settings.blanked_walls;
   std::vector<vtkDataSet*> leaves;
   if (auto* ds = vtkDataSet::SafeDownCast(input)) {
     leaves.push_back(ds);

@@ -23,6 +23,9 @@ struct WallSettings {
   double speed_fraction = 1e-3;
   /// WallOptions::wall_sides: whole boundaries that are walls, i-, i+, j-, j+, k-, k+.
   std::array<bool, 6> sides{};
+  /// WallOptions::blanked_walls: the faces between live cells and cells with a hidden point are
+  /// walls (the IBLANK hole's faces, docs/paraview.md "Blanked points").
+  bool blanked_walls = true;
 };
 
 struct GridWalls {
@@ -39,10 +42,15 @@ struct GridWalls {
 /// is a vtkImageData (axis-aligned, or any orientation through its points), vtkRectilinearGrid
 /// or vtkStructuredGrid with at least 2 points along each axis is one grid; other leaves (and
 /// leaves without the array or with non-finite vectors, which the flow field itself reports)
-/// have no walls. Blanking is not read. Throws InvalidInput for a bad speed fraction, and,
-/// naming the block, for data the library's grid refuses (a rectilinear axis not strictly
-/// increasing, non-finite points): the message says to turn Wall Obstacles off for such data.
-/// Builds the grids' locators and the obstacle's AABB tree: call once per run.
+/// have no walls. A point hidden by the point ghost array (HIDDENPOINT), or whose every cell is
+/// hidden (HIDDENCELL, as ParaView's PLOT3D reader marks each cell with an IBLANK 0 corner), is
+/// the grid's iblank 0 and its vectors may be NaN; with settings.blanked_walls the faces of such
+/// holes are walls. A lone hidden cell, all of whose corners have a live cell, blanks no point
+/// and makes no wall: the library's iblank is per point, and blanking its 8 points would grow the
+/// hole by a layer of cells (the flow field still reports it blanked). Throws InvalidInput for a
+/// bad speed fraction, and, naming the block, for data the library's grid refuses (a rectilinear
+/// axis not strictly increasing, non-finite points): the message says to turn Wall Obstacles off
+/// for such data. Builds the grids' locators and the obstacle's AABB tree: call once per run.
 GridWalls grid_walls(vtkDataObject* input, const std::string& array, const WallSettings& settings);
 
 }  // namespace bubbles::paraview

@@ -9,6 +9,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStaticCellLocator.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
 #include <atomic>
@@ -26,7 +27,40 @@ struct VtkVectorField::ThreadCache {
 
 namespace {
 std::atomic<std::uint64_t> next_instance{1};
+
+// Per entry 1 where the ghost array of `attributes` has `bit` (HIDDENPOINT, HIDDENCELL); empty
+// when there is no ghost array of `count` values or no entry has the bit.
+std::vector<std::uint8_t> hidden(vtkDataSetAttributes* attributes, vtkIdType count,
+                                 unsigned char bit) {
+  vtkDataArray* ghost = attributes->GetArray(vtkDataSetAttributes::GhostArrayName());
+  if (ghost == nullptr || ghost->GetNumberOfComponents() != 1 ||
+      ghost->GetNumberOfTuples() != count)
+    return {};
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(ghost->GetNumberOfTuples()), 0);
+  bool any = false;
+  for (vtkIdType i = 0; i < ghost->GetNumberOfTuples(); ++i)
+    if (static_cast<unsigned>(ghost->GetTuple1(i)) & bit) out[i] = 1, any = true;
+  if (!any) out.clear();
+  return out;
 }
+
+// Per cell 1 when it is hidden or has a hidden point (docs/paraview.md, "Blanked points");
+// empty when nothing is hidden. Serial, once per field.
+std::vector<std::uint8_t> blanked_cells(vtkDataSet* data, const std::vector<std::uint8_t>& points,
+                                        std::vector<std::uint8_t> cells) {
+  if (points.empty()) return cells;
+  const vtkIdType n = data->GetNumberOfCells();
+  cells.resize(static_cast<std::size_t>(n), 0);
+  auto ids = vtkSmartPointer<vtkIdList>::New();
+  for (vtkIdType c = 0; c < n; ++c) {
+    if (cells[c]) continue;
+    data->GetCellPoints(c, ids);
+    for (vtkIdType j = 0; j < ids->GetNumberOfIds() && !cells[c]; ++j)
+      if (points[static_cast<std::size_t>(ids->GetId(j))]) cells[c] = 1;
+  }
+  return cells;
+}
+}  // namespace
 
 VtkVectorField::VtkVectorField(vtkDataSet* data, const std::string& array_name,
                                std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles,
@@ -51,10 +85,38 @@ VtkVectorField::VtkVectorField(vtkDataSet* data, const std::string& array_name,
   const vtkIdType n = data->GetNumberOfPoints();
   velocity_.resize(3 * static_cast<std::size_t>(n));
   for (vtkIdType i = 0; i < n; ++i) array->GetTuple(i, &velocity_[3 * i]);
-  for (std::size_t i = 0; i < velocity_.size(); ++i)
-    if (!std::isfinite(velocity_[i]))
+  // VTK's structured grids give hidden cells as empty cells, which no locator finds: the field
+  // locates in a copy without the ghost arrays and answers blanked from its own flags instead.
+  vtkSmartPointer<vtkDataSet> located;
+  located.TakeReference(data->NewInstance());
+  located->ShallowCopy(data);
+  located->GetPointData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
+  located->GetCellData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
+  data_ = located;
+  blanked_ = blanked_cells(
+      data_, hidden(data->GetPointData(), n, vtkDataSetAttributes::HIDDENPOINT),
+      hidden(data->GetCellData(), data->GetNumberOfCells(), vtkDataSetAttributes::HIDDENCELL));
+  // Blanked data may be NaN: only the points of a live cell are ever interpolated, and only
+  // they must be finite (the others are set to 0).
+  std::vector<std::uint8_t> used;
+  if (!blanked_.empty()) {
+    used.resize(static_cast<std::size_t>(n), 0);
+    auto ids = vtkSmartPointer<vtkIdList>::New();
+    for (vtkIdType c = 0; c < data_->GetNumberOfCells(); ++c) {
+      if (blanked_[c]) continue;
+      data_->GetCellPoints(c, ids);
+      for (vtkIdType j = 0; j < ids->GetNumberOfIds(); ++j) used[ids->GetId(j)] = 1;
+    }
+  }
+  for (std::size_t i = 0; i < velocity_.size(); ++i) {
+    if (!used.empty() && !used[i / 3]) {
+      velocity_[i] = 0;
+    } else if (!std::isfinite(velocity_[i])) {
       throw InvalidInput("Input: point array '" + array_name + "' is not finite at point " +
                          std::to_string(i / 3));
+    }
+  }
+  data = data_;
   double b[6];
   data->GetBounds(b);
   bounds_.lo = flow::Vec3(b[0], b[2], b[4]);
@@ -137,6 +199,11 @@ void VtkVectorField::sample(const flow::Vec3* points, std::size_t n, flow::Vec3*
       continue;
     }
     if (hints) hints[i] = id;
+    if (blanked(id)) {
+      velocity[i].setZero();
+      validity[i] = flow::Validity::blanked;
+      continue;
+    }
     double v[3] = {0, 0, 0};
     const vtkIdType m = c.cell->GetNumberOfPoints();
     for (vtkIdType j = 0; j < m; ++j) {
@@ -175,12 +242,12 @@ void VtkVectorField::interpolate_point_data(vtkPoints* points, vtkPointData* out
     double x[3];
     points->GetPoint(i, x);
     const vtkIdType id = locate(x, hint, c);
-    if (id < 0) {
+    if (id >= 0) hint = id;  // consecutive vertices of one bubble are near each other
+    if (id < 0 || blanked(id)) {
       out->NullData(i);
       mask->SetValue(i, 0);
       continue;
     }
-    hint = id;  // consecutive vertices of one bubble are near each other
     out->InterpolatePoint(in, i, c.cell->PointIds, c.weights.data());
     mask->SetValue(i, 1);
   }

@@ -4,6 +4,11 @@
 // with VTK's own machinery (vtkImageData's structured lookup, vtkStaticCellLocator for every
 // other dataset) and interpolated with the cell's own weights (vtkGenericCell), so the field is
 // exactly what ParaView's probe or stream tracer would see there.
+//
+// Blanking (docs/paraview.md, "Blanked points"): a cell that is hidden (HIDDENCELL in the cell
+// ghost array "vtkGhostType") or has a hidden point (HIDDENPOINT in the point ghost array, as
+// vtkStructuredGrid::BlankPoint and PLOT3D IBLANK = 0 give) is blanked data: a point in it is
+// Validity::blanked, as in the library's grid fields (flow/grid_field.h), not interpolated.
 #include <vtkDataSet.h>
 #include <vtkSmartPointer.h>
 
@@ -40,11 +45,14 @@ struct VtkFieldOptions {
 
 class VtkVectorField final : public flow::VectorField {
  public:
-  /// Keeps a reference to `data` (which must not be modified afterwards) and copies the vector
-  /// array. `obstacles`: a point outside every cell that is inside one of them is
-  /// inside_obstacle; then options.walls and options.holes_are_walls decide. Throws InvalidInput,
-  /// naming the array, when the data has no cells, has no point array `array_name` or the array
-  /// does not have 3 components. Builds the cell locator (serial, once).
+  /// Keeps a shallow copy of `data` (whose arrays must not be modified afterwards) without its
+  /// ghost arrays, copies the vector array and flags the blanked cells (see above). `obstacles`:
+  /// a point outside every cell that is inside one of them is inside_obstacle; then
+  /// options.walls and options.holes_are_walls decide. Throws InvalidInput, naming the array,
+  /// when the data has no cells, has no point array `array_name`, the array does not have 3
+  /// components or is not finite at a point of a cell that is not blanked (blanked data may be
+  /// NaN).
+  /// Builds the cell locator (serial, once).
   VtkVectorField(vtkDataSet* data, const std::string& array_name,
                  std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles,
                  const VtkFieldOptions& options = {});
@@ -52,7 +60,8 @@ class VtkVectorField final : public flow::VectorField {
 
   /// Thread-safe for concurrent calls (one vtkGenericCell and weight buffer per calling thread,
   /// created on the thread's first call and reused: no allocation per point or per call once
-  /// warm). A hint is the id of the cell the point was last found in.
+  /// warm). A hint is the id of the cell the point was last found in. A point in a blanked cell
+  /// is Validity::blanked with zero velocity.
   void sample(const flow::Vec3* points, std::size_t n, flow::Vec3* velocity,
               flow::Validity* validity, std::int64_t* hints = nullptr) const override;
   flow::Bounds bounds() const override;
@@ -60,7 +69,8 @@ class VtkVectorField final : public flow::VectorField {
 
   /// Interpolates every point array of the data at `points` into `out` (allocated here), the
   /// way vtkProbeFilter does; points outside every cell get zeros and 0 in the char array
-  /// "vtkValidPointMask" (1 elsewhere). Not thread-safe (serial use from RequestData).
+  /// "vtkValidPointMask" (1 elsewhere), and so do points in a blanked cell (vtkProbeFilter skips
+  /// hidden cells too). Not thread-safe (serial use from RequestData).
   void interpolate_point_data(vtkPoints* points, vtkPointData* out) const;
 
  private:
@@ -70,9 +80,14 @@ class VtkVectorField final : public flow::VectorField {
   vtkIdType locate(const double x[3], std::int64_t hint, ThreadCache& cache) const;
   flow::Validity classify_miss(const flow::Vec3& p) const;
 
-  vtkSmartPointer<vtkDataSet> data_;
+  /// Whether cell `id` is blanked; the per-sample check is one byte load, or none without
+  /// blanking.
+  bool blanked(vtkIdType id) const { return !blanked_.empty() && blanked_[id] != 0; }
+
+  vtkSmartPointer<vtkDataSet> data_;  // without ghost arrays, so that VTK locates hidden cells
   vtkSmartPointer<vtkAbstractCellLocator> locator_;  // null for vtkImageData
   std::vector<double> velocity_;                     // 3 per point
+  std::vector<std::uint8_t> blanked_;                // 1 per blanked cell; empty: none
   std::string array_name_;
   std::vector<std::shared_ptr<const geometry::Obstacle>> obstacles_;
   VtkFieldOptions options_;
