@@ -6,7 +6,9 @@ point and cells without are the wall (2 triangles each, counted here independent
 across the stagnation line splits at the hole and no vertex is in a blanked cell at any step;
 Wall Blanked off gives no wall. With Wall Obstacles off the field itself reports the hole as
 blanked: corners that reach it erode (with Holes Are Walls off too, so that a hole read as "no
-cell" would make the bubble leave instead)."""
+cell" would make the bubble leave instead). The same grid as PLOT3D with IBLANK through
+ParaView's PLOT3D reader gives the same wall; a multiblock with a live patch over the hole has no
+wall there and takes the patch's data."""
 import os
 
 import numpy as np
@@ -171,11 +173,62 @@ field_steps = 50
 uniform = np.zeros_like(v)
 uniform[..., 0] = 1.0
 uniform[hole] = np.nan
-bare = run(field_steps, holed_grid(uniform, "holed_uniform.vts"), WallObstacles=0,
-           HolesAreWalls=0)
+uniform_reader = holed_grid(uniform, "holed_uniform.vts")
+bare = run(field_steps, uniform_reader, WallObstacles=0, HolesAreWalls=0)
 td.check(wall_triangles(bare) == 0, "Wall Obstacles off: no wall triangles")
 _, _, _, counts = sweep(bare, field_steps)
 td.check(counts[0] >= 1 and counts[4] == 0,
          "uniform stream, without walls: the corners that reach the hole erode (blanked), none leaves "
          "(%d erosions, %d leave events, %d splits)" % (counts[0], counts[4], counts[1]))
+
+# An overset hole (tests/flow/hole_walls_test.cpp, AHoleAnotherBlockCoversIsNotAWall): a
+# multiblock of the blanked grid and a live patch over the hole, both in the uniform stream.
+# The patch's data covers the hole, so it is no wall, and the flow takes the patch's data there
+# whichever block comes first: the bubble passes without eroding. A patch over the half x > 0
+# leaves the other half's faces walls, where the bubble erodes.
+def patch(x0, x1, name):
+    box = td.image(lambda x, y, z: (1.0, 0.0, 0.0), (x0, -1, 0), (x1, 1, 1),
+                   (int(round((x1 - x0) / 0.2)) + 1, 11, 3))
+    return XMLStructuredGridReader(FileName=[td.write(td.structured(box), os.path.join(work, name))])
+
+
+full, half = patch(-1.0, 1.0, "patch.vts"), patch(0.0, 1.0, "half_patch.vts")
+for name, blocks in (("blanked grid, patch", [uniform_reader, full]),
+                     ("patch, blanked grid", [full, uniform_reader]),
+                     ("blanked grid, half patch", [uniform_reader, half])):
+    sb = run(field_steps, GroupDatasets(Input=blocks), HolesAreWalls=0)
+    _, _, _, counts = sweep(sb, field_steps)
+    if name.endswith("half patch"):
+        td.check(0 < wall_triangles(sb) < 2 * hole_faces and counts[0] >= 1,
+                 "%s: the uncovered half's faces are walls (%d triangles), the bubble erodes "
+                 "there (%d erosions)" % (name, wall_triangles(sb), counts[0]))
+    else:
+        td.check(wall_triangles(sb) == 0 and counts[0] == 0 and counts[4] == 0,
+                 "%s: the covered hole is no wall (%d triangles) and the bubble passes it "
+                 "(%d erosions, %d leave events)" % (name, wall_triangles(sb), counts[0], counts[4]))
+
+# Seeds inside the covered hole, located from scratch: valid, since the patch holds them valid
+# (flow/multiblock_field.h); a blanked corner would make the seed check fail. (In these runs
+# VTK's locator already finds the patch's cells there; the field also passes over a blanked hit
+# for a live cell of another leaf, VtkVectorField::live_cell.)
+from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid, VTK_VERTEX
+inside = vtkUnstructuredGrid()
+seed_points = vtkPoints()
+for sx in np.linspace(-0.3, 0.3, 10):
+    for sy in np.linspace(-0.3, 0.3, 10):
+        inside.InsertNextCell(VTK_VERTEX, 1, [seed_points.InsertNextPoint(sx, sy, 0.5)])
+inside.SetPoints(seed_points)
+hole_seeds = XMLUnstructuredGridReader(FileName=[td.write(inside, os.path.join(work, "in.vtu"))])
+for name, blocks in (("blanked grid, patch", [uniform_reader, full]),
+                     ("patch, blanked grid", [full, uniform_reader])):
+    sb = StreamBubbles(Input=GroupDatasets(Input=blocks), Seeds=hole_seeds, SeedType=2,
+                       SeedSize=0.05, NumberOfSteps=5, TimeStepSize=dt, SurfaceDepth=0)
+    sb.Vectors = ["POINTS", "velocity"]
+    sb.UpdatePipeline(5 * dt)
+    out = sb.GetClientSideObject().GetOutputDataObject(0)
+    counts = [out.GetFieldData().GetArray("event_counts").GetValue(c) for c in range(6)] \
+        if out.GetFieldData().GetArray("event_counts") else None
+    td.check(td.last_error(sb) == "" and counts[0] == 0 and counts[5] == 100,
+             "%s: 100 seeds in the covered hole are valid and none erodes (error '%s', %s)"
+             % (name, td.last_error(sb), counts))
 print("PASSED")

@@ -2,6 +2,7 @@
 
 #include <vtkAppendFilter.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataObject.h>
@@ -108,13 +109,36 @@ vtkSmartPointer<vtkDataSet> flow_data(vtkDataObject* input) {
   }
   auto* composite = vtkCompositeDataSet::SafeDownCast(input);
   if (!composite) return nullptr;
-  auto append = vtkSmartPointer<vtkAppendFilter>::New();
+  std::vector<vtkDataSet*> leaves;
   vtkSmartPointer<vtkCompositeDataIterator> it;
   it.TakeReference(composite->NewIterator());
   for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
     if (auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject()))
-      if (leaf->GetNumberOfCells() > 0) append->AddInputData(leaf);
-  if (append->GetNumberOfInputConnections(0) == 0) return nullptr;
+      if (leaf->GetNumberOfCells() > 0) leaves.push_back(leaf);
+  if (leaves.empty()) return nullptr;
+  // vtkAppendFilter keeps only the arrays every leaf has: a leaf without a ghost array gets one
+  // of zeros (nothing hidden), so that another leaf's blanking survives the append.
+  const char* ghost = vtkDataSetAttributes::GhostArrayName();
+  bool point_ghosts = false, cell_ghosts = false;
+  for (vtkDataSet* leaf : leaves) {
+    point_ghosts = point_ghosts || leaf->GetPointData()->HasArray(ghost);
+    cell_ghosts = cell_ghosts || leaf->GetCellData()->HasArray(ghost);
+  }
+  auto append = vtkSmartPointer<vtkAppendFilter>::New();
+  for (vtkDataSet* leaf : leaves) {
+    const bool add_points = point_ghosts && !leaf->GetPointData()->HasArray(ghost);
+    const bool add_cells = cell_ghosts && !leaf->GetCellData()->HasArray(ghost);
+    if (!add_points && !add_cells) {
+      append->AddInputData(leaf);
+      continue;
+    }
+    vtkSmartPointer<vtkDataSet> copy;
+    copy.TakeReference(leaf->NewInstance());
+    copy->ShallowCopy(leaf);
+    if (add_points) copy->AllocatePointGhostArray();  // zero-filled
+    if (add_cells) copy->AllocateCellGhostArray();
+    append->AddInputData(copy);
+  }
   append->MergePointsOff();
   append->Update();
   return vtkSmartPointer<vtkDataSet>(append->GetOutput());

@@ -23,6 +23,7 @@ namespace bubbles::paraview {
 struct VtkVectorField::ThreadCache {
   vtkSmartPointer<vtkGenericCell> cell = vtkSmartPointer<vtkGenericCell>::New();
   std::vector<double> weights;
+  vtkSmartPointer<vtkIdList> candidates = vtkSmartPointer<vtkIdList>::New();
 };
 
 namespace {
@@ -174,6 +175,23 @@ vtkIdType VtkVectorField::locate(const double x[3], std::int64_t hint, ThreadCac
   return id;
 }
 
+vtkIdType VtkVectorField::live_cell(const double x[3], ThreadCache& c) const {
+  if (!locator_) return -1;  // an image's cells never overlap
+  const double t = std::sqrt(tolerance2_);
+  double box[6] = {x[0] - t, x[0] + t, x[1] - t, x[1] + t, x[2] - t, x[2] + t};
+  locator_->FindCellsWithinBounds(box, c.candidates);
+  double pcoords[3], closest[3], dist2;
+  int sub_id = 0;
+  for (vtkIdType k = 0; k < c.candidates->GetNumberOfIds(); ++k) {
+    const vtkIdType id = c.candidates->GetId(k);
+    if (blanked(id)) continue;
+    data_->GetCell(id, c.cell);
+    if (c.cell->EvaluatePosition(x, closest, sub_id, pcoords, dist2, c.weights.data()) == 1)
+      return id;
+  }
+  return -1;
+}
+
 flow::Validity VtkVectorField::classify_miss(const flow::Vec3& p) const {
   for (const auto& o : obstacles_)
     if (o->inside(p)) return flow::Validity::inside_obstacle;
@@ -192,18 +210,23 @@ void VtkVectorField::sample(const flow::Vec3* points, std::size_t n, flow::Vec3*
   ThreadCache& c = cache();
   for (std::size_t i = 0; i < n; ++i) {
     const double x[3] = {points[i].x(), points[i].y(), points[i].z()};
-    const vtkIdType id = locate(x, hints ? hints[i] : -1, c);
+    vtkIdType id = locate(x, hints ? hints[i] : -1, c);
     if (id < 0) {
       velocity[i].setZero();
       validity[i] = classify_miss(points[i]);
       continue;
     }
-    if (hints) hints[i] = id;
     if (blanked(id)) {
-      velocity[i].setZero();
-      validity[i] = flow::Validity::blanked;
-      continue;
+      const vtkIdType live = live_cell(x, c);
+      if (live < 0) {
+        if (hints) hints[i] = id;
+        velocity[i].setZero();
+        validity[i] = flow::Validity::blanked;
+        continue;
+      }
+      id = live;
     }
+    if (hints) hints[i] = id;
     double v[3] = {0, 0, 0};
     const vtkIdType m = c.cell->GetNumberOfPoints();
     for (vtkIdType j = 0; j < m; ++j) {
@@ -241,9 +264,10 @@ void VtkVectorField::interpolate_point_data(vtkPoints* points, vtkPointData* out
   for (vtkIdType i = 0; i < n; ++i) {
     double x[3];
     points->GetPoint(i, x);
-    const vtkIdType id = locate(x, hint, c);
+    vtkIdType id = locate(x, hint, c);
     if (id >= 0) hint = id;  // consecutive vertices of one bubble are near each other
-    if (id < 0 || blanked(id)) {
+    if (id >= 0 && blanked(id)) id = live_cell(x, c);
+    if (id < 0) {
       out->NullData(i);
       mask->SetValue(i, 0);
       continue;

@@ -8,7 +8,8 @@
 // Blanking (docs/paraview.md, "Blanked points"): a cell that is hidden (HIDDENCELL in the cell
 // ghost array "vtkGhostType") or has a hidden point (HIDDENPOINT in the point ghost array, as
 // vtkStructuredGrid::BlankPoint and PLOT3D IBLANK = 0 give) is blanked data: a point in it is
-// Validity::blanked, as in the library's grid fields (flow/grid_field.h), not interpolated.
+// Validity::blanked, as in the library's grid fields (flow/grid_field.h), not interpolated,
+// unless a live cell of another leaf of a multiblock also holds it (an overset hole).
 #include <vtkDataSet.h>
 #include <vtkSmartPointer.h>
 
@@ -78,6 +79,10 @@ class VtkVectorField final : public flow::VectorField {
   ThreadCache& cache() const;
   /// The cell containing x (-1: none), with `cache`'s cell and weights set for it.
   vtkIdType locate(const double x[3], std::int64_t hint, ThreadCache& cache) const;
+  /// A live cell other than the blanked one located that holds x (-1: none), with `cache`'s
+  /// cell and weights set for it: an appended multiblock's leaves may overlap, and a point is
+  /// valid when any leaf holds it valid (flow/multiblock_field.h). Only asked for blanked hits.
+  vtkIdType live_cell(const double x[3], ThreadCache& cache) const;
   flow::Validity classify_miss(const flow::Vec3& p) const;
 
   /// Whether cell `id` is blanked; the per-sample check is one byte load, or none without
