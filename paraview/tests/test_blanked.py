@@ -1,14 +1,14 @@
-"""paraview.blanked: blanked (hidden) points, as the library honours PLOT3D IBLANK (docs/paraview.md,
-"Blanked points"). A Cartesian vtkStructuredGrid with potential flow past a cylinder of radius 0.5
-whose points inside the cylinder are blanked with BlankPoint (their vectors NaN), the experiment
-of tests/flow/hole_walls_test.cpp through ParaView's reader: the faces between cells with a hidden
-point and cells without are the wall (2 triangles each, counted here independently); a bubble
-across the stagnation line splits at the hole and no vertex is in a blanked cell at any step;
-Wall Blanked off gives no wall. With Wall Obstacles off the field itself reports the hole as
-blanked: corners that reach it erode (with Holes Are Walls off too, so that a hole read as "no
-cell" would make the bubble leave instead). The same grid as PLOT3D with IBLANK through
-ParaView's PLOT3D reader gives the same wall; a multiblock with a live patch over the hole has no
-wall there and takes the patch's data."""
+"""paraview.blanked: blanked (hidden) points, as the library honours PLOT3D IBLANK
+(docs/paraview.md, "Blanked points"). A Cartesian vtkStructuredGrid with potential flow past a
+cylinder of radius 0.5 whose points inside the cylinder are blanked with BlankPoint (their
+vectors NaN), the experiment of tests/flow/hole_walls_test.cpp through ParaView's reader: the
+faces between cells with a hidden point and cells without are the wall (2 triangles each,
+counted here independently); a bubble across the stagnation line splits at the hole and no
+vertex is in a blanked cell at any step; Wall Blanked off gives no wall. With Wall Obstacles off
+the field itself reports the hole as blanked: corners that reach it erode (with Holes Are Walls
+off too, so that a hole read as "no cell" would make the bubble leave instead). The same grid as
+PLOT3D with IBLANK through ParaView's PLOT3D reader gives the same wall; a multiblock with a live
+patch over the hole has no wall there and takes the patch's data."""
 import os
 
 import numpy as np
@@ -178,7 +178,8 @@ bare = run(field_steps, uniform_reader, WallObstacles=0, HolesAreWalls=0)
 td.check(wall_triangles(bare) == 0, "Wall Obstacles off: no wall triangles")
 _, _, _, counts = sweep(bare, field_steps)
 td.check(counts[0] >= 1 and counts[4] == 0,
-         "uniform stream, without walls: the corners that reach the hole erode (blanked), none leaves "
+         "uniform stream, without walls: the corners that reach the hole erode (blanked), none "
+         "leaves "
          "(%d erosions, %d leave events, %d splits)" % (counts[0], counts[4], counts[1]))
 
 # An overset hole (tests/flow/hole_walls_test.cpp, AHoleAnotherBlockCoversIsNotAWall): a
@@ -189,7 +190,8 @@ td.check(counts[0] >= 1 and counts[4] == 0,
 def patch(x0, x1, name):
     box = td.image(lambda x, y, z: (1.0, 0.0, 0.0), (x0, -1, 0), (x1, 1, 1),
                    (int(round((x1 - x0) / 0.2)) + 1, 11, 3))
-    return XMLStructuredGridReader(FileName=[td.write(td.structured(box), os.path.join(work, name))])
+    path = td.write(td.structured(box), os.path.join(work, name))
+    return XMLStructuredGridReader(FileName=[path])
 
 
 full, half = patch(-1.0, 1.0, "patch.vts"), patch(0.0, 1.0, "half_patch.vts")
@@ -205,7 +207,8 @@ for name, blocks in (("blanked grid, patch", [uniform_reader, full]),
     else:
         td.check(wall_triangles(sb) == 0 and counts[0] == 0 and counts[4] == 0,
                  "%s: the covered hole is no wall (%d triangles) and the bubble passes it "
-                 "(%d erosions, %d leave events)" % (name, wall_triangles(sb), counts[0], counts[4]))
+                 "(%d erosions, %d leave events)"
+                 % (name, wall_triangles(sb), counts[0], counts[4]))
 
 # Seeds inside the covered hole, located from scratch: valid, since the patch holds them valid
 # (flow/multiblock_field.h); a blanked corner would make the seed check fail. (In these runs
