@@ -7,7 +7,8 @@ counted here independently); a bubble across the stagnation line splits at the h
 vertex is in a blanked cell at any step; Wall Blanked off gives no wall. With Wall Obstacles off
 the field itself reports the hole as blanked: corners that reach it erode (with Holes Are Walls
 off too, so that a hole read as "no cell" would make the bubble leave instead). The same grid as
-PLOT3D with IBLANK through ParaView's PLOT3D reader gives the same wall; a multiblock with a live
+PLOT3D with IBLANK through ParaView's PLOT3D reader, and as a vtkImageData with a point ghost
+array, give the same wall; a multiblock with a live
 patch over the hole has no wall there and takes the patch's data."""
 import os
 
@@ -161,6 +162,29 @@ entered, _, vertices, counts = sweep(p3)
 td.check(counts[1] >= 1 and entered == 0 and vertices > 10000,
          "PLOT3D: the bubble splits (%d splits, %d erosions) and no vertex of %d is in the hole"
          % (counts[1], counts[0], vertices))
+
+# The same grid as a vtkImageData whose point ghost array marks the hole HIDDENPOINT (2), as
+# vtkUniformGrid::BlankPoint does: located by the image's own FindCell, walls by the library's
+# uniform grid with the same iblank.
+from vtkmodules.vtkCommonDataModel import vtkImageData
+image = vtkImageData()
+image.SetDimensions(nx, ny, nz)
+image.SetOrigin(*lo)
+image.SetSpacing(*spacing)
+image_velocity = numpy_to_vtk(np.ascontiguousarray(v.reshape(-1, 3)), deep=True)
+image_velocity.SetName("velocity")
+image.GetPointData().AddArray(image_velocity)
+ghosts = numpy_to_vtk(np.where(hole, 2, 0).astype(np.uint8).reshape(-1), deep=True)
+ghosts.SetName("vtkGhostType")
+image.GetPointData().AddArray(ghosts)
+image_reader = XMLImageDataReader(FileName=[td.write(image, os.path.join(work, "holed.vti"))])
+im = run(steps, image_reader)
+td.check(wall_triangles(im) == 2 * hole_faces,
+         "image data: %d wall triangles, 2 x the %d hole faces" % (wall_triangles(im), hole_faces))
+entered, masked, vertices, counts = sweep(im)
+td.check(counts[1] >= 1 and entered == 0 and masked == 0 and vertices > 10000,
+         "image data: the bubble splits (%d splits, %d erosions) and no vertex of %d is in the "
+         "hole (%d with mask 0)" % (counts[1], counts[0], vertices, masked))
 
 off = run(WallBlanked=0)
 td.check(wall_triangles(off) == 0, "Wall Blanked off: no wall triangles (%d)" % wall_triangles(off))

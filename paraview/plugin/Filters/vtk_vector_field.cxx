@@ -179,7 +179,7 @@ vtkIdType VtkVectorField::live_cell(const double x[3], ThreadCache& c) const {
   if (!locator_) return -1;  // an image's cells never overlap
   const double t = std::sqrt(tolerance2_);
   double box[6] = {x[0] - t, x[0] + t, x[1] - t, x[1] + t, x[2] - t, x[2] + t};
-  locator_->FindCellsWithinBounds(box, c.candidates);
+  locator_->FindCellsWithinBounds(box, c.candidates);  // thread-safe (vtkAbstractCellLocator)
   double pcoords[3], closest[3], dist2;
   int sub_id = 0;
   for (vtkIdType k = 0; k < c.candidates->GetNumberOfIds(); ++k) {
