@@ -8,8 +8,8 @@ vertex is in a blanked cell at any step; Wall Blanked off gives no wall. With Wa
 the field itself reports the hole as blanked: corners that reach it erode (with Holes Are Walls
 off too, so that a hole read as "no cell" would make the bubble leave instead). The same grid as
 PLOT3D with IBLANK through ParaView's PLOT3D reader, and as a vtkImageData with a point ghost
-array, give the same wall; a multiblock with a live
-patch over the hole has no wall there and takes the patch's data."""
+array, give the same wall; a multiblock with a live patch over the hole has no wall there and
+takes the patch's data."""
 import os
 
 import numpy as np
