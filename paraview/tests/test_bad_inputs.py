@@ -14,8 +14,9 @@ work = os.getcwd()
 img = td.image(td.rotation, (-2, -2, -1), (2, 2, 1), (11, 11, 6))
 good = td.write(img, os.path.join(work, "good.vti"))
 tets = td.write(td.tetrahedra(img), os.path.join(work, "tets.vtu"))
-# A rectilinear grid whose x coordinates decrease: VTK draws it, the library's grid (for its
-# walls) refuses it, with a message that says how to run without walls.
+# A rectilinear grid whose x coordinates decrease: VTK draws it, and its walls come from the
+# library's curvilinear grid through its points (checked after the bad inputs).
+increasing = td.write(td.rectilinear(img), os.path.join(work, "increasing.vtr"))
 flipped = td.rectilinear(img)
 xs = flipped.GetXCoordinates()
 values = [xs.GetValue(i) for i in range(xs.GetNumberOfTuples())]
@@ -62,10 +63,6 @@ cases = [
     ("a negative wall speed fraction",
      dict(Input=good_reader, Seeds=point_seed, WallSpeedFraction=-1.0),
      "Wall Speed Fraction must be finite and >= 0, got -1"),
-    ("a rectilinear grid with decreasing x, with walls",
-     dict(Input=XMLRectilinearGridReader(FileName=[decreasing]), Seeds=point_seed),
-     "Input: the walls of vtkRectilinearGrid: rectilinear grid field: x coordinates must be "
-     "strictly increasing"),
 ]
 for name, props, expected in cases:
     log = vtkStringOutputWindow()
@@ -81,12 +78,27 @@ for name, props, expected in cases:
     td.check(algo.GetOutputDataObject(0).GetNumberOfPoints() == 0 and
              algo.GetOutputDataObject(1).GetNumberOfPoints() == 0,
              "%s: outputs are empty" % name)
-    if name == "a rectilinear grid with decreasing x, with walls":
-        td.check("turn Wall Obstacles off" in error, "the message says how to run without walls")
     if name == "a seed outside the data":
         sb.Seeds = point_seed
         sb.UpdatePipeline(0.0)
         td.check(td.last_error(sb) == "" and algo.GetOutputDataObject(0).GetNumberOfPoints() == 386,
                  "after fixing the seeds the same filter works")
     Delete(sb)
+# The rectilinear grid with decreasing x is no error: its k- side is the same wall as the
+# increasing grid's (10 x 10 faces, 2 triangles each), and the bubble is the same.
+outputs = {}
+for name, path in (("increasing", increasing), ("decreasing", decreasing)):
+    sb = StreamBubbles(Input=XMLRectilinearGridReader(FileName=[path]), Seeds=point_seed,
+                       NumberOfSteps=5, WallSides=[0, 0, 0, 0, 1, 0])
+    sb.UpdatePipeline(0.0)
+    sb.UpdatePropertyInformation()
+    triangles = sb.GetProperty("NumberOfWallTriangles").GetData()
+    td.check(td.last_error(sb) == "" and triangles == 200,
+             "a rectilinear grid with %s x: no error and 200 wall triangles (got '%s', %d)"
+             % (name, td.last_error(sb), triangles))
+    outputs[name] = td.points_of(sb.GetClientSideObject().GetOutputDataObject(0))
+    Delete(sb)
+td.check(outputs["increasing"].shape == outputs["decreasing"].shape and
+         float(abs(outputs["increasing"] - outputs["decreasing"]).max()) < 1e-9,
+         "the same bubble on both grids")
 print("PASSED")

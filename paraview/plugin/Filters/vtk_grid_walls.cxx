@@ -151,8 +151,15 @@ std::unique_ptr<flow::GridField> grid_of(vtkDataSet* ds, const std::string& arra
       if (axes[a] == nullptr || axes[a]->GetNumberOfTuples() != dims[a]) return nullptr;
       for (int i = 0; i < dims[a]; ++i) c[a].push_back(axes[a]->GetComponent(i, 0));
     }
-    return std::make_unique<flow::RectilinearGridField>(c[0], c[1], c[2], point_vectors(vectors),
-                                                        std::move(iblank), walls);
+    bool increasing = true;
+    for (int a = 0; a < 3; ++a)
+      for (int i = 1; i < dims[a]; ++i) increasing = increasing && c[a][i] > c[a][i - 1];
+    if (increasing)
+      return std::make_unique<flow::RectilinearGridField>(c[0], c[1], c[2], point_vectors(vectors),
+                                                          std::move(iblank), walls);
+    // Coordinates that decrease along an axis (VTK draws such a grid): only the library's
+    // rectilinear grid needs increasing axes, so the walls come from its curvilinear grid
+    // through the same points.
   }
   return std::make_unique<flow::CurvilinearGridField>(
       gd, dataset_points(ds), point_vectors(vectors), std::move(iblank), walls);
