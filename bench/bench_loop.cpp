@@ -174,12 +174,8 @@ void BM_Loop_Project_Limit(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_Surface_Faired(benchmark::State& state) {
-  SurfaceOptions options;
-  options.depth = static_cast<int>(state.range(0));
-  options.finishing_pairs = static_cast<int>(state.range(1));
-  options.radial_iterations = static_cast<int>(state.range(2));
-  options.normalised_frame = state.range(3) != 0;
+// The timed loop of the surface benchmarks: make_surface over the jittered cubes in turn.
+void time_surfaces(benchmark::State& state, const SurfaceOptions& options) {
   const auto& cells = jittered_cubes();
   SurfaceWorkspace work;
   Surface out;
@@ -191,21 +187,22 @@ void BM_Surface_Faired(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+void BM_Surface_Faired(benchmark::State& state) {
+  SurfaceOptions options;
+  options.depth = static_cast<int>(state.range(0));
+  options.finishing_pairs = static_cast<int>(state.range(1));
+  options.radial_iterations = static_cast<int>(state.range(2));
+  options.normalised_frame = state.range(3) != 0;
+  time_surfaces(state, options);
+}
+
 void BM_Surface_Faired_Portable(benchmark::State& state) {
   namespace in = bubbles::geometry::internal;
   in::set_radial_kernels(in::RadialKernels::portable);
   SurfaceOptions options;
   options.depth = static_cast<int>(state.range(0));
-  const auto& cells = jittered_cubes();
-  SurfaceWorkspace work;
-  Surface out;
-  std::size_t i = 0;
-  for (auto _ : state) {
-    make_surface(cells[i++ % cells.size()], options, work, out);
-    benchmark::DoNotOptimize(out.positions.data());
-  }
+  time_surfaces(state, options);
   in::set_radial_kernels(in::RadialKernels::automatic);
-  state.SetItemsProcessed(state.iterations());
 }
 
 BENCHMARK(BM_Loop_OpenSubdiv_FromScratch)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);

@@ -65,13 +65,7 @@ bool in_hole(const VectorField& field, const Vec3& p) {
 
 using testing::box_between;
 using testing::event_count;
-
-SimulationOptions serial() {
-  SimulationOptions o;
-  o.dt = 0.02;
-  o.threads = 1;
-  return o;
-}
+using testing::serial_options;
 
 TEST(HoleWalls, TheFacesBetweenLiveAndBlankedCellsAreTheWallMesh) {
   const auto field = holed_grid();
@@ -128,7 +122,7 @@ TEST(HoleWalls, TheFacesBetweenLiveAndBlankedCellsAreTheWallMesh) {
 
 TEST(HoleWalls, ABubbleAcrossTheHoleSplitsAndNothingEntersIt) {
   const auto field = holed_grid();
-  Simulation sim(field, serial());
+  Simulation sim(field, serial_options());
   ASSERT_EQ(sim.obstacles().size(), 1u);
   const auto& walls = *sim.obstacles()[0];
   sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
@@ -160,7 +154,7 @@ TEST(HoleWalls, ABubbleAcrossTheHoleSplitsAndNothingEntersIt) {
 }
 
 TEST(HoleWalls, WithoutThemTheSameBubbleCrossesTheHole) {
-  SimulationOptions o = serial();
+  SimulationOptions o = serial_options();
   Simulation sim(holed_grid(false), o);
   EXPECT_TRUE(sim.obstacles().empty());
   sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");

@@ -65,6 +65,7 @@ bool in_post(const Vec3& p) {
 
 using testing::box_between;
 using testing::event_count;
+using testing::serial_options;
 
 TEST(WallObstacle, IsTheGridsWallFacesWeldedAcrossTheSeam) {
   const auto field = post_grid();
@@ -118,15 +119,8 @@ std::size_t run_clear_of_the_post(Simulation& sim, int steps) {
   return checked;
 }
 
-SimulationOptions serial() {
-  SimulationOptions o;
-  o.dt = 0.02;
-  o.threads = 1;
-  return o;
-}
-
 TEST(WallObstacle, ABubbleAcrossThePostSplitsAndNothingEntersIt) {
-  Simulation sim(post_grid(), serial());
+  Simulation sim(post_grid(), serial_options());
   // Upstream, straddling the stagnation line: its corners go round either side of the post.
   sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");
   EXPECT_GT(run_clear_of_the_post(sim, 200), 10000u);
@@ -140,7 +134,7 @@ TEST(WallObstacle, ABubbleAcrossThePostSplitsAndNothingEntersIt) {
 }
 
 TEST(WallObstacle, CornersCarriedIntoTheWallErodeAndNothingEntersIt) {
-  Simulation sim(post_grid(true, 0.4), serial());
+  Simulation sim(post_grid(true, 0.4), serial_options());
   sim.add_seed(box_between(Vec3(-1.3, 0.1, 0.2), Vec3(-0.8, 0.6, 0.8)), "sucked");
   EXPECT_GT(run_clear_of_the_post(sim, 150), 1000u);
   EXPECT_GE(event_count(sim, EventKind::erode), 1);
@@ -149,7 +143,7 @@ TEST(WallObstacle, CornersCarriedIntoTheWallErodeAndNothingEntersIt) {
 TEST(WallObstacle, WithoutItTheSameBubbleCrossesThePostAsABar) {
   // The behaviour walls as obstacles fix: all corners valid, the cell across the post.
   const auto field = post_grid();
-  SimulationOptions o = serial();
+  SimulationOptions o = serial_options();
   o.wall_obstacles = false;
   Simulation sim(field, o);
   sim.add_seed(box_between(Vec3(-1.6, -0.3, 0.2), Vec3(-1.0, 0.3, 0.8)), "across");

@@ -1,6 +1,6 @@
 #pragma once
-// Small helpers the flow tests share: an axis-aligned cell between two corners and the count of
-// one kind of life-cycle event.
+// Small helpers the flow tests share: an axis-aligned cell between two corners, the count of one
+// kind of life-cycle event, and single-threaded options.
 #include "flow/simulation.h"
 #include "geometry/hex_cell.h"
 
@@ -21,6 +21,14 @@ inline int event_count(const flow::Simulation& sim, flow::EventKind kind) {
   int n = 0;
   for (const flow::Event& e : sim.events()) n += e.kind == kind ? 1 : 0;
   return n;
+}
+
+/// Simulation options with time step `dt` on one thread (a run the tests can follow exactly).
+inline flow::SimulationOptions serial_options(double dt = 0.02) {
+  flow::SimulationOptions o;
+  o.dt = dt;
+  o.threads = 1;
+  return o;
 }
 
 }  // namespace bubbles::testing

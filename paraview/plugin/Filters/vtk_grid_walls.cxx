@@ -21,6 +21,7 @@
 #include "flow/grid_walls.h"
 #include "flow/multiblock_field.h"
 #include "geometry/exceptions.h"
+#include "vtk_vector_field.h"
 
 namespace bubbles::paraview {
 
@@ -46,22 +47,6 @@ std::vector<flow::Vec3> dataset_points(vtkDataSet* ds) {
   return p;
 }
 
-// Per entry 1 where the ghost array of `attributes` has `bit`; empty when there is no ghost
-// array of `count` values or no entry has the bit.
-std::vector<std::uint8_t> hidden(vtkDataSetAttributes* attributes, vtkIdType count,
-                                 unsigned char bit) {
-  vtkDataArray* ghost = attributes->GetArray(vtkDataSetAttributes::GhostArrayName());
-  if (ghost == nullptr || ghost->GetNumberOfComponents() != 1 ||
-      ghost->GetNumberOfTuples() != count)
-    return {};
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(count), 0);
-  bool any = false;
-  for (vtkIdType i = 0; i < count; ++i)
-    if (static_cast<unsigned>(ghost->GetTuple1(i)) & bit) out[i] = 1, any = true;
-  if (!any) out.clear();
-  return out;
-}
-
 // The leaf's iblank (flow/grid_field.h; empty when no point is blanked): 0 at a point hidden by
 // the point ghost array (HIDDENPOINT: vtkStructuredGrid::BlankPoint), or whose every cell is
 // hidden (HIDDENCELL: ParaView's PLOT3D reader hides each cell with an IBLANK 0 corner and hides
@@ -69,9 +54,9 @@ std::vector<std::uint8_t> hidden(vtkDataSetAttributes* attributes, vtkIdType cou
 // lone hidden cell among live points blanks no point (docs/paraview.md, "Blanked points").
 std::vector<int> iblank_of(vtkDataSet* ds, const int dims[3]) {
   const vtkIdType n = ds->GetNumberOfPoints();
-  const auto points = hidden(ds->GetPointData(), n, vtkDataSetAttributes::HIDDENPOINT);
+  const auto points = hidden_entries(ds->GetPointData(), n, vtkDataSetAttributes::HIDDENPOINT);
   const auto cells =
-      hidden(ds->GetCellData(), ds->GetNumberOfCells(), vtkDataSetAttributes::HIDDENCELL);
+      hidden_entries(ds->GetCellData(), ds->GetNumberOfCells(), vtkDataSetAttributes::HIDDENCELL);
   if (points.empty() && cells.empty()) return {};
   std::vector<int> iblank(static_cast<std::size_t>(n), cells.empty() ? 1 : 0);
   if (!cells.empty()) {

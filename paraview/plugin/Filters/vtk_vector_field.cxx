@@ -26,24 +26,22 @@ struct VtkVectorField::ThreadCache {
   vtkSmartPointer<vtkIdList> candidates = vtkSmartPointer<vtkIdList>::New();
 };
 
-namespace {
-std::atomic<std::uint64_t> next_instance{1};
-
-// Per entry 1 where the ghost array of `attributes` has `bit` (HIDDENPOINT, HIDDENCELL); empty
-// when there is no ghost array of `count` values or no entry has the bit.
-std::vector<std::uint8_t> hidden(vtkDataSetAttributes* attributes, vtkIdType count,
-                                 unsigned char bit) {
+std::vector<std::uint8_t> hidden_entries(vtkDataSetAttributes* attributes, vtkIdType count,
+                                         unsigned char bit) {
   vtkDataArray* ghost = attributes->GetArray(vtkDataSetAttributes::GhostArrayName());
   if (ghost == nullptr || ghost->GetNumberOfComponents() != 1 ||
       ghost->GetNumberOfTuples() != count)
     return {};
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(ghost->GetNumberOfTuples()), 0);
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(count), 0);
   bool any = false;
-  for (vtkIdType i = 0; i < ghost->GetNumberOfTuples(); ++i)
+  for (vtkIdType i = 0; i < count; ++i)
     if (static_cast<unsigned>(ghost->GetTuple1(i)) & bit) out[i] = 1, any = true;
   if (!any) out.clear();
   return out;
 }
+
+namespace {
+std::atomic<std::uint64_t> next_instance{1};
 
 // Per cell 1 when it is hidden or has a hidden point (docs/paraview.md, "Blanked points");
 // empty when nothing is hidden. Serial, once per field.
@@ -95,8 +93,9 @@ VtkVectorField::VtkVectorField(vtkDataSet* data, const std::string& array_name,
   located->GetCellData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
   data_ = located;
   blanked_ = blanked_cells(
-      data_, hidden(data->GetPointData(), n, vtkDataSetAttributes::HIDDENPOINT),
-      hidden(data->GetCellData(), data->GetNumberOfCells(), vtkDataSetAttributes::HIDDENCELL));
+      data_, hidden_entries(data->GetPointData(), n, vtkDataSetAttributes::HIDDENPOINT),
+      hidden_entries(data->GetCellData(), data->GetNumberOfCells(),
+                     vtkDataSetAttributes::HIDDENCELL));
   // Blanked data may be NaN: only the points of a live cell are ever interpolated, and only
   // they must be finite (the others are set to 0).
   std::vector<std::uint8_t> used;

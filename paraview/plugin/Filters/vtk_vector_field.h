@@ -29,7 +29,16 @@ class vtkGenericCell;
 class vtkPoints;
 class vtkPointData;
 
+class vtkDataSetAttributes;
+
 namespace bubbles::paraview {
+
+/// Per entry 1 where the ghost array of `attributes` has `bit` (vtkDataSetAttributes::
+/// HIDDENPOINT, HIDDENCELL); empty when there is no ghost array of `count` values or no entry has
+/// the bit. The one reading of VTK's blanking for the field and the walls (vtk_grid_walls.h).
+/// Thread-safe for distinct attributes.
+std::vector<std::uint8_t> hidden_entries(vtkDataSetAttributes* attributes, vtkIdType count,
+                                         unsigned char bit);
 
 struct VtkFieldOptions {
   /// A point that no cell contains but that lies inside the data's bounds is in a hole of the
