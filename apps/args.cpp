@@ -8,7 +8,7 @@
 
 namespace bubbles::apps {
 namespace {
-const std::set<std::string> kFlags = {"help",  "ascii",   "no-hibernate",
+const std::set<std::string> kFlags = {"help",  "ascii",   "no-hibernate", "adaptive",
                                       "quiet", "float32"};
 }  // namespace
 

@@ -82,6 +82,14 @@ g::SurfaceOptions surface_options_from(Args& a) {
                        "': expected reflex-hex-edges, concave-skeleton or none");
   }
   o.hibernate_face_centres = !a.flag("no-hibernate");
+  o.adaptive.enabled = a.flag("adaptive");
+  o.adaptive.max_triangles = a.integer("max-triangles", o.adaptive.max_triangles, 1,
+                                       g::triangle_count(g::kMaxDepth));
+  o.adaptive.angle_threshold_deg =
+      a.number("adaptive-threshold", o.adaptive.angle_threshold_deg, 0, 179.999);
+  o.adaptive.rounds = a.integer("adaptive-rounds", o.adaptive.rounds, 1, 8);
+  o.adaptive.radial_iterations =
+      a.integer("adaptive-radial-iterations", o.adaptive.radial_iterations, 0, 10000);
   return o;
 }
 
@@ -100,7 +108,13 @@ const char* const kSurfaceOptionsHelp =
     "  --lambda L             umbrella damping, 0 < L < 1 (default 0.5)\n"
     "  --hard-rule R          reflex-hex-edges | concave-skeleton | none (default "
     "reflex-hex-edges)\n"
-    "  --no-hibernate         let face centres move at every level\n";
+    "  --no-hibernate         let face centres move at every level\n"
+    "  --adaptive             refine where the surface bends after the uniform depth (off)\n"
+    "  --max-triangles N      adaptive triangle budget (default 1536, twice depth 2's count)\n"
+    "  --adaptive-threshold A refine edges whose neighbour angle exceeds A degrees (default 20)\n"
+    "  --adaptive-rounds N    refinement rounds, 1..8 (default 3)\n"
+    "  --adaptive-radial-iterations N  radial smoothing steps on the refined surface (default "
+    "100)\n";
 
 void print_report(std::ostream& os, const g::VerifyReport& r) {
   os << "verification: " << r.verdict() << "\n"

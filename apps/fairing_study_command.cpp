@@ -23,7 +23,8 @@ int run_fairing_study(Args& a) {
            "[--summary FILE.md]\n\n"
            "For each fairing operator and depth (umbrella and curvature-weighted on the paper's "
            "schedule,\nthe finishing alone (the earlier default) and the default: normalised frame, "
-           "finishing and\nradial smoothing), over N random cells "
+           "finishing and\nradial smoothing, and the default with adaptive subdivision), over N "
+           "random cells "
            "of each kind\n(geometry::kCellKinds): containment and self-intersection rates (exact), "
            "volume ratio,\nsmoothness (medians of each bubble's largest and 95th-percentile "
            "neighbour angle),\nHausdorff distance to the Loop limit surface (relative to the "
@@ -58,21 +59,24 @@ int run_fairing_study(Args& a) {
   }
   // The paper's two operators on its schedule alone (no finishing, normalised frame or radial
   // smoothing); the finishing alone as it was the default before the normalised frame and the
-  // radial smoothing (5 pairs, docs/fairing.md); then the default settings.
+  // radial smoothing (5 pairs, docs/fairing.md); then the default settings, without and with
+  // adaptive subdivision.
   struct Config {
     const char* name;
     g::FairingOperator op;
     int finishing_pairs;
     bool normalised_frame;
     int radial_iterations;
+    bool adaptive;
   };
-  constexpr int kConfigs = 4;
+  constexpr int kConfigs = 5;
   const g::SurfaceOptions d;
   const Config configs[kConfigs] = {
-      {"umbrella", g::FairingOperator::umbrella, 0, false, 0},
-      {"curvature-weighted", g::FairingOperator::curvature_weighted, 0, false, 0},
-      {"finishing-only", g::FairingOperator::curvature_weighted, 5, false, 0},
-      {"default", d.fairing, d.finishing_pairs, d.normalised_frame, d.radial_iterations}};
+      {"umbrella", g::FairingOperator::umbrella, 0, false, 0, false},
+      {"curvature-weighted", g::FairingOperator::curvature_weighted, 0, false, 0, false},
+      {"finishing-only", g::FairingOperator::curvature_weighted, 5, false, 0, false},
+      {"default", d.fairing, d.finishing_pairs, d.normalised_frame, d.radial_iterations, false},
+      {"adaptive", d.fairing, d.finishing_pairs, d.normalised_frame, d.radial_iterations, true}};
   const auto& kinds = g::kCellKinds;
   const auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -116,6 +120,7 @@ int run_fairing_study(Args& a) {
           o.finishing_pairs = configs[k].finishing_pairs;
           o.normalised_frame = configs[k].normalised_frame;
           o.radial_iterations = configs[k].radial_iterations;
+          o.adaptive.enabled = configs[k].adaptive;
           const auto t0 = std::chrono::steady_clock::now();
           g::make_surface(cell, o, w, s);
           const auto t1 = std::chrono::steady_clock::now();
@@ -123,10 +128,11 @@ int run_fairing_study(Args& a) {
           r.micros += std::chrono::duration<double, std::micro>(t1 - t0).count();
           ++r.cells;
           if (s.status != g::SurfaceStatus::ok) ++r.must_break;
-          const g::VerifyReport rep = g::verify_surface(s.positions, tris, cell);
+          const auto& st = g::surface_triangles(s);
+          const g::VerifyReport rep = g::verify_surface(s.positions, st, cell);
           r.contained += rep.contained();
           r.self_free += rep.self_intersecting_pairs == 0;
-          const g::SurfaceMetrics m = g::surface_metrics(s.positions, tris, cell);
+          const g::SurfaceMetrics m = g::surface_metrics(s.positions, st, cell);
           r.volume_ratio += m.volume_ratio;
           r.mean_dihedral += m.smooth.mean_dihedral_deg;
           r.max_dihedral = std::max(r.max_dihedral, m.smooth.max_dihedral_deg);
@@ -134,7 +140,7 @@ int run_fairing_study(Args& a) {
           r.maxes.push_back(m.smooth.max_dihedral_deg);
           r.p95s.push_back(m.smooth.p95_dihedral_deg);
           r.ratios.push_back(m.volume_ratio);
-          const double hd = g::hausdorff_distance(s.positions, tris, limit, tris) / diag;
+          const double hd = g::hausdorff_distance(s.positions, st, limit, tris) / diag;
           r.loop_dist += hd;
           r.max_loop_dist = std::max(r.max_loop_dist, hd);
         }

@@ -52,8 +52,7 @@ int run_surface(Args& a) {
       unrepresentable = m.str();
     }
   }
-  const g::SurfaceTopology& topo = g::surface_topology(o.depth);
-  const auto& tris = topo.finest().triangles;
+  const auto& tris = g::surface_triangles(s);
   const g::SurfaceMetrics m = g::surface_metrics(s.positions, tris, cell);
   // The verdict is that of the positions as the file holds them (float32: rounded).
   const g::VerifyReport r = g::verify_surface(io::as_written(s.positions, precision), tris, cell);
@@ -62,8 +61,9 @@ int run_surface(Args& a) {
                           ? "the surface does not verify after rounding to float32: write float64"
                           : "the surface does not verify";
   }
-  std::cout << std::setprecision(6) << "bubble: depth " << o.depth << ", "
-            << topo.finest().n_vertices << " vertices, " << tris.size() << " triangles, fairing "
+  std::cout << std::setprecision(6) << "bubble: depth " << o.depth
+            << (g::is_adaptive(s) ? " adaptive" : "") << ", " << s.positions.size()
+            << " vertices, " << tris.size() << " triangles, fairing "
             << g::to_string(o.fairing) << "\n"
             << "  status "
             << (s.status == g::SurfaceStatus::ok ? "ok"
@@ -86,15 +86,35 @@ int run_surface(Args& a) {
     eo.binary = !ascii;
     eo.precision = precision;
     const auto control = g::refined_control_positions(cell, o.depth);
-    eo.scalar.resize(s.positions.size());
+    eo.scalar.assign(s.positions.size(), 0.0);
     double top = 0;
-    for (std::size_t v = 0; v < s.positions.size(); ++v) {
+    for (std::size_t v = 0; v < control.size(); ++v) {
       eo.scalar[v] = (s.positions[v] - control[v]).norm();
       top = std::max(top, eo.scalar[v]);
     }
+    // Vertices added by adaptive subdivision have no control position: each shows the mean of
+    // its neighbours made before it (it is the midpoint of an edge between two of them).
+    std::vector<double> sum(s.positions.size(), 0.0);
+    std::vector<int> count(s.positions.size(), 0);
+    std::vector<std::vector<int>> earlier(s.positions.size());
+    for (const g::Tri& t : tris) {
+      for (int k = 0; k < 3; ++k) {
+        const int v = t[k], u = t[(k + 1) % 3];
+        if (static_cast<std::size_t>(std::max(u, v)) >= control.size()) {
+          earlier[std::max(u, v)].push_back(std::min(u, v));
+        }
+      }
+    }
+    for (std::size_t v = control.size(); v < s.positions.size(); ++v) {
+      for (int u : earlier[v]) {
+        sum[v] += eo.scalar[u];
+        ++count[v];
+      }
+      eo.scalar[v] = count[v] > 0 ? sum[v] / count[v] : 0.0;
+    }
     eo.scalar_min = 0;
     eo.scalar_max = top > 0 ? top : 1;
-    io::write_surface(out, topo, s.positions, eo);
+    io::write_surface(out, s, eo);
     std::cout << "wrote " << out << "\n";
   }
   if (!metrics_path.empty()) {

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 
+#include "geometry/adaptive_refine.h"
 #include "geometry/exceptions.h"
 #include "geometry/fairing_pass.h"
 #include "geometry/kernel_lp.h"
@@ -353,6 +354,7 @@ bool find_kernel_point(const std::array<Vec3, kControlVertices>& cp, Vec3& kerne
 
 void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
   validate(o);
+  internal::validate_adaptive(o);
   const SurfaceTopology& topo = surface_topology(o.depth);
   std::array<Vec3, kControlVertices> cp;
   control_positions(cell.corners, cp.data());
@@ -381,6 +383,8 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   out.depth = o.depth;
   out.positions.resize(nv);
   out.stats = {};
+  out.triangles.clear();
+  out.tex_coords.clear();
   w.proposed.resize(nv);
   w.candidate.resize(nv);
   w.normals.resize(nv);
@@ -490,6 +494,11 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
     Frame cell_frame;
     build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
     radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, w, out);
+  }
+  if (o.adaptive.enabled && radial_frame) {
+    Frame cell_frame;
+    build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
+    internal::refine_adaptively(topo, cell_frame, frame.det_floor, o, w, out);
   }
 }
 

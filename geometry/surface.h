@@ -4,6 +4,7 @@
 // during fairing. See docs/fairing.md for how each ambiguous point of the paper was read.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -26,6 +27,27 @@ enum class HardRule : std::uint8_t {
   reflex_hex_edges,  ///< skeleton vertices on a hex edge whose control dihedral is reflex
   concave_skeleton,  ///< the literal reading: skeleton vertices on any reflex control edge
   none,              ///< no hard vertices (containment is still enforced)
+};
+
+/// Adaptive subdivision after the uniform surface (the paper's future work; docs/fairing.md
+/// "Adaptive subdivision"). Off by default: uniform depth keeps the paper's counts, 48 * 4^d.
+/// When on, the faired uniform surface of `depth` is refined where it bends: the two triangles of
+/// every edge whose neighbour angle exceeds angle_threshold_deg are split 1-to-4, their
+/// neighbours closed without T-junctions (a triangle with one split side is bisected, one with
+/// two or three is split 1-to-4), for up to `rounds` rounds and at most max_triangles triangles;
+/// then the radial smoothing runs on the refined surface. Vertices 0..vertex_count(depth) - 1
+/// keep their uniform indices, so traces by vertex keep working.
+struct AdaptiveOptions {
+  bool enabled = false;
+  /// Triangle budget; 1,536 is twice the uniform depth-2 count. At least the uniform count.
+  int max_triangles = 1536;
+  /// Edges whose neighbour angle is above this are refined; in [0, 180).
+  double angle_threshold_deg = 20;
+  /// Refinement rounds; each can split a triangle made by the one before. 1..8.
+  int rounds = 3;
+  /// Radial smoothing steps on the refined surface (radial_threshold_deg and
+  /// radial_volume_weight as for the uniform one); >= 0.
+  int radial_iterations = 100;
 };
 
 struct SurfaceOptions {
@@ -69,6 +91,8 @@ struct SurfaceOptions {
   /// positions (io/mesh_io.h), so exported bubbles verify as contained; a float32 file needs the
   /// larger margin of geometry::float32_margin (geometry/float_margin.h).
   double containment_margin = 1e-6;
+  /// Adaptive subdivision after the uniform surface; off by default.
+  AdaptiveOptions adaptive;
   /// Called after every pass of the schedule and the finishing (not the radial smoothing) with
   /// the level, the pass index and the positions in the cell's frame (the first
   /// levels[level].n_vertices are live). For studies and tests; empty by default.
@@ -89,17 +113,39 @@ struct SurfaceStats {
   int moves_reverted = 0;   ///< moves undone to keep every triangle facing away from the kernel
 };
 
-/// A bubble surface: positions indexed like `surface_topology(depth).finest()`.
+/// A bubble surface: positions indexed like `surface_topology(depth).finest()`, followed for an
+/// adaptive surface by the vertices its refinement added.
 struct Surface {
   int depth = 0;
   std::vector<Vec3> positions;
+  /// An adaptive surface's own triangles (outward-oriented) and texture coordinates per triangle
+  /// corner; both empty for a uniform surface, whose triangles are its depth's topology's. Use
+  /// surface_triangles() and surface_tex_coords(), which give the right ones either way.
+  std::vector<Tri> triangles;
+  std::vector<std::array<Vec2, 3>> tex_coords;
   Vec3 kernel_point = Vec3::Zero();  ///< point the surface is star-shaped around
   SurfaceStatus status = SurfaceStatus::ok;
   SurfaceStats stats;
 };
 
+/// The triangles of `s`: its own if it is adaptive, else those of surface_topology(s.depth).
+/// Thread-safe; the reference lives as long as `s` (or the process, for the shared topology).
+const std::vector<Tri>& surface_triangles(const Surface& s);
+/// The texture coordinates of `s` per triangle corner, like surface_triangles().
+const std::vector<std::array<Vec2, 3>>& surface_tex_coords(const Surface& s);
+/// True for a surface made with adaptive subdivision (it has its own triangles).
+inline bool is_adaptive(const Surface& s) {
+  return !s.triangles.empty();
+}
+
+namespace internal {
+struct AdaptiveScratch;  // geometry/adaptive_refine.cpp
+}
+
 /// Scratch memory reused across bubbles so that the per-bubble path does not allocate once warm.
 struct SurfaceWorkspace {
+  /// The adaptive refinement's meshes and tables, made on its first use by this workspace.
+  std::shared_ptr<internal::AdaptiveScratch> adaptive;
   std::vector<Vec3> proposed, candidate, relative, normals, face_normals;
   std::vector<double> scale, kedge;
   std::vector<std::uint8_t> fixed, bad;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/surface.h"
 #include "geometry/topology.h"
 #include "geometry/types.h"
 
@@ -50,6 +51,11 @@ std::vector<Vec3> as_written(const std::vector<Vec3>& positions, PositionPrecisi
 /// InvalidInput for bad arguments (no matching level, non-finite positions, bad scalar).
 void write_surface(const std::string& path, const geometry::SurfaceTopology& topology,
                    const std::vector<Vec3>& positions, const ExportOptions& options = {});
+
+/// Writes a bubble surface, uniform (as the overload above with its depth's topology) or adaptive
+/// (its own triangles and texture coordinates), with the same options and errors.
+void write_surface(const std::string& path, const geometry::Surface& surface,
+                   const ExportOptions& options = {});
 
 /// Writes an arbitrary triangle mesh (no texture coordinates), vertices and triangles as given
 /// (a non-manifold mesh is written as it is).

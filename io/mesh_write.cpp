@@ -289,6 +289,22 @@ const geometry::TopologyLevel* level_with(const geometry::SurfaceTopology& topol
   return nullptr;
 }
 
+// One closed or open triangle mesh to `path`, with texture coordinates per corner when `uv` is
+// given (PLY only); `fn` names the caller in errors.
+void write_triangles(const char* fn, const std::string& path, const std::vector<Vec3>& positions,
+                     const std::vector<Tri>& triangles,
+                     const std::vector<std::array<Vec2, 3>>* uv, const ExportOptions& options) {
+  const std::string format = write_format(path);
+  check_inputs(std::string(fn) + " " + quoted(path), positions, triangles, options);
+  MeshToWrite m;
+  m.positions = &positions;
+  m.triangles = &triangles;
+  if (options.normals && format == "ply") m.normals = vertex_normals(positions, triangles);
+  if (!options.scalar.empty()) m.colours = colours_of(options.scalar, options);
+  if (uv != nullptr && options.tex_coords && format == "ply") m.corner_uv = *uv;
+  write_mesh_file(path, format, m, options);
+}
+
 }  // namespace
 
 std::vector<Vec3> as_written(const std::vector<Vec3>& positions, PositionPrecision precision) {
@@ -303,7 +319,6 @@ std::vector<Vec3> as_written(const std::vector<Vec3>& positions, PositionPrecisi
 
 void write_surface(const std::string& path, const geometry::SurfaceTopology& topology,
                    const std::vector<Vec3>& positions, const ExportOptions& options) {
-  const std::string format = write_format(path);
   const geometry::TopologyLevel* level = level_with(topology, positions.size());
   if (level == nullptr) {
     std::string counts;
@@ -314,26 +329,27 @@ void write_surface(const std::string& path, const geometry::SurfaceTopology& top
                        " positions match no level of the depth-" + std::to_string(topology.depth) +
                        " topology (" + counts + " vertices)");
   }
-  check_inputs("write_surface " + quoted(path), positions, level->triangles, options);
-  MeshToWrite m;
-  m.positions = &positions;
-  m.triangles = &level->triangles;
-  if (options.normals && format == "ply") m.normals = vertex_normals(positions, level->triangles);
-  if (!options.scalar.empty()) m.colours = colours_of(options.scalar, options);
-  if (options.tex_coords && format == "ply") m.corner_uv = level->tex_coords;
-  write_mesh_file(path, format, m, options);
+  write_triangles("write_surface", path, positions, level->triangles, &level->tex_coords, options);
+}
+
+void write_surface(const std::string& path, const geometry::Surface& surface,
+                   const ExportOptions& options) {
+  if (!geometry::is_adaptive(surface)) {
+    write_surface(path, geometry::surface_topology(surface.depth), surface.positions, options);
+    return;
+  }
+  if (surface.tex_coords.size() != surface.triangles.size()) {
+    throw InvalidInput("write_surface " + quoted(path) + ": " +
+                       std::to_string(surface.tex_coords.size()) + " texture coordinate triples for " +
+                       std::to_string(surface.triangles.size()) + " triangles");
+  }
+  write_triangles("write_surface", path, surface.positions, surface.triangles,
+                  &surface.tex_coords, options);
 }
 
 void write_mesh(const std::string& path, const std::vector<Vec3>& positions,
                 const std::vector<Tri>& triangles, const ExportOptions& options) {
-  const std::string format = write_format(path);
-  check_inputs("write_mesh " + quoted(path), positions, triangles, options);
-  MeshToWrite m;
-  m.positions = &positions;
-  m.triangles = &triangles;
-  if (options.normals && format == "ply") m.normals = vertex_normals(positions, triangles);
-  if (!options.scalar.empty()) m.colours = colours_of(options.scalar, options);
-  write_mesh_file(path, format, m, options);
+  write_triangles("write_mesh", path, positions, triangles, nullptr, options);
 }
 
 void write_bubbles(const std::string& path, const geometry::SurfaceTopology& topology,
