@@ -5,6 +5,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -83,7 +84,11 @@ void TriSet::build(const double* positions, const Tri* triangles, int count, boo
   }
   level_begin.assign(1, 0);
   level_begin.push_back(n);
-  if (!hierarchy) return;
+  if (hierarchy) build_hierarchy();
+}
+
+void TriSet::build_hierarchy() {
+  if (has_hierarchy()) return;
   int count_k = n, begin_k = 0;
   while (count_k > 1) {
     const int next = (count_k + 3) / 4;
@@ -151,12 +156,23 @@ VerifyReport verify_surface(const std::vector<Vec3>& positions, const std::vecto
   if (nv == 0) return report;
 
   thread_local verify_internal::TriSet s;
-  s.build(positions[0].data(), triangles.data(), nt, true);
-  verify_internal::check_containment(s, positions, triangles, cell, options, report);
+  thread_local verify_internal::StarScratch star_scratch;
+  s.build(positions[0].data(), triangles.data(), nt, false);
+  // The star certificates first (verify_cgal_internal.h); the box hierarchy only when one fails.
+  std::array<Vec3, kControlVertices> control;
+  control_positions(cell.corners, control.data());
+  verify_internal::Star star;
+  const bool have_star =
+      verify_internal::choose_centre(control[0].data(), positions[0].data(), nv, star);
+  verify_internal::check_containment(s, positions, triangles, cell, have_star ? &star : nullptr,
+                                     options, report);
 
   if (options.check_self_intersection && nt > 0) {
-    report.self_intersecting_pairs = verify_internal::count_self_intersections(
-        s, options.max_listed, &report.intersecting_pairs, false);
+    if (!have_star || !verify_internal::certify_embedded(s, nv, star, star_scratch)) {
+      s.build_hierarchy();
+      report.self_intersecting_pairs = verify_internal::count_self_intersections(
+          s, options.max_listed, &report.intersecting_pairs, false);
+    }
   }
   return report;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the geometry/verify_*_cgal.cpp files, not installed (cmake/install.cmake excludes
+// Internal to the geometry/verify_*.cpp files, not installed (cmake/install.cmake excludes
 // it): the triangle sets, box hierarchy and floating-point filters that the exact verification
 // of verify.h shares between containment and self-intersection. Free of CGAL, so that CGAL stays
 // in the *_cgal.cpp files (docs/architecture.md); the exact predicates are called there.
@@ -21,6 +21,16 @@
 //     meet the boundary of the bounding volume lies in one open region, so union-find over the
 //     vertices of those triangles leaves classes that are entirely inside or entirely outside,
 //     and one exact point-in-polyhedron test per class gives exact per-vertex counts.
+//  4. Star certificates first (verify_star.cpp), for any closed surface: around a centre k from
+//     which every control triangle certainly faces outward, (a) a surface that is a
+//     combinatorial sphere with every triangle certainly facing away from k and one ray from k
+//     crossing it once is embedded (a branched covering of the sphere of directions of degree
+//     1, unbranched by Riemann-Hurwitz), so it has no self-intersection; (b) a vertex in a
+//     control cone strictly below that cone's control plane is strictly inside, and a triangle
+//     whose vertices are inside one union of cones that its outer lateral planes cover, and
+//     below all their planes, does not meet the boundary. Only certified filters decide them:
+//     whatever they cannot certify goes to 1-3 (the box hierarchy is then built on demand).
+//     Faired bubbles, star-shaped around their kernel point by construction, end here.
 //
 // Nothing here holds global state; a TriSet is used by one thread at a time.
 #include <algorithm>
@@ -133,6 +143,14 @@ struct Plane {
   double n[3];
 };
 
+/// The plane of triangle (a, b, c) as Plane: the operation tree of CGAL's Orientation_3 filter.
+inline Plane make_plane(const double* a, const double* b, const double* c) {
+  const double pqx = b[0] - a[0], pqy = b[1] - a[1], pqz = b[2] - a[2];
+  const double prx = c[0] - a[0], pry = c[1] - a[1], prz = c[2] - a[2];
+  return {{a[0], a[1], a[2]},
+          {pqy * prz - pqz * pry, pqz * prx - pqx * prz, pqx * pry - pqy * prx}};
+}
+
 /// Sign of orientation(a, b, c, s) when the double evaluation is certain, 0 when it is not.
 /// `eps` must bound kOrientationEps * Mx * My * Mz where M bounds every |coordinate difference|
 /// (b - a, c - a and s - a) on that axis; eps = +inf disables the filter.
@@ -188,9 +206,13 @@ struct TriSet {
   }
 
   /// Points the set at `count` triangles over `positions` (both must outlive the set's use) and
-  /// computes planes, degeneracy flags (exact: CGAL's collinear when the filter cannot tell) and,
-  /// when `hierarchy`, the box hierarchy. Reuses the set's storage; never throws but bad_alloc.
+  /// computes planes, boxes, degeneracy flags (exact: CGAL's collinear when the filter cannot
+  /// tell) and, when `hierarchy`, the box hierarchy. Reuses the set's storage; never throws but
+  /// bad_alloc.
   void build(const double* positions, const Tri* triangles, int count, bool hierarchy);
+  /// Builds the box hierarchy of a set built without it (no-op when it has one).
+  void build_hierarchy();
+  bool has_hierarchy() const { return n <= 1 || static_cast<int>(level_begin.size()) > 2; }
 };
 
 /// True if the three vertices of triangle `t` of `other` are certainly strictly on one side of
@@ -203,6 +225,91 @@ inline bool separated_by_plane(const TriSet& set, int a, const TriSet& other, in
          filtered_side(pl, other.p(other.tris[t][2]), eps) == s0;
 }
 
+// ------------------------------------------------------------------------------------------
+// Star certificates (verify_star.cpp): decided by the filters alone; a certificate that the
+// filters cannot establish fails, and the caller takes the general exact path.
+
+/// A centre k and the orientation bound for every test among k, the surface's and the control
+/// polyhedron's vertices and points of their triangles: m bounds every coordinate difference.
+struct Star {
+  double k[3] = {0, 0, 0};
+  double m[3] = {0, 0, 0};
+  double eps = HUGE_VAL;
+};
+
+/// Star around k for `nv` surface and `nc` control positions (packed xyz). Never throws.
+Star make_star(const double k[3], const double* positions, int nv, const double* control, int nc);
+
+struct SphereScratch {
+  std::vector<int> offset, fill;
+  std::vector<std::array<int, 2>> link;
+  std::vector<Tri> known;  // the last list checked, its nv and its answer
+  int known_nv = -1;
+  bool known_result = false;
+};
+
+struct StarScratch {
+  SphereScratch sphere;
+  std::vector<Plane> planes;
+  std::vector<std::uint8_t> done;
+};
+
+/// True if the `nt` triangles over vertices [0, nv) form a closed oriented 2-manifold of Euler
+/// characteristic 2 (every used vertex's link one cycle of at least 3, no repeated index).
+/// Vertices used by no triangle are ignored. Combinatorial only; never throws but bad_alloc.
+bool is_combinatorial_sphere(const Tri* tris, int nt, int nv, SphereScratch& w);
+
+/// +1 or -1 when orientation(a, b, c, k) certainly has that sign for every triangle of s, else 0.
+int facing_sign(const TriSet& s, const Star& st);
+
+/// Number of triangles of s (vertices in [0, nv)) whose open cone from k holds the ray from k
+/// through triangle 0's centroid, all facing `facing`; -1 when the filters cannot tell.
+int radial_degree(const TriSet& s, int nv, const Star& st, int facing, StarScratch& w);
+
+/// True when s (vertices in [0, nv)) is certainly embedded: a combinatorial sphere, every
+/// triangle facing away from k and radial degree 1. Then no two triangles intersect but in
+/// their shared vertex or edge, and none is degenerate. False says nothing.
+bool certify_embedded(const TriSet& s, int nv, const Star& st, StarScratch& w);
+
+/// The control polyhedron's cones from k, when it is certified star-shaped around k as above.
+struct Cones {
+  bool ok = false;
+  int inside = 0;  // sign of orientation(k, u, v, x) for x inside the cone of edge (u, v)
+  int below = 0;   // sign of orientation(c0, c1, c2, x) for x on k's side of control triangle c
+  double eps = HUGE_VAL;
+  Plane lateral[kControlTriangles][3];  // through k and edge (c[i], c[i + 1])
+  int nb[kControlTriangles][3];         // the control triangle across that edge
+  Plane plane[kControlTriangles];
+  const Tri* tris = nullptr;                  // the control triangles
+  std::uint64_t nb_mask[kControlTriangles];   // the three neighbours as a set of cones
+  std::uint64_t star_mask[kControlVertices];  // the control triangles around each vertex
+};
+
+/// Certifies the control set `ctl` (built without hierarchy) star-shaped around k and fills
+/// `cones`; false (cones.ok false) when it cannot. Never throws but bad_alloc.
+bool build_cones(const TriSet& ctl, const Star& st, StarScratch& w, Cones& cones);
+
+/// Where a point lies among the cones: strictly inside `cone` (single); near its face shared
+/// with the neighbour across edge `extra` and strictly inside its other two laterals (pair); or
+/// near the ray through control vertex `extra` (star). cone < 0: undecided. `inside`: the point
+/// is certainly strictly inside the bounding volume.
+struct VertexCone {
+  enum Kind : std::uint8_t { single, pair, star };
+  int cone = -1;
+  int extra = 0;
+  Kind kind = single;
+  bool below_own = false;
+  bool inside = false;
+  std::uint64_t set = 0;  // the cones of the location (inside: for this set of cones)
+};
+
+/// Locates x by a walk through the cones from `hint`. Never throws.
+VertexCone locate_vertex(const Cones& cones, const double* x, int hint);
+
+/// True when surface triangle t certainly lies in the open bounding volume, given every
+/// vertex's location.
+bool triangle_inside(const Cones& cones, const TriSet& s, int t, const VertexCone* vcs);
+
 /// Self-intersection of a set built with its hierarchy (semantics of PMP::self_intersections:
 /// degenerate triangles are reported as the pair (t, t) and not tested further). Returns the
 /// number of intersecting pairs (1 at most when `stop_at_first`) and lists the first
@@ -211,14 +318,21 @@ inline bool separated_by_plane(const TriSet& set, int a, const TriSet& other, in
 int count_self_intersections(const TriSet& s, int max_listed,
                              std::vector<std::array<int, 2>>* listed, bool stop_at_first);
 
-/// Containment of `surface` (built with its hierarchy over `positions` and `triangles`, at least
-/// one vertex, indices checked) in the bounding volume of `cell`: fills triangles_crossing,
+/// Containment of `surface` (built over `positions` and `triangles`, at least one vertex, indices
+/// checked) in the bounding volume of `cell`: by the control cones around `star` when it is not
+/// null and certifies the polyhedron (triangles the cones cannot certify get the exact test),
+/// else by the box hierarchy (built here if the set has none). Fills triangles_crossing,
 /// vertices_outside, outside_vertices (the first options.max_listed) and vertices_on_boundary of
 /// `report`. Exact. Throws Error when no ray classifies a point (not seen in practice). Uses
 /// thread-local scratch storage: safe to call from several threads at once.
 /// verify_containment_cgal.cpp.
-void check_containment(const TriSet& surface, const std::vector<Vec3>& positions,
-                       const std::vector<Tri>& triangles, const HexCell& cell,
+void check_containment(TriSet& surface, const std::vector<Vec3>& positions,
+                       const std::vector<Tri>& triangles, const HexCell& cell, const Star* star,
                        const VerifyOptions& options, VerifyReport& report);
+
+/// A centre for the star certificates: the first of the control corners' centroid, the control
+/// vertices' centroid and the surface vertices' centroid from which every control triangle
+/// certainly faces outward; false when none does. verify_star.cpp.
+bool choose_centre(const double* control, const double* positions, int nv, Star& out);
 
 }  // namespace bubbles::geometry::verify_internal

@@ -193,7 +193,10 @@ Side classify_point(const Control& ctl, const double* pd) {
 
 struct Scratch {
   Control control;
+  Cones cones;
+  StarScratch star;
   std::vector<std::uint8_t> crossing;
+  std::vector<VertexCone> where;
   std::vector<int> parent;
   std::vector<Side> side;
 };
@@ -233,12 +236,35 @@ void mark_crossing(const TriSet& s, int level, int idx, const TriSet& ctl, int c
   }
 }
 
+/// Exact: does surface triangle t meet the boundary (any control triangle)?
+bool meets_boundary(const TriSet& s, int t, const TriSet& ctl, double eps) {
+  const Box& a = s.nodes[t];
+  for (int c = 0; c < ctl.n; ++c) {
+    const Box& b = ctl.nodes[c];
+    bool overlap = true;
+    for (int k = 0; k < 3; ++k) overlap = overlap && a.lo[k] <= b.hi[k] && b.lo[k] <= a.hi[k];
+    if (overlap && meets_control(s, t, ctl, c, eps)) return true;
+  }
+  return false;
+}
+
+/// Every vertex's location among the cones; each walk starts from the previous vertex's cone
+/// (neighbours are numbered close together).
+void locate_vertices(const TriSet& s, int nv, Scratch& w) {
+  w.where.resize(nv);
+  int hint = 0;
+  for (int v = 0; v < nv; ++v) {
+    w.where[v] = locate_vertex(w.cones, s.p(v), hint);
+    if (w.where[v].cone >= 0) hint = w.where[v].cone;
+  }
+}
+
 }  // namespace
 
 namespace verify_internal {
 
-void check_containment(const TriSet& s, const std::vector<Vec3>& positions,
-                       const std::vector<Tri>& triangles, const HexCell& cell,
+void check_containment(TriSet& s, const std::vector<Vec3>& positions,
+                       const std::vector<Tri>& triangles, const HexCell& cell, const Star* star,
                        const VerifyOptions& options, VerifyReport& report) {
   const int nv = static_cast<int>(positions.size());
   const int nt = static_cast<int>(triangles.size());
@@ -249,7 +275,19 @@ void check_containment(const TriSet& s, const std::vector<Vec3>& positions,
   // Surface triangles meeting the boundary.
   std::vector<std::uint8_t>& crossing = scratch.crossing;
   crossing.assign(nt, 0);
-  if (nt > 0) {
+  const bool by_cones = star && build_cones(ctl.set, *star, scratch.star, scratch.cones);
+  if (by_cones) {
+    locate_vertices(s, nv, scratch);
+    double m[3];
+    s.difference_bound(ctl.set, m);
+    const double eps = orientation_eps(m);
+    for (int t = 0; t < nt; ++t) {
+      if (!triangle_inside(scratch.cones, s, t, scratch.where.data())) {
+        crossing[t] = meets_boundary(s, t, ctl.set, eps);
+      }
+    }
+  } else if (nt > 0) {
+    s.build_hierarchy();
     double m[3];
     s.difference_bound(ctl.set, m);
     const double eps = orientation_eps(m);
@@ -263,6 +301,12 @@ void check_containment(const TriSet& s, const std::vector<Vec3>& positions,
   }
   for (int t = 0; t < nt; ++t) report.triangles_crossing += crossing[t];
 
+  if (by_cones) {
+    bool all_inside = true;
+    for (int v = 0; v < nv && all_inside; ++v) all_inside = scratch.where[v].inside;
+    if (all_inside) return;  // no vertex outside or on the boundary
+  }
+
   // Containment: classes of vertices joined by triangles that do not meet the boundary.
   std::vector<int>& parent = scratch.parent;
   parent.resize(nv);
@@ -274,6 +318,12 @@ void check_containment(const TriSet& s, const std::vector<Vec3>& positions,
   }
   std::vector<Side>& side = scratch.side;
   side.assign(nv, Side::unknown);
+  if (by_cones) {
+    // A class holding a vertex certified inside by its cone is inside.
+    for (int v = 0; v < nv; ++v) {
+      if (scratch.where[v].inside) side[find_root(parent, v)] = Side::inside;
+    }
+  }
   for (int v = 0; v < nv; ++v) {
     const int r = find_root(parent, v);
     if (side[r] == Side::unknown) side[r] = classify_point(ctl, positions[r].data());

@@ -18,7 +18,9 @@
 #include "geometry/exceptions.h"
 #include "geometry/hex_cell.h"
 #include "geometry/metrics.h"
+#include "geometry/surface.h"
 #include "geometry/topology.h"
+#include "geometry/verify_cgal_internal.h"
 
 namespace bubbles::geometry {
 namespace {
@@ -384,6 +386,196 @@ TEST(VerifySurface, SelfIntersectionAgreesWithCgalUnderLargeMoves) {
   }
   EXPECT_GE(self, 30);
   EXPECT_LE(self, 110);
+}
+
+/// The counts of CGAL's generic calls for `s` in `cell`: PMP::self_intersections pairs,
+/// Side_of_triangle_mesh of the control polyhedron at every vertex, and brute-force
+/// do_intersect of every surface triangle with every control triangle.
+struct CgalCounts {
+  int pairs = 0, outside = 0, on_boundary = 0, crossing = 0;
+};
+
+CgalCounts cgal_counts(const Soup& s, const HexCell& cell) {
+  CgalCounts c;
+  const CMesh mesh = to_cgal(s);
+  std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
+  PMP::self_intersections(mesh, std::back_inserter(pairs));
+  c.pairs = static_cast<int>(pairs.size());
+  const Soup ctl = refined_control(cell, 0);
+  const CMesh ctl_mesh = to_cgal(ctl);
+  CGAL::Side_of_triangle_mesh<CMesh, K> side(ctl_mesh);
+  for (const Vec3& p : s.positions) {
+    const CGAL::Bounded_side b = side(cp(p));
+    c.outside += b == CGAL::ON_UNBOUNDED_SIDE;
+    c.on_boundary += b == CGAL::ON_BOUNDARY;
+  }
+  for (const Tri& t : s.triangles) {
+    const K::Triangle_3 a(cp(s.positions[t[0]]), cp(s.positions[t[1]]), cp(s.positions[t[2]]));
+    for (const Tri& u : ctl.triangles) {
+      const K::Triangle_3 b(cp(ctl.positions[u[0]]), cp(ctl.positions[u[1]]),
+                            cp(ctl.positions[u[2]]));
+      if (CGAL::do_intersect(a, b)) {
+        ++c.crossing;
+        break;
+      }
+    }
+  }
+  return c;
+}
+
+/// verify_surface agrees with CGAL's generic calls on s; returns its report.
+VerifyReport expect_agrees(const Soup& s, const HexCell& cell, const std::string& label) {
+  const VerifyReport r = verify_surface(s.positions, s.triangles, cell);
+  const CgalCounts c = cgal_counts(s, cell);
+  EXPECT_EQ(r.self_intersecting_pairs, c.pairs) << label;
+  EXPECT_EQ(r.vertices_outside, c.outside) << label;
+  EXPECT_EQ(r.vertices_on_boundary, c.on_boundary) << label;
+  EXPECT_EQ(r.triangles_crossing, c.crossing) << label;
+  return r;
+}
+
+/// A faired depth-`depth` bubble of a random cell as a soup, with its kernel point.
+bool faired(CellKind kind, std::uint64_t seed, int depth, Soup& s, HexCell& cell, Vec3& kernel) {
+  cell = random_cell(kind, seed);
+  SurfaceOptions o;
+  o.depth = depth;
+  const Surface surf = make_surface(cell, o);
+  if (surf.status != SurfaceStatus::ok) return false;
+  s.positions = surf.positions;
+  s.triangles = surface_triangles(surf);
+  kernel = surf.kernel_point;
+  return true;
+}
+
+TEST(VerifySurface, FairedBubblesOfEveryKindAgreeWithCgal) {
+  // Faired bubbles are what the star certificates are for: each must verify valid, with the
+  // counts of CGAL's generic calls; and variants made to fail must agree with CGAL too.
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int faired_count = 0, outside = 0, boundary = 0, self = 0;
+  for (CellKind kind : kCellKinds) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      Soup s;
+      HexCell cell;
+      Vec3 k;
+      if (!faired(kind, seed, 2, s, cell, k)) continue;
+      ++faired_count;
+      const std::string name = std::string(to_string(kind)) + " seed " + std::to_string(seed);
+      const VerifyReport r = expect_agrees(s, cell, name);
+      EXPECT_TRUE(r.valid()) << name << ": " << r.verdict();
+      const int n = static_cast<int>(s.positions.size());
+      Soup t = s;  // a vertex pushed out along its ray
+      const int v = static_cast<int>(unit(rng) * n) % n;
+      t.positions[v] = k + 1.5 * (s.positions[v] - k);
+      outside += expect_agrees(t, cell, name + " pushed out").vertices_outside > 0;
+      t = s;  // a vertex exactly on a control vertex (on the boundary)
+      Vec3 control[kControlVertices];
+      control_positions(cell.corners, control);
+      t.positions[v] = control[v % kControlVertices];
+      boundary += expect_agrees(t, cell, name + " on boundary").vertices_on_boundary > 0;
+      t = s;  // a vertex pulled through the centre and past the far side: its fan crosses it
+      t.positions[v] = k - 1.3 * (s.positions[v] - k);
+      self += expect_agrees(t, cell, name + " through").self_intersecting_pairs > 0;
+      t = s;  // a small tangential push: a fold or a graze, decided exactly
+      const Vec3 d = s.positions[(v + 1) % n] - s.positions[v];
+      t.positions[v] += 0.9 * d;
+      expect_agrees(t, cell, name + " fold");
+      t = s;  // every vertex moved radially by noise: still star-shaped, maybe not contained
+      for (Vec3& p : t.positions) p = k + (1 + 0.02 * (2 * unit(rng) - 1)) * (p - k);
+      expect_agrees(t, cell, name + " radial noise");
+    }
+  }
+  std::printf(
+      "[ info ] %d faired bubbles; variants: %d outside, %d on the boundary, %d "
+      "self-intersecting\n",
+      faired_count, outside, boundary, self);
+  EXPECT_GE(faired_count, 20);
+  EXPECT_GE(outside, faired_count / 2);
+  EXPECT_GE(boundary, faired_count / 2);
+  EXPECT_GE(self, faired_count / 2);
+}
+
+TEST(VerifySurface, TwoNestedOrCoincidentCopiesAreNotEmbedded) {
+  // A surface covering every direction twice is not a sphere the star certificate accepts:
+  // two nested copies do not intersect, two coincident copies intersect everywhere.
+  Soup s;
+  HexCell cell;
+  Vec3 k;
+  ASSERT_TRUE(faired(CellKind::convex, 5, 1, s, cell, k));
+  const int n = static_cast<int>(s.positions.size());
+  for (double scale : {0.9, 1.0}) {
+    Soup t = s;
+    for (int v = 0; v < n; ++v) t.positions.push_back(k + scale * (s.positions[v] - k));
+    for (const Tri& tri : s.triangles) t.triangles.push_back({tri[0] + n, tri[1] + n, tri[2] + n});
+    const VerifyReport r = expect_agrees(t, cell, "scale " + std::to_string(scale));
+    if (scale < 1) {
+      EXPECT_TRUE(r.valid()) << r.verdict();
+    } else {
+      EXPECT_GT(r.self_intersecting_pairs, 0);
+    }
+  }
+}
+
+/// Whether the star certificates hold for s in cell: embedded, and every vertex certainly inside.
+struct Certified {
+  bool embedded = false, inside = false;
+};
+
+Certified certificates(const Soup& s, const HexCell& cell) {
+  using namespace verify_internal;
+  Certified c;
+  Vec3 control[kControlVertices];
+  control_positions(cell.corners, control);
+  const int nv = static_cast<int>(s.positions.size());
+  Star star;
+  if (!choose_centre(control[0].data(), s.positions[0].data(), nv, star)) return c;
+  TriSet set;
+  set.build(s.positions[0].data(), s.triangles.data(), static_cast<int>(s.triangles.size()), false);
+  StarScratch w;
+  c.embedded = certify_embedded(set, nv, star, w);
+  TriSet ctl;
+  ctl.build(control[0].data(), control_triangles(), kControlTriangles, false);
+  Cones cones;
+  if (!build_cones(ctl, star, w, cones)) return c;
+  c.inside = true;
+  for (int v = 0; v < nv; ++v) {
+    c.inside = c.inside && locate_vertex(cones, s.positions[v].data(), 0).inside;
+  }
+  return c;
+}
+
+TEST(VerifyStar, FairedBubblesAreCertifiedEmbeddedAndInside) {
+  // The fast path's coverage: the certificates hold for faired bubbles of the convex kind (the
+  // benchmark's), and never for a surface CGAL finds self-intersecting or not contained.
+  for (CellKind kind : kCellKinds) {
+    int made = 0, embedded = 0, inside = 0;
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      Soup s;
+      HexCell cell;
+      Vec3 k;
+      if (!faired(kind, seed, 2, s, cell, k)) continue;
+      ++made;
+      const Certified c = certificates(s, cell);
+      embedded += c.embedded;
+      inside += c.inside;
+      if (kind == CellKind::convex) {
+        EXPECT_TRUE(c.embedded) << seed;
+        EXPECT_TRUE(c.inside) << seed;
+      }
+      Soup t = s;  // through the centre and past the far side
+      t.positions[7] = k - 1.3 * (s.positions[7] - k);
+      const CgalCounts cg = cgal_counts(t, cell);
+      const Certified ct = certificates(t, cell);
+      if (cg.pairs > 0) {
+        EXPECT_FALSE(ct.embedded) << to_string(kind) << " " << seed;
+      }
+      if (cg.outside + cg.on_boundary > 0) {
+        EXPECT_FALSE(ct.inside) << to_string(kind) << " " << seed;
+      }
+    }
+    std::printf("[ info ] %s: %d faired, %d certified embedded, %d certified inside\n",
+                std::string(to_string(kind)).c_str(), made, embedded, inside);
+  }
 }
 
 TEST(VerifySurface, RejectsBadInput) {
