@@ -6,6 +6,8 @@
 //                                      iteration, as per bubble), queried at every vertex
 //   BM_Verify_CGAL_Both                the two CGAL calls together (what verify_surface replaces)
 //   BM_Verify_Project_Faired           verify_surface on the faired bubble of make_surface
+// and, further down, faired, per-kind, adaptive and self-intersecting bubbles each against the
+// CGAL calls on the same surfaces.
 // The test surface: the refined control mesh of a jittered cube, shrunk toward the cell centre
 // by 0.95 and smoothed by umbrella passes (nearly convex, smooth, strictly inside).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -15,6 +17,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "geometry/hex_cell.h"
@@ -152,7 +155,7 @@ BENCHMARK(BM_Verify_CGAL_Both)->Unit(benchmark::kMicrosecond);
 void BM_Verify_Project_Faired(benchmark::State& state) {
   const Fixture& f = fixture();
   const Surface s = make_surface(f.cell);
-  const std::vector<Tri>& tris = surface_topology(s.depth).finest().triangles;
+  const std::vector<Tri>& tris = surface_triangles(s);
   const VerifyReport check = verify_surface(s.positions, tris, f.cell);
   if (!check.valid()) state.SkipWithError(check.verdict().c_str());
   for (auto _ : state) {
@@ -161,5 +164,115 @@ void BM_Verify_Project_Faired(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Verify_Project_Faired)->Unit(benchmark::kMicrosecond);
+
+// ------------------------------------------------------------------------------------------
+// Faired bubbles with their own CGAL baseline, each pair in the same run:
+//   *_Faired_CGAL        the two CGAL calls on BM_Verify_Project_Faired's bubble
+//   *_Kinds              one faired depth-2 bubble per CellKind (9), all per iteration
+//   *_Adaptive           one adaptive (non-uniformly refined) bubble of a thin cell
+//   *_Through            the faired bubble with one vertex pulled through the far side: the
+//                        star certificates fail and verify_surface takes its general path
+
+struct Case {
+  HexCell cell;
+  std::vector<Vec3> positions;
+  std::vector<Tri> triangles;
+  CMesh mesh, control;
+};
+
+Case make_case(const HexCell& cell, const SurfaceOptions& o, bool through) {
+  Case c;
+  c.cell = cell;
+  const Surface s = make_surface(cell, o);
+  c.positions = s.positions;
+  c.triangles = surface_triangles(s);
+  if (through) c.positions[7] = s.kernel_point - 1.3 * (s.positions[7] - s.kernel_point);
+  c.mesh = to_cgal(c.positions, c.triangles);
+  std::vector<Vec3> ctl(kControlVertices);
+  control_positions(cell.corners, ctl.data());
+  c.control = to_cgal(ctl, surface_topology(0).levels[0].triangles);
+  return c;
+}
+
+const std::vector<Case>& cases(const std::string& which) {
+  static const std::vector<Case> kinds = [] {
+    std::vector<Case> v;
+    for (CellKind k : kCellKinds) v.push_back(make_case(random_cell(k, 1), {}, false));
+    return v;
+  }();
+  static const std::vector<Case> faired = {make_case(fixture().cell, {}, false)};
+  static const std::vector<Case> adaptive = [] {
+    SurfaceOptions o;
+    o.adaptive.enabled = true;
+    return std::vector<Case>{make_case(random_cell(CellKind::thin, 1), o, false)};
+  }();
+  static const std::vector<Case> through = {make_case(fixture().cell, {}, true)};
+  if (which == "kinds") return kinds;
+  if (which == "adaptive") return adaptive;
+  if (which == "through") return through;
+  return faired;
+}
+
+void project_on(benchmark::State& state, const std::string& which) {
+  const std::vector<Case>& cs = cases(which);
+  int triangles = 0;
+  for (const Case& c : cs) triangles += static_cast<int>(c.triangles.size());
+  for (auto _ : state) {
+    for (const Case& c : cs) {
+      VerifyReport r = verify_surface(c.positions, c.triangles, c.cell);
+      benchmark::DoNotOptimize(r);
+    }
+  }
+  state.counters["bubbles"] = static_cast<double>(cs.size());
+  state.counters["triangles"] = triangles;
+}
+
+void cgal_on(benchmark::State& state, const std::string& which) {
+  const std::vector<Case>& cs = cases(which);
+  for (auto _ : state) {
+    for (const Case& c : cs) {
+      bool si = CGAL::Polygon_mesh_processing::does_self_intersect(c.mesh);
+      int outside = count_outside(c.control, c.positions);
+      benchmark::DoNotOptimize(si);
+      benchmark::DoNotOptimize(outside);
+    }
+  }
+  state.counters["bubbles"] = static_cast<double>(cs.size());
+}
+
+void BM_Verify_Faired_CGAL(benchmark::State& state) {
+  cgal_on(state, "faired");
+}
+BENCHMARK(BM_Verify_Faired_CGAL)->Unit(benchmark::kMicrosecond);
+
+void BM_Verify_Kinds_Project(benchmark::State& state) {
+  project_on(state, "kinds");
+}
+BENCHMARK(BM_Verify_Kinds_Project)->Unit(benchmark::kMicrosecond);
+
+void BM_Verify_Kinds_CGAL(benchmark::State& state) {
+  cgal_on(state, "kinds");
+}
+BENCHMARK(BM_Verify_Kinds_CGAL)->Unit(benchmark::kMicrosecond);
+
+void BM_Verify_Adaptive_Project(benchmark::State& state) {
+  project_on(state, "adaptive");
+}
+BENCHMARK(BM_Verify_Adaptive_Project)->Unit(benchmark::kMicrosecond);
+
+void BM_Verify_Adaptive_CGAL(benchmark::State& state) {
+  cgal_on(state, "adaptive");
+}
+BENCHMARK(BM_Verify_Adaptive_CGAL)->Unit(benchmark::kMicrosecond);
+
+void BM_Verify_Through_Project(benchmark::State& state) {
+  project_on(state, "through");
+}
+BENCHMARK(BM_Verify_Through_Project)->Unit(benchmark::kMicrosecond);
+
+void BM_Verify_Through_CGAL(benchmark::State& state) {
+  cgal_on(state, "through");
+}
+BENCHMARK(BM_Verify_Through_CGAL)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

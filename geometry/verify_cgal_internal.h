@@ -307,8 +307,10 @@ struct VertexCone {
 VertexCone locate_vertex(const Cones& cones, const double* x, int hint);
 
 /// True when surface triangle t certainly lies in the open bounding volume, given every
-/// vertex's location.
-bool triangle_inside(const Cones& cones, const TriSet& s, int t, const VertexCone* vcs);
+/// vertex's location. Else `confined` is the set of control triangles (bit c for triangle c)
+/// that alone the triangle can meet (all bits when nothing is known).
+bool triangle_inside(const Cones& cones, const TriSet& s, int t, const VertexCone* vcs,
+                     std::uint64_t& confined);
 
 /// Self-intersection of a set built with its hierarchy (semantics of PMP::self_intersections:
 /// degenerate triangles are reported as the pair (t, t) and not tested further). Returns the

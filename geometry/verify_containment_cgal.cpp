@@ -236,10 +236,12 @@ void mark_crossing(const TriSet& s, int level, int idx, const TriSet& ctl, int c
   }
 }
 
-/// Exact: does surface triangle t meet the boundary (any control triangle)?
-bool meets_boundary(const TriSet& s, int t, const TriSet& ctl, double eps) {
+/// Exact: does surface triangle t meet the boundary? Only the control triangles in `among`
+/// (bit c for triangle c) are tested: the others are known not to meet it.
+bool meets_boundary(const TriSet& s, int t, const TriSet& ctl, double eps, std::uint64_t among) {
   const Box& a = s.nodes[t];
   for (int c = 0; c < ctl.n; ++c) {
+    if (!(among >> c & 1)) continue;
     const Box& b = ctl.nodes[c];
     bool overlap = true;
     for (int k = 0; k < 3; ++k) overlap = overlap && a.lo[k] <= b.hi[k] && b.lo[k] <= a.hi[k];
@@ -282,8 +284,9 @@ void check_containment(TriSet& s, const std::vector<Vec3>& positions,
     s.difference_bound(ctl.set, m);
     const double eps = orientation_eps(m);
     for (int t = 0; t < nt; ++t) {
-      if (!triangle_inside(scratch.cones, s, t, scratch.where.data())) {
-        crossing[t] = meets_boundary(s, t, ctl.set, eps);
+      std::uint64_t among;
+      if (!triangle_inside(scratch.cones, s, t, scratch.where.data(), among)) {
+        crossing[t] = meets_boundary(s, t, ctl.set, eps, among);
       }
     }
   } else if (nt > 0) {

@@ -109,21 +109,32 @@ bool covered_by_outer_planes(const Cones& cones, Mask set) {
   return reach == set;
 }
 
-/// Every point strictly below the control plane of every cone of S and strictly inside the
-/// lateral planes of S's outer edges. Point q is not tested against the cones of skip[q]: it is
-/// known to pass for a subset of S there (below their planes, and inside their outer laterals,
-/// which include every outer lateral of S on those cones).
-bool points_inside(const Cones& cones, Mask set, const double* const* pts, const Mask* skip,
+/// Every point strictly inside the lateral planes of S's outer edges. Point q is not tested on
+/// the cones of skip[q], a subset of S whose outer laterals it is known to be inside (they
+/// include every outer lateral of S on those cones).
+bool points_within(const Cones& cones, Mask set, const double* const* pts, const Mask* skip,
                    int np) {
+  for (Mask m = set; m; m &= m - 1) {
+    const int c = lowest(m);
+    for (int e = 0; e < 3; ++e) {
+      if (set & bit(cones.nb[c][e])) continue;
+      for (int q = 0; q < np; ++q) {
+        if (skip[q] & bit(c)) continue;
+        if (filtered_side(cones.lateral[c][e], pts[q], cones.eps) != cones.inside) return false;
+      }
+    }
+  }
+  return true;
+}
+
+/// Every point strictly below the control plane of every cone of S (but those of skip[q]).
+bool points_below(const Cones& cones, Mask set, const double* const* pts, const Mask* skip,
+                  int np) {
   for (Mask m = set; m; m &= m - 1) {
     const int c = lowest(m);
     for (int q = 0; q < np; ++q) {
       if (skip[q] & bit(c)) continue;
       if (filtered_side(cones.plane[c], pts[q], cones.eps) != cones.below) return false;
-      for (int e = 0; e < 3; ++e) {
-        if (set & bit(cones.nb[c][e])) continue;
-        if (filtered_side(cones.lateral[c][e], pts[q], cones.eps) != cones.inside) return false;
-      }
     }
   }
   return true;
@@ -376,34 +387,46 @@ VertexCone locate_vertex(const Cones& cones, const double* x, int hint) {
     } else {
       vc.set = location_mask(cones, vc);
       const Mask skip = 0;
-      vc.inside =
-          covered_by_outer_planes(cones, vc.set) && points_inside(cones, vc.set, &x, &skip, 1);
+      vc.inside = covered_by_outer_planes(cones, vc.set) &&
+                  points_within(cones, vc.set, &x, &skip, 1) &&
+                  points_below(cones, vc.set, &x, &skip, 1);
     }
     return vc;
   }
   return vc;  // the walk cycled (possible in a badly shaped cone complex): undecided
 }
 
-bool triangle_inside(const Cones& cones, const TriSet& s, int t, const VertexCone* vcs) {
+bool triangle_inside(const Cones& cones, const TriSet& s, int t, const VertexCone* vcs,
+                     std::uint64_t& confined) {
+  confined = ~Mask{0};
   const Tri& x = s.tris[t];
   const VertexCone* v[3] = {&vcs[x[0]], &vcs[x[1]], &vcs[x[2]]};
   for (int k = 0; k < 3; ++k) {
-    if (!v[k]->inside) return false;
+    if (v[k]->cone < 0) return false;
   }
+  const bool all_inside = v[0]->inside && v[1]->inside && v[2]->inside;
   // All three inside for one cone set S (covered by its outer planes): the triangle is inside
-  // the same convex conditions. Most triangles end here.
-  if (v[0]->set == v[1]->set && v[1]->set == v[2]->set) return true;
+  // by the same convex conditions. Most triangles end here.
+  if (all_inside && v[0]->set == v[1]->set && v[1]->set == v[2]->set) return true;
   // The union S of the three sets: when S is covered by its outer planes and the three
-  // vertices are strictly inside those planes and below every plane of S, so is the triangle
-  // (all are convex conditions), and each of its points lies in a closed cone of S strictly
-  // below that cone's plane: strictly inside.
+  // vertices are strictly inside those planes, so is the triangle (a convex condition): it lies
+  // in the closed cones of S and can meet the boundary only in S's control triangles (a point
+  // of another control triangle in a cone of S is on their shared edge or vertex). Below every
+  // plane of S too, each of its points is strictly inside.
   const Mask set = v[0]->set | v[1]->set | v[2]->set;
-  // A vertex's own set is covered (its `inside` says so); the union often is one of them.
-  const bool known = set == v[0]->set || set == v[1]->set || set == v[2]->set;
-  if (!known && !covered_by_outer_planes(cones, set)) return false;
+  // A set known covered: a single cone, or the set of a vertex found inside.
+  auto known = [&](int k) { return v[k]->kind == VertexCone::single || v[k]->inside; };
+  bool covered = false;
+  for (int k = 0; k < 3; ++k) covered = covered || (set == v[k]->set && known(k));
+  if (!covered && !covered_by_outer_planes(cones, set)) return false;
   const double* pts[3] = {s.p(x[0]), s.p(x[1]), s.p(x[2])};
-  const Mask skip[3] = {v[0]->set, v[1]->set, v[2]->set};
-  return points_inside(cones, set, pts, skip, 3);
+  Mask skip[3];
+  for (int k = 0; k < 3; ++k) skip[k] = known(k) ? v[k]->set : 0;
+  if (!points_within(cones, set, pts, skip, 3)) return false;
+  confined = set;
+  // Below the planes: a vertex found inside passed them for its own set already.
+  for (int k = 0; k < 3; ++k) skip[k] = v[k]->inside ? v[k]->set : 0;
+  return points_below(cones, set, pts, skip, 3);
 }
 
 }  // namespace bubbles::geometry::verify_internal

@@ -434,11 +434,14 @@ VerifyReport expect_agrees(const Soup& s, const HexCell& cell, const std::string
   return r;
 }
 
-/// A faired depth-`depth` bubble of a random cell as a soup, with its kernel point.
-bool faired(CellKind kind, std::uint64_t seed, int depth, Soup& s, HexCell& cell, Vec3& kernel) {
+/// A faired depth-`depth` bubble of a random cell as a soup, with its kernel point; adaptive
+/// (non-uniformly refined, its own triangles) when `adaptive`.
+bool faired(CellKind kind, std::uint64_t seed, int depth, Soup& s, HexCell& cell, Vec3& kernel,
+            bool adaptive = false) {
   cell = random_cell(kind, seed);
   SurfaceOptions o;
   o.depth = depth;
+  o.adaptive.enabled = adaptive;
   const Surface surf = make_surface(cell, o);
   if (surf.status != SurfaceStatus::ok) return false;
   s.positions = surf.positions;
@@ -493,6 +496,28 @@ TEST(VerifySurface, FairedBubblesOfEveryKindAgreeWithCgal) {
   EXPECT_GE(outside, faired_count / 2);
   EXPECT_GE(boundary, faired_count / 2);
   EXPECT_GE(self, faired_count / 2);
+}
+
+TEST(VerifySurface, AdaptiveBubblesAgreeWithCgal) {
+  // Non-uniformly refined surfaces (their own triangle lists, T-junction-free red-green
+  // refinement): the same verdicts as CGAL, valid as made, and a vertex pushed out or through.
+  int refined = 0;
+  for (CellKind kind : kCellKinds) {
+    Soup s;
+    HexCell cell;
+    Vec3 k;
+    if (!faired(kind, 3, 2, s, cell, k, true)) continue;
+    refined += s.triangles.size() > 768;
+    const std::string name = std::string(to_string(kind)) + " adaptive";
+    EXPECT_TRUE(expect_agrees(s, cell, name).valid()) << name;
+    const int v = static_cast<int>(s.positions.size()) - 1;  // the refinement's last vertex
+    Soup t = s;
+    t.positions[v] = k + 1.5 * (s.positions[v] - k);
+    expect_agrees(t, cell, name + " pushed out");
+    t.positions[v] = k - 1.3 * (s.positions[v] - k);
+    expect_agrees(t, cell, name + " through");
+  }
+  EXPECT_GE(refined, 3);  // the fixture must hold refined surfaces
 }
 
 TEST(VerifySurface, TwoNestedOrCoincidentCopiesAreNotEmbedded) {
@@ -573,8 +598,19 @@ TEST(VerifyStar, FairedBubblesAreCertifiedEmbeddedAndInside) {
         EXPECT_FALSE(ct.inside) << to_string(kind) << " " << seed;
       }
     }
-    std::printf("[ info ] %s: %d faired, %d certified embedded, %d certified inside\n",
-                std::string(to_string(kind)).c_str(), made, embedded, inside);
+    int adaptive = 0, adaptive_certified = 0;
+    for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+      Soup s;
+      HexCell cell;
+      Vec3 k;
+      if (!faired(kind, seed, 2, s, cell, k, true)) continue;
+      ++adaptive;
+      const Certified c = certificates(s, cell);
+      adaptive_certified += c.embedded && c.inside;
+    }
+    std::printf(
+        "[ info ] %s: %d faired, %d certified embedded, %d certified inside; adaptive %d of %d\n",
+        std::string(to_string(kind)).c_str(), made, embedded, inside, adaptive_certified, adaptive);
   }
 }
 
