@@ -267,6 +267,52 @@ TEST(VerifySurface, VertexExactlyOnTheBoundary) {
 
 // (e) ---------------------------------------------------------------------------------------
 
+/// The counts of CGAL's generic calls for `s` in `cell`: PMP::self_intersections pairs,
+/// Side_of_triangle_mesh of the control polyhedron at every vertex, and brute-force
+/// do_intersect of every surface triangle with every control triangle.
+struct CgalCounts {
+  int pairs = 0, outside = 0, on_boundary = 0, crossing = 0;
+};
+
+CgalCounts cgal_counts(const Soup& s, const HexCell& cell) {
+  CgalCounts c;
+  const CMesh mesh = to_cgal(s);
+  std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
+  PMP::self_intersections(mesh, std::back_inserter(pairs));
+  c.pairs = static_cast<int>(pairs.size());
+  const Soup ctl = refined_control(cell, 0);
+  const CMesh ctl_mesh = to_cgal(ctl);
+  CGAL::Side_of_triangle_mesh<CMesh, K> side(ctl_mesh);
+  for (const Vec3& p : s.positions) {
+    const CGAL::Bounded_side b = side(cp(p));
+    c.outside += b == CGAL::ON_UNBOUNDED_SIDE;
+    c.on_boundary += b == CGAL::ON_BOUNDARY;
+  }
+  for (const Tri& t : s.triangles) {
+    const K::Triangle_3 a(cp(s.positions[t[0]]), cp(s.positions[t[1]]), cp(s.positions[t[2]]));
+    for (const Tri& u : ctl.triangles) {
+      const K::Triangle_3 b(cp(ctl.positions[u[0]]), cp(ctl.positions[u[1]]),
+                            cp(ctl.positions[u[2]]));
+      if (CGAL::do_intersect(a, b)) {
+        ++c.crossing;
+        break;
+      }
+    }
+  }
+  return c;
+}
+
+/// verify_surface agrees with CGAL's generic calls on s; returns its report.
+VerifyReport expect_agrees(const Soup& s, const HexCell& cell, const std::string& label) {
+  const VerifyReport r = verify_surface(s.positions, s.triangles, cell);
+  const CgalCounts c = cgal_counts(s, cell);
+  EXPECT_EQ(r.self_intersecting_pairs, c.pairs) << label;
+  EXPECT_EQ(r.vertices_outside, c.outside) << label;
+  EXPECT_EQ(r.vertices_on_boundary, c.on_boundary) << label;
+  EXPECT_EQ(r.triangles_crossing, c.crossing) << label;
+  return r;
+}
+
 TEST(VerifySurface, AgreesWithCgalGenericCalls) {
   std::mt19937_64 rng(20240611);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -293,42 +339,13 @@ TEST(VerifySurface, AgreesWithCgalGenericCalls) {
     }
     const VerifyReport r = verify_surface(s.positions, s.triangles, cell);
 
-    // Self-intersections: PMP::self_intersections pair count and does_self_intersect.
-    const CMesh mesh = to_cgal(s);
-    std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
-    PMP::self_intersections(mesh, std::back_inserter(pairs));
-    ASSERT_EQ(r.self_intersecting_pairs, static_cast<int>(pairs.size())) << "case " << i;
-    ASSERT_EQ(r.self_intersecting_pairs > 0, PMP::does_self_intersect(mesh)) << "case " << i;
-
-    // Containment: Side_of_triangle_mesh of the control polyhedron, every vertex.
-    const Soup ctl = refined_control(cell, 0);
-    const CMesh ctl_mesh = to_cgal(ctl);
-    CGAL::Side_of_triangle_mesh<CMesh, K> side(ctl_mesh);
-    int n_out = 0, n_on = 0;
-    for (const Vec3& p : s.positions) {
-      const CGAL::Bounded_side b = side(cp(p));
-      n_out += b == CGAL::ON_UNBOUNDED_SIDE;
-      n_on += b == CGAL::ON_BOUNDARY;
-    }
-    ASSERT_EQ(r.vertices_outside, n_out) << "case " << i;
-    ASSERT_EQ(r.vertices_on_boundary, n_on) << "case " << i;
-
-    // Triangles meeting the boundary: brute force do_intersect.
-    int n_cross = 0;
-    for (const Tri& t : s.triangles) {
-      const K::Triangle_3 a(cp(s.positions[t[0]]), cp(s.positions[t[1]]), cp(s.positions[t[2]]));
-      bool meets = false;
-      for (const Tri& c : ctl.triangles) {
-        const K::Triangle_3 b(cp(ctl.positions[c[0]]), cp(ctl.positions[c[1]]),
-                              cp(ctl.positions[c[2]]));
-        if (CGAL::do_intersect(a, b)) {
-          meets = true;
-          break;
-        }
-      }
-      n_cross += meets;
-    }
-    ASSERT_EQ(r.triangles_crossing, n_cross) << "case " << i;
+    // PMP::self_intersections, does_self_intersect, Side_of_triangle_mesh, do_intersect.
+    const CgalCounts c = cgal_counts(s, cell);
+    ASSERT_EQ(r.self_intersecting_pairs, c.pairs) << "case " << i;
+    ASSERT_EQ(r.self_intersecting_pairs > 0, PMP::does_self_intersect(to_cgal(s))) << "case " << i;
+    ASSERT_EQ(r.vertices_outside, c.outside) << "case " << i;
+    ASSERT_EQ(r.vertices_on_boundary, c.on_boundary) << "case " << i;
+    ASSERT_EQ(r.triangles_crossing, c.crossing) << "case " << i;
 
     valid += r.valid();
     outside += r.vertices_outside > 0;
@@ -386,52 +403,6 @@ TEST(VerifySurface, SelfIntersectionAgreesWithCgalUnderLargeMoves) {
   }
   EXPECT_GE(self, 30);
   EXPECT_LE(self, 110);
-}
-
-/// The counts of CGAL's generic calls for `s` in `cell`: PMP::self_intersections pairs,
-/// Side_of_triangle_mesh of the control polyhedron at every vertex, and brute-force
-/// do_intersect of every surface triangle with every control triangle.
-struct CgalCounts {
-  int pairs = 0, outside = 0, on_boundary = 0, crossing = 0;
-};
-
-CgalCounts cgal_counts(const Soup& s, const HexCell& cell) {
-  CgalCounts c;
-  const CMesh mesh = to_cgal(s);
-  std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
-  PMP::self_intersections(mesh, std::back_inserter(pairs));
-  c.pairs = static_cast<int>(pairs.size());
-  const Soup ctl = refined_control(cell, 0);
-  const CMesh ctl_mesh = to_cgal(ctl);
-  CGAL::Side_of_triangle_mesh<CMesh, K> side(ctl_mesh);
-  for (const Vec3& p : s.positions) {
-    const CGAL::Bounded_side b = side(cp(p));
-    c.outside += b == CGAL::ON_UNBOUNDED_SIDE;
-    c.on_boundary += b == CGAL::ON_BOUNDARY;
-  }
-  for (const Tri& t : s.triangles) {
-    const K::Triangle_3 a(cp(s.positions[t[0]]), cp(s.positions[t[1]]), cp(s.positions[t[2]]));
-    for (const Tri& u : ctl.triangles) {
-      const K::Triangle_3 b(cp(ctl.positions[u[0]]), cp(ctl.positions[u[1]]),
-                            cp(ctl.positions[u[2]]));
-      if (CGAL::do_intersect(a, b)) {
-        ++c.crossing;
-        break;
-      }
-    }
-  }
-  return c;
-}
-
-/// verify_surface agrees with CGAL's generic calls on s; returns its report.
-VerifyReport expect_agrees(const Soup& s, const HexCell& cell, const std::string& label) {
-  const VerifyReport r = verify_surface(s.positions, s.triangles, cell);
-  const CgalCounts c = cgal_counts(s, cell);
-  EXPECT_EQ(r.self_intersecting_pairs, c.pairs) << label;
-  EXPECT_EQ(r.vertices_outside, c.outside) << label;
-  EXPECT_EQ(r.vertices_on_boundary, c.on_boundary) << label;
-  EXPECT_EQ(r.triangles_crossing, c.crossing) << label;
-  return r;
 }
 
 /// A faired depth-`depth` bubble of a random cell as a soup, with its kernel point; adaptive
