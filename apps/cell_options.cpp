@@ -83,7 +83,7 @@ g::SurfaceOptions surface_options_from(Args& a) {
   }
   o.hibernate_face_centres = !a.flag("no-hibernate");
   o.adaptive.enabled = a.flag("adaptive");
-  o.adaptive.max_triangles = a.integer("max-triangles", o.adaptive.max_triangles, 1,
+  o.adaptive.max_triangles = a.integer("max-triangles", o.adaptive.max_triangles, 0,
                                        g::triangle_count(g::kMaxDepth));
   o.adaptive.angle_threshold_deg =
       a.number("adaptive-threshold", o.adaptive.angle_threshold_deg, 0, 179.999);
@@ -110,7 +110,8 @@ const char* const kSurfaceOptionsHelp =
     "reflex-hex-edges)\n"
     "  --no-hibernate         let face centres move at every level\n"
     "  --adaptive             refine where the surface bends after the uniform depth (off)\n"
-    "  --max-triangles N      adaptive triangle budget (default 1536, twice depth 2's count)\n"
+    "  --max-triangles N      adaptive triangle budget (default 0: twice the uniform count,\n"
+    "                         1536 at depth 2)\n"
     "  --adaptive-threshold A refine edges whose neighbour angle exceeds A degrees (default 20)\n"
     "  --adaptive-rounds N    refinement rounds, 1..8 (default 3)\n"
     "  --adaptive-radial-iterations N  radial smoothing steps on the refined surface (default "

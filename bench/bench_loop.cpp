@@ -174,9 +174,10 @@ void BM_Loop_Project_Limit(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-// The timed loop of the surface benchmarks: make_surface over the jittered cubes in turn.
-void time_surfaces(benchmark::State& state, const SurfaceOptions& options) {
-  const auto& cells = jittered_cubes();
+// The timed loop of the surface benchmarks: make_surface over the cells in turn (by default the
+// jittered cubes).
+void time_surfaces(benchmark::State& state, const SurfaceOptions& options,
+                   const std::vector<HexCell>& cells = jittered_cubes()) {
   SurfaceWorkspace work;
   Surface out;
   std::size_t i = 0;
@@ -205,6 +206,19 @@ void BM_Surface_Faired_Portable(benchmark::State& state) {
   in::set_radial_kernels(in::RadialKernels::automatic);
 }
 
+// Adaptive subdivision (docs/adaptive-subdivision.md) where it refines: thin cells (random_cell's
+// thin kind, 3-10% thick), the default uniform bubble against the same with adaptive on.
+void BM_Surface_Thin(benchmark::State& state) {
+  static const std::vector<HexCell> cells = [] {
+    std::vector<HexCell> c;
+    for (int i = 0; i < 64; ++i) c.push_back(random_cell(CellKind::thin, 500 + i));
+    return c;
+  }();
+  SurfaceOptions options;
+  options.adaptive.enabled = state.range(0) != 0;
+  time_surfaces(state, options, cells);
+}
+
 BENCHMARK(BM_Loop_OpenSubdiv_FromScratch)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_OpenSubdiv_CachedStencil)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_OpenMesh_LoopT)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
@@ -224,5 +238,6 @@ BENCHMARK(BM_Surface_Faired)
     ->Args({3, 0, 0, 0})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Surface_Faired_Portable)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Surface_Thin)->ArgName("adaptive")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

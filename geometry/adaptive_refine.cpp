@@ -160,7 +160,7 @@ int mark(AdaptiveScratch& s, int k) {
 
 // One round: the edges bending above the threshold, worst first, as many as the budget allows.
 // False when none is refined.
-bool refine_round(const AdaptiveOptions& a, AdaptiveScratch& s) {
+bool refine_round(const AdaptiveOptions& a, int budget, AdaptiveScratch& s) {
   build_edges(s);
   s.candidates.clear();
   for (int e = 0; e < static_cast<int>(s.edges.size()); ++e) {
@@ -171,10 +171,10 @@ bool refine_round(const AdaptiveOptions& a, AdaptiveScratch& s) {
                    [&](int x, int y) { return s.angle[x] > s.angle[y]; });
   // The count grows with k: the largest k within the budget, by bisection.
   int lo = 0, hi = static_cast<int>(s.candidates.size());
-  if (mark(s, hi) > a.max_triangles) {
+  if (mark(s, hi) > budget) {
     while (hi - lo > 1) {
       const int mid = (lo + hi) / 2;
-      (mark(s, mid) <= a.max_triangles ? lo : hi) = mid;
+      (mark(s, mid) <= budget ? lo : hi) = mid;
     }
     if (lo == 0) return false;
     mark(s, lo);
@@ -300,9 +300,11 @@ void validate_adaptive(const SurfaceOptions& o) {
                        "surface of that depth); depth is " +
                        std::to_string(o.depth));
   }
-  if (a.max_triangles < triangle_count(o.depth) || a.max_triangles > triangle_count(kMaxDepth)) {
+  if (a.max_triangles != 0 &&
+      (a.max_triangles < triangle_count(o.depth) || a.max_triangles > triangle_count(kMaxDepth))) {
     throw InvalidInput("adaptive max_triangles " + std::to_string(a.max_triangles) +
-                       " is out of range " + std::to_string(triangle_count(o.depth)) + ".." +
+                       " is neither 0 (twice the uniform count) nor in " +
+                       std::to_string(triangle_count(o.depth)) + ".." +
                        std::to_string(triangle_count(kMaxDepth)) + " (the uniform count of depth " +
                        std::to_string(o.depth) + " up to that of depth " +
                        std::to_string(kMaxDepth) + ")");
@@ -333,9 +335,11 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   s.tris = F.triangles;
   s.patch = F.control_triangle;
   s.uv = F.tex_coords;
+  const int budget = o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles
+                                                  : 2 * triangle_count(topo.depth);
   bool refined = false;
   for (int round = 0; round < o.adaptive.rounds; ++round) {
-    if (!refine_round(o.adaptive, s)) break;
+    if (!refine_round(o.adaptive, budget, s)) break;
     refined = true;
   }
   if (!refined) return;

@@ -39,8 +39,9 @@ enum class HardRule : std::uint8_t {
 /// keep their uniform indices, so traces by vertex keep working.
 struct AdaptiveOptions {
   bool enabled = false;
-  /// Triangle budget; 1,536 is twice the uniform depth-2 count. At least the uniform count.
-  int max_triangles = 1536;
+  /// Triangle budget: 0 (the default) is twice the uniform count of `depth` (1,536 at depth 2);
+  /// otherwise at least the uniform count.
+  int max_triangles = 0;
   /// Edges whose neighbour angle is above this are refined; in [0, 180).
   double angle_threshold_deg = 20;
   /// Refinement rounds; each can split a triangle made by the one before. 1..8.
@@ -81,6 +82,13 @@ struct SurfaceOptions {
   int radial_iterations = 60;
   double radial_threshold_deg = 10;  ///< angles below this cost nothing; in [0, 90)
   double radial_volume_weight = 0.03;  ///< outward push against the smoothing; >= 0
+  /// Collapsed hex edges (not in the paper, docs/fairing.md "Collapsed hex edges"): a control
+  /// triangle whose shortest side is below this fraction of its longest is a sliver (a nearly
+  /// collapsed hex edge, a face collapsed to a segment). The vertices born on slivers move only
+  /// along their rays from the kernel point during the passes, and in the radial smoothing their
+  /// radii are interpolated from their neighbours' instead of descended. Needs the radial
+  /// smoothing; 0 turns it off. In [0, 0.5].
+  double sliver_edge_ratio = 0.05;
   /// Damping lambda of the umbrella operator (eq. 2), 0 < lambda < 1.
   double lambda = 0.5;
   /// Face centres (hibernate vertices) join only the passes of the finest level.

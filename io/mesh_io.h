@@ -81,6 +81,11 @@ struct BubbleMeshes {
   /// Positions of each bubble (not null), each indexed like a level of the topology (the
   /// finest for a geometry::Surface); bubbles may be at different levels.
   std::vector<const std::vector<Vec3>*> positions;
+  /// Empty, or one entry per bubble: its own triangles and texture coordinates (an adaptive
+  /// geometry::Surface: surface_triangles, surface_tex_coords; both non-null), or null for the
+  /// topology level its positions match.
+  std::vector<const std::vector<Tri>*> triangles;
+  std::vector<const std::vector<std::array<Vec2, 3>>*> tex_coords;
   /// One id per bubble, written as the PLY vertex property `int bubble_id` (so within int32).
   std::vector<std::int64_t> ids;
   /// Written as PLY vertex properties `float <name>`, each vertex taking its bubble's value

@@ -361,6 +361,12 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
     throw InvalidInput(fn + ": " + std::to_string(bubbles.ids.size()) + " ids for " +
                        std::to_string(nb) + " bubbles");
   }
+  if ((!bubbles.triangles.empty() && bubbles.triangles.size() != nb) ||
+      bubbles.tex_coords.size() != bubbles.triangles.size()) {
+    throw InvalidInput(fn + ": " + std::to_string(bubbles.triangles.size()) +
+                       " triangle lists and " + std::to_string(bubbles.tex_coords.size()) +
+                       " texture coordinate lists for " + std::to_string(nb) + " bubbles");
+  }
   if (!options.scalar.empty()) {
     throw InvalidInput(fn + ": options.scalar must be empty (colour by a bubble scalar instead)");
   }
@@ -424,20 +430,34 @@ void write_bubbles(const std::string& path, const geometry::SurfaceTopology& top
       throw InvalidInput(fn + ": id " + std::to_string(bubbles.ids[b]) + " of bubble " +
                          std::to_string(b) + " does not fit the PLY int bubble_id");
     }
-    const geometry::TopologyLevel* level = level_with(topology, p->size());
-    if (level == nullptr) {
+    const bool own = !bubbles.triangles.empty() && bubbles.triangles[b] != nullptr;
+    const geometry::TopologyLevel* level = own ? nullptr : level_with(topology, p->size());
+    if (!own && level == nullptr) {
       throw InvalidInput(fn + ": bubble " + std::to_string(b) + " has " +
                          std::to_string(p->size()) +
                          " positions, which match no level of the depth-" +
                          std::to_string(topology.depth) + " topology");
     }
+    const std::vector<Tri>& tris = own ? *bubbles.triangles[b] : level->triangles;
+    const std::vector<std::array<Vec2, 3>>* uv = own ? bubbles.tex_coords[b] : &level->tex_coords;
+    if (uv == nullptr || uv->size() != tris.size()) {
+      throw InvalidInput(fn + ": bubble " + std::to_string(b) +
+                         " has its own triangles but not one texture coordinate triple each");
+    }
     const int offset = static_cast<int>(positions.size());
+    for (const Tri& t : tris) {
+      for (int k : t) {
+        if (k < 0 || static_cast<std::size_t>(k) >= p->size()) {
+          throw InvalidInput(fn + ": bubble " + std::to_string(b) + ": a triangle names vertex " +
+                             std::to_string(k) + " of " + std::to_string(p->size()));
+        }
+      }
+      triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    }
     positions.insert(positions.end(), p->begin(), p->end());
     vertex_bubble.insert(vertex_bubble.end(), p->size(), static_cast<int>(b));
-    for (const Tri& t : level->triangles)
-      triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
     if (options.tex_coords && format == "ply") {
-      m.corner_uv.insert(m.corner_uv.end(), level->tex_coords.begin(), level->tex_coords.end());
+      m.corner_uv.insert(m.corner_uv.end(), uv->begin(), uv->end());
     }
     if (colour != nullptr) opts.scalar.insert(opts.scalar.end(), p->size(), colour->values[b]);
   }

@@ -261,7 +261,7 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
               {"depth", "fairing", "iterations_per_level", "final_iterations", "finishing_pairs",
                "finishing_lambda", "finishing_mu", "normalised_frame", "radial_iterations",
                "radial_threshold_deg", "radial_volume_weight", "lambda", "hibernate_face_centres",
-               "hard_rule", "containment_margin"});
+               "hard_rule", "containment_margin", "adaptive"});
   geometry::SurfaceOptions& so = s.surface;
   so.depth = o.int_range("depth", so.depth, 0, geometry::kMaxDepth);
   if (const json* f = o.find("fairing")) {
@@ -304,6 +304,31 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
     so.containment_margin = number(c, *m, o.key("containment_margin"));
     require(c, o.key("containment_margin"), so.containment_margin >= 0 && so.containment_margin < 1,
             "in [0, 1)", so.containment_margin);
+  }
+  if (const json* a = o.find("adaptive")) {
+    geometry::AdaptiveOptions& ad = so.adaptive;
+    if (const json* q = switch_section(c, *a, o.key("adaptive"), ad.enabled)) {
+      const Obj ao(c, *q, o.key("adaptive"),
+                   {"enabled", "max_triangles", "angle_threshold_deg", "rounds",
+                    "radial_iterations"});
+      ad.enabled = ao.flag("enabled", true);
+      ad.max_triangles = ao.int_range("max_triangles", ad.max_triangles, 0,
+                                      geometry::triangle_count(geometry::kMaxDepth));
+      require(c, ao.key("max_triangles"),
+              ad.max_triangles == 0 || ad.max_triangles >= geometry::triangle_count(so.depth),
+              "0 (twice the uniform count) or at least the uniform count of the depth",
+              ad.max_triangles);
+      if (const json* t = ao.find("angle_threshold_deg")) {
+        ad.angle_threshold_deg = number(c, *t, ao.key("angle_threshold_deg"));
+        require(c, ao.key("angle_threshold_deg"),
+                ad.angle_threshold_deg >= 0 && ad.angle_threshold_deg < 180, "in [0, 180)",
+                ad.angle_threshold_deg);
+      }
+      ad.rounds = ao.int_range("rounds", ad.rounds, 1, 8);
+      ad.radial_iterations = ao.int_range("radial_iterations", ad.radial_iterations, 0, 10000);
+    }
+    require(c, o.key("adaptive"), !ad.enabled || so.depth >= 1, "used with depth 1 or more",
+            so.depth);
   }
 }
 

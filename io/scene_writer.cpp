@@ -261,7 +261,13 @@ json scene_json(const Scene& s, const fs::path& dir) {
                   {"lambda", so.lambda},
                   {"hibernate_face_centres", so.hibernate_face_centres},
                   {"hard_rule", hard_rules[static_cast<int>(so.hard_rule)]},
-                  {"containment_margin", so.containment_margin}};
+                  {"containment_margin", so.containment_margin},
+                  {"adaptive",
+                   {{"enabled", so.adaptive.enabled},
+                    {"max_triangles", so.adaptive.max_triangles},
+                    {"angle_threshold_deg", so.adaptive.angle_threshold_deg},
+                    {"rounds", so.adaptive.rounds},
+                    {"radial_iterations", so.adaptive.radial_iterations}}}};
   o["lifecycle"] = lifecycle_json(s.simulation);
   const SceneColour& c = s.colour;
   json range = c.auto_range ? json("auto") : json::array({c.range_min, c.range_max});

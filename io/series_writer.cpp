@@ -186,7 +186,7 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
   surface_volumes_.resize(alive.size());
   for (std::size_t i = 0; i < alive.size(); ++i) {
     surface_volumes_[i] =
-        geometry::enclosed_volume(surfaces_[i].positions, topo.finest().triangles);
+        geometry::enclosed_volume(surfaces_[i].positions, geometry::surface_triangles(surfaces_[i]));
   }
 
   // A step whose files cannot all be written leaves none of them: the ones already renamed into
@@ -199,6 +199,9 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
       for (std::size_t i = 0; i < alive.size(); ++i) {
         const flow::Bubble& b = sim.bubbles()[alive[i]];
         meshes.positions.push_back(&surfaces_[i].positions);
+        const bool own = geometry::is_adaptive(surfaces_[i]);
+        meshes.triangles.push_back(own ? &surfaces_[i].triangles : nullptr);
+        meshes.tex_coords.push_back(own ? &surfaces_[i].tex_coords : nullptr);
         meshes.ids.push_back(b.id);
         volume.push_back(b.volume);
         relative.push_back(b.relative_volume());
@@ -251,7 +254,8 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
         v.surface_volume = surface_volumes_[i];
         std::vector<const double*> point_values;
         for (const auto& a : vertex_values_) point_values.push_back(a.data() + first_vertex[i]);
-        vtp_.add(topo, surfaces_[i].positions, v, point_values);
+        vtp_.add(geometry::surface_triangles(surfaces_[i]), surfaces_[i].positions, v,
+                 point_values);
       }
       written.push_back(step_file("bubbles", step, "vtp"));
       VtpOptions vo;

@@ -132,6 +132,11 @@ class BubblePolyDataBuilder {
   /// have one (non-null) pointer per point array; the builder is then unchanged.
   void add(const geometry::SurfaceTopology& topology, const std::vector<Vec3>& positions,
            const BubbleValues& values, const std::vector<const double*>& point_values = {});
+  /// Appends one bubble with its own triangles (an adaptive surface, geometry::surface_triangles),
+  /// as add() above otherwise. Throws InvalidInput also when a triangle names a vertex outside
+  /// `positions`.
+  void add(const std::vector<Tri>& triangles, const std::vector<Vec3>& positions,
+           const BubbleValues& values, const std::vector<const double*>& point_values = {});
   std::size_t bubbles() const { return bubbles_; }
   const PolyData& poly_data() const { return data_; }
 

@@ -96,13 +96,6 @@ void BubblePolyDataBuilder::reserve(std::size_t bubbles, std::size_t vertices,
 void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
                                 const std::vector<Vec3>& positions, const BubbleValues& values,
                                 const std::vector<const double*>& point_values) {
-  const std::size_t extra = data_.point_data.size() - kArrays;
-  if (point_values.size() != extra ||
-      std::find(point_values.begin(), point_values.end(), nullptr) != point_values.end()) {
-    throw InvalidInput("BubblePolyDataBuilder::add: bubble " + std::to_string(values.id) + ": " +
-                       std::to_string(point_values.size()) + " point-array values given for " +
-                       std::to_string(extra) + " point arrays (or a null one)");
-  }
   const geometry::TopologyLevel* level = nullptr;
   for (const auto& l : topology.levels) {
     if (static_cast<std::size_t>(l.n_vertices) == positions.size()) level = &l;
@@ -113,6 +106,28 @@ void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
                        " positions match no level of the depth-" + std::to_string(topology.depth) +
                        " topology");
   }
+  add(level->triangles, positions, values, point_values);
+}
+
+void BubblePolyDataBuilder::add(const std::vector<Tri>& triangles,
+                                const std::vector<Vec3>& positions, const BubbleValues& values,
+                                const std::vector<const double*>& point_values) {
+  const std::size_t extra = data_.point_data.size() - kArrays;
+  if (point_values.size() != extra ||
+      std::find(point_values.begin(), point_values.end(), nullptr) != point_values.end()) {
+    throw InvalidInput("BubblePolyDataBuilder::add: bubble " + std::to_string(values.id) + ": " +
+                       std::to_string(point_values.size()) + " point-array values given for " +
+                       std::to_string(extra) + " point arrays (or a null one)");
+  }
+  for (const Tri& t : triangles) {
+    for (int k : t) {
+      if (k < 0 || static_cast<std::size_t>(k) >= positions.size()) {
+        throw InvalidInput("BubblePolyDataBuilder::add: bubble " + std::to_string(values.id) +
+                           ": a triangle names vertex " + std::to_string(k) + " of " +
+                           std::to_string(positions.size()));
+      }
+    }
+  }
   for (std::size_t v = 0; v < positions.size(); ++v) {
     if (!positions[v].allFinite()) {
       throw InvalidInput("BubblePolyDataBuilder::add: bubble " + std::to_string(values.id) +
@@ -122,7 +137,7 @@ void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
   const std::size_t first = data_.points.size();
   const int offset = static_cast<int>(first);
   data_.points.insert(data_.points.end(), positions.begin(), positions.end());
-  for (const Tri& t : level->triangles) {
+  for (const Tri& t : triangles) {
     data_.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   }
   const std::size_t n = positions.size();
@@ -143,7 +158,7 @@ void BubblePolyDataBuilder::add(const geometry::SurfaceTopology& topology,
   auto& normals = data_.point_data[kNormals].reals;
   normals.resize(normals.size() + 3 * n, 0.0);
   double* nrm = normals.data() + 3 * first;
-  for (const Tri& t : level->triangles) {
+  for (const Tri& t : triangles) {
     const Vec3 c = (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]);
     for (int k = 0; k < 3; ++k) {
       for (int j = 0; j < 3; ++j) nrm[3 * t[k] + j] += c[j];

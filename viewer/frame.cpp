@@ -34,17 +34,18 @@ struct Layout {
   int n_topology_vertices = 0;
 };
 
-Layout make_layout(int depth) {
-  const geometry::SurfaceTopology& topo = geometry::surface_topology(depth);
-  const geometry::TopologyLevel& level = topo.finest();
+// The layout of a surface's triangles and per-corner texture coordinates (a depth's finest
+// level, or an adaptive surface's own).
+Layout make_layout(int n_vertices, const std::vector<geometry::Tri>& triangles,
+                   const std::vector<std::array<geometry::Vec2, 3>>& tex_coords) {
   Layout l;
-  l.n_topology_vertices = level.n_vertices;
+  l.n_topology_vertices = n_vertices;
   std::map<std::tuple<int, double, double>, std::uint32_t> index;
-  l.indices.reserve(3 * level.triangles.size());
-  for (std::size_t t = 0; t < level.triangles.size(); ++t) {
+  l.indices.reserve(3 * triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
-      const int v = level.triangles[t][k];
-      const geometry::Vec2& uv = level.tex_coords[t][k];
+      const int v = triangles[t][k];
+      const geometry::Vec2& uv = tex_coords[t][k];
       const auto key = std::make_tuple(v, uv.x(), uv.y());
       auto it = index.find(key);
       if (it == index.end()) {
@@ -226,6 +227,8 @@ struct FrameBuilder::Impl {
   };
   std::mutex layout_mutex;
   std::map<int, Layout> layouts;
+  std::vector<Layout> adaptive_layouts;     // per drawn bubble whose surface is adaptive
+  std::vector<const Layout*> bubble_layouts;  // per drawn bubble
   tbb::enumerable_thread_specific<Scratch> scratch;
   std::vector<geometry::Surface> surfaces;
   std::vector<geometry::SplineBubble> splines;
@@ -241,7 +244,11 @@ struct FrameBuilder::Impl {
   const Layout& layout(int depth) {
     const std::lock_guard<std::mutex> lock(layout_mutex);
     auto it = layouts.find(depth);
-    if (it == layouts.end()) it = layouts.emplace(depth, make_layout(depth)).first;
+    if (it == layouts.end()) {
+      const geometry::TopologyLevel& level = geometry::surface_topology(depth).finest();
+      it = layouts.emplace(depth, make_layout(level.n_vertices, level.triangles, level.tex_coords))
+               .first;
+    }
     return it->second;
   }
 };
@@ -277,8 +284,23 @@ void FrameBuilder::fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles
   impl_->first_vertex.resize(nb + 1);
   out.first_index[0] = 0;
   impl_->first_vertex[0] = 0;
+  // An adaptive surface has a layout of its own (made here, per frame); a uniform one its
+  // depth's, made once.
+  std::vector<Layout>& own = impl_->adaptive_layouts;
+  own.resize(nb);
+  std::vector<const Layout*>& layouts = impl_->bubble_layouts;
+  layouts.resize(nb);
+  tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
+    const geometry::Surface& s = surfaces[b];
+    if (geometry::is_adaptive(s)) {
+      own[b] = make_layout(static_cast<int>(s.positions.size()), s.triangles, s.tex_coords);
+      layouts[b] = &own[b];
+    } else {
+      layouts[b] = &impl_->layout(s.depth);
+    }
+  });
   for (std::size_t b = 0; b < nb; ++b) {
-    const Layout& layout = impl_->layout(surfaces[b].depth);
+    const Layout& layout = *layouts[b];
     out.first_index[b + 1] = out.first_index[b] + static_cast<std::uint32_t>(layout.indices.size());
     impl_->first_vertex[b + 1] =
         impl_->first_vertex[b] + static_cast<std::uint32_t>(layout.source.size());
@@ -287,9 +309,8 @@ void FrameBuilder::fill_bubbles(const std::vector<flow::RecordedBubble>& bubbles
   out.bubbles.indices.resize(out.first_index[nb]);
 
   tbb::parallel_for(std::size_t(0), nb, [&](std::size_t b) {
-    const int d = surfaces[b].depth;
-    const Layout& layout = impl_->layout(d);
-    const auto& triangles = geometry::surface_topology(d).finest().triangles;
+    const Layout& layout = *layouts[b];
+    const auto& triangles = geometry::surface_triangles(surfaces[b]);
     const std::size_t nv = layout.source.size(), ni = layout.indices.size();
     const std::vector<Vec3>& p = surfaces[b].positions;
     std::vector<Vec3>& normals = impl_->scratch.local().normals;

@@ -154,6 +154,6 @@ TEST(Cli, FairingStudyWritesATableForEveryOperatorDepthAndKind) {
     for (int i = 0; i < 5; ++i) std::getline(ss, cell, ',');
     EXPECT_EQ(cell, "1") << line;
   }
-  EXPECT_EQ(rows, 4 * 2 * 9);  // 4 configurations, 2 depths, 9 kinds
+  EXPECT_EQ(rows, 5 * 2 * 9);  // 5 configurations (the last adaptive), 2 depths, 9 kinds
   EXPECT_TRUE(fs::exists(d / "t.md"));
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """MeshLab (meshlabserver under xvfb-run) measures every kind of bubble file the project writes:
 `bubbles surface` PLY (binary, ASCII, float32) and OFF for cells of several kinds, and the step
-PLYs of a run with the checker texture and of one coloured by a dataset's point array. Each must be two-manifold with no boundary edge, no hole,
+PLYs of a run with the checker texture and of one coloured by a dataset's point array, and adaptive surfaces
+(`--adaptive`, `surface.adaptive`) of both kinds. Each must be two-manifold with no boundary edge, no hole,
 one connected component per bubble, and MeshLab's volume must equal the project's (the surface
 volume bubbles reports) to 1e-6. Texture coordinates must reach MeshLab as wedge coordinates.
 
@@ -138,12 +139,46 @@ def main():
                     check(any("texcoord" in h for h in header),
                           f"{where}: MeshLab did not keep the wedge texture coordinates")
                 measured += 1
+        # Adaptive surfaces (--adaptive): their own triangles, still one closed component whose
+        # volume is ours, within the triangle budget, with the wedge texture coordinates kept.
+        for cell in (["--preset", "thin"], ["--preset", "twisted"]):
+            for name, extra in (("b.ply", []), ("a.ply", ["--ascii"]), ("o.off", [])):
+                out = os.path.join(work, f"adaptive-{cell[1]}-{name}")
+                metrics = out + ".json"
+                r = subprocess.run([args.bubbles, "surface", *cell, "--adaptive", "--out", out,
+                                    "--metrics", metrics, *extra], capture_output=True, text=True)
+                where = f"adaptive {cell[1]} {name}"
+                if not check(r.returncode == 0 and os.path.exists(out),
+                             f"bubbles surface {where}: exit {r.returncode}: {r.stdout}{r.stderr}"):
+                    continue
+                ours = json.load(open(metrics))["volume"]
+                saved = os.path.join(work, "saved-adaptive.ply")
+                m = meshlab(out, work, save=saved if name == "b.ply" else None)
+                check_closed(where, m, 1, ours)
+                faces = m.get("faces") or 0
+                check(768 < faces <= 1536, f"{where}: MeshLab sees {faces} faces (expected 769..1536)")
+                check(m.get("vertices") == faces // 2 + 2,
+                      f"{where}: {m.get('vertices')} vertices for {faces} faces of a closed surface")
+                if name == "b.ply":
+                    header, _ = ply_header(saved)
+                    check(any("texcoord" in h for h in header),
+                          f"{where}: MeshLab did not keep the wedge texture coordinates")
+                measured += 1
         # Runs' step PLYs: one bubble with the checker texture (Fig. 3), and the many bubbles a
-        # break cascade makes (Fig. 15), each file one closed component per bubble.
+        # break cascade makes (Fig. 15), each file one closed component per bubble; Fig. 15 also
+        # with adaptive surfaces (surface.adaptive), whose bubbles differ in size.
+        with open(os.path.join(args.scenes, "fig15-vortical-break.json")) as f:
+            adaptive_scene = json.load(f)
+        adaptive_scene.setdefault("surface", {})["adaptive"] = True
+        adaptive_path = os.path.join(work, "fig15-adaptive.json")
+        with open(adaptive_path, "w") as f:
+            json.dump(adaptive_scene, f)
         for scene, steps, every, at_least in (("fig03-textured", "20", "10", 1),
-                                              ("fig15-vortical-break", "300", "150", 8)):
+                                              ("fig15-vortical-break", "300", "150", 8),
+                                              ("fig15-adaptive", "300", "150", 8)):
             run_dir = os.path.join(work, scene)
-            r = subprocess.run([args.bubbles, "run", os.path.join(args.scenes, scene + ".json"),
+            scene_file = adaptive_path if scene == "fig15-adaptive" else os.path.join(args.scenes, scene + ".json")
+            r = subprocess.run([args.bubbles, "run", scene_file,
                                 "--out", run_dir, "--steps", steps, "--every", every, "--quiet"],
                                capture_output=True, text=True)
             if not check(r.returncode == 0, f"bubbles run {scene}: exit {r.returncode}: {r.stderr}"):

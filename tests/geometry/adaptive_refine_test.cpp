@@ -68,7 +68,7 @@ TEST(AdaptiveRefine, RandomCellsOfEveryKindAreContainedConformingAndWithinTheBud
         continue;
       }
       ++refined;
-      EXPECT_LE(static_cast<int>(s.triangles.size()), o.adaptive.max_triangles) << what;
+      EXPECT_LE(static_cast<int>(s.triangles.size()), 2 * triangle_count(o.depth)) << what;
       EXPECT_GT(s.triangles.size(), static_cast<std::size_t>(triangle_count(o.depth))) << what;
       EXPECT_EQ(s.tex_coords.size(), s.triangles.size()) << what;
       expect_closed_manifold(s, what);
@@ -195,6 +195,8 @@ TEST(AdaptiveRefine, RejectsOptionsOutsideTheirRanges) {
   EXPECT_THROW(make_surface(cell, o), bubbles::InvalidInput);
   o = adaptive_options();
   o.adaptive.max_triangles = triangle_count(2) - 1;
+  EXPECT_THROW(make_surface(cell, o), bubbles::InvalidInput);
+  o.adaptive.max_triangles = -1;
   EXPECT_THROW(make_surface(cell, o), bubbles::InvalidInput);
   o = adaptive_options();
   o.adaptive.rounds = 0;
