@@ -585,6 +585,55 @@ TEST(VerifyStar, FairedBubblesAreCertifiedEmbeddedAndInside) {
   }
 }
 
+TEST(VerifyStar, RayCountsTheCoveringDegree) {
+  // Two nested copies face away from k everywhere; the ray crosses both: degree 2, refused
+  // (the sphere check refuses them too, Euler characteristic 4).
+  using namespace verify_internal;
+  Soup s;
+  HexCell cell;
+  Vec3 k;
+  ASSERT_TRUE(faired(CellKind::concave, 2, 1, s, cell, k));
+  const int n = static_cast<int>(s.positions.size());
+  for (int v = 0; v < n; ++v) s.positions.push_back(k + 0.8 * (s.positions[v] - k));
+  const int nt = static_cast<int>(s.triangles.size());
+  for (int t = 0; t < nt; ++t) {
+    const Tri tri = s.triangles[t];
+    s.triangles.push_back({tri[0] + n, tri[1] + n, tri[2] + n});
+  }
+  Vec3 control[kControlVertices];
+  control_positions(cell.corners, control);
+  Star star;
+  ASSERT_TRUE(choose_centre(control[0].data(), s.positions[0].data(), 2 * n, star));
+  TriSet set;
+  set.build(s.positions[0].data(), s.triangles.data(), 2 * nt, false);
+  StarScratch w;
+  const int facing = facing_sign(set, star);
+  ASSERT_NE(facing, 0);
+  EXPECT_EQ(radial_degree(set, 2 * n, star, facing, w), 2);
+  set.build(s.positions[0].data(), s.triangles.data(), nt, false);  // one copy
+  EXPECT_EQ(radial_degree(set, n, star, facing, w), 1);
+  EXPECT_FALSE(is_combinatorial_sphere(s.triangles.data(), 2 * nt, 2 * n, w.sphere));
+  EXPECT_TRUE(is_combinatorial_sphere(s.triangles.data(), nt, n, w.sphere));
+}
+
+TEST(VerifySurface, FarFromTheOriginAgreesWithCgal) {
+  // Coordinates near 1e6 with a unit cell: the filters' bounds must still hold (or refuse).
+  Soup s;
+  HexCell cell;
+  Vec3 k;
+  ASSERT_TRUE(faired(CellKind::twisted, 4, 2, s, cell, k));
+  const Vec3 shift(1e6, -2e6, 3e6);
+  for (Vec3& p : s.positions) p += shift;
+  for (Vec3& p : cell.corners) p += shift;
+  k += shift;
+  EXPECT_TRUE(expect_agrees(s, cell, "far").valid());
+  Soup t = s;
+  t.positions[11] = k + 1.5 * (s.positions[11] - k);
+  expect_agrees(t, cell, "far pushed out");
+  t.positions[11] = k - 1.3 * (s.positions[11] - k);
+  expect_agrees(t, cell, "far through");
+}
+
 TEST(VerifySurface, RejectsBadInput) {
   Soup s = refined_control(cube(), 0);
   s.triangles[3][1] = 99;
