@@ -53,6 +53,42 @@ void build_frame(const std::array<Vec3, kControlVertices>& cp, const Vec3& c, do
   }
 }
 
+void add_dependent_rays(const SurfaceTopology& topo, const std::vector<int>& home_cone,
+                        const std::vector<std::uint8_t>& roles, Frame& f) {
+  f.vertex_cone.clear();
+  f.rays.clear();
+  const TopologyLevel& F = topo.finest();
+  const int n = F.n_vertices;
+  bool any = false;
+  for (int v = 0; v < n; ++v) any = any || (roles[v] & kDependent);
+  if (!any) return;
+  // The refined control positions relative to c: the split is linear, so midpoints of the
+  // control vertices' columns.
+  std::vector<Vec3> d(n);
+  for (int v = 0; v < kControlVertices; ++v) {
+    const double* col = f.cones[cone_index(HomeKind::vertex, v)].d;
+    d[v] = Vec3(col[0], col[1], col[2]);
+  }
+  for (int l = 0; l < topo.depth; ++l) {
+    const TopologyLevel& L = topo.levels[l];
+    for (std::size_t e = 0; e < L.edges.size(); ++e) {
+      d[L.n_vertices + e] = 0.5 * (d[L.edges[e][0]] + d[L.edges[e][1]]);
+    }
+  }
+  f.vertex_cone.assign(home_cone.begin(), home_cone.begin() + n);
+  for (int v = 0; v < n; ++v) {
+    if (!(roles[v] & kDependent)) continue;
+    Cone k{};
+    const Vec3 row = d[v] / d[v].squaredNorm();
+    for (int i = 0; i < 3; ++i) {
+      k.m[i] = row[i];
+      k.d[i] = d[v][i];
+    }
+    f.vertex_cone[v] = kCones + static_cast<int>(f.rays.size());
+    f.rays.push_back(k);
+  }
+}
+
 namespace {
 
 // The polynomial factor P(a) of Abramowitz & Stegun 4.4.46: acos(a) = sqrt(1 - a) * P(a) to
@@ -354,7 +390,7 @@ int project_into_cones(int n, const PassPlan& pass, std::uint8_t frozen_mask, bo
   const auto place = [&](int v, const double* target, bool counted) {
     const double t[3] = {target[0], target[1], target[2]};  // target may be proposed[v]
     double q[3];
-    project(f.cones[cone[v]], c, cap, t, q);
+    project(f.cone(cone[v]), c, cap, t, q);
     // Shortened: the cone clipped a real part of the move (not just rounding off its plane).
     const double* o0 = pp + 3 * v;
     const double ex = q[0] - t[0], ey = q[1] - t[1], ez = q[2] - t[2];
@@ -435,7 +471,7 @@ int guard_orientation(const TopologyLevel& L, const PassPlan& pass, std::uint8_t
       cand[v] = p[v] + scale[v] * (proposed[v] - p[v]);
       // As the final margin pass would: a point between p (possibly on the boundary) and the
       // projected proposal, taken to its cone's margin.
-      if (reproject) project(f.cones[cone[v]], c, cap, cand[v].data(), cand[v].data());
+      if (reproject) project(f.cone(cone[v]), c, cap, cand[v].data(), cand[v].data());
       rel[v] = cand[v] - f.c;
       changed[i] = v;
     }
@@ -460,13 +496,13 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
   const std::uint8_t frozen_mask = pass.kind == PassKind::margin_only ? 0
                                    : pass.finest_level                ? kHard
                                                                       : (kHard | kHibernate);
+  const int* cone = frame.vertex_cone.empty() ? plan.cone.data() : frame.vertex_cone.data();
   const bool moving = pass.kind == PassKind::finishing ||
                       (pass.kind == PassKind::schedule && options.fairing != FairingOperator::none);
   out.stats.moves += propose(L, plan.levels[pass.level], pass, options, frozen_mask, p, work);
   out.stats.moves_shortened +=
-      project_into_cones(L.n_vertices, pass, frozen_mask, moving, plan.cone.data(), frame, p, work);
-  out.stats.moves_reverted +=
-      guard_orientation(L, pass, frozen_mask, plan.cone.data(), frame, p, work);
+      project_into_cones(L.n_vertices, pass, frozen_mask, moving, cone, frame, p, work);
+  out.stats.moves_reverted += guard_orientation(L, pass, frozen_mask, cone, frame, p, work);
   // The candidates become the positions by swapping buffers rather than copying; the entries
   // past n are not live yet (the next split writes the ones it needs).
   out.positions.swap(work.candidate);

@@ -15,8 +15,11 @@
 namespace bubbles::geometry::internal {
 
 /// The fairing role of a vertex, as vertex_roles() reports it: hard vertices never move,
-/// hibernate ones (face centres) wait for the finest level. Used as bit flags.
-enum Role : std::uint8_t { kSoft = 0, kHard = 1, kHibernate = 2 };
+/// hibernate ones (face centres) wait for the finest level. Used as bit flags. kDependent (not
+/// reported by vertex_roles) marks the vertices of sliver control triangles
+/// (mark_sliver_vertices): held to their rays from the kernel point during the passes
+/// (add_dependent_rays), their radii follow the other vertices' in the radial smoothing.
+enum Role : std::uint8_t { kSoft = 0, kHard = 1, kHibernate = 2, kDependent = 4 };
 
 /// Largest absolute coordinate of v. Pure.
 inline double max_abs(const Vec3& v) {
@@ -45,6 +48,14 @@ struct Frame {
   std::array<Cone, kCones> cones;
   double margin;
   double det_floor;  // orientation determinants at or below this are treated as flipped
+  // The passes' cone of each vertex when some vertices are held to a ray (add_dependent_rays):
+  // entry v indexes cones, or rays at kCones + i. Empty: the home cones of DepthPlan::cone.
+  std::vector<int> vertex_cone;
+  std::vector<Cone> rays;
+  // The linear part of the normalised frame's map (docs/fairing.md, "The normalised frame"),
+  // the identity without it: the radial smoothing interpolates the dependent vertices there.
+  Eigen::Matrix3d normalising = Eigen::Matrix3d::Identity();
+  const Cone& cone(int k) const { return k < kCones ? cones[k] : rays[k - kCones]; }
 };
 
 /// The point of cone k near q: q's cone coordinates clamped to >= 0 and scaled to sum to at most
@@ -69,6 +80,23 @@ inline void project(const Cone& k, const double* c, double cap, const double* q,
 /// Never throws, does not allocate; thread-safe (reads only the shared depth-0 topology).
 void build_frame(const std::array<Vec3, kControlVertices>& cp, const Vec3& c, double margin,
                  Frame& f);
+
+/// Marks with kDependent in `roles` (indexed like topo's finest level) every vertex born in a
+/// sliver control triangle, on one of its edges or at one of its vertices; a sliver is a control
+/// triangle whose shortest side is below `ratio` times its longest, in the frame f (its cones'
+/// columns are the control vertices relative to f.c). The fan triangles beside a
+/// nearly collapsed hex edge and those of a face collapsed to a segment are slivers
+/// (docs/fairing.md, "Collapsed hex edges"). Returns the number marked; none if ratio <= 0.
+int mark_sliver_vertices(const SurfaceTopology& topo, const Frame& f, double ratio,
+                         std::vector<std::uint8_t>& roles);
+
+/// Gives every kDependent vertex of `roles` the ray from f.c through its refined control
+/// position as its cone in the passes (Frame::vertex_cone, rays), its home cone's cone_index in
+/// `home_cone` otherwise: the fairing then moves it toward or away from the kernel point only,
+/// so its direction stays the control mesh's, whose rows across a sliver strip line up. The
+/// ray lies in the home cone, so containment holds as before. Clears them when none is marked.
+void add_dependent_rays(const SurfaceTopology& topo, const std::vector<int>& home_cone,
+                        const std::vector<std::uint8_t>& roles, Frame& f);
 
 /// Per-level facts the passes look up for every vertex, built once per depth (depth_plan in
 /// surface.cpp).
@@ -150,8 +178,11 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
 /// the bounding volume), and no triangle's determinant about frame.c ends at or below
 /// `det_floor` unless it started there (moving a vertex along its ray from c scales the
 /// determinants of its triangles by a positive factor, so the surface stays a radial graph and
-/// free of self-intersection). Sizes its own buffers in `work`; never throws; thread-safe for
-/// distinct `work` and `out`.
+/// free of self-intersection). Vertices with kDependent in work.fixed (sliver control triangles,
+/// mark_sliver_vertices) are not descended: their radii are interpolated from the others' at
+/// every step (docs/fairing.md, "Collapsed hex edges"); only such cells allocate (a small sparse
+/// system). Sizes its own buffers in `work`; never throws; thread-safe for distinct `work` and
+/// `out`.
 void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& frame,
                       double det_floor, const SurfaceOptions& options, SurfaceWorkspace& work,
                       Surface& out);

@@ -3,9 +3,11 @@
 // kernel point and only its distance changes, chosen to lower the angles between the normals of
 // neighbouring triangles. The descent evaluates the energy about 60 times a bubble, which made it
 // most of make_surface's time: the loops below are the cheap form of it (docs/fairing.md, "Cost").
+#include <Eigen/Sparse>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <vector>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -373,6 +375,116 @@ void guard(const State& s, const Vec3& c, const double* u, double det_floor, Sur
   }
 }
 
+// The dependent vertices' radii as a function of the others' (docs/fairing.md, "Collapsed hex
+// edges"). In the normalised frame (Frame::normalising, A; a point c + r u of the cell's frame
+// is at distance r |A u| along A u / |A u| there), 1 / r of each dependent vertex is the mean of
+// 1 / r over its ring, each neighbour weighted by 1 / |u_a - u_b| of the normalised directions:
+// a chain of vertices then interpolates 1 / r linearly in angle (1 / r is linear in the
+// direction over a plane), so the rows across a strip a thousandth of a radian wide take the
+// slope of their surroundings instead of a step, and along the strip 1 / r follows the
+// vertices beside it. Then clamped into [kMinRadius, 1] r_max like every radial move. The
+// descent moves the other vertices only and differentiates through the interpolation.
+struct Slaved {
+  int m = 0;                // dependent vertices
+  std::vector<int> vertex;  // dependent vertex of each unknown
+  std::vector<int> index;   // unknown of each vertex, -1 for the rest
+  struct Link {
+    int i, b;
+    double w;
+  };
+  std::vector<Link> links;  // unknown i's part of free vertex b's 1 / r, weight w
+  Eigen::VectorXd reg;      // the regularisation's part of the right-hand side
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver, transposed;  // the matrix and its transpose
+  Eigen::VectorXd rhs, rho, g;                                      // scratch
+
+  // Sets the system up from the directions u (cell frame) and the start radii; false when it
+  // cannot be solved.
+  bool build(const TopologyLevel& L, const std::vector<std::uint8_t>& dependent, const double* u,
+             const double* radius, const Eigen::Matrix3d& normalising) {
+    const int n = L.n_vertices;
+    index.assign(n, -1);
+    vertex.clear();
+    for (int v = 0; v < n; ++v) {
+      if (dependent[v]) {
+        index[v] = static_cast<int>(vertex.size());
+        vertex.push_back(v);
+      }
+    }
+    m = static_cast<int>(vertex.size());
+    if (m == 0) return false;
+    std::vector<Eigen::Triplet<double>> entries;
+    links.clear();
+    reg = Eigen::VectorXd::Zero(m);
+    std::vector<Vec3> un(n);
+    std::vector<double> gain(n);
+    for (int v = 0; v < n; ++v) {
+      const Vec3 q = normalising * Vec3(u[v], u[n + v], u[2 * n + v]);
+      gain[v] = q.norm();
+      un[v] = q / gain[v];
+    }
+    // A trace of the vertex's start value keeps a strip with no free neighbour well posed.
+    constexpr double kTrace = 1e-12;
+    for (int i = 0; i < m; ++i) {
+      const int v = vertex[i];
+      double total = 0;
+      for (int k = L.ring_offsets[v]; k < L.ring_offsets[v + 1]; ++k) {
+        total += 1.0 / std::max((un[L.ring[k]] - un[v]).norm(), 1e-300);
+      }
+      if (!(total > 0) || !std::isfinite(total)) return false;
+      for (int k = L.ring_offsets[v]; k < L.ring_offsets[v + 1]; ++k) {
+        const int b = L.ring[k];
+        // 1 / r'_v = sum_b lambda_b / r'_b with r' = r |A u|: in the cell's 1 / r the weight
+        // is lambda_b |A u_v| / |A u_b|.
+        const double c = 1.0 / std::max((un[b] - un[v]).norm(), 1e-300) / total * gain[v] / gain[b];
+        if (index[b] >= 0) {
+          entries.emplace_back(i, index[b], -c);
+        } else {
+          links.push_back({i, b, c});
+        }
+      }
+      entries.emplace_back(i, i, 1.0 + kTrace);
+      reg[i] = kTrace / radius[v];
+    }
+    Eigen::SparseMatrix<double> a(m, m);
+    a.setFromTriplets(entries.begin(), entries.end());
+    a.makeCompressed();
+    solver.compute(a);
+    if (solver.info() != Eigen::Success) return false;
+    Eigen::SparseMatrix<double> at = a.transpose();
+    at.makeCompressed();
+    transposed.compute(at);
+    return transposed.info() == Eigen::Success;
+  }
+
+  // Writes the dependent radii of r from its free ones; false (r unchanged) on failure.
+  bool apply(double* r, const double* r_max) {
+    rhs = reg;
+    for (const Link& l : links) rhs[l.i] += l.w / r[l.b];
+    rho = solver.solve(rhs);
+    if (!rho.allFinite() || !(rho.minCoeff() > 0)) return false;
+    for (int i = 0; i < m; ++i) {
+      const int v = vertex[i];
+      r[v] = std::clamp(1.0 / rho[i], kMinRadius * r_max[v], r_max[v]);
+    }
+    return true;
+  }
+
+  // With r from apply: moves the slope of the dependent radii onto the free ones they depend on
+  // (chain rule through the interpolation and 1 / r; zero through a clamped radius) and zeroes
+  // the dependent ones.
+  void chain(const double* r, const double* r_max, double* slope) {
+    g.resize(m);
+    for (int i = 0; i < m; ++i) {
+      const int v = vertex[i];
+      const bool clamped = r[v] <= kMinRadius * r_max[v] || r[v] >= r_max[v];
+      g[i] = clamped ? 0.0 : -r[v] * r[v] * slope[v];  // dE / drho
+      slope[v] = 0;
+    }
+    const Eigen::VectorXd y = transposed.solve(g);
+    for (const Link& l : links) slope[l.b] -= y[l.i] * l.w / (r[l.b] * r[l.b]);
+  }
+};
+
 // Sizes the radial smoothing's buffers in `w` and points `s` at them and at the plan's tables.
 State make_state(const TopologyLevel& L, const DepthPlan& plan, const SurfaceOptions& o,
                  SurfaceWorkspace& w) {
@@ -417,45 +529,34 @@ State make_state(const TopologyLevel& L, const DepthPlan& plan, const SurfaceOpt
   return s;
 }
 
-// The start of the descent: each vertex's direction u (into `u`, by coordinate), its radius,
-// the radius at which it reaches its cone's margin, its outward push and its step scale; then
-// W0, W1, W2 of every triangle.
-void start(const TopologyLevel& L, const DepthPlan& plan, const Frame& f, const SurfaceOptions& o,
-           const Surface& out, const State& s, double* u, SurfaceWorkspace& w) {
-  const int n = s.n, nt = s.nt;
+// Vertex v's direction u from the kernel point through q (a point of its cone, projected into
+// it first), its radius, the radius at which it reaches its cone's margin and its outward push.
+void start_vertex(const DepthPlan& plan, const Frame& f, const SurfaceOptions& o, int n, int v,
+                  const Vec3& at, double* u, SurfaceWorkspace& w) {
   const Vec3 c = f.c;
   const double cap = 1.0 - f.margin;
   double* push = soa(w.gradient);
-  for (int v = 0; v < n; ++v) {
-    // Into the cone first (the positions may come from the normalised frame, mapped back), then
-    // the radius at which the cone coordinates sum to the cap.
-    const Cone& k = f.cones[plan.cone[v]];
-    double q[3];
-    project(k, c.data(), cap, out.positions[v].data(), q);
-    const Vec3 d = Vec3(q[0], q[1], q[2]) - c;
-    const double r = d.norm();
-    const Vec3 dir = d / r;
-    for (int i = 0; i < 3; ++i) u[i * n + v] = dir[i];
-    double sum = 0;
-    for (int i = 0; i < 3; ++i) {
-      sum +=
-          std::max(0.0, (k.m[3 * i] * dir[0] + k.m[3 * i + 1] * dir[1]) + k.m[3 * i + 2] * dir[2]);
-    }
-    w.radius_max[v] = sum > 0 ? cap / sum : r;
-    w.radius[v] = w.radius_start[v] = std::min(r, w.radius_max[v]);
-    push[v] = o.radial_volume_weight / w.radius_max[v];
+  // Into the cone first (the positions may come from the normalised frame, mapped back), then
+  // the radius at which the cone coordinates sum to the cap.
+  const Cone& k = f.cones[plan.cone[v]];
+  double q[3];
+  project(k, c.data(), cap, at.data(), q);
+  const Vec3 d = Vec3(q[0], q[1], q[2]) - c;
+  const double r = d.norm();
+  const Vec3 dir = d / r;
+  for (int i = 0; i < 3; ++i) u[i * n + v] = dir[i];
+  double sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    sum += std::max(0.0, (k.m[3 * i] * dir[0] + k.m[3 * i + 1] * dir[1]) + k.m[3 * i + 2] * dir[2]);
   }
-  // Per vertex step scale: the squared length of its shortest edge, so that a slab's rim and a
-  // cube's face move by the same fraction of their own edges. Hard vertices move too: they sit
-  // on the boundary, so their rays only take them inward, which rounds the acute wedges beside a
-  // valley edge (docs/fairing.md, "Radial smoothing").
-  for (int v = 0; v < n; ++v) {
-    double m = INFINITY;
-    for (int k = L.ring_offsets[v]; k < L.ring_offsets[v + 1]; ++k) {
-      m = std::min(m, (out.positions[L.ring[k]] - out.positions[v]).squaredNorm());
-    }
-    w.precond[v] = m;
-  }
+  w.radius_max[v] = sum > 0 ? cap / sum : r;
+  w.radius[v] = w.radius_start[v] = std::min(r, w.radius_max[v]);
+  push[v] = o.radial_volume_weight / w.radius_max[v];
+}
+
+// W0, W1, W2 of every triangle from the directions u.
+void triangle_products(const State& s, const double* u, SurfaceWorkspace& w) {
+  const int n = s.n, nt = s.nt;
   double* wk = soa(w.proposed);
   for (int t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
@@ -467,11 +568,87 @@ void start(const TopologyLevel& L, const DepthPlan& plan, const Frame& f, const 
   }
 }
 
+// The start of the descent: each vertex's direction u (into `u`, by coordinate), its radius,
+// the radius at which it reaches its cone's margin, its outward push and its step scale.
+void start(const TopologyLevel& L, const DepthPlan& plan, const Frame& f, const SurfaceOptions& o,
+           const Surface& out, const State& s, double* u, SurfaceWorkspace& w) {
+  const int n = s.n;
+  for (int v = 0; v < n; ++v) start_vertex(plan, f, o, n, v, out.positions[v], u, w);
+  // Per vertex step scale: the squared length of its shortest edge, so that a slab's rim and a
+  // cube's face move by the same fraction of their own edges. Hard vertices move too: they sit
+  // on the boundary, so their rays only take them inward, which rounds the acute wedges beside a
+  // valley edge (docs/fairing.md, "Radial smoothing").
+  for (int v = 0; v < n; ++v) {
+    double m = INFINITY;
+    for (int k = L.ring_offsets[v]; k < L.ring_offsets[v + 1]; ++k) {
+      m = std::min(m, (out.positions[L.ring[k]] - out.positions[v]).squaredNorm());
+    }
+    w.precond[v] = m;
+  }
+}
+
 }  // namespace
 
 namespace {
 std::atomic<RadialKernels> g_kernels{RadialKernels::automatic};
 }  // namespace
+
+// Sliver strips (docs/fairing.md, "Collapsed hex edges"). A control triangle whose shortest side
+// is below `ratio` times its longest (the fan triangles beside a nearly collapsed hex edge, and
+// every triangle of a face collapsed to a segment) is a sliver: seen from the kernel point its
+// cone is nearly a plane through c, so the vertices born in it have directions in a strip a
+// fraction of a degree wide, and any difference of their radii across the strip turns their
+// triangles edge-on (the 180-degree folds of such cells). Marks the dependent vertices (born in
+// a sliver, on one of its edges or at one of its vertices) with kDependent in `roles` and
+// returns how many there are.
+int mark_sliver_vertices(const SurfaceTopology& topo, const Frame& f, double ratio,
+                         std::vector<std::uint8_t>& roles) {
+  const int n = topo.finest().n_vertices;
+  if (!(ratio > 0)) return 0;
+  const TopologyLevel& l0 = surface_topology(0).levels[0];
+  std::array<Vec3, kControlVertices> d;
+  for (int v = 0; v < kControlVertices; ++v) {
+    const double* col = f.cones[cone_index(HomeKind::vertex, v)].d;
+    d[v] = Vec3(col[0], col[1], col[2]);
+  }
+  std::array<bool, kControlTriangles> tri{};
+  std::array<bool, kControlVertices> vert{};
+  bool any = false;
+  for (int t = 0; t < kControlTriangles; ++t) {
+    const Tri& k = l0.triangles[t];
+    const Vec3 a = d[k[0]], b = d[k[1]], c = d[k[2]];
+    // The shortest side against the longest: a nearly collapsed hex edge or a face collapsed
+    // to a segment (thin triangles without a short side, as a reflex cell's, are left alone).
+    const double e0 = (b - a).squaredNorm(), e1 = (c - b).squaredNorm(), e2 = (a - c).squaredNorm();
+    tri[t] = std::min({e0, e1, e2}) < ratio * ratio * std::max({e0, e1, e2});
+    if (tri[t]) {
+      any = true;
+      for (int i : k) vert[i] = true;
+    }
+  }
+  if (!any) return 0;
+  std::array<bool, kControlEdges> edge{};
+  for (int e = 0; e < kControlEdges; ++e) {
+    const int a = l0.edges[e][0], b = l0.edges[e][1];
+    for (int t = 0; t < kControlTriangles && !edge[e]; ++t) {
+      if (!tri[t]) continue;
+      const Tri& k = l0.triangles[t];
+      const bool ha = k[0] == a || k[1] == a || k[2] == a;
+      const bool hb = k[0] == b || k[1] == b || k[2] == b;
+      edge[e] = ha && hb;
+    }
+  }
+  int count = 0;
+  for (int v = 0; v < n; ++v) {
+    const VertexInfo& vi = topo.vertices[v];
+    const bool dep = vi.home_kind == HomeKind::vertex ? vert[vi.home]
+                     : vi.home_kind == HomeKind::edge ? edge[vi.home]
+                                                      : tri[vi.home];
+    if (dep) roles[v] |= kDependent;
+    count += dep;
+  }
+  return count;
+}
 
 void set_radial_kernels(RadialKernels k) {
   g_kernels.store(k, std::memory_order_relaxed);
@@ -494,8 +671,29 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
   const State s = make_state(L, plan, o, w);
   double* u = soa(w.direction);
   start(L, plan, f, o, out, s, u, w);
+  // The dependent vertices (make_surface marks them; not on an adaptive mesh, whose roles
+  // are not kept) follow the others through the interpolation of Slaved.
+  std::vector<std::uint8_t> dependent(n, 0);
+  int n_dependent = 0;
+  if (static_cast<int>(w.fixed.size()) == n) {
+    for (int v = 0; v < n; ++v) {
+      dependent[v] = (w.fixed[v] & kDependent) != 0;
+      n_dependent += dependent[v];
+    }
+  }
+  triangle_products(s, u, w);
+  Slaved slaved;
+  const bool slave = n_dependent > 0 &&
+                     slaved.build(L, dependent, u, w.radius.data(), f.normalising) &&
+                     slaved.apply(w.radius.data(), w.radius_max.data());
+  if (slave) {
+    for (int v = 0; v < n; ++v) {
+      if (dependent[v]) w.precond[v] = 0;
+    }
+  }
   double e = energy(s, w.radius.data());
   slope(s, w.radius.data(), w.slope.data());
+  if (slave) slaved.chain(w.radius.data(), w.radius_max.data(), w.slope.data());
   double step = kFirstStep;
   for (int it = 0; it < o.radial_iterations && step > 1e-8; ++it) {
     for (int v = 0; v < n; ++v) {
@@ -503,10 +701,12 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
       w.radius_trial[v] =
           std::clamp(w.radius[v] + move, kMinRadius * w.radius_max[v], w.radius_max[v]);
     }
-    const double e_trial = energy(s, w.radius_trial.data());
+    const bool valid = !slave || slaved.apply(w.radius_trial.data(), w.radius_max.data());
+    const double e_trial = valid ? energy(s, w.radius_trial.data()) : INFINITY;
     if (e_trial < e) {
       // The slope only at accepted points: a rejected trial costs the energy alone.
       slope(s, w.radius_trial.data(), w.slope.data());
+      if (slave) slaved.chain(w.radius_trial.data(), w.radius_max.data(), w.slope.data());
       for (int v = 0; v < n; ++v) w.velocity[v] = w.radius_trial[v] - w.radius[v];
       w.radius.swap(w.radius_trial);
       e = e_trial;

@@ -163,6 +163,10 @@ void validate(const SurfaceOptions& o) {
     throw InvalidInput("radial_volume_weight " + std::to_string(o.radial_volume_weight) +
                        " must lie in [0, 100]");
   }
+  if (!(o.sliver_edge_ratio >= 0 && o.sliver_edge_ratio <= 0.5)) {
+    throw InvalidInput("sliver_edge_ratio " + std::to_string(o.sliver_edge_ratio) +
+                       " must lie in [0, 0.5]");
+  }
   if (!(o.containment_margin >= 0 && o.containment_margin <= 0.1)) {
     throw InvalidInput("containment_margin " + std::to_string(o.containment_margin) +
                        " must lie in [0, 0.1]");
@@ -447,6 +451,12 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   out.kernel_point = kernel;
   Frame frame;
   build_frame(fp, kernel, o.containment_margin, frame);
+  // Vertices born on sliver control triangles move along their rays only and get their radii
+  // in the radial smoothing (docs/fairing.md, "Collapsed hex edges").
+  if (fair && o.depth > 0 && o.radial_iterations > 0 &&
+      internal::mark_sliver_vertices(topo, frame, o.sliver_edge_ratio, w.fixed) > 0) {
+    internal::add_dependent_rays(topo, depth_plan(o.depth).cone, w.fixed, frame);
+  }
 
   const DepthPlan& plan = depth_plan(o.depth);
   const bool finishing = fair && o.depth > 0 && o.finishing_pairs > 0;
@@ -493,6 +503,7 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
     // so the determinants themselves carry over.
     Frame cell_frame;
     build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
+    if (normalised) cell_frame.normalising = affine.a;
     radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, w, out);
   }
   if (o.adaptive.enabled && radial_frame) {
