@@ -673,13 +673,16 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
   start(L, plan, f, o, out, s, u, w);
   // The dependent vertices (make_surface marks them; not on an adaptive mesh, whose roles
   // are not kept) follow the others through the interpolation of Slaved.
-  std::vector<std::uint8_t> dependent(n, 0);
+  // Counted first: only cells with slivers (rare, and Slaved allocates anyway) pay for the
+  // flags, so the common bubble allocates nothing here.
   int n_dependent = 0;
   if (static_cast<int>(w.fixed.size()) == n) {
-    for (int v = 0; v < n; ++v) {
-      dependent[v] = (w.fixed[v] & kDependent) != 0;
-      n_dependent += dependent[v];
-    }
+    for (int v = 0; v < n; ++v) n_dependent += (w.fixed[v] & kDependent) != 0;
+  }
+  std::vector<std::uint8_t> dependent;
+  if (n_dependent > 0) {
+    dependent.resize(n);
+    for (int v = 0; v < n; ++v) dependent[v] = (w.fixed[v] & kDependent) != 0;
   }
   triangle_products(s, u, w);
   Slaved slaved;
