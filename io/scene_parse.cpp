@@ -260,7 +260,8 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
   const Obj o(c, j, path,
               {"depth", "fairing", "iterations_per_level", "final_iterations", "finishing_pairs",
                "finishing_lambda", "finishing_mu", "normalised_frame", "radial_iterations",
-               "radial_threshold_deg", "radial_volume_weight", "lambda", "hibernate_face_centres",
+               "radial_threshold_deg", "radial_volume_weight", "sliver_edge_ratio", "lambda",
+               "hibernate_face_centres",
                "hard_rule", "containment_margin", "adaptive"});
   geometry::SurfaceOptions& so = s.surface;
   so.depth = o.int_range("depth", so.depth, 0, geometry::kMaxDepth);
@@ -292,6 +293,12 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
             so.radial_threshold_deg);
   }
   so.radial_volume_weight = o.nonneg("radial_volume_weight", so.radial_volume_weight);
+  if (const json* r = o.find("sliver_edge_ratio")) {
+    so.sliver_edge_ratio = number(c, *r, o.key("sliver_edge_ratio"));
+    require(c, o.key("sliver_edge_ratio"),
+            so.sliver_edge_ratio >= 0 && so.sliver_edge_ratio <= 0.5, "in [0, 0.5]",
+            so.sliver_edge_ratio);
+  }
   if (const json* l = o.find("lambda")) {
     so.lambda = number(c, *l, o.key("lambda"));
     require(c, o.key("lambda"), so.lambda > 0 && so.lambda < 1, "in (0, 1)", so.lambda);

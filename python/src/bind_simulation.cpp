@@ -343,7 +343,8 @@ void bind_simulation_surfaces(SimulationClass& cls) {
       "surfaces",
       [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
          int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
-         bool frame, int radial, double radial_threshold, double radial_weight, double lambda,
+         bool frame, int radial, double radial_threshold, double radial_weight, double sliver,
+         double lambda,
          bool hibernate, const std::string& hard_rule, double margin, py::object observer) {
         if (!observer.is_none())
           throw InvalidInput(
@@ -351,7 +352,7 @@ void bind_simulation_surfaces(SimulationClass& cls) {
         return build_batch(
             s, surface_options(depth, fairing, iterations_per_level, final_iterations,
                                finishing_pairs, finishing_lambda, finishing_mu, frame, radial,
-                               radial_threshold, radial_weight, lambda, hibernate, hard_rule,
+                               radial_threshold, radial_weight, sliver, lambda, hibernate, hard_rule,
                                margin, py::none()));
       },
       BUBBLES_SURFACE_KWARGS,

@@ -38,7 +38,7 @@ SurfaceOptions surface_options(int depth, const std::string& fairing, int iterat
                                int final_iterations, int finishing_pairs, double finishing_lambda,
                                double finishing_mu, bool normalised_frame, int radial_iterations,
                                double radial_threshold_deg, double radial_volume_weight,
-                               double lambda, bool hibernate_face_centres,
+                               double sliver_edge_ratio, double lambda, bool hibernate_face_centres,
                                const std::string& hard_rule, double containment_margin,
                                py::object observer) {
   SurfaceOptions o;
@@ -53,6 +53,7 @@ SurfaceOptions surface_options(int depth, const std::string& fairing, int iterat
   o.radial_iterations = radial_iterations;
   o.radial_threshold_deg = radial_threshold_deg;
   o.radial_volume_weight = radial_volume_weight;
+  o.sliver_edge_ratio = sliver_edge_ratio;
   o.lambda = lambda;
   o.hibernate_face_centres = hibernate_face_centres;
   o.hard_rule = parse_hard_rule(hard_rule);
@@ -251,14 +252,15 @@ void bind_surface(py::module_& m) {
       "surface",
       [](const DoubleArray& cell, int depth, const std::string& fairing, int iterations_per_level,
          int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
-         bool frame, int radial, double radial_threshold, double radial_weight, double lambda,
+         bool frame, int radial, double radial_threshold, double radial_weight, double sliver,
+         double lambda,
          bool hibernate, const std::string& hard_rule, double margin, py::object observer) {
         auto result = std::make_shared<SurfaceResult>();
         result->cell = to_cell(cell);
         const SurfaceOptions options =
             surface_options(depth, fairing, iterations_per_level, final_iterations,
                             finishing_pairs, finishing_lambda, finishing_mu, frame, radial,
-                            radial_threshold, radial_weight, lambda, hibernate, hard_rule, margin,
+                            radial_threshold, radial_weight, sliver, lambda, hibernate, hard_rule, margin,
                             std::move(observer));
         {
           py::gil_scoped_release release;
@@ -287,12 +289,13 @@ void bind_surface(py::module_& m) {
       "vertex_roles",
       [](const DoubleArray& cell, int depth, const std::string& fairing, int iterations_per_level,
          int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
-         bool frame, int radial, double radial_threshold, double radial_weight, double lambda,
+         bool frame, int radial, double radial_threshold, double radial_weight, double sliver,
+         double lambda,
          bool hibernate, const std::string& hard_rule, double margin, py::object observer) {
         const SurfaceOptions options =
             surface_options(depth, fairing, iterations_per_level, final_iterations,
                             finishing_pairs, finishing_lambda, finishing_mu, frame, radial,
-                            radial_threshold, radial_weight, lambda, hibernate, hard_rule, margin,
+                            radial_threshold, radial_weight, sliver, lambda, hibernate, hard_rule, margin,
                             std::move(observer));
         std::vector<std::uint8_t> roles = vertex_roles(to_cell(cell), options);
         const auto n = static_cast<py::ssize_t>(roles.size());

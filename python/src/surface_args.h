@@ -21,7 +21,8 @@ geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
                                          int finishing_pairs, double finishing_lambda,
                                          double finishing_mu, bool normalised_frame,
                                          int radial_iterations, double radial_threshold_deg,
-                                         double radial_volume_weight, double lambda,
+                                         double radial_volume_weight, double sliver_edge_ratio,
+                                         double lambda,
                                          bool hibernate_face_centres,
                                          const std::string& hard_rule, double containment_margin,
                                          pybind11::object observer);
@@ -46,6 +47,7 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
       ::bubbles::python::kSurfaceDefaults.radial_threshold_deg,                                \
   pybind11::arg("radial_volume_weight") =                                                      \
       ::bubbles::python::kSurfaceDefaults.radial_volume_weight,                                \
+  pybind11::arg("sliver_edge_ratio") = ::bubbles::python::kSurfaceDefaults.sliver_edge_ratio,  \
   pybind11::arg("lambda_") = ::bubbles::python::kSurfaceDefaults.lambda,                       \
   pybind11::arg("hibernate_face_centres") =                                                    \
       ::bubbles::python::kSurfaceDefaults.hibernate_face_centres,                              \
