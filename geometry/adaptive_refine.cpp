@@ -248,23 +248,23 @@ void radial_view(AdaptiveScratch& s) {
   s.topo.levels.resize(1);
   TopologyLevel& L = s.topo.levels[0];
   L.n_vertices = n;
-  L.triangles = s.tris;
-  L.edges = s.edges;
+  L.triangles = s.tris;  // radial_smoothing reads its size; s.tris goes to the Surface
+  L.edges.swap(s.edges);  // s's tables are rebuilt from scratch by the next bubble's rounds
   L.ring_offsets.assign(n + 1, 0);
-  for (const auto& e : s.edges) {
+  for (const auto& e : L.edges) {
     ++L.ring_offsets[e[0] + 1];
     ++L.ring_offsets[e[1] + 1];
   }
   for (int v = 0; v < n; ++v) L.ring_offsets[v + 1] += L.ring_offsets[v];
   L.ring.resize(2 * ne);
   s.fill.assign(L.ring_offsets.begin(), L.ring_offsets.end() - 1);
-  for (const auto& e : s.edges) {
+  for (const auto& e : L.edges) {
     L.ring[s.fill[e[0]]++] = e[1];
     L.ring[s.fill[e[1]]++] = e[0];
   }
   DepthPlan& p = s.plan;
-  p.cone = s.cone;
-  p.edge_triangles = s.edge_tris;
+  p.cone.swap(s.cone);
+  p.edge_triangles.swap(s.edge_tris);
   p.tri_corner.resize(3 * nt);
   p.tri_side_edge.resize(3 * nt);
   p.tri_side_nbr.resize(3 * nt);
@@ -274,7 +274,8 @@ void radial_view(AdaptiveScratch& s) {
       const int e = s.side_edge[3 * t + k];
       p.tri_corner[k * nt + t] = s.tris[t][k];
       p.tri_side_edge[k * nt + t] = e;
-      p.tri_side_nbr[k * nt + t] = s.edge_tris[e][0] == t ? s.edge_tris[e][1] : s.edge_tris[e][0];
+      const auto& two = p.edge_triangles[e];
+      p.tri_side_nbr[k * nt + t] = two[0] == t ? two[1] : two[0];
       ++s.valence[s.tris[t][k]];
     }
   }

@@ -498,19 +498,17 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
     // still contained (it is the affine image of one), but the radial smoothing needs the cones.
     radial_frame = in_kernel(cp, topo.levels[0].triangles, out.kernel_point);
   }
-  if (fair && o.depth > 0 && o.radial_iterations > 0 && radial_frame) {
-    // The determinant floor of the frame the guard used: the normalising map has determinant 1,
-    // so the determinants themselves carry over.
-    Frame cell_frame;
-    build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
-    if (normalised) cell_frame.normalising = affine.a;
-    radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, w, out);
-  }
-  if (o.adaptive.enabled && radial_frame) {
-    Frame cell_frame;
-    build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
-    internal::refine_adaptively(topo, cell_frame, frame.det_floor, o, w, out);
-  }
+  const bool radial = fair && o.depth > 0 && o.radial_iterations > 0 && radial_frame;
+  const bool adaptive = o.adaptive.enabled && radial_frame;
+  if (!radial && !adaptive) return;
+  // The cones in the cell's frame, built once for the radial smoothing and the adaptive
+  // refinement. The determinant floor is the one the guard used: the normalising map has
+  // determinant 1, so the determinants themselves carry over.
+  Frame cell_frame;
+  build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
+  if (normalised) cell_frame.normalising = affine.a;
+  if (radial) radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, w, out);
+  if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, o, w, out);
 }
 
 Surface make_surface(const HexCell& cell, const SurfaceOptions& options) {
