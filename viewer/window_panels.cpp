@@ -123,8 +123,19 @@ void display_panel(Viewer& v, const Frame* frame) {
   ImGui::SameLine();
   changed |= ImGui::SliderInt("face", &v.display.tube_face, 0, 5);
   changed |= ImGui::SliderInt("depth", &v.surface.depth, 0, 5);
-  ImGui::Text("%d triangles a bubble, %zu in all", geometry::triangle_count(v.surface.depth),
-              frame ? frame->bubbles.indices.size() / 3 : std::size_t(0));
+  // Adaptive subdivision needs depth >= 1 (SurfaceOptions::adaptive); the box is greyed out
+  // below that rather than letting the surface builder refuse the options.
+  ImGui::SameLine();
+  ImGui::BeginDisabled(v.surface.depth < 1);
+  changed |= ImGui::Checkbox("adaptive", &v.surface.adaptive.enabled);
+  ImGui::EndDisabled();
+  if (v.surface.depth < 1) v.surface.adaptive.enabled = false;
+  if (v.surface.adaptive.enabled)
+    ImGui::Text("adaptive, %zu triangles in all",
+                frame ? frame->bubbles.indices.size() / 3 : std::size_t(0));
+  else
+    ImGui::Text("%d triangles a bubble, %zu in all", geometry::triangle_count(v.surface.depth),
+                frame ? frame->bubbles.indices.size() / 3 : std::size_t(0));
   int fairing = static_cast<int>(v.surface.fairing);
   if (ImGui::Combo("fairing", &fairing, kFairingNames, 3)) {
     v.surface.fairing = static_cast<geometry::FairingOperator>(fairing);

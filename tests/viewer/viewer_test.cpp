@@ -229,6 +229,33 @@ TEST(ViewerCommands, ParsesOptionsAndRejectsUnknownOnes) {
   EXPECT_THROW(parse_command_options("view", {"s", "--out", "x.png"}), InvalidInput);
 }
 
+TEST(ViewerFrame, DrawsAdaptiveBubblesWithTheirOwnTriangles) {
+  ViewerScene scene = two_cubes();
+  apply_overrides(parse_command_options("render", {"s", "--adaptive"}), scene);
+  ASSERT_TRUE(scene.objects.surface.adaptive.enabled);
+  // The boxes' bubbles bend by about 18 degrees: a low threshold makes the refinement happen.
+  scene.objects.surface.adaptive.angle_threshold_deg = 5;
+  FrameBuilder builder;
+  const Frame f = frame_of(scene, 3, builder);
+  ASSERT_EQ(f.drawn_bubbles.size(), 2u);
+  ASSERT_EQ(f.first_index.size(), 3u);
+  const std::size_t uniform = geometry::triangle_count(scene.objects.surface.depth);
+  for (std::size_t b = 0; b < 2; ++b) {
+    const geometry::Surface s =
+        geometry::make_surface(f.drawn_bubbles[b].cell, scene.objects.surface);
+    ASSERT_TRUE(geometry::is_adaptive(s));
+    const std::size_t tris = geometry::surface_triangles(s).size();
+    EXPECT_GT(tris, uniform);
+    EXPECT_LE(tris, 2 * uniform);  // the default budget
+    EXPECT_EQ(f.first_index[b + 1] - f.first_index[b], 3 * tris) << "bubble " << b;
+  }
+  for (const std::uint32_t i : f.bubbles.indices) ASSERT_LT(i, f.bubbles.vertices.size());
+  // Without the flag the scene's own setting (off) stays.
+  ViewerScene plain = two_cubes();
+  apply_overrides(parse_command_options("render", {"s"}), plain);
+  EXPECT_FALSE(plain.objects.surface.adaptive.enabled);
+}
+
 // Headless renders -----------------------------------------------------------------------------
 
 TEST(ViewerHeadless, ShowsEachBubblesColourWhereItsCentroidProjects) {
