@@ -83,14 +83,17 @@ g::SurfaceOptions surface_options_from(Args& a) {
                        "': expected reflex-hex-edges, concave-skeleton or none");
   }
   o.hibernate_face_centres = !a.flag("no-hibernate");
-  o.adaptive.enabled = a.flag("adaptive");
-  o.adaptive.max_triangles = a.integer("max-triangles", o.adaptive.max_triangles, 0,
-                                       g::triangle_count(g::kMaxDepth));
-  o.adaptive.angle_threshold_deg =
-      a.number("adaptive-threshold", o.adaptive.angle_threshold_deg, 0, 179.999);
-  o.adaptive.rounds = a.integer("adaptive-rounds", o.adaptive.rounds, 1, 8);
-  o.adaptive.radial_iterations =
-      a.integer("adaptive-radial-iterations", o.adaptive.radial_iterations, 0, 10000);
+  o.adaptive = adaptive_options_from(a);
+  return o;
+}
+
+g::AdaptiveOptions adaptive_options_from(Args& a) {
+  g::AdaptiveOptions o;
+  o.enabled = a.flag("adaptive");
+  o.max_triangles = a.integer("max-triangles", o.max_triangles, 0, g::triangle_count(g::kMaxDepth));
+  o.angle_threshold_deg = a.number("adaptive-threshold", o.angle_threshold_deg, 0, 179.999);
+  o.rounds = a.integer("adaptive-rounds", o.rounds, 1, 8);
+  o.radial_iterations = a.integer("adaptive-radial-iterations", o.radial_iterations, 0, 10000);
   return o;
 }
 
@@ -103,9 +106,10 @@ const char* const kSurfaceOptionsHelp =
     "  --finishing-pairs N    Taubin lambda|mu pairs of scale-dependent umbrella passes after\n"
     "                         them (default 2; 0 = the paper's schedule alone)\n"
     "  --normalised-frame on|off  fair in the cell's affinely normalised frame (default on)\n"
-    "  --radial-iterations N  radial smoothing steps after the finishing (default 60; 0 = off)\n"
+    "  --radial-iterations N  radial smoothing iterations at most after the finishing (default\n"
+    "                         100, fewer once converged; 0 = off)\n"
     "  --radial-threshold A   neighbour angles below A degrees cost it nothing (default 10)\n"
-    "  --radial-volume-weight W  its outward push (default 0.03)\n"
+    "  --radial-volume-weight W  its outward push (default 0.02)\n"
     "  --sliver-edge-ratio R  control triangles thinner than R (shortest over longest side) are\n"
     "                         slivers: their vertices move along rays only (default 0.05; 0 off)\n"
     "  --lambda L             umbrella damping, 0 < L < 1 (default 0.5)\n"

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "geometry/surface.h"
@@ -125,6 +126,11 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode1) {
       {"verify --preset cube", "exactly one mesh file"},
       {"fairing-study --cells 0 --out x.csv", "--cells 0 is out of range"},
       {"fairing-study --cells 2", "needs --out"},
+      {"fairing-study --cells 2 --kinds slab,wedge --out x.csv",
+       "--kinds 'slab,wedge': 'wedge' is not a cell kind"},
+      {"fairing-study --cells 2 --max-triangles -4 --out x.csv", "--max-triangles -4"},
+      {"fairing-study --cells 1 --depths 1 --max-triangles 100 --out x.csv",
+       "adaptive max_triangles 100 is neither 0"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.args);
@@ -156,4 +162,38 @@ TEST(Cli, FairingStudyWritesATableForEveryOperatorDepthAndKind) {
   }
   EXPECT_EQ(rows, 5 * 2 * 9);  // 5 configurations (the last adaptive), 2 depths, 9 kinds
   EXPECT_TRUE(fs::exists(d / "t.md"));
+}
+
+TEST(Cli, FairingStudyTakesKindsAndTheAdaptiveRowsOptions) {
+  const fs::path d = temp_dir("study-kinds");
+  // A budget of the uniform count (192 at depth 1) leaves no room to refine: the adaptive rows
+  // are then the default rows to the digit (same cells, same surfaces), timings aside.
+  const Result r =
+      run("fairing-study --cells 2 --seed 3 --depths 1 --kinds slab,reflex "
+          "--max-triangles 192 --out " +
+          (d / "t.csv").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(d / "t.csv");
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, std::string> by_row;  // "operator kind" -> the columns but the timing
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+    ASSERT_EQ(cols.size(), 19u) << line;
+    EXPECT_TRUE(cols[2] == "slab" || cols[2] == "reflex") << line;
+    cols[14].clear();  // us_per_bubble
+    std::string rest;
+    for (std::size_t i = 1; i < cols.size(); ++i) rest += cols[i] + ",";
+    by_row[cols[0] + " " + cols[2]] = rest;
+  }
+  EXPECT_EQ(rows, 5 * 2);
+  for (const char* kind : {"slab", "reflex"}) {
+    ASSERT_TRUE(by_row.count(std::string("adaptive ") + kind));
+    EXPECT_EQ(by_row[std::string("adaptive ") + kind], by_row[std::string("default ") + kind])
+        << kind;
+  }
 }

@@ -1,106 +1,12 @@
-// Exact verification (verify_surface, control_mesh_self_intersects) and the Hausdorff distance,
-// on procedural fixtures with planted defects and against CGAL's generic calls.
-#include "geometry/verify.h"
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/intersections.h>
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <cstdio>
-#include <random>
-#include <utility>
-#include <vector>
-
-#include "geometry/exceptions.h"
-#include "geometry/hex_cell.h"
-#include "geometry/metrics.h"
-#include "geometry/surface.h"
-#include "geometry/topology.h"
-#include "geometry/verify_cgal_internal.h"
+// Exact verification (verify_surface, control_mesh_self_intersects) on procedural fixtures
+// with planted defects and against CGAL's generic calls (the star certificates:
+// verify_star_test.cpp; the Hausdorff distance: distance_test.cpp).
+#include "tests/geometry/verify_test_support.h"
 
 namespace bubbles::geometry {
 namespace {
 
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using CPoint = K::Point_3;
-using CMesh = CGAL::Surface_mesh<CPoint>;
-namespace PMP = CGAL::Polygon_mesh_processing;
-
-struct Soup {
-  std::vector<Vec3> positions;
-  std::vector<Tri> triangles;
-};
-
-HexCell cube() {
-  HexCell c;
-  const double uvw[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
-                            {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  for (int i = 0; i < 8; ++i) c.corners[i] = Vec3(uvw[i][0], uvw[i][1], uvw[i][2]);
-  return c;
-}
-
-/// Unit cube with corners moved by up to `jitter` in each coordinate.
-HexCell jittered_cube(std::mt19937_64& rng, double jitter) {
-  std::uniform_real_distribution<double> u(-jitter, jitter);
-  HexCell c = cube();
-  for (Vec3& p : c.corners) p += Vec3(u(rng), u(rng), u(rng));
-  return c;
-}
-
-/// The cube with its top face (corners 4-7) rotated by `degrees` about the vertical axis.
-HexCell twisted_cube(double degrees) {
-  HexCell c = cube();
-  const double a = degrees * M_PI / 180, ca = std::cos(a), sa = std::sin(a);
-  for (int i = 4; i < 8; ++i) {
-    const Vec3 d = c.corners[i] - Vec3(0.5, 0.5, 1);
-    c.corners[i] = Vec3(0.5 + ca * d.x() - sa * d.y(), 0.5 + sa * d.x() + ca * d.y(), 1);
-  }
-  return c;
-}
-
-Vec3 centre(const HexCell& cell) {
-  Vec3 c = Vec3::Zero();
-  for (const Vec3& p : cell.corners) c += p;
-  return c / 8;
-}
-
-/// The refined control mesh of the cell at `depth` (every vertex on the bounding volume's
-/// boundary): new vertices are midpoints of their parent edges.
-Soup refined_control(const HexCell& cell, int depth) {
-  const SurfaceTopology& topo = surface_topology(depth);
-  Soup s;
-  s.positions.resize(topo.finest().n_vertices);
-  control_positions(cell.corners, s.positions.data());
-  for (int v = kControlVertices; v < topo.finest().n_vertices; ++v) {
-    const VertexInfo& info = topo.vertices[v];
-    s.positions[v] = 0.5 * (s.positions[info.parent[0]] + s.positions[info.parent[1]]);
-  }
-  s.triangles = topo.finest().triangles;
-  return s;
-}
-
-void shrink(Soup& s, const Vec3& c, double factor) {
-  for (Vec3& p : s.positions) p = c + factor * (p - c);
-}
-
-CMesh to_cgal(const Soup& s) {
-  CMesh m;
-  std::vector<CMesh::Vertex_index> v;
-  for (const Vec3& p : s.positions) v.push_back(m.add_vertex(CPoint(p.x(), p.y(), p.z())));
-  for (const Tri& t : s.triangles) {
-    const auto f = m.add_face(v[t[0]], v[t[1]], v[t[2]]);
-    EXPECT_NE(f, CMesh::null_face());
-  }
-  return m;
-}
-
-CPoint cp(const Vec3& p) {
-  return CPoint(p.x(), p.y(), p.z());
-}
+using namespace verify_test;
 
 // (a) ---------------------------------------------------------------------------------------
 
@@ -267,52 +173,6 @@ TEST(VerifySurface, VertexExactlyOnTheBoundary) {
 
 // (e) ---------------------------------------------------------------------------------------
 
-/// The counts of CGAL's generic calls for `s` in `cell`: PMP::self_intersections pairs,
-/// Side_of_triangle_mesh of the control polyhedron at every vertex, and brute-force
-/// do_intersect of every surface triangle with every control triangle.
-struct CgalCounts {
-  int pairs = 0, outside = 0, on_boundary = 0, crossing = 0;
-};
-
-CgalCounts cgal_counts(const Soup& s, const HexCell& cell) {
-  CgalCounts c;
-  const CMesh mesh = to_cgal(s);
-  std::vector<std::pair<CMesh::Face_index, CMesh::Face_index>> pairs;
-  PMP::self_intersections(mesh, std::back_inserter(pairs));
-  c.pairs = static_cast<int>(pairs.size());
-  const Soup ctl = refined_control(cell, 0);
-  const CMesh ctl_mesh = to_cgal(ctl);
-  CGAL::Side_of_triangle_mesh<CMesh, K> side(ctl_mesh);
-  for (const Vec3& p : s.positions) {
-    const CGAL::Bounded_side b = side(cp(p));
-    c.outside += b == CGAL::ON_UNBOUNDED_SIDE;
-    c.on_boundary += b == CGAL::ON_BOUNDARY;
-  }
-  for (const Tri& t : s.triangles) {
-    const K::Triangle_3 a(cp(s.positions[t[0]]), cp(s.positions[t[1]]), cp(s.positions[t[2]]));
-    for (const Tri& u : ctl.triangles) {
-      const K::Triangle_3 b(cp(ctl.positions[u[0]]), cp(ctl.positions[u[1]]),
-                            cp(ctl.positions[u[2]]));
-      if (CGAL::do_intersect(a, b)) {
-        ++c.crossing;
-        break;
-      }
-    }
-  }
-  return c;
-}
-
-/// verify_surface agrees with CGAL's generic calls on s; returns its report.
-VerifyReport expect_agrees(const Soup& s, const HexCell& cell, const std::string& label) {
-  const VerifyReport r = verify_surface(s.positions, s.triangles, cell);
-  const CgalCounts c = cgal_counts(s, cell);
-  EXPECT_EQ(r.self_intersecting_pairs, c.pairs) << label;
-  EXPECT_EQ(r.vertices_outside, c.outside) << label;
-  EXPECT_EQ(r.vertices_on_boundary, c.on_boundary) << label;
-  EXPECT_EQ(r.triangles_crossing, c.crossing) << label;
-  return r;
-}
-
 TEST(VerifySurface, AgreesWithCgalGenericCalls) {
   std::mt19937_64 rng(20240611);
   std::uniform_real_distribution<double> unit(0, 1);
@@ -403,22 +263,6 @@ TEST(VerifySurface, SelfIntersectionAgreesWithCgalUnderLargeMoves) {
   }
   EXPECT_GE(self, 30);
   EXPECT_LE(self, 110);
-}
-
-/// A faired depth-`depth` bubble of a random cell as a soup, with its kernel point; adaptive
-/// (non-uniformly refined, its own triangles) when `adaptive`.
-bool faired(CellKind kind, std::uint64_t seed, int depth, Soup& s, HexCell& cell, Vec3& kernel,
-            bool adaptive = false) {
-  cell = random_cell(kind, seed);
-  SurfaceOptions o;
-  o.depth = depth;
-  o.adaptive.enabled = adaptive;
-  const Surface surf = make_surface(cell, o);
-  if (surf.status != SurfaceStatus::ok) return false;
-  s.positions = surf.positions;
-  s.triangles = surface_triangles(surf);
-  kernel = surf.kernel_point;
-  return true;
 }
 
 TEST(VerifySurface, FairedBubblesOfEveryKindAgreeWithCgal) {
@@ -512,110 +356,6 @@ TEST(VerifySurface, TwoNestedOrCoincidentCopiesAreNotEmbedded) {
   }
 }
 
-/// Whether the star certificates hold for s in cell: embedded, and every vertex certainly inside.
-struct Certified {
-  bool embedded = false, inside = false;
-};
-
-Certified certificates(const Soup& s, const HexCell& cell) {
-  using namespace verify_internal;
-  Certified c;
-  Vec3 control[kControlVertices];
-  control_positions(cell.corners, control);
-  const int nv = static_cast<int>(s.positions.size());
-  Star star;
-  if (!choose_centre(control[0].data(), s.positions[0].data(), nv, star)) return c;
-  TriSet set;
-  set.build(s.positions[0].data(), s.triangles.data(), static_cast<int>(s.triangles.size()), false);
-  StarScratch w;
-  c.embedded = certify_embedded(set, nv, star, w);
-  TriSet ctl;
-  ctl.build(control[0].data(), control_triangles(), kControlTriangles, false);
-  Cones cones;
-  if (!build_cones(ctl, star, w, cones)) return c;
-  c.inside = true;
-  for (int v = 0; v < nv; ++v) {
-    c.inside = c.inside && locate_vertex(cones, s.positions[v].data(), 0).inside;
-  }
-  return c;
-}
-
-TEST(VerifyStar, FairedBubblesAreCertifiedEmbeddedAndInside) {
-  // The fast path's coverage: the certificates hold for faired bubbles of the convex kind (the
-  // benchmark's), and never for a surface CGAL finds self-intersecting or not contained.
-  for (CellKind kind : kCellKinds) {
-    int made = 0, embedded = 0, inside = 0;
-    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-      Soup s;
-      HexCell cell;
-      Vec3 k;
-      if (!faired(kind, seed, 2, s, cell, k)) continue;
-      ++made;
-      const Certified c = certificates(s, cell);
-      embedded += c.embedded;
-      inside += c.inside;
-      if (kind == CellKind::convex) {
-        EXPECT_TRUE(c.embedded) << seed;
-        EXPECT_TRUE(c.inside) << seed;
-      }
-      Soup t = s;  // through the centre and past the far side
-      t.positions[7] = k - 1.3 * (s.positions[7] - k);
-      const CgalCounts cg = cgal_counts(t, cell);
-      const Certified ct = certificates(t, cell);
-      if (cg.pairs > 0) {
-        EXPECT_FALSE(ct.embedded) << to_string(kind) << " " << seed;
-      }
-      if (cg.outside + cg.on_boundary > 0) {
-        EXPECT_FALSE(ct.inside) << to_string(kind) << " " << seed;
-      }
-    }
-    int adaptive = 0, adaptive_certified = 0;
-    for (std::uint64_t seed = 1; seed <= 2; ++seed) {
-      Soup s;
-      HexCell cell;
-      Vec3 k;
-      if (!faired(kind, seed, 2, s, cell, k, true)) continue;
-      ++adaptive;
-      const Certified c = certificates(s, cell);
-      adaptive_certified += c.embedded && c.inside;
-    }
-    std::printf(
-        "[ info ] %s: %d faired, %d certified embedded, %d certified inside; adaptive %d of %d\n",
-        std::string(to_string(kind)).c_str(), made, embedded, inside, adaptive_certified, adaptive);
-  }
-}
-
-TEST(VerifyStar, RayCountsTheCoveringDegree) {
-  // Two nested copies face away from k everywhere; the ray crosses both: degree 2, refused
-  // (the sphere check refuses them too, Euler characteristic 4).
-  using namespace verify_internal;
-  Soup s;
-  HexCell cell;
-  Vec3 k;
-  ASSERT_TRUE(faired(CellKind::concave, 2, 1, s, cell, k));
-  const int n = static_cast<int>(s.positions.size());
-  for (int v = 0; v < n; ++v) s.positions.push_back(k + 0.8 * (s.positions[v] - k));
-  const int nt = static_cast<int>(s.triangles.size());
-  for (int t = 0; t < nt; ++t) {
-    const Tri tri = s.triangles[t];
-    s.triangles.push_back({tri[0] + n, tri[1] + n, tri[2] + n});
-  }
-  Vec3 control[kControlVertices];
-  control_positions(cell.corners, control);
-  Star star;
-  ASSERT_TRUE(choose_centre(control[0].data(), s.positions[0].data(), 2 * n, star));
-  TriSet set;
-  set.build(s.positions[0].data(), s.triangles.data(), 2 * nt, false);
-  StarScratch w;
-  const int facing = facing_sign(set, star);
-  ASSERT_NE(facing, 0);
-  EXPECT_EQ(radial_degree(set, 2 * n, star, facing, w), 2);
-  set.build(s.positions[0].data(), s.triangles.data(), nt, false);  // one copy
-  EXPECT_EQ(radial_degree(set, n, star, facing, w), 1);
-  EXPECT_FALSE(is_combinatorial_sphere(s.triangles.data(), 2 * nt, 2 * n, w.sphere));
-  EXPECT_TRUE(is_combinatorial_sphere(s.triangles.data(), nt, n, w.sphere));
-}
-
 TEST(VerifySurface, FarFromTheOriginAgreesWithCgal) {
   // Coordinates near 1e6 with a unit cell: the filters' bounds must still hold (or refuse).
   Soup s;
@@ -698,34 +438,6 @@ TEST(ControlMesh, AgreesWithCgalDoesSelfIntersect) {
   }
   EXPECT_GE(intersecting, 10);
   EXPECT_GE(clean, 10);
-}
-
-// (g) ---------------------------------------------------------------------------------------
-
-TEST(Hausdorff, ShrunkCubeMatchesCornerDistance) {
-  const Soup a = refined_control(cube(), 0);
-  for (double s : {0.9, 0.8, 0.5}) {
-    Soup b = a;
-    shrink(b, Vec3(0.5, 0.5, 0.5), s);
-    const double expected = std::sqrt(3.0) * (1 - s) / 2;  // corner to corner
-    const double ab = hausdorff_distance(a.positions, a.triangles, b.positions, b.triangles);
-    const double ba = hausdorff_distance(b.positions, b.triangles, a.positions, a.triangles);
-    EXPECT_NEAR(ab, expected, 1e-12) << s;
-    EXPECT_EQ(ab, ba);
-  }
-  EXPECT_EQ(hausdorff_distance(a.positions, a.triangles, a.positions, a.triangles), 0);
-}
-
-TEST(Hausdorff, RefinedAndCoarseFlatSurfacesCoincide) {
-  // The refined control mesh lies on the control mesh: distance zero up to rounding.
-  const Soup a = refined_control(cube(), 0);
-  const Soup b = refined_control(cube(), 2);
-  EXPECT_NEAR(hausdorff_distance(a.positions, a.triangles, b.positions, b.triangles), 0, 1e-15);
-}
-
-TEST(Hausdorff, RejectsEmptySurface) {
-  const Soup a = refined_control(cube(), 0);
-  EXPECT_THROW(hausdorff_distance(a.positions, a.triangles, a.positions, {}), InvalidInput);
 }
 
 }  // namespace
