@@ -5,8 +5,8 @@
 //   BM_Loop_Project                 the project's composed stencils (loop_positions)
 //   BM_Loop_Project_Limit           the same for the limit positions (loop_limit_positions)
 //   BM_Surface_Faired               the faired bubble (make_surface, reused workspace): the
-//                                   default (2 finishing pairs in the normalised frame, 60 radial
-//                                   steps), the earlier default (5 pairs, own frame, no radial
+//                                   default (2 finishing pairs in the normalised frame, at most
+//                                   100 radial iterations), the earlier default (5 pairs, own frame, no radial
 //                                   steps) and the paper's schedule alone
 //   BM_Surface_Faired_Portable      the default with the radial smoothing's portable kernels
 //                                   instead of its AVX2 ones (the same bubbles)
@@ -224,16 +224,16 @@ BENCHMARK(BM_Loop_OpenSubdiv_CachedStencil)->Arg(2)->Arg(3)->Unit(benchmark::kMi
 BENCHMARK(BM_Loop_OpenMesh_LoopT)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project_Limit)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
-// Arguments: depth, finishing pairs, radial steps, normalised frame (1 on). {d, 2, 60, 1} is the
-// default, {2, 2, 0, 1} the default without its radial smoothing, {d, 5, 0, 0} the earlier
+// Arguments: depth, finishing pairs, radial iterations at most, normalised frame (1 on).
+// {d, 2, 100, 1} is the default, {2, 2, 0, 1} the default without its radial smoothing, {d, 5, 0, 0} the earlier
 // default, {d, 0, 0, 0} the paper's schedule alone.
 BENCHMARK(BM_Surface_Faired)
     ->ArgNames({"depth", "finishing", "radial", "frame"})
-    ->Args({2, 2, 60, 1})
+    ->Args({2, 2, 100, 1})
     ->Args({2, 2, 0, 1})
     ->Args({2, 5, 0, 0})
     ->Args({2, 0, 0, 0})
-    ->Args({3, 2, 60, 1})
+    ->Args({3, 2, 100, 1})
     ->Args({3, 5, 0, 0})
     ->Args({3, 0, 0, 0})
     ->Unit(benchmark::kMicrosecond);

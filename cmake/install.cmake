@@ -22,6 +22,7 @@ foreach(folder geometry flow io)
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bubbles/${folder}
           FILES_MATCHING PATTERN "*.h"
           PATTERN "fairing_pass.h" EXCLUDE
+          PATTERN "radial_pass.h" EXCLUDE
           PATTERN "adaptive_refine.h" EXCLUDE
           PATTERN "kernel_lp.h" EXCLUDE
           PATTERN "mesh_checks.h" EXCLUDE

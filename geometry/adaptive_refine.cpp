@@ -18,6 +18,7 @@
 #include <string>
 
 #include "geometry/exceptions.h"
+#include "geometry/radial_pass.h"
 
 namespace bubbles::geometry {
 namespace internal {
@@ -167,8 +168,11 @@ bool refine_round(const AdaptiveOptions& a, int budget, AdaptiveScratch& s) {
     if (s.angle[e] > a.angle_threshold_deg) s.candidates.push_back(e);
   }
   if (s.candidates.empty()) return false;
-  std::stable_sort(s.candidates.begin(), s.candidates.end(),
-                   [&](int x, int y) { return s.angle[x] > s.angle[y]; });
+  // Ties by edge index, the order stable_sort kept; std::sort needs no buffer (stable_sort
+  // allocates one, and this runs per bubble per step).
+  std::sort(s.candidates.begin(), s.candidates.end(), [&](int x, int y) {
+    return s.angle[x] > s.angle[y] || (s.angle[x] == s.angle[y] && x < y);
+  });
   // The count grows with k: the largest k within the budget, by bisection.
   int lo = 0, hi = static_cast<int>(s.candidates.size());
   if (mark(s, hi) > budget) {
@@ -248,7 +252,7 @@ void radial_view(AdaptiveScratch& s) {
   s.topo.levels.resize(1);
   TopologyLevel& L = s.topo.levels[0];
   L.n_vertices = n;
-  L.triangles = s.tris;  // radial_smoothing reads its size; s.tris goes to the Surface
+  L.triangles = s.tris;   // radial_smoothing reads its size; s.tris goes to the Surface
   L.edges.swap(s.edges);  // s's tables are rebuilt from scratch by the next bubble's rounds
   L.ring_offsets.assign(n + 1, 0);
   for (const auto& e : L.edges) {
@@ -297,9 +301,10 @@ void validate_adaptive(const SurfaceOptions& o) {
   const AdaptiveOptions& a = o.adaptive;
   if (!a.enabled) return;
   if (o.depth < 1) {
-    throw InvalidInput("adaptive subdivision needs depth 1 or more (it refines the uniform "
-                       "surface of that depth); depth is " +
-                       std::to_string(o.depth));
+    throw InvalidInput(
+        "adaptive subdivision needs depth 1 or more (it refines the uniform "
+        "surface of that depth); depth is " +
+        std::to_string(o.depth));
   }
   if (a.max_triangles != 0 &&
       (a.max_triangles < triangle_count(o.depth) || a.max_triangles > triangle_count(kMaxDepth))) {
@@ -323,6 +328,41 @@ void validate_adaptive(const SurfaceOptions& o) {
   }
 }
 
+namespace {
+
+// Reserves every table that grows with the refined mesh for `budget` triangles: a closed
+// triangulated sphere of T triangles has T / 2 + 2 vertices and 3 T / 2 edges. Growing a table
+// to a new largest bubble would otherwise allocate now and then in steady steps (the hot path);
+// a reserve that is already met costs nothing. Swapped tables are reserved on both sides.
+void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w, Surface& out) {
+  const std::size_t t = budget, v = t / 2 + 2, e = 3 * t / 2;
+  for (auto* p : {&s.pos, &out.positions}) p->reserve(v);
+  for (auto* p : {&s.cone, &s.plan.cone, &s.valence, &s.fill}) p->reserve(v + 1);
+  for (auto* p : {&s.tris, &s.next_tris, &out.triangles}) p->reserve(t);
+  for (auto* p : {&s.patch, &s.next_patch}) p->reserve(t);
+  for (auto* p : {&s.uv, &s.next_uv, &out.tex_coords}) p->reserve(t);
+  s.red.reserve(t);
+  s.half.reserve(3 * t);
+  s.side_edge.reserve(3 * t);
+  s.topo.levels.resize(1);
+  TopologyLevel& L = s.topo.levels[0];
+  L.triangles.reserve(t);
+  L.ring_offsets.reserve(v + 1);
+  L.ring.reserve(2 * e);
+  for (auto* p : {&s.edges, &L.edges}) p->reserve(e);
+  for (auto* p : {&s.edge_tris, &s.plan.edge_triangles}) p->reserve(e);
+  s.angle.reserve(e);
+  for (auto* p : {&s.candidates, &s.midpoint}) p->reserve(e);
+  s.split.reserve(e);
+  for (auto* p : {&s.plan.tri_corner, &s.plan.tri_side_edge, &s.plan.tri_side_nbr}) {
+    p->reserve(3 * t);
+  }
+  s.plan.vertex_corners.reserve(12 * v);  // valence up to 12; a higher one grows it once
+  reserve_radial(w, static_cast<int>(v), budget, static_cast<int>(e));
+}
+
+}  // namespace
+
 void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double det_floor,
                        const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
   if (!w.adaptive) w.adaptive = std::make_shared<AdaptiveScratch>();
@@ -336,8 +376,9 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   s.tris = F.triangles;
   s.patch = F.control_triangle;
   s.uv = F.tex_coords;
-  const int budget = o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles
-                                                  : 2 * triangle_count(topo.depth);
+  const int budget =
+      o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles : 2 * triangle_count(topo.depth);
+  reserve_for_budget(budget, s, w, out);
   bool refined = false;
   for (int round = 0; round < o.adaptive.rounds; ++round) {
     if (!refine_round(o.adaptive, budget, s)) break;

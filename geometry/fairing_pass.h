@@ -168,8 +168,8 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
                Surface& out);
 
 /// The radial smoothing after the finishing (docs/fairing.md, "Radial smoothing"): every vertex
-/// of the finest level keeps its direction from frame.c and only its distance r changes, by
-/// options.radial_iterations steps of a damped descent of the energy sum over edges of
+/// of the finest level keeps its direction from frame.c and only its distance r changes, by at
+/// most options.radial_iterations iterations of projected L-BFGS on the energy sum over edges of
 /// max(0, cos(radial_threshold) - cos(angle))^2 (the angle between the normals of the edge's two
 /// triangles) minus radial_volume_weight * sum(r / r_max), with r in [0.2, 1] * r_max, r_max the
 /// radius at which the vertex reaches its cone's margin. Hard vertices move too (inward: they

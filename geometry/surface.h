@@ -46,7 +46,7 @@ struct AdaptiveOptions {
   double angle_threshold_deg = 20;
   /// Refinement rounds; each can split a triangle made by the one before. 1..8.
   int rounds = 3;
-  /// Radial smoothing steps on the refined surface (radial_threshold_deg and
+  /// Radial smoothing iterations at most on the refined surface (radial_threshold_deg and
   /// radial_volume_weight as for the uniform one); >= 0.
   int radial_iterations = 100;
 };
@@ -74,14 +74,15 @@ struct SurfaceOptions {
   /// containment and non-penetration, so the guarantees below hold unchanged.
   bool normalised_frame = true;
   /// Radial smoothing after the finishing (not in the paper, docs/fairing.md "Radial
-  /// smoothing"): this many descent steps that move every vertex along its ray from the kernel
-  /// point only, lowering the angles between neighbouring triangles' normals above
+  /// smoothing"): at most this many descent iterations (projected L-BFGS; it stops earlier once
+  /// converged, after about 30 on cube-like cells) that move every vertex along its ray from the
+  /// kernel point only, lowering the angles between neighbouring triangles' normals above
   /// radial_threshold_deg, and pushing outward with radial_volume_weight. A move along a ray
   /// keeps a vertex in its cone and every triangle facing away from the kernel point, so the
   /// guarantees below hold unchanged. 0 turns it off.
-  int radial_iterations = 60;
+  int radial_iterations = 100;
   double radial_threshold_deg = 10;  ///< angles below this cost nothing; in [0, 90)
-  double radial_volume_weight = 0.03;  ///< outward push against the smoothing; >= 0
+  double radial_volume_weight = 0.02;  ///< outward push against the smoothing; >= 0
   /// Collapsed hex edges (not in the paper, docs/fairing.md "Collapsed hex edges"): a control
   /// triangle whose shortest side is below this fraction of its longest is a sliver (a nearly
   /// collapsed hex edge, a face collapsed to a segment). The vertices born on slivers move only
@@ -163,9 +164,8 @@ struct SurfaceWorkspace {
   std::vector<Vec3> control_cell, control_normalised;
   // The radial smoothing.
   std::vector<Vec3> direction, gradient, tri_grad;
-  std::vector<double> radius, radius_max, radius_start, radius_trial, velocity, precond, slope,
-      slope_trial, tri_inv_area;
-  std::vector<std::uint8_t> tri_touched;
+  std::vector<double> radius, radius_max, radius_start, radius_trial, search, precond, slope,
+      lbfgs, hierarchy;
 };
 
 /// Builds the faired surface of `cell` into `out` (reusing its memory).

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <new>
@@ -66,9 +67,15 @@ void seed(Simulation& sim, int n, double radius_lo, double radius_hi, double z_l
 }
 
 // Warm up, then count operator new over `steps` steps with surfaces built after each.
-long news_in_steady_steps(Simulation& sim, int steps) {
+// `adaptive_surfaces`, when given, gets how many of the last step's surfaces were refined.
+long news_in_steady_steps(Simulation& sim, int steps, bool adaptive = false,
+                          int* adaptive_surfaces = nullptr) {
   geometry::SurfaceOptions so;
   so.depth = 2;
+  so.adaptive.enabled = adaptive;
+  // These small cubes bend by about 18 degrees: a low threshold refines every one of them, each
+  // to its own triangle count.
+  so.adaptive.angle_threshold_deg = 5;
   std::vector<geometry::Surface> surfaces;
   for (int s = 0; s < 3; ++s) {
     sim.step();
@@ -79,7 +86,12 @@ long news_in_steady_steps(Simulation& sim, int steps) {
     sim.step();
     sim.build_surfaces(so, surfaces);
   }
-  return g_news.load() - before;
+  const long news = g_news.load() - before;
+  if (adaptive_surfaces) {
+    *adaptive_surfaces = 0;
+    for (const geometry::Surface& s : surfaces) *adaptive_surfaces += geometry::is_adaptive(s);
+  }
+  return news;
 }
 
 TEST(HotPath, SteadyStepsInAnAnalyticFieldAllocateNothing) {
@@ -92,6 +104,22 @@ TEST(HotPath, SteadyStepsInAnAnalyticFieldAllocateNothing) {
   seed(sim, 300, 0.3, 1.2, -0.5, 0.5);
   EXPECT_EQ(news_in_steady_steps(sim, 10), 0);
   EXPECT_EQ(sim.alive().size(), 300u);  // the steady state really was steady
+}
+
+TEST(HotPath, SteadyAdaptiveStepsAllocateNothing) {
+  if (!BUBBLES_COUNT_NEW) GTEST_SKIP() << "operator new is AddressSanitizer's here";
+  // Adaptive surfaces differ in size from bubble to bubble and step to step; once the
+  // workspaces and the surfaces have grown to the largest, a step allocates nothing.
+  SimulationOptions o;
+  o.dt = 0.01;
+  o.threads = 1;
+  Simulation sim(std::shared_ptr<const VectorField>(make_analytic_field("vortical", {})), o);
+  seed(sim, 100, 0.3, 1.2, -0.5, 0.5);
+  int refined = 0;
+  EXPECT_EQ(news_in_steady_steps(sim, 10, true, &refined), 0);
+  EXPECT_EQ(sim.alive().size(), 100u);
+  EXPECT_GT(refined, 50) << "too few bubbles were refined for the test to mean anything";
+  std::printf("[ info ] %d of 100 surfaces refined in the last step\n", refined);
 }
 
 TEST(HotPath, SteadyStepsInAGridFieldAllocateNothing) {

@@ -66,9 +66,12 @@ TEST_P(CubeSymmetry, VertexSetAndVolumeKeepThe48Symmetries) {
     for (int i = 0; i < 8; ++i) relabelled.corners[i] = apply(g, cube.corners[i]);
     if (g.determinant() > 0) {
       ++rotations;
+      // The same bubble up to rounding: the radial smoothing's L-BFGS sums its dot products in
+      // vertex order, which the relabelling changes, and its inverse-Hessian estimate amplifies
+      // those last bits (measured up to 2.6e-11 in position and 2.4e-11 in relative volume).
       const Surface r = make_surface(relabelled, o);
-      EXPECT_NEAR(enclosed_volume(r.positions, tris), v0, 1e-12 * v0);
-      EXPECT_LT(set_distance(r.positions, s.positions), 1e-12);
+      EXPECT_NEAR(enclosed_volume(r.positions, tris), v0, 1e-10 * v0);
+      EXPECT_LT(set_distance(r.positions, s.positions), 1e-10);
     } else {
       EXPECT_THROW(make_surface(relabelled, o), bubbles::InvalidCell);
     }

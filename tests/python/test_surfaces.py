@@ -30,8 +30,8 @@ def test_surface_defaults_are_the_cpp_defaults(reference):
     cell = bubbles.random_cell("concave", 5)
     explicit = bubbles.surface(cell, depth=2, fairing="curvature-weighted", iterations_per_level=2,
                                final_iterations=0, finishing_pairs=2, finishing_lambda=0.5,
-                               finishing_mu=-0.53, normalised_frame=True, radial_iterations=60,
-                               radial_threshold_deg=10.0, radial_volume_weight=0.03, lambda_=0.5,
+                               finishing_mu=-0.53, normalised_frame=True, radial_iterations=100,
+                               radial_threshold_deg=10.0, radial_volume_weight=0.02, lambda_=0.5,
                                hibernate_face_centres=True, hard_rule="reflex-hex-edges",
                                containment_margin=1e-6)
     assert same_bits(bubbles.surface(cell).vertices, explicit.vertices)
