@@ -157,6 +157,38 @@
           <Entry value="2" text="Curvature Weighted"/>
         </EnumerationDomain>
       </IntVectorProperty>
+      <IntVectorProperty name="AdaptiveSubdivision" label="Adaptive Subdivision" command="SetAdaptiveSubdivision" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Refine each bubble's faired surface where it bends, after the uniform depth (red-green, no T-junctions; docs/adaptive-subdivision.md): each bubble then has its own triangles, up to Adaptive Max Triangles. Needs Surface Depth 1 or more. Smoother folds (sheared, twisted, needle and thin cells) at about 6 times the surface time.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="AdaptiveMaxTriangles" label="Adaptive Max Triangles" command="SetAdaptiveMaxTriangles" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="196608"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="AdaptiveSubdivision" value="1"/>
+        </Hints>
+        <Documentation>Triangle budget of each bubble: 0 is twice the uniform count (1,536 at depth 2); otherwise at least the depth's uniform count 48 * 4^depth.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AdaptiveThreshold" label="Adaptive Threshold" command="SetAdaptiveThreshold" number_of_elements="1" default_values="20" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="179.999"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="AdaptiveSubdivision" value="1"/>
+        </Hints>
+        <Documentation>Edges whose two triangles' normals differ by more than this many degrees are refined.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="AdaptiveRounds" label="Adaptive Rounds" command="SetAdaptiveRounds" number_of_elements="1" default_values="3" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="8"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="AdaptiveSubdivision" value="1"/>
+        </Hints>
+        <Documentation>Refinement rounds; each can split a triangle the one before made.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="AdaptiveRadialIterations" label="Adaptive Radial Iterations" command="SetAdaptiveRadialIterations" number_of_elements="1" default_values="100" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="10000"/>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="AdaptiveSubdivision" value="1"/>
+        </Hints>
+        <Documentation>Radial smoothing steps on the refined surface.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="InterpolateFlowArrays" label="Interpolate Flow Arrays" command="SetInterpolateFlowArrays" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>Every point array of Input (the Vectors too, with their 3 components) interpolated at the bubble vertices with the containing cell's weights; vertices in no cell get 0 and vtkValidPointMask = 0.</Documentation>

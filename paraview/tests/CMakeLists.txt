@@ -21,6 +21,7 @@ bubbles_pvbatch_test(walls test_walls.py)
 bubbles_pvbatch_test(blanked test_blanked.py)
 bubbles_pvbatch_test(walls_bluntfin test_walls_bluntfin.py ${PROJECT_SOURCE_DIR}/data/real)
 bubbles_pvbatch_test(point_arrays test_point_arrays.py)
+bubbles_pvbatch_test(adaptive test_adaptive.py $<TARGET_FILE:bubbles>)
 
 # -np 2 equals -np 1: two MPI runs write their gathered outputs, a third run compares them.
 if(BUBBLES_MPIEXEC)

@@ -1,7 +1,7 @@
 # Type stubs of the extension module bubbles._core (python/src/*.cpp), for editors and type
 # checkers. Cells are (8, 3) float64 arrays in VTK corner order; points (n, 3) float64;
 # triangles (m, 3) integer arrays (returned as int32). Docstrings are on the runtime objects.
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union, overload
 import enum
 import os
 
@@ -82,10 +82,12 @@ def triangle_count(depth: int) -> int: ...
 
 class Surface:
     depth: int
-    vertices: F64
-    triangles: I32
-    vertex_class: npt.NDArray[np.uint8]
-    tex_coords: F64
+    vertices: F64            # (n, 3); n > uniform_vertex_count when adaptive
+    triangles: I32           # (m, 3): the topology's, or the adaptive surface's own
+    vertex_class: npt.NDArray[np.uint8]  # 255 for vertices adaptive subdivision added
+    tex_coords: F64          # (m, 3, 2)
+    adaptive: bool           # refined by adaptive subdivision (has its own triangles)
+    uniform_vertex_count: int
     cell: F64
     kernel_point: F64
     status: str
@@ -95,18 +97,25 @@ class Surface:
 def surface(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted",
             iterations_per_level: int = 2, final_iterations: int = 0, finishing_pairs: int = 2,
             finishing_lambda: float = 0.5, finishing_mu: float = -0.53, normalised_frame: bool = True,
-            radial_iterations: int = 60, radial_threshold_deg: float = 10.0,
-            radial_volume_weight: float = 0.03, lambda_: float = 0.5,
+            radial_iterations: int = 100, radial_threshold_deg: float = 10.0,
+            radial_volume_weight: float = 0.02, sliver_edge_ratio: float = 0.05,
+            lambda_: float = 0.5,
             hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
-            containment_margin: float = 1e-6, observer: Optional[Observer] = None) -> Surface: ...
+            containment_margin: float = 1e-6, adaptive: bool = False, max_triangles: int = 0,
+            adaptive_threshold_deg: float = 20.0, adaptive_rounds: int = 3,
+            adaptive_radial_iterations: int = 100,
+            observer: Optional[Observer] = None) -> Surface: ...
 def vertex_roles(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted",
                  iterations_per_level: int = 2, final_iterations: int = 0,
                  finishing_pairs: int = 2, finishing_lambda: float = 0.5,
                  finishing_mu: float = -0.53, normalised_frame: bool = True,
-            radial_iterations: int = 60, radial_threshold_deg: float = 10.0,
-            radial_volume_weight: float = 0.03, lambda_: float = 0.5,
+            radial_iterations: int = 100, radial_threshold_deg: float = 10.0,
+            radial_volume_weight: float = 0.02, sliver_edge_ratio: float = 0.05,
+            lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
-                 containment_margin: float = 1e-6,
+                 containment_margin: float = 1e-6, adaptive: bool = False,
+                 max_triangles: int = 0, adaptive_threshold_deg: float = 20.0,
+                 adaptive_rounds: int = 3, adaptive_radial_iterations: int = 100,
                  observer: Optional[Observer] = None) -> npt.NDArray[np.uint8]: ...
 def refined_control_positions(cell: ArrayLike, depth: int = 2) -> F64: ...
 def kernel_point(cell: ArrayLike) -> Optional[F64]: ...
@@ -231,12 +240,21 @@ def check_seed(cell: ArrayLike, field: Field, obstacle: Optional[Obstacle] = Non
 
 # ---- simulation --------------------------------------------------------------------------------
 class SurfaceBatch:
+    # Uniform (adaptive=False): vertices (k, n, 3), triangles / tex_coords shared by every
+    # surface, offsets None. Adaptive: every bubble's own mesh concatenated: vertices (V, 3),
+    # triangles (T, 3) with indices local to their bubble, tex_coords (T, 3, 2); bubble i owns
+    # rows vertex_offsets[i]:vertex_offsets[i + 1] and triangle_offsets[i]:triangle_offsets[i + 1].
     depth: int
+    adaptive: bool
     ids: npt.NDArray[np.int64]
     vertices: F64
     status: npt.NDArray[np.uint8]
     kernel_points: F64
     triangles: I32
+    tex_coords: F64
+    vertex_offsets: Optional[npt.NDArray[np.int64]]
+    triangle_offsets: Optional[npt.NDArray[np.int64]]
+    def bubble(self, i: int) -> Tuple[F64, I32]: ...
     def __len__(self) -> int: ...
 
 class Simulation:
@@ -274,10 +292,14 @@ class Simulation:
                  iterations_per_level: int = 2, final_iterations: int = 0,
                  finishing_pairs: int = 2, finishing_lambda: float = 0.5,
                  finishing_mu: float = -0.53, normalised_frame: bool = True,
-            radial_iterations: int = 60, radial_threshold_deg: float = 10.0,
-            radial_volume_weight: float = 0.03, lambda_: float = 0.5,
+            radial_iterations: int = 100, radial_threshold_deg: float = 10.0,
+            radial_volume_weight: float = 0.02, sliver_edge_ratio: float = 0.05,
+            lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
-                 containment_margin: float = 1e-6, observer: None = None) -> SurfaceBatch: ...
+                 containment_margin: float = 1e-6, adaptive: bool = False,
+                 max_triangles: int = 0, adaptive_threshold_deg: float = 20.0,
+                 adaptive_rounds: int = 3, adaptive_radial_iterations: int = 100,
+                 observer: None = None) -> SurfaceBatch: ...
     def __len__(self) -> int: ...
 
 class Recording:
@@ -293,7 +315,14 @@ class Recording:
 
 # ---- files and scenes --------------------------------------------------------------------------
 def read_mesh(path: str) -> Dict[str, np.ndarray]: ...
+@overload
 def write_surface(path: str, vertices: ArrayLike, binary: bool = True, normals: bool = True,
+                  tex_coords: bool = True, precision: str = "float64",
+                  scalar: Optional[ArrayLike] = None,
+                  scalar_min: float = 0.0, scalar_max: float = 1.0,
+                  colour_map: str = "viridis") -> None: ...
+@overload
+def write_surface(path: str, surface: Surface, binary: bool = True, normals: bool = True,
                   tex_coords: bool = True, precision: str = "float64",
                   scalar: Optional[ArrayLike] = None,
                   scalar_min: float = 0.0, scalar_max: float = 1.0,

@@ -5,7 +5,11 @@ smoothness target "no angle above 60 degrees on any surface of any bundled scene
 unfaired control surface is drawn) are counted apart, since no fairing applies to them.
 
     PYTHONPATH=build/python /usr/bin/python3 python/examples/scene_smoothness.py [--every N]
-        [--out docs/scene-smoothness.csv] [scene.json ...]
+        [--adaptive] [--out docs/scene-smoothness.csv] [scene.json ...]
+
+With --adaptive every scene's surfaces are built with adaptive subdivision on (the scene's own
+adaptive budget and threshold when its surface.adaptive is set, the library's defaults
+otherwise; docs/adaptive-subdivision.md): each bubble then has its own triangles.
 
 Prints one line per scene and writes a CSV row per scene: steps looked at, bubble surfaces, the
 largest angle and where (step, bubble id), surfaces above 60 and above 90 degrees, and the
@@ -45,13 +49,29 @@ def largest_angles(vertices, triangles, pairs):
     return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))).max(axis=1)
 
 
-def measure(path, every):
+def bubble_angles(batch, ok):
+    """The largest neighbour angle of each ok surface of an adaptive batch (each bubble has its
+    own triangles), and the triangle counts."""
+    angles, counts = [], []
+    vo, to = batch.vertex_offsets, batch.triangle_offsets
+    for i in np.flatnonzero(ok):
+        v = batch.vertices[vo[i]:vo[i + 1]]
+        t = batch.triangles[to[i]:to[i + 1]]
+        angles.append(largest_angles(v[None], t, edge_pairs(t))[0])
+        counts.append(len(t))
+    return np.array(angles), counts
+
+
+def measure(path, every, adaptive=False):
     scene = bubbles.load_scene(str(path))
     objects = bubbles.build_scene(scene)
     sim = bubbles.make_simulation(objects)
-    options = objects.surface_options
-    result = dict(scene=path.stem, steps=0, surfaces=0, worst=0.0, worst_step=-1, worst_id=-1,
-                  above_60=0, above_90=0, must_break=0)
+    options = dict(objects.surface_options)
+    if adaptive:
+        options["adaptive"] = True
+    result = dict(scene=path.stem, adaptive=bool(options["adaptive"]), steps=0, surfaces=0,
+                  worst=0.0, worst_step=-1, worst_id=-1, above_60=0, above_90=0, must_break=0,
+                  max_triangles=0)
     pairs = None
     for step in range(objects.steps + 1):
         if step > 0:
@@ -61,14 +81,19 @@ def measure(path, every):
         if len(sim.alive) == 0:
             break
         batch = sim.surfaces(**options)
-        if pairs is None:
-            pairs = edge_pairs(batch.triangles)
         ok = batch.status == 0
         result["must_break"] += int(np.count_nonzero(~ok))
         result["steps"] += 1
         if not np.any(ok):
             continue
-        angles = largest_angles(batch.vertices[ok], batch.triangles, pairs)
+        if batch.adaptive:
+            angles, counts = bubble_angles(batch, ok)
+            result["max_triangles"] = max(result["max_triangles"], max(counts))
+        else:
+            if pairs is None:
+                pairs = edge_pairs(batch.triangles)
+            angles = largest_angles(batch.vertices[ok], batch.triangles, pairs)
+            result["max_triangles"] = len(batch.triangles)
         result["surfaces"] += len(angles)
         result["above_60"] += int(np.count_nonzero(angles > 60))
         result["above_90"] += int(np.count_nonzero(angles > 90))
@@ -82,6 +107,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("scenes", nargs="*", type=pathlib.Path)
     parser.add_argument("--every", type=int, default=1, help="look at every n-th step (default 1)")
+    parser.add_argument("--adaptive", action="store_true",
+                        help="build the surfaces with adaptive subdivision on")
     parser.add_argument("--out", type=pathlib.Path, help="CSV file to write")
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parents[2]
@@ -89,13 +116,14 @@ def main():
     rows = []
     for path in scenes:
         start = time.perf_counter()
-        r = measure(path, max(1, args.every))
+        r = measure(path, max(1, args.every), args.adaptive)
         r["seconds"] = round(time.perf_counter() - start, 1)
         rows.append(r)
-        print("%-22s %4d steps %6d surfaces  largest %6.1f deg (step %d, bubble %d)  >60: %d  "
-              ">90: %d  must_break: %d  (%.1f s)" % (
-                  r["scene"], r["steps"], r["surfaces"], r["worst"], r["worst_step"],
-                  r["worst_id"], r["above_60"], r["above_90"], r["must_break"], r["seconds"]),
+        print("%-22s %s%4d steps %6d surfaces  largest %6.1f deg (step %d, bubble %d)  >60: %d  "
+              ">90: %d  must_break: %d  triangles <= %d  (%.1f s)" % (
+                  r["scene"], "adaptive " if r["adaptive"] else "", r["steps"], r["surfaces"],
+                  r["worst"], r["worst_step"], r["worst_id"], r["above_60"], r["above_90"],
+                  r["must_break"], r["max_triangles"], r["seconds"]),
               flush=True)
     if args.out:
         with open(args.out, "w", newline="") as f:

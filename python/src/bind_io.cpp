@@ -16,6 +16,7 @@
 #include "python/src/field_types.h"
 #include "python/src/simulation_handle.h"
 #include "python/src/surface_args.h"
+#include "python/src/surface_result.h"
 
 namespace bubbles::python {
 
@@ -66,7 +67,11 @@ py::dict surface_kwargs(const geometry::SurfaceOptions& o) {
       "radial_volume_weight"_a = o.radial_volume_weight,
       "sliver_edge_ratio"_a = o.sliver_edge_ratio, "lambda_"_a = o.lambda,
       "hibernate_face_centres"_a = o.hibernate_face_centres,
-      "hard_rule"_a = hard_rule_name(o.hard_rule), "containment_margin"_a = o.containment_margin);
+      "hard_rule"_a = hard_rule_name(o.hard_rule), "containment_margin"_a = o.containment_margin,
+      "adaptive"_a = o.adaptive.enabled, "max_triangles"_a = o.adaptive.max_triangles,
+      "adaptive_threshold_deg"_a = o.adaptive.angle_threshold_deg,
+      "adaptive_rounds"_a = o.adaptive.rounds,
+      "adaptive_radial_iterations"_a = o.adaptive.radial_iterations);
 }
 
 std::shared_ptr<SimulationHandle> simulation_of(const io::SceneObjects& objects) {
@@ -121,6 +126,24 @@ void bind_meshes(py::module_& m) {
       "Writes a bubble surface (vertices indexed like topology(depth)) to .off or .ply, "
       "atomically. Raises IoError naming the file on failure (leaving no partial file) and "
       "InvalidInput for bad arguments.");
+  m.def(
+      "write_surface",
+      [](const std::string& path, const SurfaceResult& surface, bool binary, bool normals,
+         bool tex_coords, const std::string& precision, py::object scalar, double scalar_min,
+         double scalar_max, const std::string& colour_map) {
+        const io::ExportOptions o =
+            export_options(binary, normals, tex_coords, precision, std::move(scalar), scalar_min,
+                           scalar_max, colour_map);
+        py::gil_scoped_release release;
+        io::write_surface(path, surface.surface, o);
+      },
+      "path"_a, "surface"_a, "binary"_a = kExportDefaults.binary,
+      "normals"_a = kExportDefaults.normals, "tex_coords"_a = kExportDefaults.tex_coords,
+      "precision"_a = precision_name(kExportDefaults.precision), "scalar"_a = py::none(),
+      "scalar_min"_a = kExportDefaults.scalar_min, "scalar_max"_a = kExportDefaults.scalar_max,
+      "colour_map"_a = kExportDefaults.colour_map,
+      "Writes a Surface from surface(), uniform or adaptive (its own triangles and texture "
+      "coordinates), as `bubbles surface` writes it (io::write_surface).");
   m.def(
       "write_mesh",
       [](const std::string& path, const DoubleArray& vertices, const IntArray& triangles,

@@ -41,9 +41,17 @@ py::dict event_dict(const Event& e) {
 }
 
 /// Surfaces of the live bubbles: arrays the caller owns (copied out of the C++ surfaces).
+/// Uniform (adaptive=False): vertices (k, n, 3), the depth's shared triangles. Adaptive: every
+/// bubble's own mesh, concatenated: vertices (V, 3), triangles (T, 3) with indices local to
+/// their bubble, tex_coords (T, 3, 2), and bubble i's rows vertex_offsets[i]:vertex_offsets[i+1]
+/// and triangle_offsets[i]:triangle_offsets[i+1].
 struct SurfaceBatch {
   int depth = 0;
+  bool adaptive = false;
   py::object ids, vertices, status, kernel_points;
+  // Adaptive only (None for a uniform batch).
+  py::object triangles = py::none(), tex_coords = py::none(), vertex_offsets = py::none(),
+             triangle_offsets = py::none();
 };
 
 SurfaceBatch build_batch(SimulationHandle& s, const geometry::SurfaceOptions& options) {
@@ -56,23 +64,54 @@ SurfaceBatch build_batch(SimulationHandle& s, const geometry::SurfaceOptions& op
     ids = s.sim->alive();
   }
   const auto k = static_cast<py::ssize_t>(surfaces.size());
-  const auto n = static_cast<py::ssize_t>(geometry::vertex_count(options.depth));
-  py::array_t<double> vertices({k, n, py::ssize_t{3}});
   py::array_t<double> kernels({k, py::ssize_t{3}});
   py::array_t<std::uint8_t> status(k);
   for (py::ssize_t b = 0; b < k; ++b) {
     const geometry::Surface& sf = surfaces[b];
-    std::copy(sf.positions.data()->data(), sf.positions.data()->data() + 3 * n,
-              vertices.mutable_data() + 3 * n * b);
     for (int c = 0; c < 3; ++c) kernels.mutable_data()[3 * b + c] = sf.kernel_point[c];
     status.mutable_data()[b] = static_cast<std::uint8_t>(sf.status);
   }
   SurfaceBatch out;
   out.depth = options.depth;
+  out.adaptive = options.adaptive.enabled;
   out.ids = owned_array(std::move(ids), {k});
-  out.vertices = vertices;
   out.status = status;
   out.kernel_points = kernels;
+  if (!out.adaptive) {
+    const auto n = static_cast<py::ssize_t>(geometry::vertex_count(options.depth));
+    py::array_t<double> vertices({k, n, py::ssize_t{3}});
+    for (py::ssize_t b = 0; b < k; ++b)
+      std::copy(surfaces[b].positions.data()->data(), surfaces[b].positions.data()->data() + 3 * n,
+                vertices.mutable_data() + 3 * n * b);
+    out.vertices = vertices;
+    return out;
+  }
+  // Adaptive: each bubble's own triangles (surface_triangles: the topology's when nothing was
+  // refined, or for a must_break control surface).
+  std::vector<std::int64_t> voff(static_cast<std::size_t>(k) + 1, 0), toff(voff);
+  for (py::ssize_t b = 0; b < k; ++b) {
+    voff[b + 1] = voff[b] + static_cast<std::int64_t>(surfaces[b].positions.size());
+    toff[b + 1] = toff[b] + static_cast<std::int64_t>(geometry::surface_triangles(surfaces[b]).size());
+  }
+  py::array_t<double> vertices({static_cast<py::ssize_t>(voff[k]), py::ssize_t{3}});
+  py::array_t<std::int32_t> triangles({static_cast<py::ssize_t>(toff[k]), py::ssize_t{3}});
+  py::array_t<double> tex({static_cast<py::ssize_t>(toff[k]), py::ssize_t{3}, py::ssize_t{2}});
+  for (py::ssize_t b = 0; b < k; ++b) {
+    const geometry::Surface& sf = surfaces[b];
+    std::copy(sf.positions.data()->data(), sf.positions.data()->data() + 3 * sf.positions.size(),
+              vertices.mutable_data() + 3 * voff[b]);
+    const auto& tris = geometry::surface_triangles(sf);
+    std::copy(tris.data()->data(), tris.data()->data() + 3 * tris.size(),
+              triangles.mutable_data() + 3 * toff[b]);
+    const auto& tc = geometry::surface_tex_coords(sf);
+    std::copy(tc.data()->data()->data(), tc.data()->data()->data() + 6 * tc.size(),
+              tex.mutable_data() + 6 * toff[b]);
+  }
+  out.vertices = vertices;
+  out.triangles = triangles;
+  out.tex_coords = tex;
+  out.vertex_offsets = owned_array(std::move(voff), {k + 1});
+  out.triangle_offsets = owned_array(std::move(toff), {k + 1});
   return out;
 }
 
@@ -109,18 +148,61 @@ void bind_surface_batch(py::module_& m) {
   py::class_<SurfaceBatch>(m, "SurfaceBatch",
                            "Surfaces of the live bubbles (arrays owned by the caller).")
       .def_readonly("depth", &SurfaceBatch::depth)
+      .def_readonly("adaptive", &SurfaceBatch::adaptive,
+                    "True when built with adaptive=True: then vertices, triangles and tex_coords "
+                    "are every bubble's own, concatenated, and the offsets say whose rows are "
+                    "whose.")
       .def_readonly("ids", &SurfaceBatch::ids, "(k,) int64 bubble ids, in alive order.")
-      .def_readonly("vertices", &SurfaceBatch::vertices, "(k, n, 3) float64.")
+      .def_readonly("vertices", &SurfaceBatch::vertices,
+                    "Uniform: (k, n, 3) float64. Adaptive: (V, 3) float64, bubble i's vertices "
+                    "are rows vertex_offsets[i]:vertex_offsets[i + 1].")
       .def_readonly("status", &SurfaceBatch::status, "(k,) uint8: 0 ok, 1 must_break.")
       .def_readonly("kernel_points", &SurfaceBatch::kernel_points, "(k, 3) float64.")
       .def_property_readonly(
           "triangles",
-          [](const SurfaceBatch& b) {
+          [](const SurfaceBatch& b) -> py::object {
+            if (b.adaptive) return b.triangles;
             const auto& tris = geometry::surface_topology(b.depth).finest().triangles;
             return readonly_view(tris.data()->data(), {static_cast<py::ssize_t>(tris.size()), 3},
                                  static_owner());
           },
-          "(m, 3) int32 triangles shared by every surface (read-only view).")
+          "Uniform: (m, 3) int32 triangles shared by every surface (read-only view). Adaptive: "
+          "(T, 3) int32, bubble i's rows triangle_offsets[i]:triangle_offsets[i + 1], indices "
+          "local to bubble i's vertices.")
+      .def_property_readonly(
+          "tex_coords",
+          [](const SurfaceBatch& b) -> py::object {
+            if (b.adaptive) return b.tex_coords;
+            const auto& tc = geometry::surface_topology(b.depth).finest().tex_coords;
+            return readonly_view(tc.data()->data()->data(),
+                                 {static_cast<py::ssize_t>(tc.size()), 3, 2}, static_owner());
+          },
+          "Texture coordinates per triangle corner, like triangles: (m, 3, 2) shared, or "
+          "(T, 3, 2) float64 per bubble.")
+      .def_readonly("vertex_offsets", &SurfaceBatch::vertex_offsets,
+                    "Adaptive: (k + 1,) int64 row offsets into vertices; None for a uniform batch.")
+      .def_readonly("triangle_offsets", &SurfaceBatch::triangle_offsets,
+                    "Adaptive: (k + 1,) int64 row offsets into triangles and tex_coords; None for "
+                    "a uniform batch.")
+      .def(
+          "bubble",
+          [](py::object self, py::ssize_t i) -> py::tuple {
+            const SurfaceBatch& b = self.cast<const SurfaceBatch&>();
+            const py::ssize_t k = py::len(b.ids);
+            if (i < 0) i += k;
+            if (i < 0 || i >= k)
+              throw py::index_error("SurfaceBatch.bubble: index out of range (" +
+                                    std::to_string(k) + " surfaces)");
+            py::object tris = self.attr("triangles");
+            if (!b.adaptive) return py::make_tuple(b.vertices[py::int_(i)], tris);
+            const auto v = b.vertex_offsets.cast<py::array_t<std::int64_t>>();
+            const auto t = b.triangle_offsets.cast<py::array_t<std::int64_t>>();
+            const py::slice vs(v.at(i), v.at(i + 1), 1), ts(t.at(i), t.at(i + 1), 1);
+            return py::make_tuple(b.vertices[vs], tris[ts]);
+          },
+          "i"_a,
+          "(vertices, triangles) of the i-th surface (views into this batch): vertices[i] and "
+          "the shared triangles for a uniform batch, the bubble's rows for an adaptive one.")
       .def("__len__", [](const SurfaceBatch& b) { return py::len(b.ids); });
 }
 
@@ -341,23 +423,17 @@ void bind_simulation_state(SimulationClass& cls) {
 void bind_simulation_surfaces(SimulationClass& cls) {
   cls.def(
       "surfaces",
-      [](SimulationHandle& s, int depth, const std::string& fairing, int iterations_per_level,
-         int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
-         bool frame, int radial, double radial_threshold, double radial_weight, double sliver,
-         double lambda,
-         bool hibernate, const std::string& hard_rule, double margin, py::object observer) {
+      [](SimulationHandle& s, BUBBLES_SURFACE_PARAMS, py::object observer) {
         if (!observer.is_none())
           throw InvalidInput(
               "surfaces: observer is not supported (surfaces are built in parallel)");
-        return build_batch(
-            s, surface_options(depth, fairing, iterations_per_level, final_iterations,
-                               finishing_pairs, finishing_lambda, finishing_mu, frame, radial,
-                               radial_threshold, radial_weight, sliver, lambda, hibernate, hard_rule,
-                               margin, py::none()));
+        return build_batch(s, BUBBLES_SURFACE_OPTIONS(py::none()));
       },
       BUBBLES_SURFACE_KWARGS,
       "The surfaces of the live bubbles, in alive order, built in parallel (surface()'s "
-      "keywords). Releases the GIL.");
+      "keywords). With adaptive=True every bubble has its own mesh: the batch's vertices, "
+      "triangles and tex_coords are concatenated with vertex_offsets / triangle_offsets "
+      "(SurfaceBatch). Releases the GIL.");
 }
 
 }  // namespace

@@ -5,13 +5,17 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstddef>
 
+#include "geometry/adaptive_refine.h"
+#include "geometry/exceptions.h"
 #include "geometry/surface.h"
 #include "geometry/topology.h"
 #include "python/src/arrays.h"
 #include "python/src/bindings.h"
 #include "python/src/surface_args.h"
+#include "python/src/surface_result.h"
 
 namespace bubbles::python {
 
@@ -34,13 +38,38 @@ HardRule parse_hard_rule(const std::string& name) {
                      "' (expected reflex-hex-edges, concave-skeleton or none)");
 }
 
+namespace {
+
+/// The library's own checks of the adaptive values (internal::validate_adaptive, which
+/// make_surface runs when adaptive is on), run also when it is off, as the CLI and the scene
+/// parser check their values either way; the message is prefixed with the Python keywords.
+void check_adaptive(const SurfaceOptions& o) {
+  if (o.depth < 0 || o.depth > kMaxDepth) return;  // make_surface names the bad depth
+  SurfaceOptions probe;
+  probe.adaptive = o.adaptive;
+  probe.adaptive.enabled = true;
+  // The budget's range depends on the depth; depth 0 (valid without adaptive) is checked only
+  // when adaptive is on, with the library's message.
+  probe.depth = o.adaptive.enabled ? o.depth : std::max(o.depth, 1);
+  try {
+    internal::validate_adaptive(probe);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("adaptive keywords (adaptive, max_triangles, "
+                                   "adaptive_threshold_deg, adaptive_rounds, "
+                                   "adaptive_radial_iterations): ") +
+                       e.what());
+  }
+}
+
+}  // namespace
+
 SurfaceOptions surface_options(int depth, const std::string& fairing, int iterations_per_level,
                                int final_iterations, int finishing_pairs, double finishing_lambda,
                                double finishing_mu, bool normalised_frame, int radial_iterations,
                                double radial_threshold_deg, double radial_volume_weight,
                                double sliver_edge_ratio, double lambda, bool hibernate_face_centres,
                                const std::string& hard_rule, double containment_margin,
-                               py::object observer) {
+                               const AdaptiveArgs& adaptive, py::object observer) {
   SurfaceOptions o;
   o.depth = depth;
   o.fairing = parse_fairing_operator(fairing);
@@ -58,6 +87,12 @@ SurfaceOptions surface_options(int depth, const std::string& fairing, int iterat
   o.hibernate_face_centres = hibernate_face_centres;
   o.hard_rule = parse_hard_rule(hard_rule);
   o.containment_margin = containment_margin;
+  o.adaptive.enabled = adaptive.enabled;
+  o.adaptive.max_triangles = adaptive.max_triangles;
+  o.adaptive.angle_threshold_deg = adaptive.threshold_deg;
+  o.adaptive.rounds = adaptive.rounds;
+  o.adaptive.radial_iterations = adaptive.radial_iterations;
+  check_adaptive(o);
   if (!observer.is_none()) {
     if (!PyCallable_Check(observer.ptr()))
       throw InvalidInput("observer: expected a callable(level, pass, positions) or None");
@@ -74,11 +109,8 @@ SurfaceOptions surface_options(int depth, const std::string& fairing, int iterat
 
 namespace {
 
-/// A surface with the cell it was built from: the Python object owns the positions.
-struct SurfaceResult {
-  Surface surface;
-  HexCell cell;
-};
+/// vertex_class of a vertex that adaptive subdivision added.
+constexpr std::uint8_t kAddedVertexClass = 255;
 
 const char* status_name(SurfaceStatus s) { return s == SurfaceStatus::ok ? "ok" : "must_break"; }
 
@@ -210,20 +242,49 @@ void bind_surface(py::module_& m) {
           "(n, 3) float64 positions (zero-copy view).")
       .def_property_readonly(
           "triangles",
-          [](const SurfaceResult& r) {
-            return topology_triangles(surface_topology(r.surface.depth).finest());
+          [](py::object self) -> py::array {
+            const Surface& s = self.cast<const SurfaceResult&>().surface;
+            if (!is_adaptive(s)) return topology_triangles(surface_topology(s.depth).finest());
+            return readonly_view(s.triangles.data()->data(),
+                                 {static_cast<py::ssize_t>(s.triangles.size()), 3}, self);
           },
-          "(m, 3) int32 triangles of the shared topology (read-only view).")
+          "(m, 3) int32 outward-oriented triangles (read-only view): the shared topology's for "
+          "a uniform surface, the surface's own (a view that keeps this Surface alive) for an "
+          "adaptive one.")
       .def_property_readonly(
           "vertex_class",
-          [](const SurfaceResult& r) { return vertex_class_view(surface_topology(r.surface.depth)); },
-          "(n,) uint8 VertexClass per vertex: 0 corner, 1 edge, 2 face_centre, 3 face.")
+          [](const SurfaceResult& r) -> py::array {
+            const SurfaceTopology& t = surface_topology(r.surface.depth);
+            if (!is_adaptive(r.surface)) return vertex_class_view(t);
+            // The refinement's added vertices have no class recorded: kAddedVertexClass.
+            std::vector<std::uint8_t> cls(r.surface.positions.size(), kAddedVertexClass);
+            for (std::size_t v = 0; v < t.vertices.size(); ++v)
+              cls[v] = static_cast<std::uint8_t>(t.vertices[v].cls);
+            const auto n = static_cast<py::ssize_t>(cls.size());
+            return owned_array(std::move(cls), {n});
+          },
+          "(n,) uint8 VertexClass per vertex: 0 corner, 1 edge, 2 face_centre, 3 face; 255 for "
+          "the vertices adaptive subdivision added (indices >= uniform_vertex_count). A "
+          "read-only view of the topology for a uniform surface, a copy for an adaptive one.")
       .def_property_readonly(
           "tex_coords",
-          [](const SurfaceResult& r) {
-            return topology_tex_coords(surface_topology(r.surface.depth).finest());
+          [](py::object self) -> py::array {
+            const Surface& s = self.cast<const SurfaceResult&>().surface;
+            if (!is_adaptive(s)) return topology_tex_coords(surface_topology(s.depth).finest());
+            return readonly_view(s.tex_coords.data()->data()->data(),
+                                 {static_cast<py::ssize_t>(s.tex_coords.size()), 3, 2}, self);
           },
-          "(m, 3, 2) float64 texture coordinates per triangle corner.")
+          "(m, 3, 2) float64 texture coordinates per triangle corner (the surface's own for an "
+          "adaptive one).")
+      .def_property_readonly(
+          "adaptive", [](const SurfaceResult& r) { return is_adaptive(r.surface); },
+          "True when adaptive subdivision refined this surface (it has its own triangles); "
+          "False for a uniform one, also when adaptive=True found nothing to refine.")
+      .def_property_readonly(
+          "uniform_vertex_count",
+          [](const SurfaceResult& r) { return vertex_count(r.surface.depth); },
+          "vertex_count(depth): the vertices indexed like topology(depth); an adaptive "
+          "surface's added vertices follow them.")
       .def_property_readonly("cell", [](const SurfaceResult& r) { return cell_array(r.cell); })
       .def_property_readonly("kernel_point",
                              [](const SurfaceResult& r) { return vec3_array(r.surface.kernel_point); },
@@ -244,24 +305,18 @@ void bind_surface(py::module_& m) {
           "Vertex moves attempted, shortened to stay in their cone, reverted.")
       .def("__repr__", [](const SurfaceResult& r) {
         return "Surface(depth=" + std::to_string(r.surface.depth) +
+               (is_adaptive(r.surface) ? std::string(", adaptive") : std::string()) +
                ", vertices=" + std::to_string(r.surface.positions.size()) +
+               ", triangles=" + std::to_string(surface_triangles(r.surface).size()) +
                ", status=" + status_name(r.surface.status) + ")";
       });
 
   m.def(
       "surface",
-      [](const DoubleArray& cell, int depth, const std::string& fairing, int iterations_per_level,
-         int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
-         bool frame, int radial, double radial_threshold, double radial_weight, double sliver,
-         double lambda,
-         bool hibernate, const std::string& hard_rule, double margin, py::object observer) {
+      [](const DoubleArray& cell, BUBBLES_SURFACE_PARAMS, py::object observer) {
         auto result = std::make_shared<SurfaceResult>();
         result->cell = to_cell(cell);
-        const SurfaceOptions options =
-            surface_options(depth, fairing, iterations_per_level, final_iterations,
-                            finishing_pairs, finishing_lambda, finishing_mu, frame, radial,
-                            radial_threshold, radial_weight, sliver, lambda, hibernate, hard_rule, margin,
-                            std::move(observer));
+        const SurfaceOptions options = BUBBLES_SURFACE_OPTIONS(std::move(observer));
         {
           py::gil_scoped_release release;
           SurfaceWorkspace work;
@@ -271,7 +326,10 @@ void bind_surface(py::module_& m) {
       },
       "cell"_a, BUBBLES_SURFACE_KWARGS,
       "The faired bubble surface of an (8, 3) cell (geometry::make_surface); one keyword per "
-      "SurfaceOptions field with its C++ default. fairing: 'none', 'umbrella' or "
+      "SurfaceOptions field with its C++ default (adaptive, max_triangles, adaptive_threshold_deg, "
+      "adaptive_rounds, adaptive_radial_iterations are SurfaceOptions::adaptive's fields). With "
+      "adaptive=True the surface is refined where it bends and has its own triangles and "
+      "tex_coords (docs/adaptive-subdivision.md). fairing: 'none', 'umbrella' or "
       "'curvature-weighted'; hard_rule: 'reflex-hex-edges', 'concave-skeleton' or 'none'. "
       "Promises: if status == 'ok', every vertex lies strictly inside the cell's bounding volume "
       "and the surface does not intersect itself. Raises InvalidCell for degenerate / inverted "
@@ -287,22 +345,15 @@ void bind_surface(py::module_& m) {
       "The refined control mesh (no fairing, no margin): every vertex on the bounding volume.");
   m.def(
       "vertex_roles",
-      [](const DoubleArray& cell, int depth, const std::string& fairing, int iterations_per_level,
-         int final_iterations, int finishing_pairs, double finishing_lambda, double finishing_mu,
-         bool frame, int radial, double radial_threshold, double radial_weight, double sliver,
-         double lambda,
-         bool hibernate, const std::string& hard_rule, double margin, py::object observer) {
-        const SurfaceOptions options =
-            surface_options(depth, fairing, iterations_per_level, final_iterations,
-                            finishing_pairs, finishing_lambda, finishing_mu, frame, radial,
-                            radial_threshold, radial_weight, sliver, lambda, hibernate, hard_rule, margin,
-                            std::move(observer));
+      [](const DoubleArray& cell, BUBBLES_SURFACE_PARAMS, py::object observer) {
+        const SurfaceOptions options = BUBBLES_SURFACE_OPTIONS(std::move(observer));
         std::vector<std::uint8_t> roles = vertex_roles(to_cell(cell), options);
         const auto n = static_cast<py::ssize_t>(roles.size());
         return owned_array(std::move(roles), {n});
       },
       "cell"_a, BUBBLES_SURFACE_KWARGS,
-      "Per vertex of the finest level: 1 hard, 2 hibernate, 0 soft, as the fairing used it.");
+      "Per vertex of the finest level: 1 hard, 2 hibernate, 0 soft, as the fairing used it "
+      "(the uniform surface's vertices; the adaptive keywords are checked, not used).");
   m.def(
       "kernel_point",
       [](const DoubleArray& cell) -> py::object {

@@ -14,7 +14,18 @@ namespace bubbles::python {
 std::string hard_rule_name(geometry::HardRule rule);
 geometry::HardRule parse_hard_rule(const std::string& name);
 
-/// Builds the options; `observer` is None or a callable(level, pass, positions) that is called
+/// The adaptive keywords (geometry::AdaptiveOptions): adaptive, max_triangles,
+/// adaptive_threshold_deg, adaptive_rounds, adaptive_radial_iterations.
+struct AdaptiveArgs {
+  bool enabled;
+  int max_triangles;
+  double threshold_deg;
+  int rounds;
+  int radial_iterations;
+};
+
+/// Builds the options; the adaptive values are checked by the library's own rules even when
+/// `adaptive` is off (InvalidInput naming the keyword). `observer` is None or a callable(level, pass, positions) that is called
 /// with the GIL held and a copy of the level's live positions.
 geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
                                          int iterations_per_level, int final_iterations,
@@ -25,7 +36,7 @@ geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
                                          double lambda,
                                          bool hibernate_face_centres,
                                          const std::string& hard_rule, double containment_margin,
-                                         pybind11::object observer);
+                                         const AdaptiveArgs& adaptive, pybind11::object observer);
 
 inline const geometry::SurfaceOptions kSurfaceDefaults{};
 
@@ -54,4 +65,28 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
   pybind11::arg("hard_rule") =                                                                 \
       ::bubbles::python::hard_rule_name(::bubbles::python::kSurfaceDefaults.hard_rule),        \
   pybind11::arg("containment_margin") = ::bubbles::python::kSurfaceDefaults.containment_margin, \
+  pybind11::arg("adaptive") = ::bubbles::python::kSurfaceDefaults.adaptive.enabled,           \
+  pybind11::arg("max_triangles") = ::bubbles::python::kSurfaceDefaults.adaptive.max_triangles, \
+  pybind11::arg("adaptive_threshold_deg") =                                                    \
+      ::bubbles::python::kSurfaceDefaults.adaptive.angle_threshold_deg,                        \
+  pybind11::arg("adaptive_rounds") = ::bubbles::python::kSurfaceDefaults.adaptive.rounds,      \
+  pybind11::arg("adaptive_radial_iterations") =                                                \
+      ::bubbles::python::kSurfaceDefaults.adaptive.radial_iterations,                          \
   pybind11::arg("observer") = pybind11::none()
+
+// The C++ parameter list matching BUBBLES_SURFACE_KWARGS (after the positional arguments), and
+// the call of surface_options() with those names.
+#define BUBBLES_SURFACE_PARAMS                                                                  \
+  int depth, const std::string &fairing, int iterations_per_level, int final_iterations,      \
+      int finishing_pairs, double finishing_lambda, double finishing_mu, bool frame, int radial, \
+      double radial_threshold, double radial_weight, double sliver, double lambda,             \
+      bool hibernate, const std::string &hard_rule, double margin, bool adaptive,              \
+      int max_triangles, double adaptive_threshold, int adaptive_rounds, int adaptive_radial
+#define BUBBLES_SURFACE_OPTIONS(observer)                                                       \
+  ::bubbles::python::surface_options(                                                           \
+      depth, fairing, iterations_per_level, final_iterations, finishing_pairs, finishing_lambda, \
+      finishing_mu, frame, radial, radial_threshold, radial_weight, sliver, lambda, hibernate,  \
+      hard_rule, margin,                                                                        \
+      ::bubbles::python::AdaptiveArgs{adaptive, max_triangles, adaptive_threshold,              \
+                                      adaptive_rounds, adaptive_radial},                        \
+      observer)

@@ -28,6 +28,7 @@
 
 #include "bubble_run.h"
 #include "geometry/exceptions.h"
+#include "geometry/surface.h"
 #include "vtk_grid_walls.h"
 #include "vtk_inputs.h"
 #include "vtk_outputs.h"
@@ -206,6 +207,13 @@ struct vtkStreamBubbles::Internals {
 vtkStandardNewMacro(vtkStreamBubbles);
 
 vtkStreamBubbles::vtkStreamBubbles() : Internal(new Internals) {
+  // The adaptive defaults are the library's (a default-constructed AdaptiveOptions).
+  const bubbles::geometry::AdaptiveOptions adaptive;
+  this->AdaptiveSubdivision = adaptive.enabled;
+  this->AdaptiveMaxTriangles = adaptive.max_triangles;
+  this->AdaptiveThreshold = adaptive.angle_threshold_deg;
+  this->AdaptiveRounds = adaptive.rounds;
+  this->AdaptiveRadialIterations = adaptive.radial_iterations;
   this->SetNumberOfInputPorts(3);
   this->SetNumberOfOutputPorts(2);
   this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS,
@@ -349,6 +357,12 @@ int vtkStreamBubbles::RequestData(vtkInformation*, vtkInformationVector** inputs
     bubbles::geometry::SurfaceOptions surface;
     surface.depth = this->SurfaceDepth;
     surface.fairing = static_cast<bubbles::geometry::FairingOperator>(this->Fairing);
+    // Checked by the library (make_surface): a bad value is an InvalidInput naming it.
+    surface.adaptive.enabled = this->AdaptiveSubdivision;
+    surface.adaptive.max_triangles = this->AdaptiveMaxTriangles;
+    surface.adaptive.angle_threshold_deg = this->AdaptiveThreshold;
+    surface.adaptive.rounds = this->AdaptiveRounds;
+    surface.adaptive.radial_iterations = this->AdaptiveRadialIterations;
     int must_break = 0;
     auto surfaces = bp::bubble_surfaces(I.record.recording.step(step), surface, must_break);
     if (must_break > 0)

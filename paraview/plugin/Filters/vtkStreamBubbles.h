@@ -83,6 +83,18 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   vtkGetMacro(SurfaceDepth, int);
   vtkSetClampMacro(Fairing, int, 0, 2);  ///< 0 none, 1 umbrella, 2 curvature-weighted (default)
   vtkGetMacro(Fairing, int);
+  // Adaptive subdivision (geometry::AdaptiveOptions; docs/adaptive-subdivision.md): off by
+  // default; the budget, threshold, rounds and smoothing steps are the library's defaults.
+  vtkSetMacro(AdaptiveSubdivision, bool);  ///< off
+  vtkGetMacro(AdaptiveSubdivision, bool);
+  vtkSetMacro(AdaptiveMaxTriangles, int);  ///< 0: twice the uniform count
+  vtkGetMacro(AdaptiveMaxTriangles, int);
+  vtkSetMacro(AdaptiveThreshold, double);  ///< 20 degrees
+  vtkGetMacro(AdaptiveThreshold, double);
+  vtkSetMacro(AdaptiveRounds, int);  ///< 3
+  vtkGetMacro(AdaptiveRounds, int);
+  vtkSetMacro(AdaptiveRadialIterations, int);  ///< 100
+  vtkGetMacro(AdaptiveRadialIterations, int);
   vtkSetMacro(InterpolateFlowArrays, bool);  ///< on: the Input's point arrays at the vertices
   vtkGetMacro(InterpolateFlowArrays, bool);
   // Traces on output 1.
@@ -131,6 +143,11 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   double SeedSize = 0.1;
   int SurfaceDepth = 2;
   int Fairing = 2;
+  bool AdaptiveSubdivision;
+  int AdaptiveMaxTriangles;
+  double AdaptiveThreshold;
+  int AdaptiveRounds;
+  int AdaptiveRadialIterations;
   bool InterpolateFlowArrays = true;
   bool Streamlines = true;
   int RibbonEdge = -1;

@@ -33,55 +33,60 @@ vtkSmartPointer<Array> named(const char* name, vtkIdType n) {
 vtkSmartPointer<vtkPolyData> bubble_surfaces(const flow::RecordedStep& bubbles,
                                              const geometry::SurfaceOptions& options,
                                              int& must_break) {
-  const geometry::SurfaceTopology& topology = geometry::surface_topology(options.depth);
-  const auto& triangles = topology.finest().triangles;
-  const vtkIdType nv = geometry::vertex_count(options.depth);
-  const vtkIdType nb = static_cast<vtkIdType>(bubbles.size());
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(nb * nv);
-  double* xyz = static_cast<double*>(points->GetVoidPointer(0));
-  std::vector<char> broken(bubbles.size(), 0);
-  struct Scratch {
-    geometry::SurfaceWorkspace work;
-    geometry::Surface surface;
-  };
-  tbb::enumerable_thread_specific<Scratch> scratch;
-  tbb::parallel_for(std::size_t(0), bubbles.size(), [&](std::size_t b) {
-    Scratch& s = scratch.local();
-    flow::bubble_surface(bubbles[b].cell, options, s.work, s.surface);
-    broken[b] = s.surface.status == geometry::SurfaceStatus::must_break;
-    double* out = xyz + 3 * b * nv;
-    for (vtkIdType v = 0; v < nv; ++v)
-      for (int c = 0; c < 3; ++c) out[3 * v + c] = s.surface.positions[v][c];
+  // Each bubble's surface is kept until its points are copied out: an adaptive bubble has its own
+  // vertex and triangle counts (geometry::surface_triangles), so the offsets are known only
+  // after every surface is built.
+  const std::size_t n_bubbles = bubbles.size();
+  std::vector<geometry::Surface> surfaces(n_bubbles);
+  tbb::enumerable_thread_specific<geometry::SurfaceWorkspace> workspaces;
+  tbb::parallel_for(std::size_t(0), n_bubbles, [&](std::size_t b) {
+    flow::bubble_surface(bubbles[b].cell, options, workspaces.local(), surfaces[b]);
   });
   must_break = 0;
-  for (char c : broken) must_break += c;
+  std::vector<vtkIdType> first_point(n_bubbles + 1, 0), first_cell(n_bubbles + 1, 0);
+  for (std::size_t b = 0; b < n_bubbles; ++b) {
+    must_break += surfaces[b].status == geometry::SurfaceStatus::must_break;
+    first_point[b + 1] = first_point[b] + static_cast<vtkIdType>(surfaces[b].positions.size());
+    first_cell[b + 1] =
+        first_cell[b] + static_cast<vtkIdType>(geometry::surface_triangles(surfaces[b]).size());
+  }
+  const vtkIdType n_points = first_point[n_bubbles], n_cells = first_cell[n_bubbles];
 
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(n_points);
+  double* xyz = static_cast<double*>(points->GetVoidPointer(0));
   auto offsets = vtkSmartPointer<vtkIdTypeArray>::New();
   auto connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
-  const vtkIdType nt = static_cast<vtkIdType>(triangles.size());
-  offsets->SetNumberOfValues(nb * nt + 1);
-  connectivity->SetNumberOfValues(3 * nb * nt);
-  for (vtkIdType b = 0; b < nb; ++b)
-    for (vtkIdType t = 0; t < nt; ++t) {
-      const vtkIdType cell = b * nt + t;
-      offsets->SetValue(cell, 3 * cell);
-      for (int c = 0; c < 3; ++c) connectivity->SetValue(3 * cell + c, b * nv + triangles[t][c]);
+  offsets->SetNumberOfValues(n_cells + 1);
+  connectivity->SetNumberOfValues(3 * n_cells);
+  vtkIdType* off = offsets->GetPointer(0);
+  vtkIdType* conn = connectivity->GetPointer(0);
+  tbb::parallel_for(std::size_t(0), n_bubbles, [&](std::size_t b) {
+    const geometry::Surface& s = surfaces[b];
+    double* out = xyz + 3 * first_point[b];
+    for (std::size_t v = 0; v < s.positions.size(); ++v)
+      for (int c = 0; c < 3; ++c) out[3 * v + c] = s.positions[v][c];
+    const auto& triangles = geometry::surface_triangles(s);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      const vtkIdType cell = first_cell[b] + static_cast<vtkIdType>(t);
+      off[cell] = 3 * cell;
+      for (int c = 0; c < 3; ++c) conn[3 * cell + c] = first_point[b] + triangles[t][c];
     }
-  offsets->SetValue(nb * nt, 3 * nb * nt);
+  });
+  off[n_cells] = 3 * n_cells;
   auto polys = vtkSmartPointer<vtkCellArray>::New();
   polys->SetData(offsets, connectivity);
 
-  auto id = named<vtkIntArray>("bubble_id", nb * nv);
-  auto parent = named<vtkIntArray>("parent_id", nb * nv);
-  auto erosions = named<vtkIntArray>("erosions", nb * nv);
-  auto volume = named<vtkDoubleArray>("volume", nb * nv);
-  auto relative = named<vtkDoubleArray>("relative_volume", nb * nv);
-  auto speed = named<vtkDoubleArray>("speed", nb * nv);
-  for (vtkIdType b = 0; b < nb; ++b) {
+  auto id = named<vtkIntArray>("bubble_id", n_points);
+  auto parent = named<vtkIntArray>("parent_id", n_points);
+  auto erosions = named<vtkIntArray>("erosions", n_points);
+  auto volume = named<vtkDoubleArray>("volume", n_points);
+  auto relative = named<vtkDoubleArray>("relative_volume", n_points);
+  auto speed = named<vtkDoubleArray>("speed", n_points);
+  for (std::size_t b = 0; b < n_bubbles; ++b) {
     const flow::RecordedBubble& s = bubbles[b];
-    for (vtkIdType v = b * nv; v < (b + 1) * nv; ++v) {
+    for (vtkIdType v = first_point[b]; v < first_point[b + 1]; ++v) {
       id->SetValue(v, static_cast<int>(s.id));
       parent->SetValue(v, static_cast<int>(s.parent));
       erosions->SetValue(v, s.erosions);

@@ -10,8 +10,9 @@ class vtkPolyData;
 
 namespace bubbles::paraview {
 
-/// The live bubbles of one step: vertex_count(depth) points and triangle_count(depth) triangles
-/// per bubble, in bubble order, with point arrays bubble_id, parent_id, erosions (int), volume,
+/// The live bubbles of one step, in bubble order, each with its own points and triangles
+/// (geometry::surface_triangles: vertex_count(depth) points and triangle_count(depth) triangles
+/// for a uniform bubble, more for one refined by options.adaptive), with point arrays bubble_id, parent_id, erosions (int), volume,
 /// relative_volume, speed (double, the bubble's values on each of its vertices). Surfaces are
 /// built in parallel (oneTBB, one workspace per thread) by flow::bubble_surface. `must_break`
 /// counts the bubbles whose surface is the unfaired control surface (SurfaceStatus::must_break:
