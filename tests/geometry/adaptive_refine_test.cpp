@@ -219,8 +219,8 @@ TEST(AdaptiveRefine, IsSmootherThanUniformAndHoldsTheLevelsOfDocsFairing) {
   };
   const Level levels[] = {
       {CellKind::convex, 20},  {CellKind::concave, 20}, {CellKind::concave_two, 20},
-      {CellKind::sheared, 20.5}, {CellKind::twisted, 20.5}, {CellKind::needle, 30},
-      {CellKind::thin, 30},    {CellKind::slab, 60},    {CellKind::reflex, 60},
+      {CellKind::sheared, 20}, {CellKind::twisted, 20}, {CellKind::needle, 30},
+      {CellKind::thin, 30},    {CellKind::slab, 40},    {CellKind::reflex, 30},
   };
   const SurfaceOptions a = adaptive_options();
   const SurfaceOptions u;
@@ -246,6 +246,6 @@ TEST(AdaptiveRefine, IsSmootherThanUniformAndHoldsTheLevelsOfDocsFairing) {
               << ", volume ratio " << median(adaptive_ratio) << "\n";
     EXPECT_LE(ma, l.median_max) << to_string(l.kind);
     EXPECT_LE(ma, mu + 1e-9) << to_string(l.kind);
-    EXPECT_GE(median(adaptive_ratio), 0.75) << to_string(l.kind);
+    EXPECT_GE(median(adaptive_ratio), 0.77) << to_string(l.kind);
   }
 }

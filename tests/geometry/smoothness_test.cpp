@@ -51,30 +51,27 @@ KindStats measure(CellKind kind, const SurfaceOptions& o, int cells) {
 
 // The levels reached at the default settings over these 2,000 cells a kind, with a margin of
 // about 5%: medians of the largest angle and of the 95th percentile, the 90th percentile of the
-// largest angle, and the median volume ratio. Set with the heavy-ball radial descent (measured:
-// convex 18.0 / 20.1 / 15.6 / 0.824, concave 18.1 / 20.5 / 15.6 / 0.822, sheared 22.4 / 27.7 /
-// 17.3 / 0.798, twisted 24.5 / 30.5 / 17.0 / 0.759, needle 32.2 / 33.9 / 26.6 / 0.765, thin 42.6
-// / 66.0 / 27.2 / 0.766, slab 77.1 / 165.8 / 38.8 / 0.762, reflex 55.4 / 135.8 / 35.9 / 0.773)
-// and kept for its L-BFGS successor (2026-12-18: convex 18.0 / 18.7 / 16.1 / 0.844, concave
-// 18.1 / 19.2 / 16.2 / 0.844, concave-two 18.1 / 21.0 / 16.4 / 0.843, sheared 20.3 / 21.8 /
-// 16.9 / 0.823, twisted 23.6 / 26.3 / 17.3 / 0.776, needle 28.0 / 32.4 / 21.2 / 0.800, thin
-// 31.6 / 44.9 / 20.8 / 0.818, slab 49.4 / 90.1 / 31.4 / 0.768, reflex 33.0 / 87.7 / 22.1 /
-// 0.751), but for the reflex cells' volume ratio, lowered from 0.76 to 0.74: their smoother
-// valley pulls the bubble off the dart's reflex edge (docs/fairing.md, "The radial smoothing").
-// The targets of docs/fairing.md ("Result": a largest angle of 20 degrees on concave, sheared
-// and twisted cells, 30 on slabs, needles and reflex edges, a volume ratio of 0.8) are met only
-// where a limit is at or inside them: the medians of concave cells and the volume ratio of
-// cube-like cells.
+// largest angle, and the median volume ratio (less 0.01-0.015). Measured with the L-BFGS radial
+// smoothing (2026-12-18: convex 18.0 / 18.7 / 16.1 / 0.844, concave 18.1 / 19.2 / 16.2 / 0.844,
+// concave-two 18.1 / 21.0 / 16.4 / 0.843, sheared 20.3 / 21.8 / 16.9 / 0.823, twisted 23.6 /
+// 26.3 / 17.3 / 0.776, needle 28.0 / 32.4 / 21.2 / 0.800, thin 31.6 / 44.9 / 20.8 / 0.818, slab
+// 49.4 / 90.1 / 31.4 / 0.768, reflex 33.0 / 87.7 / 22.1 / 0.751); the heavy-ball descent before
+// it reached sheared 22.4, twisted 24.5, needle 32.2, thin 42.6, slab 77.1 and reflex 55.4, and
+// a reflex volume ratio of 0.773 (docs/fairing.md, "The radial smoothing"). The targets of
+// docs/fairing.md ("Result": a largest angle of 20 degrees on concave, sheared and twisted
+// cells, 30 on thin cells, slabs, needles and reflex edges, a volume ratio of 0.8) are met only
+// where a limit is at or inside them: the medians of concave cells and needles, and the volume
+// ratio of cube-like, sheared, needle and thin cells.
 struct Limits {
   CellKind kind;
   double median_max, p90_max, median_p95, min_median_ratio;
 };
 constexpr Limits kLimits[] = {
-    {CellKind::convex, 19.0, 21.5, 16.5, 0.81},       {CellKind::concave, 19.0, 22.0, 16.5, 0.81},
-    {CellKind::concave_two, 19.8, 23.5, 16.5, 0.805}, {CellKind::sheared, 23.5, 29.5, 18.5, 0.785},
-    {CellKind::twisted, 26.0, 32.5, 18.0, 0.745},     {CellKind::needle, 33.5, 35.5, 27.5, 0.75},
-    {CellKind::thin, 45.0, 72.0, 29.0, 0.75},         {CellKind::slab, 81.0, 172.0, 40.5, 0.75},
-    {CellKind::reflex, 58.0, 145.0, 37.5, 0.74},
+    {CellKind::convex, 19.0, 19.7, 17.0, 0.83},       {CellKind::concave, 19.0, 20.2, 17.0, 0.83},
+    {CellKind::concave_two, 19.0, 22.0, 17.2, 0.83},  {CellKind::sheared, 21.3, 22.9, 17.8, 0.81},
+    {CellKind::twisted, 24.8, 27.6, 18.2, 0.765},     {CellKind::needle, 29.4, 34.0, 22.3, 0.79},
+    {CellKind::thin, 33.2, 47.1, 21.8, 0.805},        {CellKind::slab, 51.9, 94.6, 33.0, 0.755},
+    {CellKind::reflex, 34.7, 92.1, 23.2, 0.74},
 };
 
 }  // namespace
