@@ -330,17 +330,22 @@ void validate_adaptive(const SurfaceOptions& o) {
 
 namespace {
 
-// Reserves every table that grows with the refined mesh for `budget` triangles: a closed
-// triangulated sphere of T triangles has T / 2 + 2 vertices and 3 T / 2 edges. Growing a table
-// to a new largest bubble would otherwise allocate now and then in steady steps (the hot path);
-// a reserve that is already met costs nothing. Swapped tables are reserved on both sides.
-void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w, Surface& out) {
-  const std::size_t t = budget, v = t / 2 + 2, e = 3 * t / 2;
-  for (auto* p : {&s.pos, &out.positions}) p->reserve(v);
+// A closed triangulated sphere of T triangles has T / 2 + 2 vertices and 3 T / 2 edges.
+std::size_t vertices_for(int triangles) {
+  return static_cast<std::size_t>(triangles) / 2 + 2;
+}
+
+// Reserves every table of the workspace that grows with the refined mesh for `budget`
+// triangles. Growing a table to a new largest bubble would otherwise allocate now and then in
+// steady steps (the hot path); a reserve that is already met costs nothing. Swapped tables are
+// reserved on both sides (the surface's own tables: reserve_surface).
+void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w) {
+  const std::size_t t = budget, v = vertices_for(budget), e = 3 * t / 2;
+  s.pos.reserve(v);
   for (auto* p : {&s.cone, &s.plan.cone, &s.valence, &s.fill}) p->reserve(v + 1);
-  for (auto* p : {&s.tris, &s.next_tris, &out.triangles}) p->reserve(t);
+  for (auto* p : {&s.tris, &s.next_tris}) p->reserve(t);
   for (auto* p : {&s.patch, &s.next_patch}) p->reserve(t);
-  for (auto* p : {&s.uv, &s.next_uv, &out.tex_coords}) p->reserve(t);
+  for (auto* p : {&s.uv, &s.next_uv}) p->reserve(t);
   s.red.reserve(t);
   s.half.reserve(3 * t);
   s.side_edge.reserve(3 * t);
@@ -361,6 +366,15 @@ void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w, Sur
   reserve_radial(w, static_cast<int>(v), budget, static_cast<int>(e));
 }
 
+// The surface's own tables, reserved only once it is refined: a bubble that stays uniform keeps
+// its uniform-sized positions and no triangles of its own. Its positions are swapped with the
+// scratch's, so both end up reserved.
+void reserve_surface(int budget, Surface& out) {
+  out.positions.reserve(vertices_for(budget));
+  out.triangles.reserve(budget);
+  out.tex_coords.reserve(budget);
+}
+
 }  // namespace
 
 void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double det_floor,
@@ -378,7 +392,7 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   s.uv = F.tex_coords;
   const int budget =
       o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles : 2 * triangle_count(topo.depth);
-  reserve_for_budget(budget, s, w, out);
+  reserve_for_budget(budget, s, w);
   bool refined = false;
   for (int round = 0; round < o.adaptive.rounds; ++round) {
     if (!refine_round(o.adaptive, budget, s)) break;
@@ -386,6 +400,7 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   }
   if (!refined) return;
   radial_view(s);
+  reserve_surface(budget, out);
   out.positions.swap(s.pos);
   out.triangles = s.tris;
   out.tex_coords = s.uv;
