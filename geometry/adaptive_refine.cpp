@@ -405,9 +405,7 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   out.triangles = s.tris;
   out.tex_coords = s.uv;
   if (o.adaptive.radial_iterations > 0) {
-    SurfaceOptions ro = o;
-    ro.radial_iterations = o.adaptive.radial_iterations;
-    radial_smoothing(s.topo, s.plan, frame, det_floor, ro, w, out);
+    radial_smoothing(s.topo, s.plan, frame, det_floor, o, o.adaptive.radial_iterations, w, out);
   }
 }
 

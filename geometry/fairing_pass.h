@@ -183,9 +183,12 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
 /// every step (docs/fairing.md, "Collapsed hex edges"); only such cells allocate (a small sparse
 /// system). Sizes its own buffers in `work`; never throws; thread-safe for distinct `work` and
 /// `out`.
+/// `max_iterations` is options.radial_iterations for the uniform surface and
+/// options.adaptive.radial_iterations for an adaptive one; the other radial settings are
+/// options'.
 void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& frame,
-                      double det_floor, const SurfaceOptions& options, SurfaceWorkspace& work,
-                      Surface& out);
+                      double det_floor, const SurfaceOptions& options, int max_iterations,
+                      SurfaceWorkspace& work, Surface& out);
 
 /// Which code runs the radial smoothing's energy and slope: AVX2 where the processor has it
 /// (decided at run time, so the library runs on any x86-64), or the portable code. Both give the

@@ -165,8 +165,8 @@ void reserve_radial(SurfaceWorkspace& w, int vertices, int triangles, int edges)
 }
 
 void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& f,
-                      double det_floor, const SurfaceOptions& o, SurfaceWorkspace& w,
-                      Surface& out) {
+                      double det_floor, const SurfaceOptions& o, int max_iterations,
+                      SurfaceWorkspace& w, Surface& out) {
   const TopologyLevel& L = topo.finest();
   const int n = L.n_vertices;
   const RadialState s = make_state(L, plan, o, w);
@@ -195,7 +195,7 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
       if (dependent[v]) w.precond[v] = 0;
     }
   }
-  radial_descent(s, radial_levels(topo, out, w), o.radial_iterations, slave ? &slaved : nullptr, w);
+  radial_descent(s, radial_levels(topo, out, w), max_iterations, slave ? &slaved : nullptr, w);
   const Vec3 c = f.c;
   guard(s, c, u, det_floor, w);
   for (int v = 0; v < n; ++v) {

@@ -507,7 +507,9 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   Frame cell_frame;
   build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
   if (normalised) cell_frame.normalising = affine.a;
-  if (radial) radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, w, out);
+  if (radial) {
+    radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, o.radial_iterations, w, out);
+  }
   if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, o, w, out);
 }
 

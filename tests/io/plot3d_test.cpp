@@ -1,6 +1,7 @@
 // The PLOT3D reader (io/plot3d): a test-side writer of every variant, read back exactly with the
 // variant detected, and its error paths.
 #include "tests/io/readers_test_support.h"
+#include "tests/support/plot3d_writer.h"
 
 namespace bubbles::io {
 namespace {
@@ -8,13 +9,7 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // PLOT3D fixtures: a test-side writer of every variant
 
-struct P3dBlock {
-  std::array<int, 3> dims;
-  std::vector<Vec3> xyz;
-  std::vector<int> iblank;
-  std::array<double, 4> params;
-  std::vector<std::array<double, 5>> q;
-};
+using P3dBlock = bubbles::testing::Plot3dBlockData;
 
 // With markers, multi-block and float64, these dims give a 780-byte file that also fits a single
 // block 4x2x4 without markers (read from the markers): the detection must prefer the markers.
@@ -34,72 +29,6 @@ std::vector<P3dBlock> p3d_blocks(bool multi) {
     blocks.push_back(pb);
   }
   return blocks;
-}
-
-// Writes records with or without Fortran markers.
-struct RecordWriter {
-  Binary out;
-  bool markers;
-  std::size_t mark = 0;
-  void begin() {
-    if (!markers) return;
-    mark = out.s.size();
-    out.i32(0);
-  }
-  void end() {
-    if (!markers) return;
-    const auto length = static_cast<std::int32_t>(out.s.size() - mark - 4);
-    Binary m{out.big, {}};
-    m.i32(length);
-    out.s.replace(mark, 4, m.s);
-    out.i32(length);
-  }
-};
-
-// The header both PLOT3D files share: the block count (multi-block only), then every block's dims.
-RecordWriter p3d_header(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f) {
-  RecordWriter w{{f.big_endian, {}}, f.record_markers};
-  if (f.multi_block) {
-    w.begin();
-    w.out.i32(static_cast<int>(blocks.size()));
-    w.end();
-  }
-  w.begin();
-  for (const auto& b : blocks) {
-    for (int d : b.dims) w.out.i32(d);
-  }
-  w.end();
-  return w;
-}
-
-std::string p3d_grid(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f) {
-  RecordWriter w = p3d_header(blocks, f);
-  for (const auto& b : blocks) {
-    w.begin();
-    for (int a = 0; a < 3; ++a) {
-      for (const auto& p : b.xyz) w.out.real(p[a], f.float64);
-    }
-    if (f.iblank) {
-      for (int i : b.iblank) w.out.i32(i);
-    }
-    w.end();
-  }
-  return w.out.s;
-}
-
-std::string p3d_q(const std::vector<P3dBlock>& blocks, const Plot3dFormat& f) {
-  RecordWriter w = p3d_header(blocks, f);
-  for (const auto& b : blocks) {
-    w.begin();
-    for (double v : b.params) w.out.real(v, f.float64);
-    w.end();
-    w.begin();
-    for (int a = 0; a < 5; ++a) {
-      for (const auto& q : b.q) w.out.real(q[a], f.float64);
-    }
-    w.end();
-  }
-  return w.out.s;
 }
 
 // A value as stored in float32 or float64. Through a volatile float: GCC 12.2 at -O2/-O3 (SLP
@@ -136,8 +65,8 @@ class Plot3dRoundTrip : public ReadersTest, public ::testing::WithParamInterface
 TEST_P(Plot3dRoundTrip, DetectsTheVariantAndReadsBackExactly) {
   const Plot3dFormat f = format();
   const auto blocks = p3d_blocks(f.multi_block);
-  const std::string grid = write("g.xyz", p3d_grid(blocks, f));
-  const std::string q = write("g.q", p3d_q(blocks, f));
+  const std::string grid = write("g.xyz", bubbles::testing::plot3d_grid_bytes(blocks, f));
+  const std::string q = write("g.q", bubbles::testing::plot3d_q_bytes(blocks, f));
   Plot3dFormats found;
   const StructuredDataset d = read_plot3d(grid, q, {}, &found);
   EXPECT_EQ(found.grid.describe(), f.describe());
@@ -198,8 +127,8 @@ INSTANTIATE_TEST_SUITE_P(AllVariants, Plot3dRoundTrip, ::testing::Range(0, 32), 
 TEST_F(ReadersTest, Plot3dErrorsNameFileAndProblem) {
   Plot3dFormat f;  // big-endian float32 single block, as VTK's data
   const auto blocks = p3d_blocks(false);
-  const std::string good_grid = p3d_grid(blocks, f);
-  const std::string good_q = p3d_q(blocks, f);
+  const std::string good_grid = bubbles::testing::plot3d_grid_bytes(blocks, f);
+  const std::string good_q = bubbles::testing::plot3d_q_bytes(blocks, f);
   const std::string grid = write("g.xyz", good_grid);
 
   auto expect = [&](const std::string& grid_path, const std::string& q_path,
@@ -227,17 +156,17 @@ TEST_F(ReadersTest, Plot3dErrorsNameFileAndProblem) {
   // Q dimensions that do not match the grid.
   auto other = blocks;
   other[0].dims = {4, 2, 3};
-  expect(grid, write("dims.q", p3d_q(other, f)), file("dims.q"),
+  expect(grid, write("dims.q", bubbles::testing::plot3d_q_bytes(other, f)), file("dims.q"),
          {"dimensions mismatch", "block 1 is 4x2x3 but 3x2x4", grid});
   // Block counts that do not match.
   Plot3dFormat multi = f;
   multi.multi_block = true;
-  expect(grid, write("multi.q", p3d_q(p3d_blocks(true), multi)), file("multi.q"),
-         {"2 block(s)", "has 1"});
+  expect(grid, write("multi.q", bubbles::testing::plot3d_q_bytes(p3d_blocks(true), multi)),
+         file("multi.q"), {"2 block(s)", "has 1"});
   // Zero density: an error by default, blanked on request.
   auto zero = blocks;
   zero[0].q[7][0] = 0;
-  const std::string zq = write("zero.q", p3d_q(zero, f));
+  const std::string zq = write("zero.q", bubbles::testing::plot3d_q_bytes(zero, f));
   expect(grid, zq, zq, {"density 0", "point (1, 0, 1) of block 1", "byte offset"});
   Plot3dOptions blank;
   blank.bad_density = Plot3dOptions::BadDensity::blank;
@@ -251,17 +180,18 @@ TEST_F(ReadersTest, Plot3dErrorsNameFileAndProblem) {
   // Zero density at a point the grid blanks is no error: its velocity is NaN.
   Plot3dFormat fi = f;
   fi.iblank = true;
-  const std::string gi = write("i.xyz", p3d_grid(blocks, fi));
+  const std::string gi = write("i.xyz", bubbles::testing::plot3d_grid_bytes(blocks, fi));
   auto zero3 = blocks;
   zero3[0].q[3][0] = 0;  // iblank[3] is 0
-  const StructuredBlock bi = read_plot3d(gi, write("zero3.q", p3d_q(zero3, f))).blocks[0];
+  const StructuredBlock bi =
+      read_plot3d(gi, write("zero3.q", bubbles::testing::plot3d_q_bytes(zero3, f))).blocks[0];
   EXPECT_EQ(bi.iblank[3], 0);
   EXPECT_TRUE(std::isnan(bi.vectors[3].z()));
   EXPECT_EQ(bi.vectors[4], velocity_of(blocks[0], 4, false));
   // Non-finite coordinates name the point and byte offset.
   auto nan = blocks;
   nan[0].xyz[5].y() = std::numeric_limits<double>::quiet_NaN();
-  const std::string ng = write("nan.xyz", p3d_grid(nan, f));
+  const std::string ng = write("nan.xyz", bubbles::testing::plot3d_grid_bytes(nan, f));
   expect(ng, "", ng,
          {"non-finite Y at point (2, 1, 0) of block 1",
           "byte offset " + std::to_string(12 + 4 * (24 + 5))});
@@ -282,7 +212,8 @@ TEST_F(ReadersTest, Plot3dGarbageNeverCrashes) {
     f.float64 = bits & 8;
     f.iblank = bits & 16;
     const auto blocks = p3d_blocks(f.multi_block);
-    const std::string grid = p3d_grid(blocks, f), q = p3d_q(blocks, f);
+    const std::string grid = bubbles::testing::plot3d_grid_bytes(blocks, f),
+                      q = bubbles::testing::plot3d_q_bytes(blocks, f);
     const std::string good_grid = write("good.xyz", grid);
     auto attempt = [&](const std::string& g, const std::string& s) {
       try {

@@ -27,6 +27,7 @@
 #include "io/vtk_xml.h"
 #include "io/vtk_xml_reader.h"
 #include "tests/support/io_test_files.h"
+#include "tests/support/plot3d_writer.h"
 
 namespace bubbles::io {
 // A named namespace, not an anonymous one: GoogleTest needs one ReadersTest class for the
@@ -46,17 +47,8 @@ class ReadersTest : public bubbles::testing::TempFilesTest {};
 using bubbles::testing::io_error;
 using bubbles::testing::slurp;
 
-// Binary output in either byte order.
-struct Binary {
-  bool big = true;
-  std::string s;
-  void bytes(std::uint64_t v, int n) {
-    for (int k = 0; k < n; ++k) {
-      const int shift = 8 * (big ? n - 1 - k : k);
-      s.push_back(static_cast<char>((v >> shift) & 0xff));
-    }
-  }
-  void i32(std::int32_t v) { bytes(static_cast<std::uint32_t>(v), 4); }
+// Binary output in either byte order (the PLOT3D writer's, with float32 and float64 alone).
+struct Binary : bubbles::testing::BinaryOut {
   void f32(float v) {
     std::uint32_t u;
     std::memcpy(&u, &v, 4);
@@ -67,7 +59,6 @@ struct Binary {
     std::memcpy(&u, &v, 8);
     bytes(u, 8);
   }
-  void real(double v, bool f64_) { f64_ ? f64(v) : f32(static_cast<float>(v)); }
 };
 
 }  // namespace readers_test

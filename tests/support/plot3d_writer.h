@@ -1,7 +1,7 @@
 #pragma once
 // A test-side writer of PLOT3D grid and Q files in every variant of io/plot3d.h (byte order,
-// precision, record markers, multi-block, IBLANK). The same layout as the writer of
-// tests/io/readers_test.cpp, shared here for tests outside that file.
+// precision, record markers, multi-block, IBLANK), shared by the reader tests
+// (tests/io/plot3d_test.cpp) and the tests that need a PLOT3D file.
 #include <array>
 #include <cstdint>
 #include <cstring>
