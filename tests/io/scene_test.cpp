@@ -1,7 +1,6 @@
 // Tests of io/scene: every section read back with the values written, the documented defaults,
-// one test per error class (each message names the scene file and the key path), relative path
-// resolution, and built objects checked against exact values (box volume, rake count, grid cell
-// corners of the blunt fin).
+// relative path resolution, and built objects checked against exact values (box volume, rake
+// count, grid cell corners of the blunt fin). The errors are in scene_errors_test.cpp.
 #include "io/scene.h"
 
 #include <gtest/gtest.h>
@@ -20,56 +19,15 @@
 #include "geometry/obstacle_shapes.h"
 #include "io/mesh_io.h"
 #include "io/plot3d.h"
-#include "tests/support/temp_dir_test.h"
+#include "tests/io/scene_test_support.h"
 
 namespace bubbles::io {
 namespace {
 
+using scene_test::kMinimal;
+using scene_test::kSource;
+using scene_test::SceneTest;
 namespace fs = std::filesystem;
-
-const std::string kSource = BUBBLES_SOURCE_DIR;
-
-class SceneTest : public bubbles::testing::TempDirTest {
- protected:
-  // Writes `text` to `name` in the test's directory and returns its path.
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
-  // A mesh file of the box [lo, hi].
-  std::string write_box(const std::string& name, const Vec3& lo, const Vec3& hi) {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    const geometry::ShapeMesh m = geometry::box_mesh(lo, hi);
-    ExportOptions options;
-    options.normals = false;
-    write_mesh(p.string(), m.positions, m.triangles, options);
-    return p.string();
-  }
-  // load_scene of `text` written to scene.json.
-  Scene load(const std::string& text) { return load_scene(write("scene.json", text)); }
-
-  // Expects load (or build, with `build`) of `text` to throw E whose message names the scene
-  // file and contains every one of `parts`.
-  template <class E>
-  void expect_error(const std::string& text, const std::vector<std::string>& parts,
-                    bool build = false) {
-    const std::string path = write("scene.json", text);
-    try {
-      const Scene s = load_scene(path);
-      if (build) build_scene(s);
-      ADD_FAILURE() << "no error for " << text;
-    } catch (const E& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("scene '" + path + "'"), std::string::npos) << what;
-      for (const std::string& p : parts) EXPECT_NE(what.find(p), std::string::npos) << what;
-    }
-  }
-};
-
-const char* kMinimal = R"({"field": {"type": "analytic", "name": "uniform"}})";
 
 TEST_F(SceneTest, DefaultsAreTheDocumentedOnes) {
   const Scene s = load(kMinimal);
@@ -422,121 +380,6 @@ TEST_F(SceneTest, DocumentedExampleLoadsAndBuilds) {
   EXPECT_EQ(o.obstacles.size(), 1u);
   EXPECT_EQ(o.seeds.size(), 4u);  // a box and a rake of 3
 }
-
-// ---- Errors: one test per class ----------------------------------------------------------------
-
-TEST_F(SceneTest, MissingKey) {
-  expect_error<InvalidInput>(R"({"seeds": []})", {"field", "missing key"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": [{"type": "box", "centre": [0, 0, 0], "size": 1},
-                {"type": "box", "centre": [0, 0, 0], "size": 1},
-                {"type": "box", "centre": [0, 0, 0]}]})",
-                             {"seeds[2].size", "missing key"});
-  expect_error<InvalidInput>(R"({"field": {"name": "uniform"}})", {"field.type", "missing key"});
-}
-
-TEST_F(SceneTest, WrongType) {
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": [{"type": "rake", "start": [0, 0, 0], "end": [1, 0, 0], "sizes": [0.1, "big"]}]})",
-                             {"seeds[0].sizes[1]", "expected a number", "string \"big\""});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "integration": {"steps": 2.5}})",
-                             {"integration.steps", "expected an integer"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": {"type": "box"}})",
-                             {"seeds", "expected an array"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "lifecycle": {"break": "yes"}})",
-                             {"lifecycle.break", "expected true, false or an object"});
-}
-
-TEST_F(SceneTest, UnknownKeyIsAnErrorWithASuggestion) {
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": [{"type": "box", "centre": [0, 0, 0], "sise": 1}]})",
-                             {"seeds[0].sise", "unknown key", "did you mean 'size'?"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "rankine",
-      "parameters": {"core_radus": 1}}})",
-                             {"field.parameters.core_radus", "did you mean 'core_radius'?"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "rankne"}})",
-                             {"field.name", "did you mean 'rankine'?"});
-  // A key of another field type is unknown here, and far from every known key: no suggestion.
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform",
-      "grid": "x.bin"}})",
-                             {"field.grid", "unknown key for a field of type analytic",
-                              "known keys: type, name and parameters"});
-  // A key given twice.
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": [{}, {"type": "box", "size": 1, "size": 2}]})",
-                             {"seeds[1].size", "duplicate key"});
-}
-
-TEST_F(SceneTest, ValueOutOfRange) {
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": [{"type": "box", "centre": [0, 0, 0], "size": [1, -1, 1]}]})",
-                             {"seeds[0].size[1]", "out of range", "> 0", "-1"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "surface": {"depth": 9}})",
-                             {"surface.depth", "out of range", "0..6"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "rankine",
-      "parameters": {"core_radius": 0}}})",
-                             {"field.parameters.core_radius", "out of range"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "output": {"traces": {"ribbons": [[0, 2]]}}})",
-                             {"output.traces.ribbons[0]", "not the ends of a hex edge"});
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": [{"type": "box", "centre": [0, 0, 0], "size": 1,
-                 "orientation": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}]})",
-                             {"seeds[0].orientation", "reflection"});
-  // Found when building: a grid cell beyond the grid, a seed outside the field's domain.
-  const std::string data = kSource + "/data/real/";
-  expect_error<InvalidInput>(R"({"field": {"type": "plot3d", "grid": ")" + data +
-                                 R"(bluntfinxyz.bin", "solution": ")" + data +
-                                 R"(bluntfinq.bin"}, "seeds": [{"type": "grid_cell",
-      "i": 1, "j": 1, "k": 1}, {"type": "grid_cell", "i": 39, "j": 0, "k": 0}]})",
-                             {"seeds[1]", "39"}, /*build=*/true);
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "potential_sphere"},
-      "seeds": [{"type": "box", "centre": [3, 0, 0], "size": 0.5},
-                {"type": "box", "name": "in", "centre": [0, 0, 0], "size": 0.5}]})",
-                             {"seeds[1]", "seed 'in'", "inside an obstacle"}, /*build=*/true);
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "obstacles": [{"shape": "sphere", "centre": [0, 0, 0], "radius": 1, "name": "ball"}],
-      "seeds": [{"type": "rake", "start": [-5, 0, 0], "end": [0, 0, 0], "sizes": [0.1, 0.1]}]})",
-                             {"seeds[0].sizes[1]", "inside obstacle 'ball'"}, /*build=*/true);
-  expect_error<InvalidInput>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "seeds": [{"type": "grid_cell", "i": 0, "j": 0, "k": 0}]})",
-                             {"seeds[0]", "needs a curvilinear grid field"}, /*build=*/true);
-}
-
-TEST_F(SceneTest, FileNotFound) {
-  expect_error<IoError>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "obstacles": [{"shape": "box", "centre": [0, 0, 0], "size": 1}, {"mesh": "nowhere.stl"}]})",
-                        {"obstacles[1].mesh", "file not found", (dir_ / "nowhere.stl").string()});
-  expect_error<IoError>(R"({"field": {"type": "vtk", "file": "data/missing.vtk"}})",
-                        {"field.file", "file not found", "missing.vtk"});
-  // The scene file itself.
-  const std::string missing = (dir_ / "absent.json").string();
-  try {
-    load_scene(missing);
-    ADD_FAILURE();
-  } catch (const IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("scene '" + missing + "': file not found"),
-              std::string::npos)
-        << e.what();
-  }
-  // A file that exists but is no mesh: the reader's error, with the key in front.
-  write("bad.off", "this is not a mesh\n");
-  expect_error<IoError>(R"({"field": {"type": "analytic", "name": "uniform"},
-      "obstacles": [{"mesh": "bad.off"}]})",
-                        {"obstacles[0]: ", "bad.off"}, /*build=*/true);
-}
-
-TEST_F(SceneTest, SyntaxErrorNamesLineAndColumn) {
-  expect_error<IoError>("{\n  \"field\": {\"type\": \"analytic\",\n    \"name\": \"uniform\",,\n}}",
-                        {"JSON syntax error at line 3, column 23"});
-  expect_error<IoError>("", {"JSON syntax error at line 1"});
-}
-
-// ---- Simulation --------------------------------------------------------------------------------
 
 TEST_F(SceneTest, MakeSimulationAddsObstaclesAndSeeds) {
   const Scene s = load(R"({"field": {"type": "analytic", "name": "uniform",
