@@ -55,10 +55,6 @@ const std::string kUniform = R"({"type": "analytic", "name": "uniform"})";
 
 class BadInput : public bubbles::testing::TempDirTest {
  protected:
-  std::string write(const std::string& name, const std::string& content) {
-    std::ofstream(file(name), std::ios::binary) << content;
-    return file(name);
-  }
   // A scene of `field` (a JSON object), `seeds` (JSON array elements) and further top-level keys.
   std::string scene(const std::string& field, const std::string& seeds,
                     const std::string& extra = "") {

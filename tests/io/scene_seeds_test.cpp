@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 
 class SceneSeedsTest : public bubbles::testing::TempDirTest {
  protected:
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
   std::string scene_path() const { return (dir_ / "scene.json").string(); }
   // A scene in a uniform field with `seeds` (JSON array text) and `extra` top-level keys.
   std::string scene(const std::string& seeds, const std::string& extra = "") {

@@ -22,13 +22,6 @@ inline const std::string kSource = BUBBLES_SOURCE_DIR;
 
 class SceneTest : public bubbles::testing::TempDirTest {
  protected:
-  // Writes `text` to `name` in the test's directory and returns its path.
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
   // A mesh file of the box [lo, hi].
   std::string write_box(const std::string& name, const Vec3& lo, const Vec3& hi) {
     const fs::path p = dir_ / name;

@@ -177,12 +177,6 @@ void expect_same(const Scene& a, const Scene& b) {
 
 class SceneWriterTest : public bubbles::testing::TempDirTest {
  protected:
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
   // load -> save (to `saved`) -> load, compared; also the second save is the same text.
   void round_trip(const std::string& text, const std::string& saved = "saved/scene.json") {
     const Scene a = load_scene(write("scene.json", text));

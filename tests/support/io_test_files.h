@@ -46,16 +46,7 @@ std::string io_error(F&& f) {
   return error_message<IoError>(std::forward<F>(f));
 }
 
-/// TempDirTest with `write`: files of exact bytes in the test's directory.
-class TempFilesTest : public TempDirTest {
- protected:
-  /// Writes `content` to `name` in the test's directory; returns its path.
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string path = file(name);
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    return path;
-  }
-};
+/// The reader tests' fixture: TempDirTest, whose `write` gives files of exact bytes.
+class TempFilesTest : public TempDirTest {};
 
 }  // namespace bubbles::testing

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
@@ -27,6 +28,15 @@ class TempDirTest : public ::testing::Test {
   }
   /// Path of `name` inside the test's directory.
   std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  /// Writes exactly the bytes of `content` to `name` in the test's directory (making its
+  /// folders) and returns its path.
+  std::string write(const std::string& name, const std::string& content) const {
+    const std::filesystem::path p = dir_ / name;
+    std::filesystem::create_directories(p.parent_path());
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    return p.string();
+  }
   /// Names of the directory's entries (to detect stray temporary files).
   std::set<std::string> entries() const {
     std::set<std::string> names;
