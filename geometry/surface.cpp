@@ -356,9 +356,13 @@ bool find_kernel_point(const std::array<Vec3, kControlVertices>& cp, Vec3& kerne
   return false;
 }
 
-void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
+void validate_surface_options(const SurfaceOptions& o) {
   validate(o);
   internal::validate_adaptive(o);
+}
+
+void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
+  validate_surface_options(o);
   const SurfaceTopology& topo = surface_topology(o.depth);
   std::array<Vec3, kControlVertices> cp;
   control_positions(cell.corners, cp.data());

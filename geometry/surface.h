@@ -81,7 +81,7 @@ struct SurfaceOptions {
   /// keeps a vertex in its cone and every triangle facing away from the kernel point, so the
   /// guarantees below hold unchanged. 0 turns it off.
   int radial_iterations = 100;
-  double radial_threshold_deg = 10;  ///< angles below this cost nothing; in [0, 90)
+  double radial_threshold_deg = 10;    ///< angles below this cost nothing; in [0, 90)
   double radial_volume_weight = 0.02;  ///< outward push against the smoothing; >= 0
   /// Collapsed hex edges (not in the paper, docs/fairing.md "Collapsed hex edges"): a control
   /// triangle whose shortest side is below this fraction of its longest is a sliver (a nearly
@@ -164,9 +164,15 @@ struct SurfaceWorkspace {
   std::vector<Vec3> control_cell, control_normalised;
   // The radial smoothing.
   std::vector<Vec3> direction, gradient, tri_grad;
-  std::vector<double> radius, radius_max, radius_start, radius_trial, search, precond, slope,
-      lbfgs, hierarchy;
+  std::vector<double> radius, radius_max, radius_start, radius_trial, search, precond, slope, lbfgs,
+      hierarchy;
 };
+
+/// Throws InvalidInput naming the first value of `options` outside its documented range; the
+/// adaptive values (and a depth of at least 1) only when adaptive.enabled. make_surface runs it
+/// first; front ends that take options from users (the Python module) run it to report them
+/// before any work. Pure; thread-safe.
+void validate_surface_options(const SurfaceOptions& options);
 
 /// Builds the faired surface of `cell` into `out` (reusing its memory).
 /// Promises: out.positions has vertex_count(depth) entries; if status == ok, every vertex lies

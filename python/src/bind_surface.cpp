@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstddef>
 
-#include "geometry/adaptive_refine.h"
 #include "geometry/exceptions.h"
 #include "geometry/surface.h"
 #include "geometry/topology.h"
@@ -24,9 +23,12 @@ using namespace pybind11::literals;
 
 std::string hard_rule_name(HardRule rule) {
   switch (rule) {
-    case HardRule::reflex_hex_edges: return "reflex-hex-edges";
-    case HardRule::concave_skeleton: return "concave-skeleton";
-    case HardRule::none: return "none";
+    case HardRule::reflex_hex_edges:
+      return "reflex-hex-edges";
+    case HardRule::concave_skeleton:
+      return "concave-skeleton";
+    case HardRule::none:
+      return "none";
   }
   return "?";
 }
@@ -40,9 +42,10 @@ HardRule parse_hard_rule(const std::string& name) {
 
 namespace {
 
-/// The library's own checks of the adaptive values (internal::validate_adaptive, which
-/// make_surface runs when adaptive is on), run also when it is off, as the CLI and the scene
-/// parser check their values either way; the message is prefixed with the Python keywords.
+/// The library's own checks of the adaptive values (validate_surface_options, which
+/// make_surface runs; it checks them when adaptive is on), run also when it is off, as the CLI and
+/// the scene parser check their values either way; the message is prefixed with the Python
+/// keywords.
 void check_adaptive(const SurfaceOptions& o) {
   if (o.depth < 0 || o.depth > kMaxDepth) return;  // make_surface names the bad depth
   SurfaceOptions probe;
@@ -52,7 +55,7 @@ void check_adaptive(const SurfaceOptions& o) {
   // when adaptive is on, with the library's message.
   probe.depth = o.adaptive.enabled ? o.depth : std::max(o.depth, 1);
   try {
-    internal::validate_adaptive(probe);
+    validate_surface_options(probe);
   } catch (const InvalidInput& e) {
     throw InvalidInput(std::string("adaptive keywords (adaptive, max_triangles, "
                                    "adaptive_threshold_deg, adaptive_rounds, "
@@ -112,7 +115,9 @@ namespace {
 /// vertex_class of a vertex that adaptive subdivision added.
 constexpr std::uint8_t kAddedVertexClass = 255;
 
-const char* status_name(SurfaceStatus s) { return s == SurfaceStatus::ok ? "ok" : "must_break"; }
+const char* status_name(SurfaceStatus s) {
+  return s == SurfaceStatus::ok ? "ok" : "must_break";
+}
 
 py::array topology_triangles(const TopologyLevel& level) {
   return readonly_view(level.triangles.data()->data(),
@@ -185,7 +190,8 @@ void bind_topology(py::module_& m) {
             return out;
           },
           "levels[0] is the 48-triangle control mesh, levels[depth] the finest.")
-      .def_property_readonly("n_vertices", [](const SurfaceTopology& t) { return t.finest().n_vertices; })
+      .def_property_readonly("n_vertices",
+                             [](const SurfaceTopology& t) { return t.finest().n_vertices; })
       .def_property_readonly(
           "triangles", [](const SurfaceTopology& t) { return topology_triangles(t.finest()); },
           "(m, 3) int32 triangles of the finest level (read-only view).")
@@ -207,10 +213,9 @@ void bind_topology(py::module_& m) {
       .def_property_readonly(
           "vertex_birth_level",
           [](const SurfaceTopology& t) {
-            return readonly_strided_view(&t.vertices[0].birth_level,
-                                         {static_cast<py::ssize_t>(t.vertices.size())},
-                                         {static_cast<py::ssize_t>(sizeof(VertexInfo))},
-                                         static_owner());
+            return readonly_strided_view(
+                &t.vertices[0].birth_level, {static_cast<py::ssize_t>(t.vertices.size())},
+                {static_cast<py::ssize_t>(sizeof(VertexInfo))}, static_owner());
           },
           "(n,) int8: the level each vertex was born at (0 for control vertices).");
 
@@ -286,15 +291,15 @@ void bind_surface(py::module_& m) {
           "vertex_count(depth): the vertices indexed like topology(depth); an adaptive "
           "surface's added vertices follow them.")
       .def_property_readonly("cell", [](const SurfaceResult& r) { return cell_array(r.cell); })
-      .def_property_readonly("kernel_point",
-                             [](const SurfaceResult& r) { return vec3_array(r.surface.kernel_point); },
-                             "The point the surface is star-shaped around.")
+      .def_property_readonly(
+          "kernel_point", [](const SurfaceResult& r) { return vec3_array(r.surface.kernel_point); },
+          "The point the surface is star-shaped around.")
       .def_property_readonly(
           "status", [](const SurfaceResult& r) { return status_name(r.surface.status); },
           "'ok' (faired, contained by construction) or 'must_break' (no kernel point: the "
           "unfaired control surface; the cell should be broken down).")
-      .def_property_readonly("ok",
-                             [](const SurfaceResult& r) { return r.surface.status == SurfaceStatus::ok; })
+      .def_property_readonly(
+          "ok", [](const SurfaceResult& r) { return r.surface.status == SurfaceStatus::ok; })
       .def_property_readonly(
           "stats",
           [](const SurfaceResult& r) {

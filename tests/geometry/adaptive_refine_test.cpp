@@ -141,10 +141,9 @@ TEST(AdaptiveRefine, TextureCoordinatesAreContinuousInsideEveryChart) {
           if (tris[t][k] == v) return s.tex_coords[t][k];
         return Vec2(-1, -1);
       };
-      const bool same = (uv_at(two[0].first, e.first) - uv_at(two[1].first, e.first)).norm() <
-                            1e-12 &&
-                        (uv_at(two[0].first, e.second) - uv_at(two[1].first, e.second)).norm() <
-                            1e-12;
+      const bool same =
+          (uv_at(two[0].first, e.first) - uv_at(two[1].first, e.first)).norm() < 1e-12 &&
+          (uv_at(two[0].first, e.second) - uv_at(two[1].first, e.second)).norm() < 1e-12;
       (same ? agreeing : disagreeing) += 1;
     }
     // Seams run only along hex edges and chart borders: far fewer edges than the rest.
@@ -207,6 +206,28 @@ TEST(AdaptiveRefine, RejectsOptionsOutsideTheirRanges) {
   o = adaptive_options();
   o.adaptive.radial_iterations = -1;
   EXPECT_THROW(make_surface(cell, o), bubbles::InvalidInput);
+}
+
+// The public check is the one make_surface runs: the same values rejected with adaptive on, the
+// adaptive values ignored with it off, and the uniform options checked either way.
+TEST(AdaptiveRefine, ValidateSurfaceOptionsChecksTheAdaptiveValuesOnlyWhenEnabled) {
+  EXPECT_NO_THROW(validate_surface_options(SurfaceOptions{}));
+  EXPECT_NO_THROW(validate_surface_options(adaptive_options()));
+  SurfaceOptions o = adaptive_options();
+  o.adaptive.rounds = 0;
+  EXPECT_THROW(validate_surface_options(o), bubbles::InvalidInput);
+  o.adaptive.enabled = false;
+  EXPECT_NO_THROW(validate_surface_options(o));
+  o = adaptive_options();
+  o.depth = 0;
+  EXPECT_THROW(validate_surface_options(o), bubbles::InvalidInput);
+  o.adaptive.enabled = false;
+  EXPECT_NO_THROW(validate_surface_options(o));
+  o = SurfaceOptions{};
+  o.radial_threshold_deg = 90;
+  EXPECT_THROW(validate_surface_options(o), bubbles::InvalidInput);
+  o.depth = kMaxDepth + 1;
+  EXPECT_THROW(validate_surface_options(o), bubbles::InvalidInput);
 }
 
 // The smoothness the adaptive surfaces reach, over 250 cells of each kind (2,250 cells, each
