@@ -148,6 +148,17 @@ int close_red(AdaptiveScratch& s) {
   return count;
 }
 
+// The largest neighbour angle of the refined surface `out`, whose edges and their triangles
+// radial_view put in s.topo and s.plan.
+double refined_largest_angle(const AdaptiveScratch& s, const Surface& out) {
+  double largest = 0;
+  for (const auto& two : s.plan.edge_triangles) {
+    largest = std::max(largest, angle_deg(area_vector(out.positions, out.triangles[two[0]]),
+                                          area_vector(out.positions, out.triangles[two[1]])));
+  }
+  return largest;
+}
+
 // Marks red the two triangles of each of the first k candidate edges, then closes; returns the
 // triangle count after the split.
 int mark(AdaptiveScratch& s, int k) {
@@ -160,11 +171,13 @@ int mark(AdaptiveScratch& s, int k) {
 }
 
 // One round: the edges bending above the threshold, worst first, as many as the budget allows.
-// False when none is refined.
-bool refine_round(const AdaptiveOptions& a, int budget, AdaptiveScratch& s) {
+// False when none is refined. `largest` gets the largest angle of the mesh before the round.
+bool refine_round(const AdaptiveOptions& a, int budget, AdaptiveScratch& s, double& largest) {
   build_edges(s);
   s.candidates.clear();
+  largest = 0;
   for (int e = 0; e < static_cast<int>(s.edges.size()); ++e) {
+    largest = std::max(largest, s.angle[e]);
     if (s.angle[e] > a.angle_threshold_deg) s.candidates.push_back(e);
   }
   if (s.candidates.empty()) return false;
@@ -394,18 +407,30 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
       o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles : 2 * triangle_count(topo.depth);
   reserve_for_budget(budget, s, w);
   bool refined = false;
+  double uniform_largest = 0, largest = 0;
   for (int round = 0; round < o.adaptive.rounds; ++round) {
-    if (!refine_round(o.adaptive, budget, s)) break;
+    if (!refine_round(o.adaptive, budget, s, largest)) break;
+    if (round == 0) uniform_largest = largest;
     refined = true;
   }
   if (!refined) return;
   radial_view(s);
   reserve_surface(budget, out);
-  out.positions.swap(s.pos);
+  out.positions.swap(s.pos);  // s.pos keeps the uniform surface's positions
   out.triangles = s.tris;
   out.tex_coords = s.uv;
   if (o.adaptive.radial_iterations > 0) {
     radial_smoothing(s.topo, s.plan, frame, det_floor, o, o.adaptive.radial_iterations, w, out);
+  }
+  // Never rougher than the uniform surface (docs/adaptive-subdivision.md, "Kept only when
+  // smoother"): on some cells, a collapsed hex edge's sliver strips above all, the refined
+  // strips' radii fold where the uniform surface's did not. The tolerance is for the split
+  // alone, whose children have their parents' normals up to rounding.
+  constexpr double kToleranceDeg = 1e-9;
+  if (refined_largest_angle(s, out) > uniform_largest + kToleranceDeg) {
+    out.positions.swap(s.pos);
+    out.triangles.clear();
+    out.tex_coords.clear();
   }
 }
 

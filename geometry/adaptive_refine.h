@@ -22,7 +22,9 @@ void validate_adaptive(const SurfaceOptions& options);
 /// the control triangle its parent lay in, no T-junctions); every vertex stays in its home cone
 /// within the margin and every triangle's determinant about frame.c stays above det_floor, so the
 /// surface is inside the bounding volume and free of self-intersection. When nothing bends above
-/// the threshold the surface stays uniform (triangles empty). Never throws; reuses
+/// the threshold, or when the refined and smoothed surface's largest neighbour angle is above
+/// the uniform one's, the surface stays uniform (triangles empty, positions as they came), so
+/// it is never rougher than the uniform surface by that measure. Never throws; reuses
 /// work.adaptive's memory; thread-safe for distinct `work` and `out`.
 void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double det_floor,
                        const SurfaceOptions& options, SurfaceWorkspace& work, Surface& out);

@@ -35,8 +35,10 @@ enum class HardRule : std::uint8_t {
 /// every edge whose neighbour angle exceeds angle_threshold_deg are split 1-to-4, their
 /// neighbours closed without T-junctions (a triangle with one split side is bisected, one with
 /// two or three is split 1-to-4), for up to `rounds` rounds and at most max_triangles triangles;
-/// then the radial smoothing runs on the refined surface. Vertices 0..vertex_count(depth) - 1
-/// keep their uniform indices, so traces by vertex keep working.
+/// then the radial smoothing runs on the refined surface. The refined surface is kept only when
+/// its largest neighbour angle is not above the uniform one's; otherwise the bubble stays
+/// uniform. Vertices 0..vertex_count(depth) - 1 keep their uniform indices, so traces by vertex
+/// keep working.
 struct AdaptiveOptions {
   bool enabled = false;
   /// Triangle budget: 0 (the default) is twice the uniform count of `depth` (1,536 at depth 2);

@@ -7,6 +7,7 @@
 // operator new must stay, the test is skipped.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "flow/grid_field.h"
 #include "flow/seeds.h"
 #include "flow/simulation.h"
+#include "geometry/hex_cell.h"
 #include "geometry/surface.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -66,18 +68,16 @@ void seed(Simulation& sim, int n, double radius_lo, double radius_hi, double z_l
   }
 }
 
-// Warm up, then count operator new over `steps` steps with surfaces built after each.
-// `adaptive_surfaces`, when given, gets how many of the last step's surfaces were refined.
+// Warm up for `warm_up` steps, then count operator new over `steps` steps with surfaces built
+// after each. `adaptive_surfaces`, when given, gets how many of the last step's surfaces were
+// refined.
 long news_in_steady_steps(Simulation& sim, int steps, bool adaptive = false,
-                          int* adaptive_surfaces = nullptr) {
+                          int* adaptive_surfaces = nullptr, int warm_up = 3) {
   geometry::SurfaceOptions so;
   so.depth = 2;
   so.adaptive.enabled = adaptive;
-  // These small cubes bend by about 18 degrees: a low threshold refines every one of them, each
-  // to its own triangle count.
-  so.adaptive.angle_threshold_deg = 5;
   std::vector<geometry::Surface> surfaces;
-  for (int s = 0; s < 3; ++s) {
+  for (int s = 0; s < warm_up; ++s) {
     sim.step();
     sim.build_surfaces(so, surfaces);
   }
@@ -114,9 +114,26 @@ TEST(HotPath, SteadyAdaptiveStepsAllocateNothing) {
   o.dt = 0.01;
   o.threads = 1;
   Simulation sim(std::shared_ptr<const VectorField>(make_analytic_field("vortical", {})), o);
-  seed(sim, 100, 0.3, 1.2, -0.5, 0.5);
+  // The study's thin cells (3-10% thick, jittered) made 0.05 across: their rims bend by about
+  // 30 degrees and refined they are smoother, so the refined surfaces are kept (a cube's
+  // bubble, at 18 degrees, is not refined by default).
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int b = 0; b < 100; ++b) {
+    geometry::HexCell cell = geometry::random_cell(geometry::CellKind::thin, 500 + b);
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& c : cell.corners) centre += c / 8.0;
+    double size = 0;
+    for (const Vec3& c : cell.corners) size = std::max(size, (c - centre).norm());
+    const double r = 0.3 + 0.9 * u(rng), a = 6.283185307179586 * u(rng);
+    const Vec3 at(r * std::cos(a), r * std::sin(a), u(rng) - 0.5);
+    for (Vec3& c : cell.corners) c = at + (c - centre) * (0.025 / size);
+    sim.add_seed(cell, "s");
+  }
   int refined = 0;
-  EXPECT_EQ(news_in_steady_steps(sim, 10, true, &refined), 0);
+  // Six warm-up steps: some of the refinement's tables grow with the largest mesh seen so far,
+  // and with these cells they reach it in the fourth step.
+  EXPECT_EQ(news_in_steady_steps(sim, 10, true, &refined, 6), 0);
   EXPECT_EQ(sim.alive().size(), 100u);
   EXPECT_GT(refined, 50) << "too few bubbles were refined for the test to mean anything";
   std::printf("[ info ] %d of 100 surfaces refined in the last step\n", refined);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "geometry/metrics.h"
@@ -20,13 +21,12 @@ using namespace bubbles::geometry;
 namespace {
 
 double largest_angle(const Surface& s) {
-  return smoothness(s.positions, surface_topology(s.depth).finest().triangles).max_dihedral_deg;
+  return smoothness(s.positions, surface_triangles(s)).max_dihedral_deg;
 }
 
 void expect_exact(const Surface& s, const HexCell& cell, const std::string& what) {
   ASSERT_EQ(s.status, SurfaceStatus::ok) << what;
-  const VerifyReport r = verify_surface(s.positions, surface_topology(s.depth).finest().triangles,
-                                        cell);
+  const VerifyReport r = verify_surface(s.positions, surface_triangles(s), cell);
   EXPECT_TRUE(r.valid()) << what << ": " << r.verdict();
 }
 
@@ -94,48 +94,95 @@ TEST(CollapsedEdge, Fig12Bubble14IsContainedAndNoLongerFolds) {
   EXPECT_LT(largest_angle(after), 100);
 }
 
-// Random cells of the cube-like kinds with one hex edge (or, one cell in three, two opposite
-// edges of a face: a prism like Fig. 12's) shrunk to 10^U(-6, -2) of its length. Measured over
-// these 200 cells: largest angle median 27.4, max 73.1 (one cell above 60: sheared seed 7014);
-// 199 of them fold by more than 90 degrees without the treatment.
-TEST(CollapsedEdge, RandomCellsWithACollapsedEdgeStayBelowTheCap) {
+struct NamedCell {
+  HexCell cell;
+  std::string what;
+};
+
+// Cells of the cube-like kinds with one hex edge (or, one cell in three, two opposite edges of a
+// face: a prism like Fig. 12's) shrunk to 10^U(-6, -2) of its length, 50 of each kind.
+std::vector<NamedCell> collapsed_cells() {
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> exponent(-6, -2);
   const CellKind kinds[] = {CellKind::convex, CellKind::concave, CellKind::sheared,
                             CellKind::twisted};
+  std::vector<NamedCell> cells;
+  for (CellKind kind : kinds) {
+    for (int i = 0; i < 50; ++i) {
+      HexCell cell = random_cell(kind, 7000 + i);
+      const int e = static_cast<int>(rng() % 12);
+      const double ratio = std::pow(10.0, exponent(rng));
+      collapse(cell, e, ratio);
+      if (i % 3 == 2) collapse(cell, opposite_on_a_face(e), ratio);
+      cells.push_back({cell, std::string(to_string(kind)) + " seed " + std::to_string(7000 + i) +
+                                 " edge " + std::to_string(e) + " ratio " + std::to_string(ratio)});
+    }
+  }
+  return cells;
+}
+
+// The 200 cells of collapsed_cells(). Measured over them: largest angle median 27.4, max 73.1 (one
+// cell above 60: sheared seed 7014); 199 of them fold by more than 90 degrees without the
+// treatment.
+TEST(CollapsedEdge, RandomCellsWithACollapsedEdgeStayBelowTheCap) {
   SurfaceWorkspace w;
   Surface s;
   std::vector<double> angles;
   int n = 0, folded_without = 0, above_cap = 0;
   SurfaceOptions off;
   off.sliver_edge_ratio = 0;
-  for (CellKind kind : kinds) {
-    for (int i = 0; i < 50; ++i, ++n) {
-      HexCell cell = random_cell(kind, 7000 + i);
-      const int e = static_cast<int>(rng() % 12);
-      const double ratio = std::pow(10.0, exponent(rng));
-      collapse(cell, e, ratio);
-      if (i % 3 == 2) collapse(cell, opposite_on_a_face(e), ratio);
-      const std::string what = std::string(to_string(kind)) + " seed " + std::to_string(7000 + i) +
-                               " edge " + std::to_string(e) + " ratio " + std::to_string(ratio);
-      make_surface(cell, SurfaceOptions{}, w, s);
-      expect_exact(s, cell, what);
-      const double a = largest_angle(s);
-      EXPECT_LT(a, 80) << what;
-      above_cap += a > 60;
-      angles.push_back(a);
-      make_surface(cell, off, w, s);
-      folded_without += largest_angle(s) > 90;
-    }
+  for (const auto& [cell, what] : collapsed_cells()) {
+    ++n;
+    make_surface(cell, SurfaceOptions{}, w, s);
+    expect_exact(s, cell, what);
+    const double a = largest_angle(s);
+    EXPECT_LT(a, 80) << what;
+    above_cap += a > 60;
+    angles.push_back(a);
+    make_surface(cell, off, w, s);
+    folded_without += largest_angle(s) > 90;
   }
   std::sort(angles.begin(), angles.end());
   std::cout << "collapsed-edge cells: " << n << ", largest angle median " << angles[n / 2]
-            << ", max " << angles.back() << "; above 90 degrees without the treatment: "
-            << folded_without << "\n";
+            << ", max " << angles.back()
+            << "; above 90 degrees without the treatment: " << folded_without << "\n";
   EXPECT_LT(angles[n / 2], 32);
   EXPECT_LE(above_cap, n / 100);
   // The cause is real: without the treatment nearly all of them fold.
   EXPECT_GT(folded_without, 0.9 * n);
+}
+
+// Adaptive subdivision on the same cells keeps a refined surface only when its largest angle is
+// not above the uniform one's (docs/adaptive-subdivision.md, "Kept only when smoother"): refined,
+// the sliver strips' radii fold on about one cell in eight (26 of these 200 above 60 degrees,
+// up to 180, measured before the rule), where the uniform surface does not.
+TEST(CollapsedEdge, AdaptiveSurfacesAreNeverRougherThanUniformOnes) {
+  SurfaceOptions adaptive;
+  adaptive.adaptive.enabled = true;
+  SurfaceWorkspace w;
+  Surface uniform, s;
+  int kept = 0, n = 0, above_cap = 0;
+  double worst = 0;
+  for (const auto& [cell, what] : collapsed_cells()) {
+    ++n;
+    make_surface(cell, SurfaceOptions{}, w, uniform);
+    make_surface(cell, adaptive, w, s);
+    expect_exact(s, cell, what);
+    const double a = largest_angle(s);
+    EXPECT_LE(a, largest_angle(uniform) + 1e-6) << what;
+    if (is_adaptive(s)) {
+      ++kept;
+    } else {
+      EXPECT_EQ(s.positions, uniform.positions) << what;
+    }
+    worst = std::max(worst, a);
+    above_cap += a > 60;
+  }
+  std::cout << "collapsed-edge cells, adaptive: " << kept << " of " << n
+            << " kept refined, largest angle " << worst << ", above 60: " << above_cap << "\n";
+  EXPECT_LE(above_cap, n / 100);
+  // Most of them are refined and kept: the rule is not a way of turning adaptivity off.
+  EXPECT_GT(kept, n / 2);
 }
 
 TEST(CollapsedEdge, CellsWithoutSliversGiveTheSameBubbles) {

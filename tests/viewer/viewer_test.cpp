@@ -231,10 +231,18 @@ TEST(ViewerCommands, ParsesOptionsAndRejectsUnknownOnes) {
 
 TEST(ViewerFrame, DrawsAdaptiveBubblesWithTheirOwnTriangles) {
   ViewerScene scene = two_cubes();
+  // Flattened to 8% and two corners moved in the plane (a flattened box alone is an affine
+  // image of a cube, whose bubble bends by 18 degrees and is not refined by default): the rims
+  // bend by more than the threshold, and the refined surfaces, which are smoother, are kept.
+  for (auto& seed : scene.objects.seeds) {
+    auto& c = seed.cell.corners;
+    const double size = (c[1] - c[0]).norm();
+    for (Vec3& p : c) p.z() *= 0.08;
+    c[6] += size * Vec3(0.1, 0.05, 0);
+    c[1] += size * Vec3(0.05, -0.08, 0);
+  }
   apply_overrides(parse_command_options("render", {"s", "--adaptive"}), scene);
   ASSERT_TRUE(scene.objects.surface.adaptive.enabled);
-  // The boxes' bubbles bend by about 18 degrees: a low threshold makes the refinement happen.
-  scene.objects.surface.adaptive.angle_threshold_deg = 5;
   FrameBuilder builder;
   const Frame f = frame_of(scene, 3, builder);
   ASSERT_EQ(f.drawn_bubbles.size(), 2u);
