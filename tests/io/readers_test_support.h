@@ -28,6 +28,7 @@
 #include "io/vtk_xml_reader.h"
 #include "tests/support/io_test_files.h"
 #include "tests/support/plot3d_writer.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace bubbles::io {
 // A named namespace, not an anonymous one: GoogleTest needs one ReadersTest class for the
@@ -42,7 +43,7 @@ inline const std::string kData = std::string(BUBBLES_SOURCE_DIR) + "/data/real/"
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-class ReadersTest : public bubbles::testing::TempFilesTest {};
+class ReadersTest : public bubbles::testing::TempDirTest {};
 
 using bubbles::testing::io_error;
 using bubbles::testing::slurp;

@@ -22,6 +22,7 @@
 #include "io/grid_fields.h"
 #include "io/scene.h"
 #include "tests/support/io_test_files.h"
+#include "tests/support/temp_dir_test.h"
 
 namespace bubbles::io {
 namespace {
@@ -267,7 +268,7 @@ std::string pieces(const std::string& extent0, const std::string& extent1) {
          "</ImageData></VTKFile>";
 }
 
-class VtkXmlReaderTest : public bubbles::testing::TempFilesTest {};
+class VtkXmlReaderTest : public bubbles::testing::TempDirTest {};
 
 TEST_F(VtkXmlReaderTest, EveryLayoutReadsBackExactly) {
   int n = 0;

@@ -1,7 +1,7 @@
 #pragma once
 // Helpers shared by the reader tests (tests/io/readers_test.cpp, tests/io/vtk_xml_reader_test.cpp):
-// a per-test directory that files are written into, reading a file back whole, and the message
-// of the IoError a call throws.
+// reading a file back whole, and the message of the IoError a call throws (their per-test
+// directory is tests/support/temp_dir_test.h's).
 #include <gtest/gtest.h>
 
 #include <exception>
@@ -12,7 +12,6 @@
 #include <utility>
 
 #include "geometry/exceptions.h"
-#include "tests/support/temp_dir_test.h"
 
 namespace bubbles::testing {
 
@@ -45,8 +44,5 @@ template <class F>
 std::string io_error(F&& f) {
   return error_message<IoError>(std::forward<F>(f));
 }
-
-/// The reader tests' fixture: TempDirTest, whose `write` gives files of exact bytes.
-class TempFilesTest : public TempDirTest {};
 
 }  // namespace bubbles::testing
