@@ -8,8 +8,8 @@
 
 namespace bubbles::apps {
 namespace {
-const std::set<std::string> kFlags = {"help",  "ascii",   "no-hibernate", "adaptive",
-                                      "quiet", "float32"};
+const std::set<std::string> kFlags = {"help",    "ascii", "no-hibernate", "adaptive",
+                                      "uniform", "quiet", "float32"};
 }  // namespace
 
 Args Args::parse(int argc, char** argv) {

@@ -83,13 +83,21 @@ g::SurfaceOptions surface_options_from(Args& a) {
                        "': expected reflex-hex-edges, concave-skeleton or none");
   }
   o.hibernate_face_centres = !a.flag("no-hibernate");
+  const bool asked_adaptive = a.flag("adaptive");
   o.adaptive = adaptive_options_from(a);
+  if (asked_adaptive && o.depth < 1) {
+    throw InvalidInput(
+        "--adaptive needs --depth 1 or more (it refines the uniform surface of "
+        "that depth; at depth 0 the surface is the control mesh)");
+  }
   return o;
 }
 
 g::AdaptiveOptions adaptive_options_from(Args& a) {
   g::AdaptiveOptions o;
-  o.enabled = a.flag("adaptive");
+  const bool on = a.flag("adaptive"), off = a.flag("uniform");
+  if (on && off) throw InvalidInput("--adaptive and --uniform: give one of them");
+  o.enabled = !off;
   o.max_triangles = a.integer("max-triangles", o.max_triangles, 0, g::triangle_count(g::kMaxDepth));
   o.angle_threshold_deg = a.number("adaptive-threshold", o.angle_threshold_deg, 0, 179.999);
   o.rounds = a.integer("adaptive-rounds", o.rounds, 1, 8);
@@ -116,7 +124,9 @@ const char* const kSurfaceOptionsHelp =
     "  --hard-rule R          reflex-hex-edges | concave-skeleton | none (default "
     "reflex-hex-edges)\n"
     "  --no-hibernate         let face centres move at every level\n"
-    "  --adaptive             refine where the surface bends after the uniform depth (off)\n"
+    "  --uniform              uniform depth only: 48*4^D triangles, no adaptive subdivision\n"
+    "  --adaptive             refine where the surface bends after the uniform depth (the\n"
+    "                         default at depth 1 or more; docs/adaptive-subdivision.md)\n"
     "  --max-triangles N      adaptive triangle budget (default 0: twice the uniform count,\n"
     "                         1536 at depth 2)\n"
     "  --adaptive-threshold A refine edges whose neighbour angle exceeds A degrees (default 20)\n"

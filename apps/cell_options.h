@@ -23,9 +23,10 @@ std::string read_text_file(const std::string& path);
 geometry::HexCell cell_from(Args& a);
 /// SurfaceOptions from the options, defaults as in geometry/surface.h.
 geometry::SurfaceOptions surface_options_from(Args& a);
-/// The adaptive subdivision options alone (--adaptive, --max-triangles, --adaptive-threshold,
-/// --adaptive-rounds, --adaptive-radial-iterations), defaults as in geometry/surface.h;
-/// InvalidInput naming the option for a value out of range.
+/// The adaptive subdivision options alone (--adaptive, --uniform, --max-triangles,
+/// --adaptive-threshold, --adaptive-rounds, --adaptive-radial-iterations), defaults as in
+/// geometry/surface.h (on; --uniform turns it off); InvalidInput naming the option for a value
+/// out of range or for both --adaptive and --uniform.
 geometry::AdaptiveOptions adaptive_options_from(Args& a);
 /// The verdict and its counts, two lines.
 void print_report(std::ostream& os, const geometry::VerifyReport& r);

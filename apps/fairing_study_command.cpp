@@ -113,10 +113,8 @@ void study_kind(int depth, g::CellKind kind, int n, int seed, const Config (&con
       o.finishing_pairs = configs[k].finishing_pairs;
       o.normalised_frame = configs[k].normalised_frame;
       o.radial_iterations = configs[k].radial_iterations;
-      if (configs[k].adaptive) {
-        o.adaptive = adaptive;
-        o.adaptive.enabled = true;
-      }
+      o.adaptive = adaptive;
+      o.adaptive.enabled = configs[k].adaptive;
       const auto t0 = std::chrono::steady_clock::now();
       g::make_surface(cell, o, w, s);
       const auto t1 = std::chrono::steady_clock::now();
@@ -192,11 +190,10 @@ int run_fairing_study(Args& a) {
         << "usage: bubbles fairing-study [--cells N] [--seed S] [--depths 2,3] [--kinds all]\n"
            "                             [adaptive options] --out table.csv [--summary FILE.md]\n\n"
            "For each fairing operator and depth (umbrella and curvature-weighted on the paper's "
-           "schedule,\nthe finishing alone (the earlier default) and the default: normalised "
-           "frame, "
-           "finishing and\nradial smoothing, and the default with adaptive subdivision), over N "
-           "random cells "
-           "of each kind\n(geometry::kCellKinds): containment and self-intersection rates (exact), "
+           "schedule,\nthe finishing alone (an earlier default), \"uniform\": normalised frame, "
+           "finishing and\nradial smoothing at uniform depth, and \"adaptive\", the default: the "
+           "same with adaptive\nsubdivision), over N random cells of each "
+           "kind\n(geometry::kCellKinds): containment and self-intersection rates (exact), "
            "volume ratio,\nsmoothness (medians of each bubble's largest and 95th-percentile "
            "neighbour angle),\nHausdorff distance to the Loop limit surface (relative to the "
            "cell's diagonal), how often the\nLoop surface leaves the bounding volume, and time "
@@ -227,7 +224,7 @@ int run_fairing_study(Args& a) {
       {"umbrella", g::FairingOperator::umbrella, 0, false, 0, false},
       {"curvature-weighted", g::FairingOperator::curvature_weighted, 0, false, 0, false},
       {"finishing-only", g::FairingOperator::curvature_weighted, 5, false, 0, false},
-      {"default", d.fairing, d.finishing_pairs, d.normalised_frame, d.radial_iterations, false},
+      {"uniform", d.fairing, d.finishing_pairs, d.normalised_frame, d.radial_iterations, false},
       {"adaptive", d.fairing, d.finishing_pairs, d.normalised_frame, d.radial_iterations, true}};
   std::vector<Row> rows;
   for (int depth : depths) {

@@ -6,8 +6,8 @@
 //   BM_Loop_Project_Limit           the same for the limit positions (loop_limit_positions)
 //   BM_Surface_Faired               the faired bubble (make_surface, reused workspace): the
 //                                   default (2 finishing pairs in the normalised frame, at most
-//                                   100 radial iterations), the earlier default (5 pairs, own frame, no radial
-//                                   steps) and the paper's schedule alone
+//                                   100 radial iterations), the earlier default (5 pairs, own
+//                                   frame, no radial steps) and the paper's schedule alone
 //   BM_Surface_Faired_Portable      the default with the radial smoothing's portable kernels
 //                                   instead of its AVX2 ones (the same bubbles)
 // The argument is the depth. Each iteration is one bubble of a jittered cube (64 cells in turn).
@@ -188,8 +188,11 @@ void time_surfaces(benchmark::State& state, const SurfaceOptions& options,
   state.SetItemsProcessed(state.iterations());
 }
 
+// The uniform schedules (adaptive subdivision off): the speed target of docs/performance.md is
+// for uniform depth 2.
 void BM_Surface_Faired(benchmark::State& state) {
   SurfaceOptions options;
+  options.adaptive.enabled = false;
   options.depth = static_cast<int>(state.range(0));
   options.finishing_pairs = static_cast<int>(state.range(1));
   options.radial_iterations = static_cast<int>(state.range(2));
@@ -201,13 +204,20 @@ void BM_Surface_Faired_Portable(benchmark::State& state) {
   namespace in = bubbles::geometry::internal;
   in::set_radial_kernels(in::RadialKernels::portable);
   SurfaceOptions options;
+  options.adaptive.enabled = false;
   options.depth = static_cast<int>(state.range(0));
   time_surfaces(state, options);
   in::set_radial_kernels(in::RadialKernels::automatic);
 }
 
+// The default bubble (adaptive subdivision on) on the jittered cubes; BM_Surface_Faired's
+// {2, 2, 100, 1} is the same with adaptive subdivision off.
+void BM_Surface_Default(benchmark::State& state) {
+  time_surfaces(state, SurfaceOptions{});
+}
+
 // Adaptive subdivision (docs/adaptive-subdivision.md) where it refines: thin cells (random_cell's
-// thin kind, 3-10% thick), the default uniform bubble against the same with adaptive on.
+// thin kind, 3-10% thick), uniform depth (adaptive:0) against the default (adaptive:1).
 void BM_Surface_Thin(benchmark::State& state) {
   static const std::vector<HexCell> cells = [] {
     std::vector<HexCell> c;
@@ -225,8 +235,8 @@ BENCHMARK(BM_Loop_OpenMesh_LoopT)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Loop_Project)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Loop_Project_Limit)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
 // Arguments: depth, finishing pairs, radial iterations at most, normalised frame (1 on).
-// {d, 2, 100, 1} is the default, {2, 2, 0, 1} the default without its radial smoothing, {d, 5, 0, 0} the earlier
-// default, {d, 0, 0, 0} the paper's schedule alone.
+// {d, 2, 100, 1} is the default with uniform depth, {2, 2, 0, 1} the default without its radial
+// smoothing, {d, 5, 0, 0} the earlier default, {d, 0, 0, 0} the paper's schedule alone.
 BENCHMARK(BM_Surface_Faired)
     ->ArgNames({"depth", "finishing", "radial", "frame"})
     ->Args({2, 2, 100, 1})
@@ -238,6 +248,7 @@ BENCHMARK(BM_Surface_Faired)
     ->Args({3, 0, 0, 0})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Surface_Faired_Portable)->Arg(2)->Arg(3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Surface_Default)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Surface_Thin)->ArgName("adaptive")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -31,6 +31,14 @@ using namespace bubbles::geometry;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using CMesh = CGAL::Surface_mesh<K::Point_3>;
 
+// The uniform depth-2 bubble (adaptive subdivision off), the size this file's timings are for;
+// the *_Adaptive cases are the refined ones.
+SurfaceOptions uniform() {
+  SurfaceOptions o;
+  o.adaptive.enabled = false;
+  return o;
+}
+
 struct Fixture {
   HexCell cell;
   std::vector<Vec3> positions;
@@ -154,7 +162,7 @@ BENCHMARK(BM_Verify_CGAL_Both)->Unit(benchmark::kMicrosecond);
 
 void BM_Verify_Project_Faired(benchmark::State& state) {
   const Fixture& f = fixture();
-  const Surface s = make_surface(f.cell);
+  const Surface s = make_surface(f.cell, uniform());
   const std::vector<Tri>& tris = surface_triangles(s);
   const VerifyReport check = verify_surface(s.positions, tris, f.cell);
   if (!check.valid()) state.SkipWithError(check.verdict().c_str());
@@ -197,16 +205,16 @@ Case make_case(const HexCell& cell, const SurfaceOptions& o, bool through) {
 const std::vector<Case>& cases(const std::string& which) {
   static const std::vector<Case> kinds = [] {
     std::vector<Case> v;
-    for (CellKind k : kCellKinds) v.push_back(make_case(random_cell(k, 1), {}, false));
+    for (CellKind k : kCellKinds) v.push_back(make_case(random_cell(k, 1), uniform(), false));
     return v;
   }();
-  static const std::vector<Case> faired = {make_case(fixture().cell, {}, false)};
+  static const std::vector<Case> faired = {make_case(fixture().cell, uniform(), false)};
   static const std::vector<Case> adaptive = [] {
     SurfaceOptions o;
     o.adaptive.enabled = true;
     return std::vector<Case>{make_case(random_cell(CellKind::thin, 1), o, false)};
   }();
-  static const std::vector<Case> through = {make_case(fixture().cell, {}, true)};
+  static const std::vector<Case> through = {make_case(fixture().cell, uniform(), true)};
   if (which == "kinds") return kinds;
   if (which == "adaptive") return adaptive;
   if (which == "through") return through;

@@ -98,11 +98,11 @@ int main(int argc, char** argv) {
   sim->run(steps);
   std::vector<geometry::Surface> surfaces;
   sim->build_surfaces(scene.surface, surfaces);
-  const auto& topo = geometry::surface_topology(scene.surface.depth);
   io::BubblePolyDataBuilder builder;
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
     const auto& b = sim->bubbles()[sim->alive()[i]];
-    builder.add(topo, surfaces[i].positions, {b.id, b.volume, b.relative_volume(), b.speed, 0});
+    builder.add(geometry::surface_triangles(surfaces[i]), surfaces[i].positions,
+                {b.id, b.volume, b.relative_volume(), b.speed, 0});
   }
   const io::PolyData& d = builder.poly_data();
   const std::string dir = std::filesystem::temp_directory_path() / "bubbles_bench_vtp";

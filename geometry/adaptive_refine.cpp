@@ -33,6 +33,8 @@ struct AdaptiveScratch {
   std::vector<std::array<Vec2, 3>> uv, next_uv;
   // Edges of the current mesh: sorted half-edges, edge ends, triangles, side -> edge.
   std::vector<std::array<int, 4>> half;  // (low, high, triangle, side)
+  std::vector<std::array<int, 4>> half_unsorted;
+  std::vector<int> bucket;  // half-edges by low end: offsets per vertex
   std::vector<std::array<int, 2>> edges, edge_tris;
   std::vector<int> side_edge;  // 3 t + k: the edge of side k (corners k, k + 1) of triangle t
   std::vector<double> angle;   // degrees, per edge
@@ -88,14 +90,33 @@ Vec3 area_vector(const std::vector<Vec3>& p, const Tri& t) {
 // the angle between those triangles' normals.
 void build_edges(AdaptiveScratch& s) {
   const int nt = static_cast<int>(s.tris.size());
-  s.half.resize(3 * nt);
+  const int nv = static_cast<int>(s.pos.size());
+  // Sorted by (low, high, triangle, side): a counting sort by the low end keeps the triangle
+  // order within a vertex, and an insertion sort by the high end among its few half-edges
+  // (about the valence) is stable. Linear, where std::sort of the 3 T half-edges was a quarter
+  // of the refinement's time (docs/adaptive-subdivision.md, "The default").
+  s.half_unsorted.resize(3 * nt);
+  s.bucket.assign(nv + 1, 0);
   for (int t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
       const int a = s.tris[t][k], b = s.tris[t][(k + 1) % 3];
-      s.half[3 * t + k] = {std::min(a, b), std::max(a, b), t, k};
+      const int lo = std::min(a, b);
+      s.half_unsorted[3 * t + k] = {lo, std::max(a, b), t, k};
+      ++s.bucket[lo + 1];
     }
   }
-  std::sort(s.half.begin(), s.half.end());
+  for (int v = 0; v < nv; ++v) s.bucket[v + 1] += s.bucket[v];
+  s.half.resize(3 * nt);
+  for (const auto& h : s.half_unsorted) s.half[s.bucket[h[0]]++] = h;
+  // s.bucket[v] is now the end of vertex v's run, which starts at s.bucket[v - 1] (0 for v = 0).
+  for (int v = 0, begin = 0; v < nv; begin = s.bucket[v++]) {
+    for (int i = begin + 1; i < s.bucket[v]; ++i) {
+      const std::array<int, 4> h = s.half[i];
+      int j = i;
+      for (; j > begin && s.half[j - 1][1] > h[1]; --j) s.half[j] = s.half[j - 1];
+      s.half[j] = h;
+    }
+  }
   const int ne = 3 * nt / 2;
   s.edges.resize(ne);
   s.edge_tris.resize(ne);
@@ -313,12 +334,6 @@ void radial_view(AdaptiveScratch& s) {
 void validate_adaptive(const SurfaceOptions& o) {
   const AdaptiveOptions& a = o.adaptive;
   if (!a.enabled) return;
-  if (o.depth < 1) {
-    throw InvalidInput(
-        "adaptive subdivision needs depth 1 or more (it refines the uniform "
-        "surface of that depth); depth is " +
-        std::to_string(o.depth));
-  }
   if (a.max_triangles != 0 &&
       (a.max_triangles < triangle_count(o.depth) || a.max_triangles > triangle_count(kMaxDepth))) {
     throw InvalidInput("adaptive max_triangles " + std::to_string(a.max_triangles) +
@@ -360,7 +375,8 @@ void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w) {
   for (auto* p : {&s.patch, &s.next_patch}) p->reserve(t);
   for (auto* p : {&s.uv, &s.next_uv}) p->reserve(t);
   s.red.reserve(t);
-  s.half.reserve(3 * t);
+  for (auto* p : {&s.half, &s.half_unsorted}) p->reserve(3 * t);
+  s.bucket.reserve(v + 1);
   s.side_edge.reserve(3 * t);
   s.topo.levels.resize(1);
   TopologyLevel& L = s.topo.levels[0];

@@ -10,7 +10,7 @@
 namespace bubbles::geometry::internal {
 
 /// Throws InvalidInput when options.adaptive is enabled with values outside their documented
-/// ranges, or with depth 0 (adaptive surfaces refine a uniform surface of depth 1 or more).
+/// ranges (at depth 0 make_surface does not refine, so the values are unused but still checked).
 void validate_adaptive(const SurfaceOptions& options);
 
 /// Refines `out`, the finished uniform surface of topo's depth (status ok, every vertex in its

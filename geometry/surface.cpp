@@ -503,7 +503,9 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
     radial_frame = in_kernel(cp, topo.levels[0].triangles, out.kernel_point);
   }
   const bool radial = fair && o.depth > 0 && o.radial_iterations > 0 && radial_frame;
-  const bool adaptive = o.adaptive.enabled && radial_frame;
+  // Depth 0 is the control mesh itself, and fairing none the split control mesh: both stay
+  // uniform (AdaptiveOptions).
+  const bool adaptive = o.adaptive.enabled && fair && o.depth > 0 && radial_frame;
   if (!radial && !adaptive) return;
   // The cones in the cell's frame, built once for the radial smoothing and the adaptive
   // refinement. The determinant floor is the one the guard used: the normalising map has

@@ -30,17 +30,18 @@ enum class HardRule : std::uint8_t {
 };
 
 /// Adaptive subdivision after the uniform surface (the paper's future work; docs/fairing.md
-/// "Adaptive subdivision"). Off by default: uniform depth keeps the paper's counts, 48 * 4^d.
-/// When on, the faired uniform surface of `depth` is refined where it bends: the two triangles of
-/// every edge whose neighbour angle exceeds angle_threshold_deg are split 1-to-4, their
-/// neighbours closed without T-junctions (a triangle with one split side is bisected, one with
-/// two or three is split 1-to-4), for up to `rounds` rounds and at most max_triangles triangles;
-/// then the radial smoothing runs on the refined surface. The refined surface is kept only when
-/// its largest neighbour angle is not above the uniform one's; otherwise the bubble stays
-/// uniform. Vertices 0..vertex_count(depth) - 1 keep their uniform indices, so traces by vertex
-/// keep working.
+/// "Adaptive subdivision"). On by default (docs/adaptive-subdivision.md, "The default"); turned
+/// off, uniform depth keeps the paper's counts, 48 * 4^d. At depth 0 and with fairing none the
+/// surface is always the uniform one. When on, the faired uniform surface of `depth` is refined
+/// where it bends: the two triangles of every edge whose neighbour angle exceeds
+/// angle_threshold_deg are split 1-to-4, their neighbours closed without T-junctions (a triangle
+/// with one split side is bisected, one with two or three is split 1-to-4), for up to `rounds`
+/// rounds and at most max_triangles triangles; then the radial smoothing runs on the refined
+/// surface. The refined surface is kept only when its largest neighbour angle is not above the
+/// uniform one's; otherwise the bubble stays uniform. Vertices 0..vertex_count(depth) - 1 keep
+/// their uniform indices, so traces by vertex keep working.
 struct AdaptiveOptions {
-  bool enabled = false;
+  bool enabled = true;
   /// Triangle budget: 0 (the default) is twice the uniform count of `depth` (1,536 at depth 2);
   /// otherwise at least the uniform count.
   int max_triangles = 0;
@@ -102,7 +103,7 @@ struct SurfaceOptions {
   /// positions (io/mesh_io.h), so exported bubbles verify as contained; a float32 file needs the
   /// larger margin of geometry::float32_margin (geometry/float_margin.h).
   double containment_margin = 1e-6;
-  /// Adaptive subdivision after the uniform surface; off by default.
+  /// Adaptive subdivision after the uniform surface (depth 1 or more); on by default.
   AdaptiveOptions adaptive;
   /// Called after every pass of the schedule and the finishing (not the radial smoothing) with
   /// the level, the pass index and the positions in the cell's frame (the first
@@ -171,7 +172,7 @@ struct SurfaceWorkspace {
 };
 
 /// Throws InvalidInput naming the first value of `options` outside its documented range; the
-/// adaptive values (and a depth of at least 1) only when adaptive.enabled. make_surface runs it
+/// adaptive values only when adaptive.enabled. make_surface runs it
 /// first; front ends that take options from users (the Python module) run it to report them
 /// before any work. Pure; thread-safe.
 void validate_surface_options(const SurfaceOptions& options);

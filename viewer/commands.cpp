@@ -153,8 +153,8 @@ const char* render_usage() {
          "  --range-per-step   the automatic range of each step's bubbles (default: one range\n"
          "                     for the whole run; traces always have their own)\n"
          "  --depth D  --fairing none|umbrella|curvature-weighted\n"
-         "  --adaptive         adaptive subdivision where the surface bends (default: the\n"
-         "                     scene's surface.adaptive)\n"
+         "  --adaptive  --uniform   adaptive subdivision where the surface bends, or uniform\n"
+         "                     depth only (default: the scene's surface.adaptive)\n"
          "  --texture  --framed  --streamlines  --ribbons  --tubes\n"
          "  --spline   the bicubic B-spline bubble through the corners instead (Fig. 1)\n"
          "  --no-obstacles  --no-walls  --no-domain  --no-colour-bar  --no-axes  --unlit\n"
@@ -248,8 +248,11 @@ CommandOptions parse_command_options(const std::string& command,
       o.depth = integer(name, value(), 0, geometry::kMaxDepth);
     } else if (name == "fairing") {
       o.fairing = geometry::parse_fairing_operator(value());
-    } else if (name == "adaptive") {
-      o.adaptive = true;
+    } else if (name == "adaptive" || name == "uniform") {
+      if (o.adaptive && *o.adaptive != (name == "adaptive")) {
+        throw InvalidInput("--adaptive and --uniform: give one of them");
+      }
+      o.adaptive = name == "adaptive";
     } else if (name == "texture") {
       o.render.texture = true;
     } else if (name == "framed") {
@@ -315,7 +318,7 @@ void apply_overrides(const CommandOptions& o, ViewerScene& scene) {
   }
   if (o.depth) scene.objects.surface.depth = *o.depth;
   if (o.fairing) scene.objects.surface.fairing = *o.fairing;
-  if (o.adaptive) scene.objects.surface.adaptive.enabled = true;
+  if (o.adaptive) scene.objects.surface.adaptive.enabled = *o.adaptive;
   scene.display.streamlines = scene.display.streamlines || o.streamlines;
   scene.display.ribbons = scene.display.ribbons || o.ribbons;
   scene.display.tubes = scene.display.tubes || o.tubes;

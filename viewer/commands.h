@@ -10,7 +10,7 @@
 //   display options: --scalar volume|relative_volume|speed  --array NAME
 //                    --colour-map viridis|coolwarm|grey
 //                    --range lo,hi  --depth D  --fairing none|umbrella|curvature-weighted
-//                    --adaptive
+//                    --adaptive  --uniform
 //                    --texture  --framed  --streamlines  --ribbons  --tubes  --spline
 //                    --no-obstacles  --no-walls  --no-domain  --no-colour-bar  --unlit
 //                    --samples S  --opacity A  --frame bubbles|step|domain
@@ -63,9 +63,9 @@ struct CommandOptions {
   std::optional<std::array<double, 2>> range;
   std::optional<int> depth;
   std::optional<geometry::FairingOperator> fairing;
-  /// --adaptive: adaptive subdivision on (SurfaceOptions::adaptive, its other settings the
-  /// scene's); without it the scene's own setting stays.
-  bool adaptive = false;
+  /// --adaptive / --uniform: adaptive subdivision on / off (SurfaceOptions::adaptive, its other
+  /// settings the scene's); without either the scene's own setting stays.
+  std::optional<bool> adaptive;
   bool streamlines = false, ribbons = false, tubes = false;
   bool range_per_step = false;  ///< --range-per-step (FrameOptions::range_per_step)
   bool spline = false;          ///< --spline: draw the spline bubble (SurfaceKind::spline)

@@ -157,9 +157,9 @@
           <Entry value="2" text="Curvature Weighted"/>
         </EnumerationDomain>
       </IntVectorProperty>
-      <IntVectorProperty name="AdaptiveSubdivision" label="Adaptive Subdivision" command="SetAdaptiveSubdivision" number_of_elements="1" default_values="0">
+      <IntVectorProperty name="AdaptiveSubdivision" label="Adaptive Subdivision" command="SetAdaptiveSubdivision" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
-        <Documentation>Refine each bubble's faired surface where it bends, after the uniform depth (red-green, no T-junctions; docs/adaptive-subdivision.md): each bubble then has its own triangles, up to Adaptive Max Triangles. Needs Surface Depth 1 or more. Smoother folds (sheared, twisted, needle and thin cells) at about 6 times the surface time.</Documentation>
+        <Documentation>Refine each bubble's faired surface where it bends, after the uniform depth (red-green, no T-junctions; docs/adaptive-subdivision.md): each bubble then has its own triangles, up to Adaptive Max Triangles. On by default; at Surface Depth 0 the surface stays the control mesh. Smoother folds (sheared, twisted, needle and thin cells) at 1.6 (cube-like cells) to 4 times (thin and needle cells) the surface time of uniform depth. Off: uniform depth only, the paper's 48 * 4^d triangles.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="AdaptiveMaxTriangles" label="Adaptive Max Triangles" command="SetAdaptiveMaxTriangles" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="196608"/>

@@ -6,7 +6,7 @@ edge once, its reverse once); the surface properties do not re-run the simulatio
 through `bubbles run` with surface.adaptive gives the same triangles and points at step 0, corners
 within rounding after 20 steps, and each bubble is bitwise `bubbles surface --adaptive` of its
 own corners; a bad adaptive value is an error naming it, and a
-fixed one works again. Arguments: the bubbles CLI."""
+fixed one works again; at depth 0 the bubble is the control mesh. Arguments: the bubbles CLI."""
 import json
 import os
 import subprocess
@@ -71,7 +71,7 @@ flow = XMLImageDataReader(FileName=[flow_path])
 seeds = XMLUnstructuredGridReader(FileName=[seed_path])
 sb = StreamBubbles(Input=flow, Seeds=seeds, TimeStepSize=dt, NumberOfSteps=steps)
 sb.Vectors = ["POINTS", "velocity"]
-td.check(sb.AdaptiveSubdivision == 0 and sb.AdaptiveMaxTriangles == 0 and
+td.check(sb.AdaptiveSubdivision == 1 and sb.AdaptiveMaxTriangles == 0 and
          sb.AdaptiveThreshold == 20 and sb.AdaptiveRounds == 3 and
          sb.AdaptiveRadialIterations == 100, "adaptive properties default to the library's")
 
@@ -84,10 +84,11 @@ def output(time):
     return poly
 
 
+sb.AdaptiveSubdivision = 0
 uniform_points, uniform = meshes(output(0.0))
 td.check(list(map(len, uniform.values())) == [UNIFORM], "uniform: one bubble of 768 triangles")
 
-sb.AdaptiveSubdivision = 1
+sb.AdaptiveSubdivision = 1  # the default again
 runs = {}
 for step in (0, steps):
     poly = output(step * dt)
@@ -204,7 +205,8 @@ sb.AdaptiveMaxTriangles = 900
 p, bubbles_ = meshes(output(0.0))
 counts = [len(t) for t in bubbles_.values()]
 td.check(UNIFORM < counts[0] <= 900, "Adaptive Max Triangles 900: %s triangles" % counts)
+# At depth 0 the surface is the control mesh, which adaptive subdivision does not refine.
 sb.SurfaceDepth = 0
-sb.UpdatePipeline(0.0)
-td.check("depth 1 or more" in td.last_error(sb), "depth 0: '%s'" % td.last_error(sb))
+p, bubbles_ = meshes(output(0.0))
+td.check([len(t) for t in bubbles_.values()] == [48], "depth 0: the 48-triangle control mesh")
 print("PASSED")

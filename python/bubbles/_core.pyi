@@ -101,7 +101,7 @@ def surface(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted"
             radial_volume_weight: float = 0.02, sliver_edge_ratio: float = 0.05,
             lambda_: float = 0.5,
             hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
-            containment_margin: float = 1e-6, adaptive: bool = False, max_triangles: int = 0,
+            containment_margin: float = 1e-6, adaptive: bool = True, max_triangles: int = 0,
             adaptive_threshold_deg: float = 20.0, adaptive_rounds: int = 3,
             adaptive_radial_iterations: int = 100,
             observer: Optional[Observer] = None) -> Surface: ...
@@ -113,7 +113,7 @@ def vertex_roles(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weig
             radial_volume_weight: float = 0.02, sliver_edge_ratio: float = 0.05,
             lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
-                 containment_margin: float = 1e-6, adaptive: bool = False,
+                 containment_margin: float = 1e-6, adaptive: bool = True,
                  max_triangles: int = 0, adaptive_threshold_deg: float = 20.0,
                  adaptive_rounds: int = 3, adaptive_radial_iterations: int = 100,
                  observer: Optional[Observer] = None) -> npt.NDArray[np.uint8]: ...
@@ -296,7 +296,7 @@ class Simulation:
             radial_volume_weight: float = 0.02, sliver_edge_ratio: float = 0.05,
             lambda_: float = 0.5,
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
-                 containment_margin: float = 1e-6, adaptive: bool = False,
+                 containment_margin: float = 1e-6, adaptive: bool = True,
                  max_triangles: int = 0, adaptive_threshold_deg: float = 20.0,
                  adaptive_rounds: int = 3, adaptive_radial_iterations: int = 100,
                  observer: None = None) -> SurfaceBatch: ...

@@ -36,15 +36,18 @@ def population(out):
     for i, cell in enumerate(bubbles.seed_rake((0.5, 0, 0), (1.5, 0, 0), [0.2, 0.25, 0.3])):
         sim.add_seed(cell, f"b{i}")
     sim.run(50)
+    # The default batch is adaptive: bubble i has the vertices vo[i]:vo[i + 1] and the triangles
+    # to[i]:to[i + 1], numbered within the bubble.
     batch = sim.surfaces(depth=2)
-    k, n, _ = batch.vertices.shape
-    triangles = np.concatenate([batch.triangles + b * n for b in range(k)])
-    mesh = meshio.Mesh(points=batch.vertices.reshape(-1, 3), cells=[("triangle", triangles)],
-                       point_data={"bubble_id": np.repeat(batch.ids, n).astype(np.int32)})
+    vo, to, k = batch.vertex_offsets, batch.triangle_offsets, len(batch)
+    triangles = np.concatenate([batch.triangles[to[b]:to[b + 1]] + vo[b] for b in range(k)])
+    bubble_id = np.repeat(batch.ids, np.diff(vo)).astype(np.int32)
+    mesh = meshio.Mesh(points=batch.vertices, cells=[("triangle", triangles)],
+                       point_data={"bubble_id": bubble_id})
     path = out / "population.vtu"
     mesh.write(path)
     back = meshio.read(path)
-    assert back.points.shape == (k * n, 3) and set(back.point_data["bubble_id"]) == set(batch.ids)
+    assert back.points.shape == (vo[-1], 3) and set(back.point_data["bubble_id"]) == set(batch.ids)
     return path, k
 
 

@@ -5,11 +5,12 @@ smoothness target "no angle above 60 degrees on any surface of any bundled scene
 unfaired control surface is drawn) are counted apart, since no fairing applies to them.
 
     PYTHONPATH=build/python /usr/bin/python3 python/examples/scene_smoothness.py [--every N]
-        [--adaptive] [--out docs/scene-smoothness.csv] [scene.json ...]
+        [--adaptive | --uniform] [--out docs/scene-smoothness.csv] [scene.json ...]
 
-With --adaptive every scene's surfaces are built with adaptive subdivision on (the scene's own
-adaptive budget and threshold when its surface.adaptive is set, the library's defaults
-otherwise; docs/adaptive-subdivision.md): each bubble then has its own triangles.
+Adaptive subdivision is the library's default (docs/adaptive-subdivision.md): each refined bubble
+then has its own triangles. --uniform builds every scene's surfaces at uniform depth;
+--adaptive turns adaptive subdivision on even where a scene turns it off (the scene's own
+budget and threshold when its surface.adaptive sets them, the library's defaults otherwise).
 
 Prints one line per scene and writes a CSV row per scene: steps looked at, bubble surfaces, the
 largest angle and where (step, bubble id), surfaces above 60 and above 90 degrees, and the
@@ -62,13 +63,14 @@ def bubble_angles(batch, ok):
     return np.array(angles), counts
 
 
-def measure(path, every, adaptive=False):
+def measure(path, every, adaptive=None):
+    """adaptive: None keeps the scene's setting; True or False overrides it."""
     scene = bubbles.load_scene(str(path))
     objects = bubbles.build_scene(scene)
     sim = bubbles.make_simulation(objects)
     options = dict(objects.surface_options)
-    if adaptive:
-        options["adaptive"] = True
+    if adaptive is not None:
+        options["adaptive"] = adaptive
     result = dict(scene=path.stem, adaptive=bool(options["adaptive"]), steps=0, surfaces=0,
                   worst=0.0, worst_step=-1, worst_id=-1, above_60=0, above_90=0, must_break=0,
                   max_triangles=0)
@@ -107,8 +109,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("scenes", nargs="*", type=pathlib.Path)
     parser.add_argument("--every", type=int, default=1, help="look at every n-th step (default 1)")
-    parser.add_argument("--adaptive", action="store_true",
-                        help="build the surfaces with adaptive subdivision on")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--adaptive", action="store_true",
+                      help="build the surfaces with adaptive subdivision on")
+    mode.add_argument("--uniform", action="store_true",
+                      help="build the surfaces at uniform depth (adaptive subdivision off)")
     parser.add_argument("--out", type=pathlib.Path, help="CSV file to write")
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parents[2]
@@ -116,7 +121,8 @@ def main():
     rows = []
     for path in scenes:
         start = time.perf_counter()
-        r = measure(path, max(1, args.every), args.adaptive)
+        r = measure(path, max(1, args.every),
+                    True if args.adaptive else False if args.uniform else None)
         r["seconds"] = round(time.perf_counter() - start, 1)
         rows.append(r)
         print("%-22s %s%4d steps %6d surfaces  largest %6.1f deg (step %d, bubble %d)  >60: %d  "

@@ -26,12 +26,12 @@
 #include "geometry/loop_reference.h"
 #include "geometry/metrics.h"
 #include "geometry/obstacle_shapes.h"
+#include "geometry/spline_bubble.h"
 #include "geometry/surface.h"
 #include "geometry/verify.h"
-#include "geometry/spline_bubble.h"
 #include "io/grid_fields.h"
-#include "io/scene.h"
 #include "io/plot3d.h"
+#include "io/scene.h"
 #include "io/vtk_xml_reader.h"
 
 using namespace bubbles;
@@ -95,7 +95,8 @@ void simulation(int steps) {
   std::vector<geometry::Surface> surfaces;
   sim.build_surfaces(geometry::SurfaceOptions{}, surfaces);
   std::vector<Vec3> all;
-  for (const geometry::Surface& s : surfaces) all.insert(all.end(), s.positions.begin(), s.positions.end());
+  for (const geometry::Surface& s : surfaces)
+    all.insert(all.end(), s.positions.begin(), s.positions.end());
   print_points("surfaces", all);
 }
 
@@ -119,14 +120,16 @@ int run(int argc, char** argv) {
     geometry::SurfaceOptions o;
     o.depth = std::atoi(argv[4]);
     const geometry::Surface s = geometry::make_surface(cell, o);
-    const auto& tris = geometry::surface_topology(o.depth).finest().triangles;
+    const auto& tris = geometry::surface_triangles(s);  // its own if adaptive (the default)
     const geometry::SurfaceMetrics m = geometry::surface_metrics(s.positions, tris, cell);
     print("volume", {m.volume, m.bounding_volume, m.volume_ratio});
     print("axes", {m.axes.extents[0], m.axes.extents[1], m.axes.extents[2], m.axes.aspect_ratio});
     print("smooth", {m.smooth.mean_dihedral_deg, m.smooth.max_dihedral_deg,
                      m.smooth.p95_dihedral_deg, m.smooth.willmore});
     const std::vector<Vec3> control = geometry::refined_control_positions(cell, o.depth);
-    print("hausdorff", {geometry::hausdorff_distance(s.positions, tris, control, tris)});
+    print("hausdorff",
+          {geometry::hausdorff_distance(s.positions, tris, control,
+                                        geometry::surface_topology(o.depth).finest().triangles)});
     const geometry::VerifyReport r = geometry::verify_surface(s.positions, tris, cell);
     print("verify", {double(r.vertices), double(r.triangles), double(r.vertices_outside),
                      double(r.vertices_on_boundary), double(r.triangles_crossing),
@@ -152,7 +155,8 @@ int run(int argc, char** argv) {
     print("check", {geometry::check_cell(cell).volume, double(geometry::check_cell(cell).defect)});
     print_points("control", geometry::refined_control_positions(cell, 2));
     std::vector<double> roles;
-    for (std::uint8_t r : geometry::vertex_roles(cell, geometry::SurfaceOptions{})) roles.push_back(r);
+    for (std::uint8_t r : geometry::vertex_roles(cell, geometry::SurfaceOptions{}))
+      roles.push_back(r);
     print("roles", roles);
     const geometry::SplineBubble spline = geometry::spline_bubble(cell, 2);
     print_points("spline", spline.positions);
@@ -197,7 +201,8 @@ int run(int argc, char** argv) {
     print_points("corners", corners);
     print("events", {static_cast<double>(sim->events().size())});
   } else {
-    std::fprintf(stderr, "usage: see the comment at the top of python/tests_support/reference.cpp\n");
+    std::fprintf(stderr,
+                 "usage: see the comment at the top of python/tests_support/reference.cpp\n");
     return 1;
   }
   return 0;

@@ -77,15 +77,35 @@ TEST(Cli, SurfaceOptionsAndFormats) {
   const fs::path d = temp_dir("formats");
   for (const char* op : {"none", "umbrella", "curvature-weighted"}) {
     const std::string out = (d / (std::string(op) + ".off")).string();
-    const Result r =
-        run(std::string("surface --preset twisted --depth 1 --fairing ") + op + " --out " + out);
+    const Result r = run(std::string("surface --preset twisted --depth 1 --uniform --fairing ") +
+                         op + " --out " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     const io::MeshData m = io::read_mesh(out);
     EXPECT_EQ(m.triangles.size(), 192u);
   }
-  const Result r = run("surface --preset random --seed 9 --depth 3 --final-iterations 3");
+  const Result r = run("surface --preset random --seed 9 --depth 3 --uniform --final-iterations 3");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(contains(r.out, "3072 triangles")) << r.out;
+  // Without --uniform the default refines the twisted cell where it bends, within twice the
+  // uniform count, and the file holds the refined surface; fairing none stays uniform.
+  const std::string out = (d / "default.off").string();
+  const Result a = run("surface --preset twisted --depth 1 --out " + out);
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_TRUE(contains(a.out, " adaptive,")) << a.out;
+  const std::size_t refined = io::read_mesh(out).triangles.size();
+  EXPECT_GT(refined, 192u);
+  EXPECT_LE(refined, 384u);
+  const Result n = run("surface --preset twisted --depth 1 --fairing none --out " + out);
+  ASSERT_EQ(n.code, 0) << n.out;
+  EXPECT_EQ(io::read_mesh(out).triangles.size(), 192u);
+  // --uniform and --adaptive together, and --adaptive at depth 0, are refused.
+  const Result both = run("surface --uniform --adaptive");
+  EXPECT_NE(both.code, 0);
+  EXPECT_TRUE(contains(both.out, "--adaptive and --uniform")) << both.out;
+  const Result zero = run("surface --adaptive --depth 0");
+  EXPECT_NE(zero.code, 0);
+  EXPECT_TRUE(contains(zero.out, "--adaptive needs --depth 1 or more")) << zero.out;
+  EXPECT_EQ(run("surface --depth 0").code, 0);
 }
 
 TEST(Cli, VerifyCatchesAPlantedViolation) {
@@ -167,7 +187,7 @@ TEST(Cli, FairingStudyWritesATableForEveryOperatorDepthAndKind) {
 TEST(Cli, FairingStudyTakesKindsAndTheAdaptiveRowsOptions) {
   const fs::path d = temp_dir("study-kinds");
   // A budget of the uniform count (192 at depth 1) leaves no room to refine: the adaptive rows
-  // are then the default rows to the digit (same cells, same surfaces), timings aside.
+  // are then the uniform rows to the digit (same cells, same surfaces), timings aside.
   const Result r =
       run("fairing-study --cells 2 --seed 3 --depths 1 --kinds slab,reflex "
           "--max-triangles 192 --out " +
@@ -193,7 +213,7 @@ TEST(Cli, FairingStudyTakesKindsAndTheAdaptiveRowsOptions) {
   EXPECT_EQ(rows, 5 * 2);
   for (const char* kind : {"slab", "reflex"}) {
     ASSERT_TRUE(by_row.count(std::string("adaptive ") + kind));
-    EXPECT_EQ(by_row[std::string("adaptive ") + kind], by_row[std::string("default ") + kind])
+    EXPECT_EQ(by_row[std::string("adaptive ") + kind], by_row[std::string("uniform ") + kind])
         << kind;
   }
 }

@@ -123,8 +123,9 @@ def main():
             for name, extra in formats:
                 out = os.path.join(work, f"cell{i}-{name}")
                 metrics = os.path.join(work, f"cell{i}-{name}.json")
-                r = subprocess.run([args.bubbles, "surface", *cell, "--depth", "2", "--out", out,
-                                    "--metrics", metrics, *extra], capture_output=True, text=True)
+                r = subprocess.run([args.bubbles, "surface", *cell, "--depth", "2", "--uniform",
+                                    "--out", out, "--metrics", metrics, *extra],
+                                   capture_output=True, text=True)
                 if not check(r.returncode == 0 and os.path.exists(out),
                              f"bubbles surface {' '.join(cell + extra)}: exit {r.returncode}: {r.stdout}{r.stderr}"):
                     continue
@@ -139,13 +140,14 @@ def main():
                     check(any("texcoord" in h for h in header),
                           f"{where}: MeshLab did not keep the wedge texture coordinates")
                 measured += 1
-        # Adaptive surfaces (--adaptive): their own triangles, still one closed component whose
-        # volume is ours, within the triangle budget, with the wedge texture coordinates kept.
-        for cell in (["--preset", "thin"], ["--preset", "twisted"]):
+        # Adaptive surfaces (the default; --adaptive says it): their own triangles, still one
+        # closed component whose volume is ours, within the triangle budget, with the wedge
+        # texture coordinates kept.
+        for cell in (["--preset", "thin"], ["--preset", "twisted", "--adaptive"]):
             for name, extra in (("b.ply", []), ("a.ply", ["--ascii"]), ("o.off", [])):
                 out = os.path.join(work, f"adaptive-{cell[1]}-{name}")
                 metrics = out + ".json"
-                r = subprocess.run([args.bubbles, "surface", *cell, "--adaptive", "--out", out,
+                r = subprocess.run([args.bubbles, "surface", *cell, "--out", out,
                                     "--metrics", metrics, *extra], capture_output=True, text=True)
                 where = f"adaptive {cell[1]} {name}"
                 if not check(r.returncode == 0 and os.path.exists(out),
@@ -166,18 +168,19 @@ def main():
                 measured += 1
         # Runs' step PLYs: one bubble with the checker texture (Fig. 3), and the many bubbles a
         # break cascade makes (Fig. 15), each file one closed component per bubble; Fig. 15 also
-        # with adaptive surfaces (surface.adaptive), whose bubbles differ in size.
+        # with uniform surfaces ("adaptive": false), whose bubbles all have 768 triangles; the
+        # bundled scenes' own (adaptive by default) bubbles differ in size.
         with open(os.path.join(args.scenes, "fig15-vortical-break.json")) as f:
-            adaptive_scene = json.load(f)
-        adaptive_scene.setdefault("surface", {})["adaptive"] = True
-        adaptive_path = os.path.join(work, "fig15-adaptive.json")
-        with open(adaptive_path, "w") as f:
-            json.dump(adaptive_scene, f)
+            uniform_scene = json.load(f)
+        uniform_scene.setdefault("surface", {})["adaptive"] = False
+        uniform_path = os.path.join(work, "fig15-uniform.json")
+        with open(uniform_path, "w") as f:
+            json.dump(uniform_scene, f)
         for scene, steps, every, at_least in (("fig03-textured", "20", "10", 1),
                                               ("fig15-vortical-break", "300", "150", 8),
-                                              ("fig15-adaptive", "300", "150", 8)):
+                                              ("fig15-uniform", "300", "150", 8)):
             run_dir = os.path.join(work, scene)
-            scene_file = adaptive_path if scene == "fig15-adaptive" else os.path.join(args.scenes, scene + ".json")
+            scene_file = uniform_path if scene == "fig15-uniform" else os.path.join(args.scenes, scene + ".json")
             r = subprocess.run([args.bubbles, "run", scene_file,
                                 "--out", run_dir, "--steps", steps, "--every", every, "--quiet"],
                                capture_output=True, text=True)

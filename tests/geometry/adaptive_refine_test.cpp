@@ -13,8 +13,10 @@
 #include "geometry/metrics.h"
 #include "geometry/surface.h"
 #include "geometry/verify.h"
+#include "tests/support/uniform_options.h"
 
 using namespace bubbles::geometry;
+using bubbles::testing::uniform_options;
 
 namespace {
 
@@ -187,12 +189,26 @@ TEST(AdaptiveRefine, RespectsASmallBudgetAndLeavesSmoothBubblesUniform) {
   EXPECT_EQ(&surface_triangles(cube), &surface_topology(2).finest().triangles);
 }
 
+// Adaptive subdivision is the default; at depth 0 the surface is the control mesh, which it does
+// not refine, so the default depth-0 bubble is the uniform one, vertex for vertex.
+TEST(AdaptiveRefine, IsTheDefaultAndLeavesDepthZeroUniform) {
+  EXPECT_TRUE(SurfaceOptions{}.adaptive.enabled);
+  const HexCell cell = random_cell(CellKind::thin, 3);
+  SurfaceOptions o = adaptive_options();
+  o.depth = 0;
+  const Surface a = make_surface(cell, o);
+  o.adaptive.enabled = false;
+  const Surface u = make_surface(cell, o);
+  EXPECT_FALSE(is_adaptive(a));
+  ASSERT_EQ(a.positions.size(), static_cast<std::size_t>(vertex_count(0)));
+  for (std::size_t i = 0; i < a.positions.size(); ++i) EXPECT_EQ(a.positions[i], u.positions[i]);
+  // The same thin cell at depth 2 does refine by default.
+  EXPECT_TRUE(is_adaptive(make_surface(cell, SurfaceOptions{})));
+}
+
 TEST(AdaptiveRefine, RejectsOptionsOutsideTheirRanges) {
   const HexCell cell = unit_cube();
   SurfaceOptions o = adaptive_options();
-  o.depth = 0;
-  EXPECT_THROW(make_surface(cell, o), bubbles::InvalidInput);
-  o = adaptive_options();
   o.adaptive.max_triangles = triangle_count(2) - 1;
   EXPECT_THROW(make_surface(cell, o), bubbles::InvalidInput);
   o.adaptive.max_triangles = -1;
@@ -220,9 +236,9 @@ TEST(AdaptiveRefine, ValidateSurfaceOptionsChecksTheAdaptiveValuesOnlyWhenEnable
   EXPECT_NO_THROW(validate_surface_options(o));
   o = adaptive_options();
   o.depth = 0;
+  EXPECT_NO_THROW(validate_surface_options(o));  // depth 0 stays uniform (surface.h)
+  o.adaptive.max_triangles = triangle_count(0) - 1;
   EXPECT_THROW(validate_surface_options(o), bubbles::InvalidInput);
-  o.adaptive.enabled = false;
-  EXPECT_NO_THROW(validate_surface_options(o));
   o = SurfaceOptions{};
   o.radial_threshold_deg = 90;
   EXPECT_THROW(validate_surface_options(o), bubbles::InvalidInput);
@@ -244,7 +260,7 @@ TEST(AdaptiveRefine, IsSmootherThanUniformAndHoldsTheLevelsOfDocsFairing) {
       {CellKind::thin, 30},    {CellKind::slab, 40},    {CellKind::reflex, 30},
   };
   const SurfaceOptions a = adaptive_options();
-  const SurfaceOptions u;
+  const SurfaceOptions u = uniform_options();
   for (const Level& l : levels) {
     SurfaceWorkspace w;
     Surface s;

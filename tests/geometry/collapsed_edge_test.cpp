@@ -15,8 +15,10 @@
 #include "geometry/metrics.h"
 #include "geometry/surface.h"
 #include "geometry/verify.h"
+#include "tests/support/uniform_options.h"
 
 using namespace bubbles::geometry;
+using bubbles::testing::uniform_options;
 
 namespace {
 
@@ -80,10 +82,11 @@ int opposite_on_a_face(int e) {
 TEST(CollapsedEdge, Fig12Bubble14IsContainedAndNoLongerFolds) {
   const HexCell cell = fig12_bubble14_step44();
   ASSERT_EQ(check_cell(cell).defect, CellDefect::none);
-  SurfaceOptions off;
+  // At uniform depth, where the treatment acts (adaptive surfaces: the test further down).
+  SurfaceOptions off = uniform_options();
   off.sliver_edge_ratio = 0;
   const Surface before = make_surface(cell, off);
-  const Surface after = make_surface(cell);
+  const Surface after = make_surface(cell, uniform_options());
   expect_exact(before, cell, "without the treatment");
   expect_exact(after, cell, "default");
   // Measured: 179.9 degrees without (36 edges above 60), 90.5 with (13 edges above 60, all at
@@ -129,11 +132,11 @@ TEST(CollapsedEdge, RandomCellsWithACollapsedEdgeStayBelowTheCap) {
   Surface s;
   std::vector<double> angles;
   int n = 0, folded_without = 0, above_cap = 0;
-  SurfaceOptions off;
+  SurfaceOptions off = uniform_options();
   off.sliver_edge_ratio = 0;
   for (const auto& [cell, what] : collapsed_cells()) {
     ++n;
-    make_surface(cell, SurfaceOptions{}, w, s);
+    make_surface(cell, uniform_options(), w, s);
     expect_exact(s, cell, what);
     const double a = largest_angle(s);
     EXPECT_LT(a, 80) << what;
@@ -165,7 +168,7 @@ TEST(CollapsedEdge, AdaptiveSurfacesAreNeverRougherThanUniformOnes) {
   double worst = 0;
   for (const auto& [cell, what] : collapsed_cells()) {
     ++n;
-    make_surface(cell, SurfaceOptions{}, w, uniform);
+    make_surface(cell, uniform_options(), w, uniform);
     make_surface(cell, adaptive, w, s);
     expect_exact(s, cell, what);
     const double a = largest_angle(s);

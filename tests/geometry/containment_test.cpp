@@ -1,6 +1,9 @@
 // CGAL-verified containment and non-self-intersection of faired bubbles over many cells: the
-// guarantee of docs/fairing.md, checked by the exact verifier.
+// guarantee of docs/fairing.md, checked by the exact verifier, on the default bubbles (adaptive
+// where they refine, each verified with its own triangles).
 #include <gtest/gtest.h>
+
+#include <iostream>
 
 #include "geometry/metrics.h"
 #include "geometry/surface.h"
@@ -11,14 +14,13 @@ using namespace bubbles::geometry;
 namespace {
 
 struct Tally {
-  int cells = 0, ok = 0, must_break = 0, invalid = 0;
+  int cells = 0, ok = 0, must_break = 0, invalid = 0, adaptive = 0;
 };
 
 Tally verify_many(CellKind kind, int n, std::uint64_t first_seed, const SurfaceOptions& o) {
   Tally t;
   SurfaceWorkspace w;
   Surface s;
-  const auto& tris = surface_topology(o.depth).finest().triangles;
   for (int i = 0; i < n; ++i) {
     const HexCell cell = random_cell(kind, first_seed + i);
     make_surface(cell, o, w, s);
@@ -27,7 +29,9 @@ Tally verify_many(CellKind kind, int n, std::uint64_t first_seed, const SurfaceO
       ++t.must_break;
       continue;
     }
-    const VerifyReport r = verify_surface(s.positions, tris, cell);
+    // Its own triangles for an adaptive surface (the default where it refines).
+    const VerifyReport r = verify_surface(s.positions, surface_triangles(s), cell);
+    t.adaptive += is_adaptive(s);
     if (r.valid()) {
       ++t.ok;
     } else {
@@ -68,6 +72,11 @@ TEST(Containment, Depth2NewKindsAndThePapersSchedule) {
     SurfaceOptions o;
     const Tally t = verify_many(k, 500, 300, o);
     EXPECT_EQ(t.ok, 500) << to_string(k);
+    std::cout << to_string(k) << ": " << t.adaptive << " of 500 refined\n";
+    // The refined surfaces are among those verified: these kinds bend above the threshold.
+    if (k != CellKind::concave_two) {
+      EXPECT_GT(t.adaptive, 50) << to_string(k);
+    }
     o.finishing_pairs = 0;
     const Tally u = verify_many(k, 300, 300, o);
     EXPECT_EQ(u.ok, 300) << to_string(k) << " without finishing";

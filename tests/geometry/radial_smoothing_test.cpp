@@ -1,5 +1,6 @@
 // The normalised frame and the radial smoothing of make_surface (docs/fairing.md): what each
-// promises beyond the containment that containment_test.cpp verifies exactly.
+// promises beyond the containment that containment_test.cpp verifies exactly, at uniform depth
+// (adaptive subdivision off; its own radial smoothing is in adaptive_refine_test.cpp).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -10,8 +11,10 @@
 #include "geometry/metrics.h"
 #include "geometry/surface.h"
 #include "geometry/verify.h"
+#include "tests/support/uniform_options.h"
 
 using namespace bubbles::geometry;
+using bubbles::testing::uniform_options;
 
 namespace {
 
@@ -27,9 +30,9 @@ double cell_size(const HexCell& c) {
 }  // namespace
 
 TEST(RadialSmoothing, MovesEveryVertexAlongItsRayFromTheKernelPointOnly) {
-  SurfaceOptions off;
+  SurfaceOptions off = uniform_options();
   off.radial_iterations = 0;
-  const SurfaceOptions on;
+  const SurfaceOptions on = uniform_options();
   const auto roles_of = [&](const HexCell& cell) { return vertex_roles(cell, on); };
   int moved = 0, hard_seen = 0;
   for (CellKind kind : kCellKinds) {
@@ -75,7 +78,7 @@ TEST(RadialSmoothing, Avx2AndPortableKernelsGiveTheSameBubbles) {
   Surface a, b;
   int moved = 0;
   for (int depth : {1, 2, 3}) {
-    SurfaceOptions o;
+    SurfaceOptions o = uniform_options();
     o.depth = depth;
     SurfaceOptions off = o;
     off.radial_iterations = 0;
@@ -99,9 +102,9 @@ TEST(RadialSmoothing, Avx2AndPortableKernelsGiveTheSameBubbles) {
 }
 
 TEST(RadialSmoothing, LowersTheLargestAngleOfEveryKind) {
-  SurfaceOptions off;
+  SurfaceOptions off = uniform_options();
   off.radial_iterations = 0;
-  const SurfaceOptions on;
+  const SurfaceOptions on = uniform_options();
   const auto& tris = surface_topology(on.depth).finest().triangles;
   for (CellKind kind : kCellKinds) {
     double sum_off = 0, sum_on = 0;
@@ -117,7 +120,7 @@ TEST(RadialSmoothing, LowersTheLargestAngleOfEveryKind) {
 TEST(NormalisedFrame, AnAffineImageOfACellHasTheAffineImageOfItsBubble) {
   // Without the radial smoothing (angles are not affine invariants), the bubble of M(cell) is
   // M(bubble of cell): both cells are faired in the same normalised frame, up to a rotation.
-  SurfaceOptions o;
+  SurfaceOptions o = uniform_options();
   o.radial_iterations = 0;
   SurfaceOptions own = o;
   own.normalised_frame = false;
@@ -150,7 +153,7 @@ TEST(NormalisedFrame, AnAffineImageOfACellHasTheAffineImageOfItsBubble) {
 TEST(NormalisedFrame, TheCubeIsFairedInItsOwnFrame) {
   // Isotropic moments: the map would be a multiple of the identity and only add rounding, so the
   // cube's bubble is bit for bit that of the cell's own frame.
-  SurfaceOptions own;
+  SurfaceOptions own = uniform_options();
   own.normalised_frame = false;
   EXPECT_EQ(make_surface(unit_cube()).positions, make_surface(unit_cube(), own).positions);
 }

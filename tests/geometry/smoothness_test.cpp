@@ -30,13 +30,12 @@ constexpr std::uint64_t kFirstSeed = 5000;
 KindStats measure(CellKind kind, const SurfaceOptions& o, int cells) {
   SurfaceWorkspace w;
   Surface s;
-  const auto& tris = surface_topology(o.depth).finest().triangles;
   std::vector<double> maxes, p95s, ratios;
   for (int i = 0; i < cells; ++i) {
     const HexCell cell = random_cell(kind, kFirstSeed + i);
     make_surface(cell, o, w, s);
     EXPECT_EQ(s.status, SurfaceStatus::ok) << to_string(kind) << " seed " << kFirstSeed + i;
-    const SurfaceMetrics m = surface_metrics(s.positions, tris, cell);
+    const SurfaceMetrics m = surface_metrics(s.positions, surface_triangles(s), cell);
     maxes.push_back(m.smooth.max_dihedral_deg);
     p95s.push_back(m.smooth.p95_dihedral_deg);
     ratios.push_back(m.volume_ratio);
@@ -49,29 +48,29 @@ KindStats measure(CellKind kind, const SurfaceOptions& o, int cells) {
   return k;
 }
 
-// The levels reached at the default settings over these 2,000 cells a kind, with a margin of
-// about 5%: medians of the largest angle and of the 95th percentile, the 90th percentile of the
-// largest angle, and the median volume ratio (less 0.01-0.015). Measured with the L-BFGS radial
-// smoothing (2026-12-18: convex 18.0 / 18.7 / 16.1 / 0.844, concave 18.1 / 19.2 / 16.2 / 0.844,
-// concave-two 18.1 / 21.0 / 16.4 / 0.843, sheared 20.3 / 21.8 / 16.9 / 0.823, twisted 23.6 /
-// 26.3 / 17.3 / 0.776, needle 28.0 / 32.4 / 21.2 / 0.800, thin 31.6 / 44.9 / 20.8 / 0.818, slab
-// 49.4 / 90.1 / 31.4 / 0.768, reflex 33.0 / 87.7 / 22.1 / 0.751); the heavy-ball descent before
-// it reached sheared 22.4, twisted 24.5, needle 32.2, thin 42.6, slab 77.1 and reflex 55.4, and
-// a reflex volume ratio of 0.773 (docs/fairing.md, "The radial smoothing"). The targets of
-// docs/fairing.md ("Result": a largest angle of 20 degrees on concave, sheared and twisted
-// cells, 30 on thin cells, slabs, needles and reflex edges, a volume ratio of 0.8) are met only
-// where a limit is at or inside them: the medians of concave cells and needles, and the volume
-// ratio of cube-like, sheared, needle and thin cells.
+// The levels reached at the default settings (adaptive subdivision on) over these 2,000 cells a
+// kind, with a margin of about 5%, or the target of docs/fairing.md ("Result": a largest angle
+// of 20 degrees on concave, sheared and twisted cells, 30 on thin cells, slabs, needles and
+// reflex edges) where that is tighter: medians of the largest angle and of the 95th percentile,
+// the 90th percentile of the largest angle, and the median volume ratio (less 0.01-0.015).
+// Measured 2026-12-18 (largest angle median / p90, p95 median, volume ratio): convex 18.0 / 18.7
+// / 16.0 / 0.844, concave 18.1 / 18.9 / 16.2 / 0.844, concave-two 18.1 / 19.6 / 16.4 / 0.843,
+// sheared 19.6 / 20.0 / 16.4 / 0.823, twisted 19.6 / 21.2 / 15.9 / 0.797, needle 17.6 / 19.0 /
+// 12.7 / 0.810, thin 20.2 / 28.6 / 14.2 / 0.829, slab 33.7 / 64.2 / 19.8 / 0.784, reflex 19.6 /
+// 85.7 / 14.4 / 0.763. At uniform depth (the default until then) the same cells reached
+// sheared 20.3, twisted 23.6, needle 28.0, thin 31.6, slab 49.4 and reflex 33.0, with volume
+// ratios twisted 0.776, slab 0.768 and reflex 0.751. So every median meets its target but the
+// slab's (30), and the volume ratio target of 0.8 is missed on twisted, slab and reflex cells.
 struct Limits {
   CellKind kind;
   double median_max, p90_max, median_p95, min_median_ratio;
 };
 constexpr Limits kLimits[] = {
-    {CellKind::convex, 19.0, 19.7, 17.0, 0.83},       {CellKind::concave, 19.0, 20.2, 17.0, 0.83},
-    {CellKind::concave_two, 19.0, 22.0, 17.2, 0.83},  {CellKind::sheared, 21.3, 22.9, 17.8, 0.81},
-    {CellKind::twisted, 24.8, 27.6, 18.2, 0.765},     {CellKind::needle, 29.4, 34.0, 22.3, 0.79},
-    {CellKind::thin, 33.2, 47.1, 21.8, 0.805},        {CellKind::slab, 51.9, 94.6, 33.0, 0.755},
-    {CellKind::reflex, 34.7, 92.1, 23.2, 0.74},
+    {CellKind::convex, 19.0, 19.7, 17.0, 0.83},      {CellKind::concave, 19.0, 19.9, 17.0, 0.83},
+    {CellKind::concave_two, 19.0, 20.6, 17.2, 0.83}, {CellKind::sheared, 20.0, 21.0, 17.2, 0.81},
+    {CellKind::twisted, 20.0, 22.3, 16.7, 0.785},    {CellKind::needle, 18.5, 20.0, 13.4, 0.80},
+    {CellKind::thin, 21.2, 30.0, 15.0, 0.815},       {CellKind::slab, 35.3, 67.5, 20.8, 0.77},
+    {CellKind::reflex, 20.5, 90.0, 15.1, 0.75},
 };
 
 }  // namespace
@@ -81,9 +80,9 @@ TEST(Smoothness, DefaultBubblesHoldTheirLevelsOver2000CellsOfEachKind) {
   const SurfaceOptions o;  // the defaults: depth 2
   for (const Limits& l : kLimits) {
     const KindStats k = measure(l.kind, o, 2000);
-    std::cout << to_string(l.kind) << ": median max " << k.median_max << ", p90 max "
-              << k.p90_max << ", median p95 " << k.median_p95 << ", median volume ratio "
-              << k.median_ratio << "\n";
+    std::cout << to_string(l.kind) << ": median max " << k.median_max << ", p90 max " << k.p90_max
+              << ", median p95 " << k.median_p95 << ", median volume ratio " << k.median_ratio
+              << "\n";
     EXPECT_LE(k.median_max, l.median_max) << to_string(l.kind);
     EXPECT_LE(k.p90_max, l.p90_max) << to_string(l.kind);
     EXPECT_LE(k.median_p95, l.median_p95) << to_string(l.kind);
@@ -97,13 +96,14 @@ TEST(Smoothness, DefaultIsSmootherThanTheFinishingAlone) {
   before.finishing_pairs = 5;
   before.normalised_frame = false;
   before.radial_iterations = 0;
+  before.adaptive.enabled = false;
   const SurfaceOptions after;
   for (CellKind kind : kCellKinds) {
     const KindStats a = measure(kind, before, 250), b = measure(kind, after, 250);
     // Cube-like cells were already near 20 degrees: the default trades at most a degree there for
     // about 0.06 of volume ratio; every other kind gets both smoother and no smaller.
-    const bool cube_like = kind == CellKind::convex || kind == CellKind::concave ||
-                           kind == CellKind::concave_two;
+    const bool cube_like =
+        kind == CellKind::convex || kind == CellKind::concave || kind == CellKind::concave_two;
     if (cube_like) {
       EXPECT_LT(b.median_max, a.median_max + 1.0) << to_string(kind);
       EXPECT_GT(b.median_ratio, a.median_ratio + 0.03) << to_string(kind);

@@ -6,8 +6,10 @@
 
 #include "geometry/exceptions.h"
 #include "geometry/metrics.h"
+#include "tests/support/uniform_options.h"
 
 using namespace bubbles::geometry;
+using bubbles::testing::uniform_options;
 
 namespace {
 
@@ -45,8 +47,10 @@ double set_distance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
 
 class CubeSymmetry : public ::testing::TestWithParam<FairingOperator> {};
 
+// At uniform depth: adaptive refinement breaks ties between equal angles by edge index, so an
+// adaptive bubble need not keep the cube's symmetries (the default cube is not refined).
 TEST_P(CubeSymmetry, VertexSetAndVolumeKeepThe48Symmetries) {
-  SurfaceOptions o;
+  SurfaceOptions o = uniform_options();
   o.fairing = GetParam();
   const Surface s = make_surface(unit_cube(), o);
   ASSERT_EQ(s.status, SurfaceStatus::ok);
@@ -86,12 +90,11 @@ INSTANTIATE_TEST_SUITE_P(Operators, CubeSymmetry,
 TEST(Fairing, FlatRegionsDoNotDrift) {
   // One pass at level 1 on the cube: a vertex inside a face has a flat umbrella, so beta = 0
   // and the curvature-weighted operator leaves it in place; the plain umbrella drifts it.
-  SurfaceOptions o;
-  o.depth = 1;
+  SurfaceOptions o = uniform_options(1);
   o.iterations_per_level = 1;
   o.containment_margin = 0;
   o.hibernate_face_centres = false;
-  o.finishing_pairs = 0;  // exactly one pass of each operator (the finishing would add four)
+  o.finishing_pairs = 0;    // exactly one pass of each operator (the finishing would add four)
   o.radial_iterations = 0;  // the operators alone, not the radial smoothing after them
   const auto before = refined_control_positions(unit_cube(), 1);
   const SurfaceTopology& t = surface_topology(1);
@@ -145,10 +148,10 @@ TEST(Fairing, HardVerticesNeverMove) {
   cell.corners[2] = Vec3(0.4, 0.4, 0);
   cell.corners[6] = Vec3(0.4, 0.4, 1);
   ASSERT_TRUE(check_cell(cell).ok());
-  SurfaceOptions o;
-  o.depth = 2;
+  SurfaceOptions o = uniform_options(2);
   // The rule holds for the paper's schedule and the finishing; the radial smoothing after them
-  // moves hard vertices inward along their rays (RadialSmoothing.* below).
+  // (and adaptive subdivision's, on the refined mesh) moves hard vertices inward along their rays
+  // (RadialSmoothing.* below).
   o.radial_iterations = 0;
   const auto roles = vertex_roles(cell, o);
   const auto before = refined_control_positions(cell, o.depth);
@@ -213,7 +216,7 @@ TEST(Fairing, ShrinksLikeThePrototypeOnTheCube) {
   // Section 2 does not conserve volume; the prototype measured about 0.76 of the bounding
   // volume for the cube with 2 passes a level. A change of operator reading shows up here. (The
   // radial smoothing, off here, pushes the cube's bubble back out to about 0.86.)
-  SurfaceOptions o;
+  SurfaceOptions o = uniform_options();
   o.radial_iterations = 0;
   const Surface s = make_surface(unit_cube(), o);
   const double ratio = enclosed_volume(s.positions, surface_topology(2).finest().triangles);

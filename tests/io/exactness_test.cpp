@@ -1,8 +1,9 @@
-// Exact in the file, not only in memory: bubbles of 1,000 random cells of every kind (and of cells
-// far from the origin and tiny ones) are written in every format, read back the way a client
-// reads them (OpenMesh for PLY/OFF, the base64 arrays for VTP), and verified exactly against
-// their cells. float64 files must hold the exact doubles; a float32 file is written only when
-// its rounded positions verify, with the margin of geometry::float32_margin.
+// Exact in the file, not only in memory: default bubbles (adaptive where they refine) of 1,000
+// random cells of every kind (and of cells far from the origin and tiny ones) are written in
+// every format, read back the way a client reads them (OpenMesh for PLY/OFF, the base64 arrays for
+// VTP), and verified exactly against their cells. float64 files must hold the exact doubles; a
+// float32 file is written only when its rounded positions verify, with the margin of
+// geometry::float32_margin.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,10 +74,9 @@ class Exactness : public bubbles::testing::TempDirTest,
 
 TEST_P(Exactness, EveryWrittenBubbleVerifiesAsReadBack) {
   const ExactCase c = GetParam();
-  const g::SurfaceOptions options;
-  const g::SurfaceTopology& topo = g::surface_topology(options.depth);
-  const auto& tris = topo.finest().triangles;
-  int faired = 0, must_break = 0, written = 0, float32_written = 0, float32_refused = 0;
+  const g::SurfaceOptions options;  // the defaults: adaptive subdivision at depth 2
+  int faired = 0, adaptive = 0, must_break = 0, written = 0, float32_written = 0,
+      float32_refused = 0;
   for (int i = 0; i < kCells; ++i) {
     const std::uint64_t seed = 7000003u * static_cast<std::uint64_t>(c.kind) + 104729u * i + 11;
     const g::HexCell cell = placed(c, seed);
@@ -87,12 +87,14 @@ TEST_P(Exactness, EveryWrittenBubbleVerifiesAsReadBack) {
       continue;
     }
     ++faired;
+    adaptive += g::is_adaptive(s);
+    const auto& tris = g::surface_triangles(s);
     ASSERT_TRUE(g::verify_surface(s.positions, tris, cell).valid()) << c.name << " cell " << i;
     for (const char* name : {"b.ply", "a.ply", "o.off"}) {
       ExportOptions eo;
       eo.binary = std::string(name) != "a.ply";
       const std::string path = file(name);
-      write_surface(path, topo, s.positions, eo);
+      write_surface(path, s, eo);
       const MeshData back = read_mesh(path);
       ASSERT_EQ(back.positions.size(), s.positions.size()) << c.name << " " << name;
       ASSERT_EQ(back.triangles, tris) << c.name << " " << name;
@@ -103,7 +105,7 @@ TEST_P(Exactness, EveryWrittenBubbleVerifiesAsReadBack) {
       ++written;
     }
     BubblePolyDataBuilder vtp;
-    vtp.add(topo, s.positions, BubbleValues{});
+    vtp.add(tris, s.positions, BubbleValues{});
     ASSERT_EQ(vtp_points(to_vtp(vtp.poly_data())), s.positions) << c.name << " vtp cell " << i;
     ++written;
 
@@ -117,25 +119,27 @@ TEST_P(Exactness, EveryWrittenBubbleVerifiesAsReadBack) {
     o32.containment_margin = std::max(options.containment_margin, margin);
     const g::Surface s32 = g::make_surface(cell, o32);
     const std::vector<g::Vec3> rounded = as_written(s32.positions, PositionPrecision::float32);
-    if (s32.status != g::SurfaceStatus::ok || !g::verify_surface(rounded, tris, cell).valid()) {
+    if (s32.status != g::SurfaceStatus::ok ||
+        !g::verify_surface(rounded, g::surface_triangles(s32), cell).valid()) {
       ++float32_refused;
       continue;
     }
     ExportOptions eo;
     eo.precision = PositionPrecision::float32;
-    write_surface(file("f.ply"), topo, s32.positions, eo);
+    write_surface(file("f.ply"), s32, eo);
     const MeshData back = read_mesh(file("f.ply"));
     ASSERT_EQ(back.positions, rounded) << c.name << " float32 cell " << i;
     ASSERT_TRUE(g::verify_surface(back.positions, back.triangles, cell).valid())
         << c.name << " cell " << i;
     ++float32_written;
   }
-  std::cout << "exactness " << c.name << ": " << kCells << " cells, " << faired << " faired, "
-            << must_break << " must_break, " << written << " float64 files verified, "
-            << float32_written << " float32 files verified, " << float32_refused
-            << " refused in float32\n";
+  std::cout << "exactness " << c.name << ": " << kCells << " cells, " << faired << " faired ("
+            << adaptive << " adaptive), " << must_break << " must_break, " << written
+            << " float64 files verified, " << float32_written << " float32 files verified, "
+            << float32_refused << " refused in float32\n";
   EXPECT_GE(faired, kCells * 9 / 10) << c.name;
   RecordProperty("faired", faired);
+  RecordProperty("adaptive", adaptive);
   RecordProperty("float32_written", float32_written);
   RecordProperty("float32_refused", float32_refused);
 }

@@ -57,6 +57,7 @@ TEST_F(SceneTest, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(s.simulation.threads, 0);
   const geometry::SurfaceOptions surface;
   EXPECT_EQ(s.surface.depth, 2);
+  EXPECT_TRUE(s.surface.adaptive.enabled);  // adaptive subdivision is the default
   EXPECT_EQ(s.surface.fairing, geometry::FairingOperator::curvature_weighted);
   EXPECT_EQ(s.surface.iterations_per_level, surface.iterations_per_level);
   EXPECT_EQ(s.surface.final_iterations, surface.final_iterations);
@@ -278,6 +279,14 @@ TEST_F(SceneTest, IntegrationSurfaceLifecycle) {
   EXPECT_EQ(s.simulation.break_options.min_size, 0.5);
   EXPECT_EQ(s.simulation.break_options.max_aspect_ratio, 2.5);
   EXPECT_EQ(s.simulation.max_bubbles, 64);
+  // "adaptive": false asks for uniform depth; true or an object of options for adaptive
+  // subdivision, which at depth 0 (no refinement there) is an error naming the key.
+  const std::string field = R"({"field": {"type": "analytic", "name": "uniform"}, )";
+  EXPECT_FALSE(load(field + R"("surface": {"adaptive": false}})").surface.adaptive.enabled);
+  EXPECT_TRUE(load(field + R"("surface": {"adaptive": true}})").surface.adaptive.enabled);
+  EXPECT_EQ(load(field + R"("surface": {"adaptive": {"rounds": 2}}})").surface.adaptive.rounds, 2);
+  EXPECT_TRUE(load(field + R"("surface": {"depth": 0}})").surface.adaptive.enabled);
+  EXPECT_THROW(load(field + R"("surface": {"depth": 0, "adaptive": true}})"), InvalidInput);
 
   const Scene t = load(R"({"field": {"type": "analytic", "name": "uniform"},
     "surface": {"fairing": "none"},

@@ -1,5 +1,6 @@
-"""Adaptive surfaces (SurfaceOptions::adaptive, docs/adaptive-subdivision.md) through the module:
-bubbles.surface(adaptive=True), Simulation.surfaces(adaptive=True), Scene.surface_options and
+"""Adaptive surfaces (SurfaceOptions::adaptive, docs/adaptive-subdivision.md; the default) through
+the module: bubbles.surface(), Simulation.surfaces(), adaptive=False for uniform depth,
+Scene.surface_options and
 write_surface of an adaptive Surface; against `bubbles surface --adaptive` bit for bit."""
 import json
 import os
@@ -37,12 +38,17 @@ def assert_closed_and_conforming(vertices, triangles):
 
 def test_keywords_default_to_the_cpp_adaptive_options():
     cell = bubbles.random_cell("thin", 3)
-    uniform = bubbles.surface(cell)
+    uniform = bubbles.surface(cell, adaptive=False)
     assert not uniform.adaptive and uniform.uniform_vertex_count == bubbles.vertex_count(2)
     explicit = bubbles.surface(cell, adaptive=False, max_triangles=0, adaptive_threshold_deg=20.0,
                                adaptive_rounds=3, adaptive_radial_iterations=100)
     assert same_bits(explicit.vertices, uniform.vertices)
+    # Adaptive subdivision is the default, as in the library.
+    default = bubbles.surface(cell)
+    assert default.adaptive and len(default.triangles) > bubbles.triangle_count(2)
     a = bubbles.surface(cell, adaptive=True)
+    assert same_bits(a.vertices, default.vertices)
+    assert np.array_equal(a.triangles, default.triangles)
     b = bubbles.surface(cell, adaptive=True, max_triangles=0, adaptive_threshold_deg=20.0,
                         adaptive_rounds=3, adaptive_radial_iterations=100)
     assert same_bits(a.vertices, b.vertices) and np.array_equal(a.triangles, b.triangles)
@@ -110,10 +116,13 @@ def test_bad_adaptive_keywords_raise(kwargs, match, enabled):
         sim.surfaces(adaptive=enabled, **kwargs)
 
 
-def test_adaptive_needs_depth_one():
-    with pytest.raises(bubbles.InvalidInput, match="depth 1 or more"):
-        bubbles.surface(bubbles.random_cell("thin", 3), depth=0, adaptive=True)
-    assert not bubbles.surface(bubbles.random_cell("thin", 3), depth=0).adaptive
+def test_depth_zero_stays_uniform():
+    # The control mesh is not refined (geometry/surface.h): adaptive on or off, the same bubble.
+    cell = bubbles.random_cell("thin", 3)
+    on = bubbles.surface(cell, depth=0, adaptive=True)
+    off = bubbles.surface(cell, depth=0, adaptive=False)
+    assert not on.adaptive and on.vertices.shape == (bubbles.vertex_count(0), 3)
+    assert same_bits(on.vertices, off.vertices)
 
 
 def _cli():
@@ -150,12 +159,12 @@ def test_simulation_surfaces_adaptive_form():
         cell = bubbles.random_cell(kind, 10 + i) * 0.3 + np.array([1.0 + 0.5 * i, 0.0, 0.0])
         sim.add_seed(cell)
     sim.run(5)
-    uniform = sim.surfaces()
+    uniform = sim.surfaces(adaptive=False)
     assert not uniform.adaptive and uniform.vertex_offsets is None
     assert uniform.vertices.shape == (3, bubbles.vertex_count(2), 3)
     v, t = uniform.bubble(1)
     assert same_bits(v, uniform.vertices[1]) and np.array_equal(t, uniform.triangles)
-    batch = sim.surfaces(adaptive=True)
+    batch = sim.surfaces()  # the default: adaptive
     assert batch.adaptive and len(batch) == 3
     vo, to = batch.vertex_offsets, batch.triangle_offsets
     assert vo.shape == (4,) and to.shape == (4,) and vo[0] == 0 and to[0] == 0
@@ -176,7 +185,11 @@ def test_simulation_surfaces_adaptive_form():
 def test_scene_surface_options_carry_adaptive(tmp_path, source_dir):
     scene = json.loads((source_dir / "data" / "scenes" / "grid-rankine.json").read_text())
     assert bubbles.load_scene(str(source_dir / "data" / "scenes" / "grid-rankine.json")) \
-        .surface_options["adaptive"] is False
+        .surface_options["adaptive"] is True  # the default
+    scene["surface"]["adaptive"] = False
+    path = tmp_path / "uniform.json"
+    path.write_text(json.dumps(scene))
+    assert bubbles.load_scene(str(path)).surface_options["adaptive"] is False
     scene["surface"]["adaptive"] = {"max_triangles": 1000, "rounds": 2,
                                     "angle_threshold_deg": 25, "radial_iterations": 50}
     path = tmp_path / "adaptive.json"

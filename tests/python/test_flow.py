@@ -146,10 +146,15 @@ def test_simulation_is_bit_identical_to_cpp(reference):
     assert same_bits(sim.volumes, ref["volumes"])
     assert np.array_equal(sim.parents, ref["parents"].astype(np.int64))
     assert len(sim.events) == ref["events"][0]
+    # The default batch is adaptive: every bubble's vertices one after the other, as the
+    # reference prints them; uniform depth on request.
     batch = sim.surfaces()
-    assert batch.vertices.shape == (len(sim.alive), 386, 3)
+    assert batch.adaptive and batch.vertex_offsets[-1] == len(batch.vertices)
     assert same_bits(batch.vertices, ref["surfaces"])
-    assert np.array_equal(batch.ids, sim.alive) and batch.triangles.shape == (768, 3)
+    assert np.array_equal(batch.ids, sim.alive)
+    uniform = sim.surfaces(adaptive=False)
+    assert uniform.vertices.shape == (len(sim.alive), 386, 3)
+    assert uniform.triangles.shape == (768, 3)
 
 
 def test_simulation_state_and_events():

@@ -95,7 +95,7 @@ def test_scene_runs_as_in_cpp(reference, source_dir):
     again = bubbles.run_scene(scene_file, steps=100)
     assert same_bits(again.corners, sim.corners)
     batch = again.surfaces(**scene.surface_options)
-    assert batch.vertices.shape[0] == len(again.alive)
+    assert len(batch) == len(again.alive) and batch.adaptive == scene.surface_options["adaptive"]
 
 
 def test_scene_errors_carry_the_cpp_message(reference, tmp_path):
@@ -212,7 +212,8 @@ def test_scene_point_arrays_are_sampled_as_the_files_carry_them(tmp_path, source
     ply = _read_binary_ply_vertices(tmp_path / "out" / "bubbles_00012.ply")
     vertices = np.stack([ply["x"], ply["y"], ply["z"]], axis=1).astype(np.float64)
     pressure = objects.sample_point_array("Pressure", vertices)
-    assert pressure.shape == (vertices.shape[0],) and vertices.shape[0] == 98  # one bubble at depth 1
+    # One bubble at depth 1: 98 vertices uniform, more where adaptive subdivision refined it.
+    assert pressure.shape == (vertices.shape[0],) and vertices.shape[0] >= 98
     assert np.all(np.isfinite(pressure))
     assert np.array_equal(pressure.astype(ply["Pressure"].dtype), ply["Pressure"])
     assert np.array_equal(objects.sample_point_array("Density", vertices).astype(

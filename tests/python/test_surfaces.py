@@ -20,7 +20,9 @@ def test_surface_is_bit_identical_to_cpp(reference, kind, seed, depth, fairing, 
     s = bubbles.surface(cell, depth=depth, fairing=fairing, iterations_per_level=iterations,
                         final_iterations=final)
     ref = reference("surface", kind, seed, depth, fairing, iterations, final)
-    assert s.vertices.shape == (bubbles.vertex_count(depth), 3) and s.vertices.dtype == np.float64
+    # The default is adaptive: a refined surface has more vertices, the uniform ones first.
+    assert s.uniform_vertex_count == bubbles.vertex_count(depth) and s.vertices.dtype == np.float64
+    assert s.vertices.shape[0] == bubbles.vertex_count(depth) or s.adaptive
     assert same_bits(s.vertices, ref["vertices"])
     assert same_bits(s.kernel_point, ref["kernel_point"])
     assert s.status == ("ok" if ref["status"][0] == 0 else "must_break")
@@ -162,7 +164,7 @@ def test_metrics_are_bit_identical_to_cpp(reference, kind, seed):
     assert same_bits([bubbles.smoothness(s.vertices, s.triangles).willmore], ref["smooth"][3:])
     assert bubbles.principal_axes(s.vertices, s.triangles).aspect_ratio == m.axes.aspect_ratio
     control = bubbles.refined_control_positions(cell, 2)
-    h = bubbles.hausdorff_distance(s.vertices, s.triangles, control, s.triangles)
+    h = bubbles.hausdorff_distance(s.vertices, s.triangles, control, bubbles.topology(2).triangles)
     assert same_bits([h], ref["hausdorff"]) and h > 0
     r = bubbles.verify(s.vertices, s.triangles, cell)
     assert [r.vertices, r.triangles, r.vertices_outside, r.vertices_on_boundary,

@@ -241,6 +241,7 @@ TEST(ViewerFrame, DrawsAdaptiveBubblesWithTheirOwnTriangles) {
     c[6] += size * Vec3(0.1, 0.05, 0);
     c[1] += size * Vec3(0.05, -0.08, 0);
   }
+  scene.objects.surface.adaptive.enabled = false;  // the scene asks for uniform depth
   apply_overrides(parse_command_options("render", {"s", "--adaptive"}), scene);
   ASSERT_TRUE(scene.objects.surface.adaptive.enabled);
   FrameBuilder builder;
@@ -258,10 +259,18 @@ TEST(ViewerFrame, DrawsAdaptiveBubblesWithTheirOwnTriangles) {
     EXPECT_EQ(f.first_index[b + 1] - f.first_index[b], 3 * tris) << "bubble " << b;
   }
   for (const std::uint32_t i : f.bubbles.indices) ASSERT_LT(i, f.bubbles.vertices.size());
-  // Without the flag the scene's own setting (off) stays.
+  // Without a flag the scene's own setting stays (on by default); --uniform turns it off, and
+  // the two flags together are refused.
   ViewerScene plain = two_cubes();
   apply_overrides(parse_command_options("render", {"s"}), plain);
+  EXPECT_TRUE(plain.objects.surface.adaptive.enabled);
+  plain.objects.surface.adaptive.enabled = false;
+  apply_overrides(parse_command_options("render", {"s"}), plain);
   EXPECT_FALSE(plain.objects.surface.adaptive.enabled);
+  plain.objects.surface.adaptive.enabled = true;
+  apply_overrides(parse_command_options("render", {"s", "--uniform"}), plain);
+  EXPECT_FALSE(plain.objects.surface.adaptive.enabled);
+  EXPECT_THROW(parse_command_options("render", {"s", "--uniform", "--adaptive"}), InvalidInput);
 }
 
 // Headless renders -----------------------------------------------------------------------------
@@ -471,6 +480,7 @@ TEST(ViewerHeadless, SplineBubbleOfAConcaveCellIsSeenOutsideTheCellWhereTheBubbl
   scene.objects.seeds = {{"seeds[0]", "concave", fig01_concave_cell()}};
   scene.objects.steps = 0;
   scene.objects.surface.depth = 2;
+  scene.objects.surface.adaptive.enabled = false;  // the uniform count, compared below
 
   FrameBuilder builder;
   const Frame bubble = frame_of(scene, 0, builder);

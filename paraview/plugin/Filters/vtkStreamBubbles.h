@@ -83,9 +83,9 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   vtkGetMacro(SurfaceDepth, int);
   vtkSetClampMacro(Fairing, int, 0, 2);  ///< 0 none, 1 umbrella, 2 curvature-weighted (default)
   vtkGetMacro(Fairing, int);
-  // Adaptive subdivision (geometry::AdaptiveOptions; docs/adaptive-subdivision.md): off by
-  // default; the budget, threshold, rounds and smoothing steps are the library's defaults.
-  vtkSetMacro(AdaptiveSubdivision, bool);  ///< off
+  // Adaptive subdivision (geometry::AdaptiveOptions; docs/adaptive-subdivision.md): on by
+  // default, as in the library; the budget, threshold, rounds and smoothing steps are the library's defaults.
+  vtkSetMacro(AdaptiveSubdivision, bool);  ///< on
   vtkGetMacro(AdaptiveSubdivision, bool);
   vtkSetMacro(AdaptiveMaxTriangles, int);  ///< 0: twice the uniform count
   vtkGetMacro(AdaptiveMaxTriangles, int);

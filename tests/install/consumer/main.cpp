@@ -13,10 +13,10 @@ int main(int argc, char** argv) {
   namespace g = bubbles::geometry;
   const g::HexCell cell = g::preset_cell("concave", 1);
   const g::Surface s = g::make_surface(cell, g::SurfaceOptions{});
-  const auto& tris = g::surface_topology(2).finest().triangles;
-  const g::VerifyReport r = g::verify_surface(s.positions, tris, cell);
+  // Its own triangles if adaptive subdivision (the default) refined it, else depth 2's.
+  const g::VerifyReport r = g::verify_surface(s.positions, g::surface_triangles(s), cell);
   const char* out = argc > 1 ? argv[1] : "consumer.ply";
-  bubbles::io::write_surface(out, g::surface_topology(2), s.positions);
+  bubbles::io::write_surface(out, s);
   const bubbles::io::MeshData back = bubbles::io::read_mesh(out);
   bubbles::flow::Simulation sim(bubbles::flow::make_analytic_field("uniform"));
   sim.add_seed(bubbles::flow::seed_box({g::Vec3(0, 0, 0), g::Vec3::Constant(0.5)}), "one");
