@@ -391,7 +391,10 @@ void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w) {
   for (auto* p : {&s.plan.tri_corner, &s.plan.tri_side_edge, &s.plan.tri_side_nbr}) {
     p->reserve(3 * t);
   }
-  s.plan.vertex_corners.reserve(12 * v);  // valence up to 12; a higher one grows it once
+  // Its size is the largest valence times the vertices. Red-green closure raises valences (a
+  // green bisection adds an edge at the opposite corner): 14 is seen on thin cells in a run
+  // (HotPath.SteadyAdaptiveStepsAllocateNothing), so room for 24; a higher one grows it once.
+  s.plan.vertex_corners.reserve(24 * v);
   reserve_radial(w, static_cast<int>(v), budget, static_cast<int>(e));
 }
 

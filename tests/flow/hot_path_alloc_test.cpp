@@ -131,9 +131,10 @@ TEST(HotPath, SteadyAdaptiveStepsAllocateNothing) {
     sim.add_seed(cell, "s");
   }
   int refined = 0;
-  // Six warm-up steps: some of the refinement's tables grow with the largest mesh seen so far,
-  // and with these cells they reach it in the fourth step.
-  EXPECT_EQ(news_in_steady_steps(sim, 10, true, &refined, 6), 0);
+  // The usual three warm-up steps: every table is reserved for the budget on first use (the
+  // corner table for valences up to 24; these cells reach 14), so once every surface has been
+  // refined, which these are from the first step, nothing grows.
+  EXPECT_EQ(news_in_steady_steps(sim, 10, true, &refined), 0);
   EXPECT_EQ(sim.alive().size(), 100u);
   EXPECT_GT(refined, 50) << "too few bubbles were refined for the test to mean anything";
   std::printf("[ info ] %d of 100 surfaces refined in the last step\n", refined);
