@@ -69,6 +69,8 @@ g::SurfaceOptions surface_options_from(Args& a) {
   o.radial_iterations = a.integer("radial-iterations", o.radial_iterations, 0, 10000);
   o.radial_threshold_deg = a.number("radial-threshold", o.radial_threshold_deg, 0, 89.999);
   o.radial_volume_weight = a.number("radial-volume-weight", o.radial_volume_weight, 0, 100);
+  o.radial_volume_weight_hard =
+      a.number("radial-volume-weight-hard", o.radial_volume_weight_hard, 0, 100);
   o.sliver_edge_ratio = a.number("sliver-edge-ratio", o.sliver_edge_ratio, 0, 0.5);
   o.lambda = a.number("lambda", o.lambda, 1e-9, 1 - 1e-9);
   const std::string hard = a.str("hard-rule", "reflex-hex-edges");
@@ -118,6 +120,8 @@ const char* const kSurfaceOptionsHelp =
     "                         100, fewer once converged; 0 = off)\n"
     "  --radial-threshold A   neighbour angles below A degrees cost it nothing (default 10)\n"
     "  --radial-volume-weight W  its outward push (default 0.02)\n"
+    "  --radial-volume-weight-hard W  the push instead for a cell with hard vertices (a reflex\n"
+    "                         hex edge; default 0.04)\n"
     "  --sliver-edge-ratio R  control triangles thinner than R (shortest over longest side) are\n"
     "                         slivers: their vertices move along rays only (default 0.05; 0 off)\n"
     "  --lambda L             umbrella damping, 0 < L < 1 (default 0.5)\n"

@@ -410,7 +410,8 @@ void reserve_surface(int budget, Surface& out) {
 }  // namespace
 
 void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double det_floor,
-                       const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
+                       double volume_weight, const SurfaceOptions& o, SurfaceWorkspace& w,
+                       Surface& out) {
   if (!w.adaptive) w.adaptive = std::make_shared<AdaptiveScratch>();
   AdaptiveScratch& s = *w.adaptive;
   const TopologyLevel& F = topo.finest();
@@ -439,7 +440,8 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   out.triangles = s.tris;
   out.tex_coords = s.uv;
   if (o.adaptive.radial_iterations > 0) {
-    radial_smoothing(s.topo, s.plan, frame, det_floor, o, o.adaptive.radial_iterations, w, out);
+    radial_smoothing(s.topo, s.plan, frame, det_floor, o, o.adaptive.radial_iterations,
+                     volume_weight, w, out);
   }
   // Never rougher than the uniform surface (docs/adaptive-subdivision.md, "Kept only when
   // smoother"): on some cells, a collapsed hex edge's sliver strips above all, the refined

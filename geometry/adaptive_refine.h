@@ -26,7 +26,9 @@ void validate_adaptive(const SurfaceOptions& options);
 /// the uniform one's, the surface stays uniform (triangles empty, positions as they came), so
 /// it is never rougher than the uniform surface by that measure. Never throws; reuses
 /// work.adaptive's memory; thread-safe for distinct `work` and `out`.
+/// `volume_weight` is the radial smoothing's outward push for the cell (radial_volume_weight_for).
 void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double det_floor,
-                       const SurfaceOptions& options, SurfaceWorkspace& work, Surface& out);
+                       double volume_weight, const SurfaceOptions& options, SurfaceWorkspace& work,
+                       Surface& out);
 
 }  // namespace bubbles::geometry::internal

@@ -171,7 +171,7 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
 /// of the finest level keeps its direction from frame.c and only its distance r changes, by at
 /// most options.radial_iterations iterations of projected L-BFGS on the energy sum over edges of
 /// max(0, cos(radial_threshold) - cos(angle))^2 (the angle between the normals of the edge's two
-/// triangles) minus radial_volume_weight * sum(r / r_max), with r in [0.2, 1] * r_max, r_max the
+/// triangles) minus volume_weight * sum(r / r_max), with r in [0.2, 1] * r_max, r_max the
 /// radius at which the vertex reaches its cone's margin. Hard vertices move too (inward: they
 /// start on the boundary).
 /// Promises: every vertex stays in its home cone within the margin (so the surface stays inside
@@ -184,11 +184,17 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
 /// system). Sizes its own buffers in `work`; never throws; thread-safe for distinct `work` and
 /// `out`.
 /// `max_iterations` is options.radial_iterations for the uniform surface and
-/// options.adaptive.radial_iterations for an adaptive one; the other radial settings are
-/// options'.
+/// options.adaptive.radial_iterations for an adaptive one; `volume_weight` is the cell's
+/// outward push (radial_volume_weight_for); the other radial settings are options'.
 void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& frame,
                       double det_floor, const SurfaceOptions& options, int max_iterations,
-                      SurfaceWorkspace& work, Surface& out);
+                      double volume_weight, SurfaceWorkspace& work, Surface& out);
+
+/// The radial smoothing's outward push for a cell whose vertex roles are `roles`
+/// (compute_roles): options.radial_volume_weight_hard when any vertex is hard, else
+/// options.radial_volume_weight. Pure; thread-safe.
+double radial_volume_weight_for(const SurfaceOptions& options,
+                                const std::vector<std::uint8_t>& roles);
 
 /// Which code runs the radial smoothing's energy and slope: AVX2 where the processor has it
 /// (decided at run time, so the library runs on any x86-64), or the portable code. Both give the

@@ -63,7 +63,7 @@ RadialState make_state(const TopologyLevel& L, const DepthPlan& plan, const Surf
 
 // Vertex v's direction u from the kernel point through q (a point of its cone, projected into
 // it first), its radius, the radius at which it reaches its cone's margin and its outward push.
-void start_vertex(const DepthPlan& plan, const Frame& f, const SurfaceOptions& o, int n, int v,
+void start_vertex(const DepthPlan& plan, const Frame& f, double volume_weight, int n, int v,
                   const Vec3& at, double* u, SurfaceWorkspace& w) {
   const Vec3 c = f.c;
   const double cap = 1.0 - f.margin;
@@ -83,7 +83,7 @@ void start_vertex(const DepthPlan& plan, const Frame& f, const SurfaceOptions& o
   }
   w.radius_max[v] = sum > 0 ? cap / sum : r;
   w.radius[v] = w.radius_start[v] = std::min(r, w.radius_max[v]);
-  push[v] = o.radial_volume_weight / w.radius_max[v];
+  push[v] = volume_weight / w.radius_max[v];
 }
 
 // W0, W1, W2 of every triangle from the directions u.
@@ -102,10 +102,10 @@ void triangle_products(const RadialState& s, const double* u, SurfaceWorkspace& 
 
 // The start of the descent: each vertex's direction u (into `u`, by coordinate), its radius,
 // the radius at which it reaches its cone's margin, its outward push and its step scale.
-void start(const TopologyLevel& L, const DepthPlan& plan, const Frame& f, const SurfaceOptions& o,
+void start(const TopologyLevel& L, const DepthPlan& plan, const Frame& f, double volume_weight,
            const Surface& out, const RadialState& s, double* u, SurfaceWorkspace& w) {
   const int n = s.n;
-  for (int v = 0; v < n; ++v) start_vertex(plan, f, o, n, v, out.positions[v], u, w);
+  for (int v = 0; v < n; ++v) start_vertex(plan, f, volume_weight, n, v, out.positions[v], u, w);
   // Per vertex step scale (the finest level's part of the descent's multilevel scale): the
   // squared length of its shortest edge, so that a slab's rim and a cube's face move by the same
   // fraction of their own edges. Hard vertices move too: they sit on the boundary, so their rays
@@ -150,6 +150,13 @@ void guard(const RadialState& s, const Vec3& c, const double* u, double det_floo
 
 }  // namespace
 
+double radial_volume_weight_for(const SurfaceOptions& o, const std::vector<std::uint8_t>& roles) {
+  for (const std::uint8_t r : roles) {
+    if (r & kHard) return o.radial_volume_weight_hard;
+  }
+  return o.radial_volume_weight;
+}
+
 void reserve_radial(SurfaceWorkspace& w, int vertices, int triangles, int edges) {
   const std::size_t n = vertices, nt = triangles;
   for (auto* b : {&w.direction, &w.gradient}) b->reserve(n);
@@ -166,12 +173,12 @@ void reserve_radial(SurfaceWorkspace& w, int vertices, int triangles, int edges)
 
 void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& f,
                       double det_floor, const SurfaceOptions& o, int max_iterations,
-                      SurfaceWorkspace& w, Surface& out) {
+                      double volume_weight, SurfaceWorkspace& w, Surface& out) {
   const TopologyLevel& L = topo.finest();
   const int n = L.n_vertices;
   const RadialState s = make_state(L, plan, o, w);
   double* u = soa(w.direction);
-  start(L, plan, f, o, out, s, u, w);
+  start(L, plan, f, volume_weight, out, s, u, w);
   // The dependent vertices (make_surface marks them; not on an adaptive mesh, whose roles
   // are not kept) follow the others through the interpolation of SlavedRadii.
   // Counted first: only cells with slivers (rare, and SlavedRadii allocates anyway) pay for the

@@ -28,6 +28,7 @@ using internal::LevelPlan;
 using internal::max_abs;
 using internal::PassPlan;
 using internal::radial_smoothing;
+using internal::radial_volume_weight_for;
 
 namespace {
 
@@ -161,6 +162,10 @@ void validate(const SurfaceOptions& o) {
   }
   if (!(o.radial_volume_weight >= 0 && o.radial_volume_weight <= 100)) {
     throw InvalidInput("radial_volume_weight " + std::to_string(o.radial_volume_weight) +
+                       " must lie in [0, 100]");
+  }
+  if (!(o.radial_volume_weight_hard >= 0 && o.radial_volume_weight_hard <= 100)) {
+    throw InvalidInput("radial_volume_weight_hard " + std::to_string(o.radial_volume_weight_hard) +
                        " must lie in [0, 100]");
   }
   if (!(o.sliver_edge_ratio >= 0 && o.sliver_edge_ratio <= 0.5)) {
@@ -513,10 +518,11 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   Frame cell_frame;
   build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
   if (normalised) cell_frame.normalising = affine.a;
+  const double push = radial_volume_weight_for(o, w.fixed);
   if (radial) {
-    radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, o.radial_iterations, w, out);
+    radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, o.radial_iterations, push, w, out);
   }
-  if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, o, w, out);
+  if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, push, o, w, out);
 }
 
 Surface make_surface(const HexCell& cell, const SurfaceOptions& options) {

@@ -86,6 +86,11 @@ struct SurfaceOptions {
   int radial_iterations = 100;
   double radial_threshold_deg = 10;    ///< angles below this cost nothing; in [0, 90)
   double radial_volume_weight = 0.02;  ///< outward push against the smoothing; >= 0
+  /// The outward push instead of radial_volume_weight for a cell whose hard rule pins vertices
+  /// (a reflex hex edge, under reflex_hex_edges): they may only move inward and pull the surface
+  /// around the valley in with them, which costs volume (docs/fairing.md, "Reflex edges'
+  /// volume"). 0..100.
+  double radial_volume_weight_hard = 0.04;
   /// Collapsed hex edges (not in the paper, docs/fairing.md "Collapsed hex edges"): a control
   /// triangle whose shortest side is below this fraction of its longest is a sliver (a nearly
   /// collapsed hex edge, a face collapsed to a segment). The vertices born on slivers move only

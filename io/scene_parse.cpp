@@ -260,9 +260,9 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
   const Obj o(c, j, path,
               {"depth", "fairing", "iterations_per_level", "final_iterations", "finishing_pairs",
                "finishing_lambda", "finishing_mu", "normalised_frame", "radial_iterations",
-               "radial_threshold_deg", "radial_volume_weight", "sliver_edge_ratio", "lambda",
-               "hibernate_face_centres",
-               "hard_rule", "containment_margin", "adaptive"});
+               "radial_threshold_deg", "radial_volume_weight", "radial_volume_weight_hard",
+               "sliver_edge_ratio", "lambda", "hibernate_face_centres", "hard_rule",
+               "containment_margin", "adaptive"});
   geometry::SurfaceOptions& so = s.surface;
   so.depth = o.int_range("depth", so.depth, 0, geometry::kMaxDepth);
   if (const json* f = o.find("fairing")) {
@@ -293,11 +293,12 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
             so.radial_threshold_deg);
   }
   so.radial_volume_weight = o.nonneg("radial_volume_weight", so.radial_volume_weight);
+  so.radial_volume_weight_hard =
+      o.nonneg("radial_volume_weight_hard", so.radial_volume_weight_hard);
   if (const json* r = o.find("sliver_edge_ratio")) {
     so.sliver_edge_ratio = number(c, *r, o.key("sliver_edge_ratio"));
-    require(c, o.key("sliver_edge_ratio"),
-            so.sliver_edge_ratio >= 0 && so.sliver_edge_ratio <= 0.5, "in [0, 0.5]",
-            so.sliver_edge_ratio);
+    require(c, o.key("sliver_edge_ratio"), so.sliver_edge_ratio >= 0 && so.sliver_edge_ratio <= 0.5,
+            "in [0, 0.5]", so.sliver_edge_ratio);
   }
   if (const json* l = o.find("lambda")) {
     so.lambda = number(c, *l, o.key("lambda"));
@@ -315,9 +316,9 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
   if (const json* a = o.find("adaptive")) {
     geometry::AdaptiveOptions& ad = so.adaptive;
     if (const json* q = switch_section(c, *a, o.key("adaptive"), ad.enabled)) {
-      const Obj ao(c, *q, o.key("adaptive"),
-                   {"enabled", "max_triangles", "angle_threshold_deg", "rounds",
-                    "radial_iterations"});
+      const Obj ao(
+          c, *q, o.key("adaptive"),
+          {"enabled", "max_triangles", "angle_threshold_deg", "rounds", "radial_iterations"});
       ad.enabled = ao.flag("enabled", true);
       ad.max_triangles = ao.int_range("max_triangles", ad.max_triangles, 0,
                                       geometry::triangle_count(geometry::kMaxDepth));

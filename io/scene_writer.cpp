@@ -258,6 +258,7 @@ json scene_json(const Scene& s, const fs::path& dir) {
                   {"radial_iterations", so.radial_iterations},
                   {"radial_threshold_deg", so.radial_threshold_deg},
                   {"radial_volume_weight", so.radial_volume_weight},
+                  {"radial_volume_weight_hard", so.radial_volume_weight_hard},
                   {"sliver_edge_ratio", so.sliver_edge_ratio},
                   {"lambda", so.lambda},
                   {"hibernate_face_centres", so.hibernate_face_centres},

@@ -157,3 +157,27 @@ TEST(NormalisedFrame, TheCubeIsFairedInItsOwnFrame) {
   own.normalised_frame = false;
   EXPECT_EQ(make_surface(unit_cube()).positions, make_surface(unit_cube(), own).positions);
 }
+
+// A cell whose hard rule pins vertices (a reflex hex edge) is pushed by
+// radial_volume_weight_hard, every other cell by radial_volume_weight (docs/fairing.md,
+// "Reflex edges' volume"): swapping the weight a cell does not use changes nothing, bit for bit,
+// and the one it uses changes its bubble. Uniform and adaptive alike.
+TEST(RadialSmoothing, CellsWithHardVerticesTakeTheirOwnPush) {
+  for (const bool adaptive : {false, true}) {
+    SurfaceOptions o = uniform_options();
+    o.adaptive.enabled = adaptive;
+    for (const CellKind kind : {CellKind::reflex, CellKind::convex, CellKind::thin}) {
+      const HexCell cell = random_cell(kind, 41);
+      const auto roles = vertex_roles(cell, o);
+      const bool hard = std::any_of(roles.begin(), roles.end(), [](auto r) { return r == 1; });
+      EXPECT_EQ(hard, kind == CellKind::reflex) << to_string(kind);
+      SurfaceOptions unused = o, used = o;
+      (hard ? unused.radial_volume_weight : unused.radial_volume_weight_hard) = 0.3;
+      (hard ? used.radial_volume_weight_hard : used.radial_volume_weight) = 0.3;
+      const Surface a = make_surface(cell, o), b = make_surface(cell, unused),
+                    c = make_surface(cell, used);
+      EXPECT_EQ(a.positions, b.positions) << to_string(kind) << " adaptive " << adaptive;
+      EXPECT_NE(a.positions, c.positions) << to_string(kind) << " adaptive " << adaptive;
+    }
+  }
+}

@@ -28,7 +28,8 @@ TEST_F(SceneSurfaceSmoothing, KeysAreReadAndWrittenBack) {
   const Scene s = load(R"({"field": {"type": "analytic", "name": "uniform"},
     "surface": {"finishing_pairs": 7, "finishing_lambda": 0.4, "finishing_mu": -0.45,
                 "normalised_frame": false, "radial_iterations": 12,
-                "radial_threshold_deg": 15.5, "radial_volume_weight": 0.2}})");
+                "radial_threshold_deg": 15.5, "radial_volume_weight": 0.2,
+                "radial_volume_weight_hard": 0.3}})");
   EXPECT_EQ(s.surface.finishing_pairs, 7);
   EXPECT_EQ(s.surface.finishing_lambda, 0.4);
   EXPECT_EQ(s.surface.finishing_mu, -0.45);
@@ -36,6 +37,7 @@ TEST_F(SceneSurfaceSmoothing, KeysAreReadAndWrittenBack) {
   EXPECT_EQ(s.surface.radial_iterations, 12);
   EXPECT_EQ(s.surface.radial_threshold_deg, 15.5);
   EXPECT_EQ(s.surface.radial_volume_weight, 0.2);
+  EXPECT_EQ(s.surface.radial_volume_weight_hard, 0.3);
 
   const std::filesystem::path again = dir_ / "again.json";
   save_scene(s, again);
@@ -47,6 +49,7 @@ TEST_F(SceneSurfaceSmoothing, KeysAreReadAndWrittenBack) {
   EXPECT_EQ(t.surface.radial_iterations, 12);
   EXPECT_EQ(t.surface.radial_threshold_deg, 15.5);
   EXPECT_EQ(t.surface.radial_volume_weight, 0.2);
+  EXPECT_EQ(t.surface.radial_volume_weight_hard, 0.3);
 }
 
 TEST_F(SceneSurfaceSmoothing, DefaultsAreTheLibrarys) {
@@ -59,6 +62,7 @@ TEST_F(SceneSurfaceSmoothing, DefaultsAreTheLibrarys) {
   EXPECT_EQ(s.surface.radial_iterations, d.radial_iterations);
   EXPECT_EQ(s.surface.radial_threshold_deg, d.radial_threshold_deg);
   EXPECT_EQ(s.surface.radial_volume_weight, d.radial_volume_weight);
+  EXPECT_EQ(s.surface.radial_volume_weight_hard, d.radial_volume_weight_hard);
 }
 
 TEST_F(SceneSurfaceSmoothing, OutOfRangeValuesNameTheirKey) {
@@ -71,10 +75,12 @@ TEST_F(SceneSurfaceSmoothing, OutOfRangeValuesNameTheirKey) {
                {R"("radial_iterations": -3)", "surface.radial_iterations"},
                {R"("radial_threshold_deg": 90)", "surface.radial_threshold_deg"},
                {R"("radial_volume_weight": -1)", "surface.radial_volume_weight"},
+               {R"("radial_volume_weight_hard": -1)", "surface.radial_volume_weight_hard"},
                {R"("normalised_frame": 3)", "surface.normalised_frame"}};
   for (const auto& c : cases) {
     const std::string text = std::string(R"({"field": {"type": "analytic", "name": "uniform"},
-      "surface": {)") + c.surface + "}}";
+      "surface": {)") + c.surface +
+                             "}}";
     try {
       load(text);
       ADD_FAILURE() << "no error for " << c.surface;
