@@ -33,8 +33,7 @@ struct AdaptiveScratch {
   std::vector<std::array<Vec2, 3>> uv, next_uv;
   // Edges of the current mesh: sorted half-edges, edge ends, triangles, side -> edge.
   std::vector<std::array<int, 4>> half;  // (low, high, triangle, side)
-  std::vector<std::array<int, 4>> half_unsorted;
-  std::vector<int> bucket;  // half-edges by low end: offsets per vertex
+  std::vector<int> bucket;               // half-edges by low end: offsets per vertex
   std::vector<std::array<int, 2>> edges, edge_tris;
   std::vector<int> side_edge;  // 3 t + k: the edge of side k (corners k, k + 1) of triangle t
   std::vector<double> angle;   // degrees, per edge
@@ -95,19 +94,19 @@ void build_edges(AdaptiveScratch& s) {
   // order within a vertex, and an insertion sort by the high end among its few half-edges
   // (about the valence) is stable. Linear, where std::sort of the 3 T half-edges was a quarter
   // of the refinement's time (docs/adaptive-subdivision.md, "The default").
-  s.half_unsorted.resize(3 * nt);
   s.bucket.assign(nv + 1, 0);
+  for (const Tri& t : s.tris) {
+    for (int k = 0; k < 3; ++k) ++s.bucket[std::min(t[k], t[(k + 1) % 3]) + 1];
+  }
+  for (int v = 0; v < nv; ++v) s.bucket[v + 1] += s.bucket[v];
+  s.half.resize(3 * nt);
   for (int t = 0; t < nt; ++t) {
     for (int k = 0; k < 3; ++k) {
       const int a = s.tris[t][k], b = s.tris[t][(k + 1) % 3];
       const int lo = std::min(a, b);
-      s.half_unsorted[3 * t + k] = {lo, std::max(a, b), t, k};
-      ++s.bucket[lo + 1];
+      s.half[s.bucket[lo]++] = {lo, std::max(a, b), t, k};
     }
   }
-  for (int v = 0; v < nv; ++v) s.bucket[v + 1] += s.bucket[v];
-  s.half.resize(3 * nt);
-  for (const auto& h : s.half_unsorted) s.half[s.bucket[h[0]]++] = h;
   // s.bucket[v] is now the end of vertex v's run, which starts at s.bucket[v - 1] (0 for v = 0).
   for (int v = 0, begin = 0; v < nv; begin = s.bucket[v++]) {
     for (int i = begin + 1; i < s.bucket[v]; ++i) {
@@ -375,7 +374,7 @@ void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w) {
   for (auto* p : {&s.patch, &s.next_patch}) p->reserve(t);
   for (auto* p : {&s.uv, &s.next_uv}) p->reserve(t);
   s.red.reserve(t);
-  for (auto* p : {&s.half, &s.half_unsorted}) p->reserve(3 * t);
+  s.half.reserve(3 * t);
   s.bucket.reserve(v + 1);
   s.side_edge.reserve(3 * t);
   s.topo.levels.resize(1);

@@ -98,13 +98,8 @@ TEST(Cli, SurfaceOptionsAndFormats) {
   const Result n = run("surface --preset twisted --depth 1 --fairing none --out " + out);
   ASSERT_EQ(n.code, 0) << n.out;
   EXPECT_EQ(io::read_mesh(out).triangles.size(), 192u);
-  // --uniform and --adaptive together, and --adaptive at depth 0, are refused.
-  const Result both = run("surface --uniform --adaptive");
-  EXPECT_NE(both.code, 0);
-  EXPECT_TRUE(contains(both.out, "--adaptive and --uniform")) << both.out;
-  const Result zero = run("surface --adaptive --depth 0");
-  EXPECT_NE(zero.code, 0);
-  EXPECT_TRUE(contains(zero.out, "--adaptive needs --depth 1 or more")) << zero.out;
+  // Depth 0 with the default (adaptive) options is the control mesh; --adaptive there, and
+  // --adaptive with --uniform, are refused (Cli.BadInputGivesAClearErrorAndExitCode1).
   EXPECT_EQ(run("surface --depth 0").code, 0);
 }
 
@@ -135,6 +130,8 @@ TEST(Cli, BadInputGivesAClearErrorAndExitCode1) {
       {"surface --cell \"0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 zero 1 1\"",
        "--cell: number 22 (a 4-character token) is not a number"},
       {"surface --cell \"1 2 3\"", "expected 24 numbers"},
+      {"surface --uniform --adaptive", "--adaptive and --uniform: give one of them"},
+      {"surface --adaptive --depth 0", "--adaptive needs --depth 1 or more"},
       {"surface --cell-file " + (d / "short.txt").string(), "short.txt: expected 24 numbers"},
       {"surface --cell-file " + (d / "missing.txt").string(), "missing.txt"},
       {"surface --cell \"0 0 0 0 1 0 1 1 0 1 0 0 0 0 1 0 1 1 1 1 1 1 0 1\"", "inverted cell"},
