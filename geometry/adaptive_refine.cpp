@@ -36,7 +36,9 @@ struct AdaptiveScratch {
   std::vector<int> bucket;               // half-edges by low end: offsets per vertex
   std::vector<std::array<int, 2>> edges, edge_tris;
   std::vector<int> side_edge;  // 3 t + k: the edge of side k (corners k, k + 1) of triangle t
-  std::vector<double> angle;   // degrees, per edge
+  // Per edge, the cosine of its neighbour angle: the rounds order and threshold edges by it and
+  // take the arccosine of the smallest only (an arccosine an edge was 6% of the default bubble).
+  std::vector<double> cosine;
   std::vector<int> candidates, midpoint;
   std::vector<std::uint8_t> red, split;
   // The radial smoothing's view of the refined mesh.
@@ -75,19 +77,25 @@ const SharedEdges& shared_edges() {
   return table;
 }
 
-double angle_deg(const Vec3& n0, const Vec3& n1) {
+// The cosine of the angle between two triangles' area vectors; -1 (180 degrees) when one is
+// degenerate.
+double cosine(const Vec3& n0, const Vec3& n1) {
   const double l = n0.norm() * n1.norm();
-  if (!(l > 0)) return 180.0;
-  return std::acos(std::clamp(n0.dot(n1) / l, -1.0, 1.0)) * (180.0 / M_PI);
+  if (!(l > 0)) return -1.0;
+  return std::clamp(n0.dot(n1) / l, -1.0, 1.0);
+}
+
+double degrees(double cosine) {
+  return std::acos(cosine) * (180.0 / M_PI);
 }
 
 Vec3 area_vector(const std::vector<Vec3>& p, const Tri& t) {
   return (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
 }
 
-// The edges of the closed mesh s.tris (every edge has exactly two triangles), their triangles and
-// the angle between those triangles' normals.
-void build_edges(AdaptiveScratch& s) {
+// The edges of the closed mesh s.tris (every edge has exactly two triangles), their triangles and,
+// with `cosines`, the cosine of the angle between those triangles' normals.
+void build_edges(AdaptiveScratch& s, bool cosines) {
   const int nt = static_cast<int>(s.tris.size());
   const int nv = static_cast<int>(s.pos.size());
   // Sorted by (low, high, triangle, side): a counting sort by the low end keeps the triangle
@@ -120,7 +128,7 @@ void build_edges(AdaptiveScratch& s) {
   s.edges.resize(ne);
   s.edge_tris.resize(ne);
   s.side_edge.resize(3 * nt);
-  s.angle.resize(ne);
+  s.cosine.resize(cosines ? ne : 0);
   for (int e = 0; e < ne; ++e) {
     const auto& h0 = s.half[2 * e];
     const auto& h1 = s.half[2 * e + 1];
@@ -128,7 +136,9 @@ void build_edges(AdaptiveScratch& s) {
     s.edge_tris[e] = {h0[2], h1[2]};
     s.side_edge[3 * h0[2] + h0[3]] = e;
     s.side_edge[3 * h1[2] + h1[3]] = e;
-    s.angle[e] = angle_deg(area_vector(s.pos, s.tris[h0[2]]), area_vector(s.pos, s.tris[h1[2]]));
+    if (cosines) {
+      s.cosine[e] = cosine(area_vector(s.pos, s.tris[h0[2]]), area_vector(s.pos, s.tris[h1[2]]));
+    }
   }
 }
 
@@ -171,12 +181,12 @@ int close_red(AdaptiveScratch& s) {
 // The largest neighbour angle of the refined surface `out`, whose edges and their triangles
 // radial_view put in s.topo and s.plan.
 double refined_largest_angle(const AdaptiveScratch& s, const Surface& out) {
-  double largest = 0;
+  double smallest = 1;
   for (const auto& two : s.plan.edge_triangles) {
-    largest = std::max(largest, angle_deg(area_vector(out.positions, out.triangles[two[0]]),
-                                          area_vector(out.positions, out.triangles[two[1]])));
+    smallest = std::min(smallest, cosine(area_vector(out.positions, out.triangles[two[0]]),
+                                         area_vector(out.positions, out.triangles[two[1]])));
   }
-  return largest;
+  return degrees(smallest);
 }
 
 // Marks red the two triangles of each of the first k candidate edges, then closes; returns the
@@ -193,18 +203,20 @@ int mark(AdaptiveScratch& s, int k) {
 // One round: the edges bending above the threshold, worst first, as many as the budget allows.
 // False when none is refined. `largest` gets the largest angle of the mesh before the round.
 bool refine_round(const AdaptiveOptions& a, int budget, AdaptiveScratch& s, double& largest) {
-  build_edges(s);
+  build_edges(s, true);
   s.candidates.clear();
-  largest = 0;
+  const double cos_threshold = std::cos(a.angle_threshold_deg * (M_PI / 180.0));
+  double smallest = 1;
   for (int e = 0; e < static_cast<int>(s.edges.size()); ++e) {
-    largest = std::max(largest, s.angle[e]);
-    if (s.angle[e] > a.angle_threshold_deg) s.candidates.push_back(e);
+    smallest = std::min(smallest, s.cosine[e]);
+    if (s.cosine[e] < cos_threshold) s.candidates.push_back(e);
   }
+  largest = degrees(smallest);
   if (s.candidates.empty()) return false;
-  // Ties by edge index, the order stable_sort kept; std::sort needs no buffer (stable_sort
-  // allocates one, and this runs per bubble per step).
+  // Worst first, ties by edge index, the order stable_sort kept; std::sort needs no buffer
+  // (stable_sort allocates one, and this runs per bubble per step).
   std::sort(s.candidates.begin(), s.candidates.end(), [&](int x, int y) {
-    return s.angle[x] > s.angle[y] || (s.angle[x] == s.angle[y] && x < y);
+    return s.cosine[x] < s.cosine[y] || (s.cosine[x] == s.cosine[y] && x < y);
   });
   // The count grows with k: the largest k within the budget, by bisection.
   int lo = 0, hi = static_cast<int>(s.candidates.size());
@@ -277,7 +289,7 @@ bool refine_round(const AdaptiveOptions& a, int budget, AdaptiveScratch& s, doub
 // The radial smoothing's view of the refined mesh: a one-level topology and the index tables of
 // DepthPlan (fairing_pass.h) that radial_smoothing reads.
 void radial_view(AdaptiveScratch& s) {
-  build_edges(s);
+  build_edges(s, false);
   const int n = static_cast<int>(s.pos.size());
   const int nt = static_cast<int>(s.tris.size());
   const int ne = static_cast<int>(s.edges.size());
@@ -384,7 +396,7 @@ void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w) {
   L.ring.reserve(2 * e);
   for (auto* p : {&s.edges, &L.edges}) p->reserve(e);
   for (auto* p : {&s.edge_tris, &s.plan.edge_triangles}) p->reserve(e);
-  s.angle.reserve(e);
+  s.cosine.reserve(e);
   for (auto* p : {&s.candidates, &s.midpoint}) p->reserve(e);
   s.split.reserve(e);
   for (auto* p : {&s.plan.tri_corner, &s.plan.tri_side_edge, &s.plan.tri_side_nbr}) {

@@ -12,6 +12,15 @@
 namespace bubbles::geometry::internal {
 namespace {
 
+// The descent's loops over the radii are compiled twice, for the baseline and for AVX2, chosen
+// with the kernels (RadialState::avx2): the helpers are always inlined into both. No FMA, and
+// the sums keep their order, so both give the same bits (as the kernels do). AVX2 measured
+// 1.10x on the default bubble (docs/performance.md).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define BUBBLES_DESCENT_AVX2 1
+#endif
+#define BUBBLES_DESCENT_INLINE __attribute__((always_inline)) inline
+
 // L-BFGS pairs kept: 3 to 10 measured within noise of each other; each pair costs two passes
 // over the radii in each loop of the recursion.
 constexpr int kMemory = 4;
@@ -35,7 +44,8 @@ constexpr double kTolerance = 3e-5;
 // bound must be held like its mirror image that rounded onto it, or the multilevel scale spreads
 // the difference to their neighbours (the cube's bubble lost its symmetry by 1e-5 that way). As
 // a factor rather than a branch: which vertices are held follows the data.
-inline double free_factor(const SurfaceWorkspace& w, const double* x, const double* g, int v) {
+BUBBLES_DESCENT_INLINE double free_factor(const SurfaceWorkspace& w, const double* x,
+                                          const double* g, int v) {
   constexpr double kOnBound = 1e-9;
   const double hi = w.radius_max[v];
   const bool held = (w.precond[v] == 0) |
@@ -50,7 +60,8 @@ inline double free_factor(const SurfaceWorkspace& w, const double* x, const doub
 // to the finest level's precond * g: the additive multilevel (BPX) form of the per-vertex scale.
 // Symmetric positive semi-definite, so a masked slope stays a descent direction. d may not alias
 // g.
-void scale_slope(const RadialLevels& h, int n, const double* precond, const double* g, double* d) {
+BUBBLES_DESCENT_INLINE void scale_slope(const RadialLevels& h, int n, const double* precond,
+                                        const double* g, double* d) {
   for (int v = 0; v < n; ++v) d[v] = precond[v] * g[v];
   if (h.levels == 0) return;
   const int first = h.top - h.levels;
@@ -92,7 +103,7 @@ struct Memory {
 
 // In four interleaved partial sums: one sum's chain of dependent additions was most of the
 // descent's own time.
-inline double dot(const double* __restrict a, const double* __restrict b, int n) {
+BUBBLES_DESCENT_INLINE double dot(const double* __restrict a, const double* __restrict b, int n) {
   double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   int v = 0;
   for (; v + 4 <= n; v += 4) {
@@ -108,8 +119,9 @@ inline double dot(const double* __restrict a, const double* __restrict b, int n)
 // The search direction into d from the slope g at x: minus the two-loop recursion over the
 // memory applied to the free vertices' slope, with gamma B as the initial inverse Hessian; held
 // vertices get 0. Returns g.d (negative for a descent direction).
-double direction(const RadialLevels& h, const SurfaceWorkspace& w, const double* x, const double* g,
-                 Memory& m, double* __restrict d) {
+BUBBLES_DESCENT_INLINE double direction(const RadialLevels& h, const SurfaceWorkspace& w,
+                                        const double* x, const double* g, Memory& m,
+                                        double* __restrict d) {
   const int n = m.n;
   double* __restrict free = m.free;
   double* __restrict q = m.q;
@@ -174,8 +186,11 @@ std::size_t radial_descent_scratch(int n) {
   return static_cast<std::size_t>(2 * kMemory + 2) * n;
 }
 
-int radial_descent(const RadialState& s, const RadialLevels& levels, int max_iterations,
-                   SlavedRadii* slaved, SurfaceWorkspace& w) {
+namespace {
+
+// radial_descent's body, inlined into its baseline and AVX2 versions.
+BUBBLES_DESCENT_INLINE int descend(const RadialState& s, const RadialLevels& levels,
+                                   int max_iterations, SlavedRadii* slaved, SurfaceWorkspace& w) {
   const int n = s.n;
   w.lbfgs.resize(radial_descent_scratch(n));
   Memory m;
@@ -250,6 +265,29 @@ int radial_descent(const RadialState& s, const RadialLevels& levels, int max_ite
     if (small == 2) break;
   }
   return evaluations;
+}
+
+int descend_portable(const RadialState& s, const RadialLevels& levels, int max_iterations,
+                     SlavedRadii* slaved, SurfaceWorkspace& w) {
+  return descend(s, levels, max_iterations, slaved, w);
+}
+
+#if defined(BUBBLES_DESCENT_AVX2)
+__attribute__((target("avx2"))) int descend_avx2(const RadialState& s, const RadialLevels& levels,
+                                                 int max_iterations, SlavedRadii* slaved,
+                                                 SurfaceWorkspace& w) {
+  return descend(s, levels, max_iterations, slaved, w);
+}
+#endif
+
+}  // namespace
+
+int radial_descent(const RadialState& s, const RadialLevels& levels, int max_iterations,
+                   SlavedRadii* slaved, SurfaceWorkspace& w) {
+#if defined(BUBBLES_DESCENT_AVX2)
+  if (s.avx2) return descend_avx2(s, levels, max_iterations, slaved, w);
+#endif
+  return descend_portable(s, levels, max_iterations, slaved, w);
 }
 
 }  // namespace bubbles::geometry::internal
