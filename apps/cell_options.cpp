@@ -136,7 +136,7 @@ const char* const kSurfaceOptionsHelp =
     "  --adaptive-threshold A refine edges whose neighbour angle exceeds A degrees (default 20)\n"
     "  --adaptive-rounds N    refinement rounds, 1..8 (default 3)\n"
     "  --adaptive-radial-iterations N  radial smoothing steps on the refined surface (default "
-    "100)\n";
+    "400)\n";
 
 void print_report(std::ostream& os, const g::VerifyReport& r) {
   os << "verification: " << r.verdict() << "\n"

@@ -50,8 +50,10 @@ struct AdaptiveOptions {
   /// Refinement rounds; each can split a triangle made by the one before. 1..8.
   int rounds = 3;
   /// Radial smoothing iterations at most on the refined surface (radial_threshold_deg and
-  /// radial_volume_weight as for the uniform one); >= 0.
-  int radial_iterations = 100;
+  /// radial_volume_weight as for the uniform one); 0..10000. Four times the uniform surface's:
+  /// most refined meshes converge within 100, slabs and reflex edges take up to 400
+  /// (docs/adaptive-subdivision.md, "Iterations").
+  int radial_iterations = 400;
 };
 
 struct SurfaceOptions {

@@ -182,7 +182,7 @@
         </Hints>
         <Documentation>Refinement rounds; each can split a triangle the one before made.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="AdaptiveRadialIterations" label="Adaptive Radial Iterations" command="SetAdaptiveRadialIterations" number_of_elements="1" default_values="100" panel_visibility="advanced">
+      <IntVectorProperty name="AdaptiveRadialIterations" label="Adaptive Radial Iterations" command="SetAdaptiveRadialIterations" number_of_elements="1" default_values="400" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="10000"/>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="AdaptiveSubdivision" value="1"/>

@@ -73,7 +73,7 @@ sb = StreamBubbles(Input=flow, Seeds=seeds, TimeStepSize=dt, NumberOfSteps=steps
 sb.Vectors = ["POINTS", "velocity"]
 td.check(sb.AdaptiveSubdivision == 1 and sb.AdaptiveMaxTriangles == 0 and
          sb.AdaptiveThreshold == 20 and sb.AdaptiveRounds == 3 and
-         sb.AdaptiveRadialIterations == 100, "adaptive properties default to the library's")
+         sb.AdaptiveRadialIterations == 400, "adaptive properties default to the library's")
 
 
 def output(time):

@@ -104,7 +104,7 @@ def surface(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted"
             hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
             containment_margin: float = 1e-6, adaptive: bool = True, max_triangles: int = 0,
             adaptive_threshold_deg: float = 20.0, adaptive_rounds: int = 3,
-            adaptive_radial_iterations: int = 100,
+            adaptive_radial_iterations: int = 400,
             observer: Optional[Observer] = None) -> Surface: ...
 def vertex_roles(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weighted",
                  iterations_per_level: int = 2, final_iterations: int = 0,
@@ -117,7 +117,7 @@ def vertex_roles(cell: ArrayLike, depth: int = 2, fairing: str = "curvature-weig
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
                  containment_margin: float = 1e-6, adaptive: bool = True,
                  max_triangles: int = 0, adaptive_threshold_deg: float = 20.0,
-                 adaptive_rounds: int = 3, adaptive_radial_iterations: int = 100,
+                 adaptive_rounds: int = 3, adaptive_radial_iterations: int = 400,
                  observer: Optional[Observer] = None) -> npt.NDArray[np.uint8]: ...
 def refined_control_positions(cell: ArrayLike, depth: int = 2) -> F64: ...
 def kernel_point(cell: ArrayLike) -> Optional[F64]: ...
@@ -301,7 +301,7 @@ class Simulation:
                  hibernate_face_centres: bool = True, hard_rule: str = "reflex-hex-edges",
                  containment_margin: float = 1e-6, adaptive: bool = True,
                  max_triangles: int = 0, adaptive_threshold_deg: float = 20.0,
-                 adaptive_rounds: int = 3, adaptive_radial_iterations: int = 100,
+                 adaptive_rounds: int = 3, adaptive_radial_iterations: int = 400,
                  observer: None = None) -> SurfaceBatch: ...
     def __len__(self) -> int: ...
 

@@ -41,7 +41,7 @@ def test_keywords_default_to_the_cpp_adaptive_options():
     uniform = bubbles.surface(cell, adaptive=False)
     assert not uniform.adaptive and uniform.uniform_vertex_count == bubbles.vertex_count(2)
     explicit = bubbles.surface(cell, adaptive=False, max_triangles=0, adaptive_threshold_deg=20.0,
-                               adaptive_rounds=3, adaptive_radial_iterations=100)
+                               adaptive_rounds=3, adaptive_radial_iterations=400)
     assert same_bits(explicit.vertices, uniform.vertices)
     # Adaptive subdivision is the default, as in the library.
     default = bubbles.surface(cell)
@@ -50,7 +50,7 @@ def test_keywords_default_to_the_cpp_adaptive_options():
     assert same_bits(a.vertices, default.vertices)
     assert np.array_equal(a.triangles, default.triangles)
     b = bubbles.surface(cell, adaptive=True, max_triangles=0, adaptive_threshold_deg=20.0,
-                        adaptive_rounds=3, adaptive_radial_iterations=100)
+                        adaptive_rounds=3, adaptive_radial_iterations=400)
     assert same_bits(a.vertices, b.vertices) and np.array_equal(a.triangles, b.triangles)
     # Each keyword reaches the library.
     for kw in (dict(max_triangles=1000), dict(adaptive_threshold_deg=40.0),

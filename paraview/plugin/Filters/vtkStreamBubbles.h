@@ -93,7 +93,7 @@ class BUBBLESSTREAMBUBBLES_EXPORT vtkStreamBubbles : public vtkPolyDataAlgorithm
   vtkGetMacro(AdaptiveThreshold, double);
   vtkSetMacro(AdaptiveRounds, int);  ///< 3
   vtkGetMacro(AdaptiveRounds, int);
-  vtkSetMacro(AdaptiveRadialIterations, int);  ///< 100
+  vtkSetMacro(AdaptiveRadialIterations, int);  ///< 400
   vtkGetMacro(AdaptiveRadialIterations, int);
   vtkSetMacro(InterpolateFlowArrays, bool);  ///< on: the Input's point arrays at the vertices
   vtkGetMacro(InterpolateFlowArrays, bool);
