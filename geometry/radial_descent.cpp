@@ -16,10 +16,14 @@ namespace {
 // with the kernels (RadialState::avx2): the helpers are always inlined into both. No FMA, and
 // the sums keep their order, so both give the same bits (as the kernels do). AVX2 measured
 // 1.10x on the default bubble (docs/performance.md).
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__GNUC__) || defined(__clang__)
+#define BUBBLES_DESCENT_INLINE __attribute__((always_inline)) inline
+#if defined(__x86_64__)
 #define BUBBLES_DESCENT_AVX2 1
 #endif
-#define BUBBLES_DESCENT_INLINE __attribute__((always_inline)) inline
+#else
+#define BUBBLES_DESCENT_INLINE inline
+#endif
 
 // L-BFGS pairs kept: 3 to 10 measured within noise of each other; each pair costs two passes
 // over the radii in each loop of the recursion.
