@@ -39,6 +39,10 @@ struct AdaptiveScratch {
   // Per edge, the cosine of its neighbour angle: the rounds order and threshold edges by it and
   // take the arccosine of the smallest only (an arccosine an edge was 6% of the default bubble).
   std::vector<double> cosine;
+  // Per triangle, its area vector and that vector's length (triangle_areas), so that an edge's
+  // cosine does not compute each of its triangles again for each of their three edges.
+  std::vector<Vec3> area;
+  std::vector<double> area_length;
   std::vector<int> candidates, midpoint;
   std::vector<std::uint8_t> red, split;
   // The radial smoothing's view of the refined mesh.
@@ -77,20 +81,28 @@ const SharedEdges& shared_edges() {
   return table;
 }
 
-// The cosine of the angle between two triangles' area vectors; -1 (180 degrees) when one is
-// degenerate.
-double cosine(const Vec3& n0, const Vec3& n1) {
-  const double l = n0.norm() * n1.norm();
+// The area vector and its length of every triangle of tris at the positions p, into s.area and
+// s.area_length.
+void triangle_areas(const std::vector<Vec3>& p, const std::vector<Tri>& tris, AdaptiveScratch& s) {
+  s.area.resize(tris.size());
+  s.area_length.resize(tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const Tri& q = tris[t];
+    s.area[t] = (p[q[1]] - p[q[0]]).cross(p[q[2]] - p[q[0]]);
+    s.area_length[t] = s.area[t].norm();
+  }
+}
+
+// The cosine of the angle between the area vectors of triangles a and b (triangle_areas first);
+// -1 (180 degrees) when one is degenerate.
+double cosine(const AdaptiveScratch& s, int a, int b) {
+  const double l = s.area_length[a] * s.area_length[b];
   if (!(l > 0)) return -1.0;
-  return std::clamp(n0.dot(n1) / l, -1.0, 1.0);
+  return std::clamp(s.area[a].dot(s.area[b]) / l, -1.0, 1.0);
 }
 
 double degrees(double cosine) {
   return std::acos(cosine) * (180.0 / M_PI);
-}
-
-Vec3 area_vector(const std::vector<Vec3>& p, const Tri& t) {
-  return (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
 }
 
 // The edges of the closed mesh s.tris (every edge has exactly two triangles), their triangles and,
@@ -129,6 +141,7 @@ void build_edges(AdaptiveScratch& s, bool cosines) {
   s.edge_tris.resize(ne);
   s.side_edge.resize(3 * nt);
   s.cosine.resize(cosines ? ne : 0);
+  if (cosines) triangle_areas(s.pos, s.tris, s);
   for (int e = 0; e < ne; ++e) {
     const auto& h0 = s.half[2 * e];
     const auto& h1 = s.half[2 * e + 1];
@@ -137,7 +150,7 @@ void build_edges(AdaptiveScratch& s, bool cosines) {
     s.side_edge[3 * h0[2] + h0[3]] = e;
     s.side_edge[3 * h1[2] + h1[3]] = e;
     if (cosines) {
-      s.cosine[e] = cosine(area_vector(s.pos, s.tris[h0[2]]), area_vector(s.pos, s.tris[h1[2]]));
+      s.cosine[e] = cosine(s, h0[2], h1[2]);
     }
   }
 }
@@ -180,11 +193,11 @@ int close_red(AdaptiveScratch& s) {
 
 // The largest neighbour angle of the refined surface `out`, whose edges and their triangles
 // radial_view put in s.topo and s.plan.
-double refined_largest_angle(const AdaptiveScratch& s, const Surface& out) {
+double refined_largest_angle(AdaptiveScratch& s, const Surface& out) {
+  triangle_areas(out.positions, out.triangles, s);
   double smallest = 1;
   for (const auto& two : s.plan.edge_triangles) {
-    smallest = std::min(smallest, cosine(area_vector(out.positions, out.triangles[two[0]]),
-                                         area_vector(out.positions, out.triangles[two[1]])));
+    smallest = std::min(smallest, cosine(s, two[0], two[1]));
   }
   return degrees(smallest);
 }
@@ -397,6 +410,8 @@ void reserve_for_budget(int budget, AdaptiveScratch& s, SurfaceWorkspace& w) {
   for (auto* p : {&s.edges, &L.edges}) p->reserve(e);
   for (auto* p : {&s.edge_tris, &s.plan.edge_triangles}) p->reserve(e);
   s.cosine.reserve(e);
+  s.area.reserve(t);
+  s.area_length.reserve(t);
   for (auto* p : {&s.candidates, &s.midpoint}) p->reserve(e);
   s.split.reserve(e);
   for (auto* p : {&s.plan.tri_corner, &s.plan.tri_side_edge, &s.plan.tri_side_nbr}) {
