@@ -27,7 +27,12 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # can neither name nor suppress them (its stack ends in "<unknown module>"). Address and UB
 # checks stay on for them.
 window_test='WindowPlaysStepsOnKeysAndScreenshotsDiffer|WindowShowsARunsOutputAndTheScreenshotKeyWritesIt'
-ctest --test-dir "$build" --output-on-failure -j2 -E "$window_test"
+# The three smoothness-statistics tests (medians over thousands of random cells) run in the
+# test command only: here they would repeat, 10 to 15 times slower, the code paths that the
+# containment sweeps (2,500 random cells of every kind, kept here) already run under the
+# sanitizers, and they were 1,091 of the step's 2,868 test-seconds (docs/reliability.md).
+statistics_test='Smoothness.DefaultBubblesHoldTheirLevelsOver2000CellsOfEachKind|Smoothness.DefaultIsSmootherThanTheFinishingAlone|AdaptiveRefine.IsSmootherThanUniformAndHoldsTheLevelsOfDocsFairing'
+ctest --test-dir "$build" --output-on-failure -j2 -E "$window_test|$statistics_test"
 ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
   ctest --test-dir "$build" --output-on-failure -R "$window_test"
 echo "sanitizer tests: $(($(date +%s) - built)) s"
