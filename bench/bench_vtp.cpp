@@ -100,9 +100,8 @@ int main(int argc, char** argv) {
   sim->build_surfaces(scene.surface, surfaces);
   io::BubblePolyDataBuilder builder;
   for (std::size_t i = 0; i < surfaces.size(); ++i) {
-    const auto& b = sim->bubbles()[sim->alive()[i]];
     builder.add(geometry::surface_triangles(surfaces[i]), surfaces[i].positions,
-                {b.id, b.volume, b.relative_volume(), b.speed, 0});
+                io::bubble_values(sim->bubbles()[sim->alive()[i]], 0.0));
   }
   const io::PolyData& d = builder.poly_data();
   const std::string dir = std::filesystem::temp_directory_path() / "bubbles_bench_vtp";

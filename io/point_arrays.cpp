@@ -20,8 +20,9 @@ constexpr const char* kPlyTaken[] = {"x",        "y",          "z",
                                      "texcoord", "vertex_indices", "bubble_id",
                                      "volume",   "relative_volume", "speed",
                                      "surface_volume", "colour_value"};
-constexpr const char* kVtpTaken[] = {"bubble_id", "volume", "relative_volume",
-                                     "speed",     "surface_volume", "Normals"};
+constexpr const char* kVtpTaken[] = {"bubble_id", "parent_id",       "erosions",
+                                     "volume",    "relative_volume", "speed",
+                                     "surface_volume", "Normals"};
 
 template <std::size_t N>
 bool taken(const std::string& name, const char* const (&list)[N]) {

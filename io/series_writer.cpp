@@ -245,13 +245,7 @@ StepReport SeriesWriter::write_step(const flow::Simulation& sim) {
     if (scene_.output.vtp) {
       vtp_.clear();
       for (std::size_t i = 0; i < alive.size(); ++i) {
-        const flow::Bubble& b = sim.bubbles()[alive[i]];
-        BubbleValues v;
-        v.id = b.id;
-        v.volume = b.volume;
-        v.relative_volume = b.relative_volume();
-        v.speed = b.speed;
-        v.surface_volume = surface_volumes_[i];
+        const BubbleValues v = bubble_values(sim.bubbles()[alive[i]], surface_volumes_[i]);
         std::vector<const double*> point_values;
         for (const auto& a : vertex_values_) point_values.push_back(a.data() + first_vertex[i]);
         vtp_.add(geometry::surface_triangles(surfaces_[i]), surfaces_[i].positions, v,

@@ -22,6 +22,8 @@
 #include "io/atomic_file.h"
 
 namespace bubbles::flow {
+struct Bubble;
+struct RecordedBubble;
 struct TracePolyline;
 struct TraceMesh;
 }  // namespace bubbles::flow
@@ -102,12 +104,20 @@ struct BubbleValues {
   double relative_volume = 1;  ///< V / V0
   double speed = 0;            ///< mean corner speed; NaN allowed (no valid sample)
   double surface_volume = 0;   ///< the volume the bubble's surface encloses (below `volume`)
+  std::int64_t parent = -1;    ///< the parent's id; -1 for a seed
+  int erosions = 0;            ///< erode events of the bubble so far
 };
 
+/// A live bubble's values (`bubbles run`'s .vtp) and a recorded one's (the ParaView filter's
+/// output), with `surface_volume` the volume its surface encloses (geometry::enclosed_volume).
+/// Pure; thread-safe.
+BubbleValues bubble_values(const flow::Bubble& bubble, double surface_volume);
+BubbleValues bubble_values(const flow::RecordedBubble& bubble, double surface_volume);
+
 /// Appends many bubble surfaces into one PolyData (one .vtp per output step): the triangles of
-/// each bubble's topology level, with point arrays `bubble_id` (Int64), `volume` (the cell's
-/// volume), `relative_volume`, `speed`, `surface_volume` (Float64, the bubble's value at each of
-/// its points) and `Normals`
+/// each bubble's topology level, with point arrays `bubble_id`, `parent_id` (Int64), `erosions`
+/// (Int32), `volume` (the cell's volume), `relative_volume`, `speed`, `surface_volume` (Float64;
+/// all of these the bubble's value at each of its points) and `Normals`
 /// (Float32, area-weighted vertex normals of the bubble's triangles, unit length, zero where a
 /// vertex has only degenerate triangles; the active normals), then the point arrays of
 /// set_point_arrays() (per vertex). Stateful because the PolyData's

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "flow/recording.h"
+#include "flow/simulation.h"
 #include "flow/traces.h"
 #include "geometry/exceptions.h"
 #include "io/vtk_xml.h"
@@ -30,6 +32,8 @@ void require_same_length(const char* fn, const std::string& what, std::size_t n,
 namespace {
 enum BubbleArray : std::size_t {
   kId,
+  kParent,
+  kErosions,
   kVolume,
   kRelativeVolume,
   kSpeed,
@@ -37,11 +41,34 @@ enum BubbleArray : std::size_t {
   kNormals,
   kArrays
 };
+
+template <class B>
+BubbleValues values_of(const B& b, double surface_volume) {
+  BubbleValues v;
+  v.id = b.id;
+  v.parent = b.parent;
+  v.erosions = b.erosions;
+  v.volume = b.volume;
+  v.relative_volume = b.relative_volume();
+  v.speed = b.speed;
+  v.surface_volume = surface_volume;
+  return v;
+}
+}  // namespace
+
+BubbleValues bubble_values(const flow::Bubble& bubble, double surface_volume) {
+  return values_of(bubble, surface_volume);
+}
+
+BubbleValues bubble_values(const flow::RecordedBubble& bubble, double surface_volume) {
+  return values_of(bubble, surface_volume);
 }
 
 BubblePolyDataBuilder::BubblePolyDataBuilder() {
   data_.point_data.resize(kArrays);
   data_.point_data[kId] = integer_array("bubble_id", {});
+  data_.point_data[kParent] = integer_array("parent_id", {});
+  data_.point_data[kErosions] = integer_array("erosions", {}, 1, VtkType::int32);
   data_.point_data[kVolume] = real_array("volume", {});
   data_.point_data[kRelativeVolume] = real_array("relative_volume", {});
   data_.point_data[kSpeed] = real_array("speed", {});
@@ -85,7 +112,7 @@ void BubblePolyDataBuilder::reserve(std::size_t bubbles, std::size_t vertices,
   const std::size_t nv = bubbles * vertices;
   data_.points.reserve(nv);
   data_.triangles.reserve(bubbles * triangles);
-  data_.point_data[kId].integers.reserve(nv);
+  for (std::size_t k : {kId, kParent, kErosions}) data_.point_data[k].integers.reserve(nv);
   for (std::size_t k : {kVolume, kRelativeVolume, kSpeed, kSurfaceVolume})
     data_.point_data[k].reals.reserve(nv);
   data_.point_data[kNormals].reals.reserve(3 * nv);
@@ -141,7 +168,12 @@ void BubblePolyDataBuilder::add(const std::vector<Tri>& triangles,
     data_.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   }
   const std::size_t n = positions.size();
-  data_.point_data[kId].integers.insert(data_.point_data[kId].integers.end(), n, values.id);
+  const auto fill = [&](std::size_t k, std::int64_t value) {
+    data_.point_data[k].integers.insert(data_.point_data[k].integers.end(), n, value);
+  };
+  fill(kId, values.id);
+  fill(kParent, values.parent);
+  fill(kErosions, values.erosions);
   auto& vol = data_.point_data[kVolume].reals;
   vol.insert(vol.end(), n, values.volume);
   auto& rel = data_.point_data[kRelativeVolume].reals;

@@ -277,6 +277,57 @@ def check_run_outputs(bubbles, scenes):
     return checked
 
 
+def check_lineage(bubbles, scenes):
+    """The .vtp's parent_id and erosions, as VTK reads them, are each bubble's lineage and erode
+    count in events.jsonl: the split scene of Fig. 7 (a split, then erosions of the halves)."""
+    folder = tempfile.mkdtemp(prefix="bubbles_vtk_lineage_")
+    checked = 0
+    try:
+        subprocess.run([bubbles, "run", os.path.join(scenes, "fig07-split.json"), "--out", folder,
+                        "--quiet"], check=True)
+        parent, erodes = {}, []
+        with open(os.path.join(folder, "events.jsonl")) as f:
+            for line in f:
+                e = json.loads(line)
+                if e["kind"] == "seed":
+                    parent[e["bubble"]] = -1
+                elif e["kind"] in ("split", "break"):
+                    for c in e["children"]:
+                        parent[c] = e["bubble"]
+                elif e["kind"] == "erode":
+                    erodes.append((e["step"], e["bubble"]))
+        with_parent = with_erosions = 0
+        for name in sorted(n for n in os.listdir(folder) if n.endswith(".vtp")):
+            step = int(name[len("bubbles_"):-len(".vtp")])
+            out = read_vtp(os.path.join(folder, name))
+            pd = out.GetPointData()
+            arrays = {k: pd.GetArray(k) for k in ("bubble_id", "parent_id", "erosions")}
+            check(all(arrays.values()), f"fig07: {name}: bubble_id, parent_id and erosions read")
+            if not all(arrays.values()):
+                continue
+            check(type_matches(arrays["parent_id"], "Int64") and
+                  type_matches(arrays["erosions"], "Int32"),
+                  f"fig07: {name}: parent_id Int64, erosions Int32")
+            for v in range(out.GetNumberOfPoints()):
+                b = int(arrays["bubble_id"].GetValue(v))
+                p, n = int(arrays["parent_id"].GetValue(v)), int(arrays["erosions"].GetValue(v))
+                want = sum(1 for s, e in erodes if e == b and s <= step)
+                if p != parent.get(b) or n != want:
+                    check(False, f"fig07: {name}: vertex {v} of bubble {b}: parent_id {p}, "
+                                 f"erosions {n}; events.jsonl says {parent.get(b)} and {want}")
+                    break
+                with_parent += p >= 0
+                with_erosions += n > 0
+            checked += 1
+        message = (f"fig07: {checked} .vtp files agree with events.jsonl ({with_parent} vertices "
+                   f"of split children, {with_erosions} of eroded bubbles)")
+        check(with_parent > 0 and with_erosions > 0, message)
+        print(message)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return checked
+
+
 def check_point_array_run(bubbles, scenes):
     """A blunt-fin run coloured by the dataset's Pressure (colour.array) and writing its Density
     (output.point_arrays): VTK reads both as per-point arrays of every .vtp, Pressure the active
@@ -341,7 +392,7 @@ def main(argv):
         try:
             subprocess.run([argv[2], folder], check=True)
             checked = (check_folder(folder) + check_run_outputs(argv[4], argv[6]) +
-                       check_point_array_run(argv[4], argv[6]))
+                       check_point_array_run(argv[4], argv[6]) + check_lineage(argv[4], argv[6]))
         finally:
             shutil.rmtree(folder, ignore_errors=True)
     elif len(argv) == 3 and argv[1] == "--writer":

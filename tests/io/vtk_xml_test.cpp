@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "flow/recording.h"
+#include "flow/simulation.h"
 #include "flow/traces.h"
 #include "geometry/exceptions.h"
 #include "geometry/hex_cell.h"
@@ -320,8 +322,9 @@ TEST(BubblePolyData, SpreadsPerBubbleValuesAndComputesNormals) {
   const geometry::Surface a = cube_bubble(Vec3(0, 0, 0));
   const geometry::Surface b = cube_bubble(Vec3(5, 0, 0));
   BubblePolyDataBuilder builder;
-  builder.add(topo, a.positions, {42, 1.0, 1.0, 0.5});
-  builder.add(topo, b.positions, {(std::int64_t{1} << 40) + 1, 2.0, 0.75, std::nan("")});
+  builder.add(topo, a.positions, {42, 1.0, 1.0, 0.5});  // a seed: parent -1, no erosions
+  builder.add(topo, b.positions,
+              {(std::int64_t{1} << 40) + 1, 2.0, 0.75, std::nan(""), 0.5, 42, 3});
   const PolyData& d = builder.poly_data();
   ASSERT_EQ(builder.bubbles(), 2u);
   ASSERT_EQ(d.points.size(), 2u * nv);
@@ -336,6 +339,11 @@ TEST(BubblePolyData, SpreadsPerBubbleValuesAndComputesNormals) {
   EXPECT_EQ(p.point_data.at("Normals"), "Normals");
   const auto& id = p.find("PointData", "bubble_id");
   EXPECT_EQ(id.attrs.at("type"), "Int64");
+  const auto& parent = p.find("PointData", "parent_id");
+  EXPECT_EQ(parent.attrs.at("type"), "Int64");
+  const auto& erosions = p.find("PointData", "erosions");
+  EXPECT_EQ(erosions.attrs.at("type"), "Int32");
+  const auto& surface_volume = p.find("PointData", "surface_volume").reals;
   const auto& vol = p.find("PointData", "volume").reals;
   const auto& rel = p.find("PointData", "relative_volume").reals;
   const auto& speed = p.find("PointData", "speed").reals;
@@ -346,6 +354,9 @@ TEST(BubblePolyData, SpreadsPerBubbleValuesAndComputesNormals) {
   for (int v = 0; v < 2 * nv; ++v) {
     const bool first = v < nv;
     EXPECT_EQ(id.integers[v], first ? 42 : (std::int64_t{1} << 40) + 1);
+    EXPECT_EQ(parent.integers[v], first ? -1 : 42);
+    EXPECT_EQ(erosions.integers[v], first ? 0 : 3);
+    EXPECT_EQ(surface_volume[v], first ? 0.0 : 0.5);
     EXPECT_EQ(vol[v], first ? 1.0 : 2.0);
     EXPECT_EQ(rel[v], first ? 1.0 : 0.75);
     if (first) {
@@ -371,6 +382,32 @@ TEST(BubblePolyData, SpreadsPerBubbleValuesAndComputesNormals) {
   EXPECT_EQ(checked, 2 * (nv - 8 - 12 * 3));  // depth 1: 8 corners, 3 vertices per hex edge
 }
 
+TEST(BubblePolyData, ALiveAndARecordedBubbleGiveTheSameValues) {
+  flow::Bubble live;
+  live.id = 7;
+  live.parent = 3;
+  live.erosions = 2;
+  live.volume = 0.25;
+  live.initial_volume = 0.5;
+  live.speed = 1.5;
+  flow::RecordedBubble recorded;
+  recorded.id = live.id;
+  recorded.parent = live.parent;
+  recorded.erosions = live.erosions;
+  recorded.volume = live.volume;
+  recorded.initial_volume = live.initial_volume;
+  recorded.speed = live.speed;
+  for (const BubbleValues& v : {bubble_values(live, 0.125), bubble_values(recorded, 0.125)}) {
+    EXPECT_EQ(v.id, 7);
+    EXPECT_EQ(v.parent, 3);
+    EXPECT_EQ(v.erosions, 2);
+    EXPECT_EQ(v.volume, 0.25);
+    EXPECT_EQ(v.relative_volume, 0.5);
+    EXPECT_EQ(v.speed, 1.5);
+    EXPECT_EQ(v.surface_volume, 0.125);
+  }
+}
+
 TEST(BubblePolyData, ClearReusesMemoryAndBadInputLeavesItUnchanged) {
   const auto& topo = geometry::surface_topology(1);
   const geometry::Surface a = cube_bubble(Vec3(0, 0, 0));
@@ -378,14 +415,21 @@ TEST(BubblePolyData, ClearReusesMemoryAndBadInputLeavesItUnchanged) {
   builder.reserve(3, a.positions.size(), geometry::triangle_count(1));
   for (int i = 0; i < 3; ++i) builder.add(topo, a.positions, {i, 1, 1, 1});
   const Vec3* points = builder.poly_data().points.data();
-  const double* normals = builder.poly_data().point_data[5].reals.data();
+  // The 8 bubble arrays: bubble_id, parent_id, erosions, volume, relative_volume, speed,
+  // surface_volume, Normals.
+  ASSERT_EQ(builder.poly_data().point_data.size(), 8u);
+  ASSERT_EQ(builder.poly_data().point_data[7].name, "Normals");
+  ASSERT_EQ(builder.poly_data().point_data[1].name, "parent_id");
+  const double* normals = builder.poly_data().point_data[7].reals.data();
+  const std::int64_t* parents = builder.poly_data().point_data[1].integers.data();
   builder.clear();
   EXPECT_EQ(builder.bubbles(), 0u);
   EXPECT_TRUE(builder.poly_data().points.empty());
-  EXPECT_EQ(builder.poly_data().point_data.size(), 6u);
+  EXPECT_EQ(builder.poly_data().point_data.size(), 8u);
   for (int i = 0; i < 3; ++i) builder.add(topo, a.positions, {i, 1, 1, 1});
   EXPECT_EQ(builder.poly_data().points.data(), points);  // no reallocation
-  EXPECT_EQ(builder.poly_data().point_data[5].reals.data(), normals);
+  EXPECT_EQ(builder.poly_data().point_data[7].reals.data(), normals);
+  EXPECT_EQ(builder.poly_data().point_data[1].integers.data(), parents);
 
   std::vector<Vec3> wrong(a.positions.begin(), a.positions.end() - 1);
   EXPECT_THROW(builder.add(topo, wrong, {9, 1, 1, 1}), InvalidInput);

@@ -14,7 +14,10 @@
 #include "flow/bubble_surface.h"
 #include "flow/traces.h"
 #include "geometry/exceptions.h"
+#include "geometry/metrics.h"
 #include "geometry/topology.h"
+#include "io/vtk_xml.h"
+#include "vtk_poly_data.h"
 
 namespace bubbles::paraview {
 
@@ -33,75 +36,27 @@ vtkSmartPointer<Array> named(const char* name, vtkIdType n) {
 vtkSmartPointer<vtkPolyData> bubble_surfaces(const flow::RecordedStep& bubbles,
                                              const geometry::SurfaceOptions& options,
                                              int& must_break) {
-  // Each bubble's surface is kept until its points are copied out: an adaptive bubble has its own
-  // vertex and triangle counts (geometry::surface_triangles), so the offsets are known only
-  // after every surface is built.
+  // The surfaces and the volumes they enclose in parallel; then the same builder as the .vtp
+  // files of `bubbles run` (io/vtk_xml.h), so that both carry the same arrays.
   const std::size_t n_bubbles = bubbles.size();
   std::vector<geometry::Surface> surfaces(n_bubbles);
+  std::vector<double> enclosed(n_bubbles);
   tbb::enumerable_thread_specific<geometry::SurfaceWorkspace> workspaces;
   tbb::parallel_for(std::size_t(0), n_bubbles, [&](std::size_t b) {
-    flow::bubble_surface(bubbles[b].cell, options, workspaces.local(), surfaces[b]);
+    geometry::Surface& s = surfaces[b];
+    flow::bubble_surface(bubbles[b].cell, options, workspaces.local(), s);
+    enclosed[b] = geometry::enclosed_volume(s.positions, geometry::surface_triangles(s));
   });
   must_break = 0;
-  std::vector<vtkIdType> first_point(n_bubbles + 1, 0), first_cell(n_bubbles + 1, 0);
+  io::BubblePolyDataBuilder builder;
+  builder.reserve(n_bubbles, geometry::vertex_count(options.depth),
+                  geometry::triangle_count(options.depth));
   for (std::size_t b = 0; b < n_bubbles; ++b) {
     must_break += surfaces[b].status == geometry::SurfaceStatus::must_break;
-    first_point[b + 1] = first_point[b] + static_cast<vtkIdType>(surfaces[b].positions.size());
-    first_cell[b + 1] =
-        first_cell[b] + static_cast<vtkIdType>(geometry::surface_triangles(surfaces[b]).size());
+    builder.add(geometry::surface_triangles(surfaces[b]), surfaces[b].positions,
+                io::bubble_values(bubbles[b], enclosed[b]));
   }
-  const vtkIdType n_points = first_point[n_bubbles], n_cells = first_cell[n_bubbles];
-
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(n_points);
-  double* xyz = static_cast<double*>(points->GetVoidPointer(0));
-  auto offsets = vtkSmartPointer<vtkIdTypeArray>::New();
-  auto connectivity = vtkSmartPointer<vtkIdTypeArray>::New();
-  offsets->SetNumberOfValues(n_cells + 1);
-  connectivity->SetNumberOfValues(3 * n_cells);
-  vtkIdType* off = offsets->GetPointer(0);
-  vtkIdType* conn = connectivity->GetPointer(0);
-  tbb::parallel_for(std::size_t(0), n_bubbles, [&](std::size_t b) {
-    const geometry::Surface& s = surfaces[b];
-    double* out = xyz + 3 * first_point[b];
-    for (std::size_t v = 0; v < s.positions.size(); ++v)
-      for (int c = 0; c < 3; ++c) out[3 * v + c] = s.positions[v][c];
-    const auto& triangles = geometry::surface_triangles(s);
-    for (std::size_t t = 0; t < triangles.size(); ++t) {
-      const vtkIdType cell = first_cell[b] + static_cast<vtkIdType>(t);
-      off[cell] = 3 * cell;
-      for (int c = 0; c < 3; ++c) conn[3 * cell + c] = first_point[b] + triangles[t][c];
-    }
-  });
-  off[n_cells] = 3 * n_cells;
-  auto polys = vtkSmartPointer<vtkCellArray>::New();
-  polys->SetData(offsets, connectivity);
-
-  auto id = named<vtkIntArray>("bubble_id", n_points);
-  auto parent = named<vtkIntArray>("parent_id", n_points);
-  auto erosions = named<vtkIntArray>("erosions", n_points);
-  auto volume = named<vtkDoubleArray>("volume", n_points);
-  auto relative = named<vtkDoubleArray>("relative_volume", n_points);
-  auto speed = named<vtkDoubleArray>("speed", n_points);
-  for (std::size_t b = 0; b < n_bubbles; ++b) {
-    const flow::RecordedBubble& s = bubbles[b];
-    for (vtkIdType v = first_point[b]; v < first_point[b + 1]; ++v) {
-      id->SetValue(v, static_cast<int>(s.id));
-      parent->SetValue(v, static_cast<int>(s.parent));
-      erosions->SetValue(v, s.erosions);
-      volume->SetValue(v, s.volume);
-      relative->SetValue(v, s.relative_volume());
-      speed->SetValue(v, s.speed);
-    }
-  }
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->SetPoints(points);
-  out->SetPolys(polys);
-  for (vtkDataArray* a : {static_cast<vtkDataArray*>(id), static_cast<vtkDataArray*>(parent),
-                          static_cast<vtkDataArray*>(erosions), static_cast<vtkDataArray*>(volume),
-                          static_cast<vtkDataArray*>(relative), static_cast<vtkDataArray*>(speed)})
-    out->GetPointData()->AddArray(a);
+  auto out = to_vtk_poly_data(builder.poly_data());
   out->GetPointData()->SetActiveScalars("relative_volume");
   return out;
 }

@@ -12,11 +12,14 @@ namespace bubbles::paraview {
 
 /// The live bubbles of one step, in bubble order, each with its own points and triangles
 /// (geometry::surface_triangles: vertex_count(depth) points and triangle_count(depth) triangles
-/// for a uniform bubble, more for one refined by options.adaptive), with point arrays bubble_id, parent_id, erosions (int), volume,
-/// relative_volume, speed (double, the bubble's values on each of its vertices). Surfaces are
-/// built in parallel (oneTBB, one workspace per thread) by flow::bubble_surface. `must_break`
-/// counts the bubbles whose surface is the unfaired control surface (SurfaceStatus::must_break:
-/// not star-shaped, degenerate or inverted). Throws InvalidInput for bad options.
+/// for a uniform bubble, more for one refined by options.adaptive), built by the builder of
+/// `bubbles run`'s .vtp files (io::BubblePolyDataBuilder), so with its point arrays and their
+/// types: bubble_id, parent_id (Int64), erosions (Int32), volume, relative_volume, speed,
+/// surface_volume (Float64, the bubble's values on each of its vertices) and Normals (Float32,
+/// the active normals); the active scalars are relative_volume. Surfaces are built in parallel
+/// (oneTBB, one workspace per thread) by flow::bubble_surface. `must_break` counts the bubbles
+/// whose surface is the unfaired control surface (SurfaceStatus::must_break: not star-shaped,
+/// degenerate or inverted). Throws InvalidInput for bad options.
 vtkSmartPointer<vtkPolyData> bubble_surfaces(const flow::RecordedStep& bubbles,
                                              const geometry::SurfaceOptions& options,
                                              int& must_break);
