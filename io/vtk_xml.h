@@ -163,6 +163,28 @@ PolyData traces_poly_data(const std::vector<flow::TracePolyline>& lines);
 /// `time`, `speed` and `relative_volume`. Throws InvalidInput on mismatched scalar lengths.
 PolyData traces_poly_data(const flow::TraceMesh& mesh);
 
+/// What a piece of TracesPolyDataBuilder is (its `trace` array).
+enum class TraceKind : int { streamline = 0, ribbon = 1, tube = 2 };
+
+/// The traces of many bubbles in one piece (the ParaView filter's Traces output; `bubbles run`
+/// writes one file per bubble and kind, each a traces_poly_data piece): add() appends such a
+/// piece under its bubble and kind, with point arrays `bubble_id` (Int64), `trace` (Int32, the
+/// TraceKind), the piece's `time`, `speed`, `relative_volume` (Float64) and `corner` (Int32,
+/// the streamline's hex corner; -1 on a ribbon or tube). Keeps no cell arrays: its lines and
+/// triangles come from interleaved pieces, and VTK numbers all lines first. Not thread-safe.
+class TracesPolyDataBuilder {
+ public:
+  TracesPolyDataBuilder();
+  /// Appends `piece` (from traces_poly_data). Throws InvalidInput, the builder then unchanged,
+  /// when the piece lacks `time`, `speed` or `relative_volume` with one value per point, or a
+  /// cell names a point outside it.
+  void add(std::int64_t bubble, TraceKind kind, const PolyData& piece);
+  const PolyData& poly_data() const { return data_; }
+
+ private:
+  PolyData data_;
+};
+
 /// One dataset of a .pvd collection: a file (relative to the .pvd's folder, as ParaView
 /// resolves it) at a time step; `part` distinguishes several datasets of one step.
 struct PvdEntry {

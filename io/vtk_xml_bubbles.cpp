@@ -245,4 +245,78 @@ PolyData traces_poly_data(const flow::TraceMesh& mesh) {
   return d;
 }
 
+namespace {
+enum TraceArray : std::size_t {
+  kTraceBubble,
+  kTraceKind,
+  kTime,
+  kTraceSpeed,
+  kTraceRelative,
+  kCorner
+};
+
+const DataArray* piece_array(const PolyData& piece, const char* name, VtkType type) {
+  for (const DataArray& a : piece.point_data)
+    if (a.name == name && a.type == type && a.components == 1) return &a;
+  return nullptr;
+}
+}  // namespace
+
+TracesPolyDataBuilder::TracesPolyDataBuilder() {
+  data_.point_data = {integer_array("bubble_id", {}),
+                      integer_array("trace", {}, 1, VtkType::int32),
+                      real_array("time", {}),
+                      real_array("speed", {}),
+                      real_array("relative_volume", {}),
+                      integer_array("corner", {}, 1, VtkType::int32)};
+  data_.active_scalars = "speed";
+}
+
+void TracesPolyDataBuilder::add(std::int64_t bubble, TraceKind kind, const PolyData& piece) {
+  const std::size_t n = piece.points.size();
+  const std::string what = "TracesPolyDataBuilder::add: bubble " + std::to_string(bubble) + ": ";
+  const DataArray* values[3] = {piece_array(piece, "time", VtkType::float64),
+                                piece_array(piece, "speed", VtkType::float64),
+                                piece_array(piece, "relative_volume", VtkType::float64)};
+  for (const DataArray* a : values) {
+    if (a == nullptr || a->reals.size() != n)
+      throw InvalidInput(what + "the piece needs Float64 time, speed and relative_volume with " +
+                         std::to_string(n) + " values");
+  }
+  const DataArray* corner = piece_array(piece, "corner", VtkType::int32);
+  if (corner != nullptr && corner->integers.size() != n)
+    throw InvalidInput(what + "the piece's corner array has " +
+                       std::to_string(corner->integers.size()) + " values for " +
+                       std::to_string(n) + " points");
+  const auto inside = [&](int k) { return k >= 0 && static_cast<std::size_t>(k) < n; };
+  for (const auto& line : piece.lines)
+    for (int k : line)
+      if (!inside(k)) throw InvalidInput(what + "a line names point " + std::to_string(k));
+  for (const Tri& t : piece.triangles)
+    for (int k : t)
+      if (!inside(k)) throw InvalidInput(what + "a triangle names point " + std::to_string(k));
+  if (!piece.strips.empty()) throw InvalidInput(what + "trace pieces have no strips");
+
+  const int first = static_cast<int>(data_.points.size());
+  data_.points.insert(data_.points.end(), piece.points.begin(), piece.points.end());
+  for (const auto& line : piece.lines) {
+    data_.lines.emplace_back(line);
+    for (int& k : data_.lines.back()) k += first;
+  }
+  for (const Tri& t : piece.triangles)
+    data_.triangles.push_back({t[0] + first, t[1] + first, t[2] + first});
+  auto& pd = data_.point_data;
+  pd[kTraceBubble].integers.insert(pd[kTraceBubble].integers.end(), n, bubble);
+  pd[kTraceKind].integers.insert(pd[kTraceKind].integers.end(), n, static_cast<int>(kind));
+  for (std::size_t k = 0; k < 3; ++k) {
+    auto& to = pd[kTime + k].reals;
+    to.insert(to.end(), values[k]->reals.begin(), values[k]->reals.end());
+  }
+  auto& corners = pd[kCorner].integers;
+  if (corner != nullptr)
+    corners.insert(corners.end(), corner->integers.begin(), corner->integers.end());
+  else
+    corners.insert(corners.end(), n, -1);
+}
+
 }  // namespace bubbles::io

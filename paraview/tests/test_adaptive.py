@@ -175,6 +175,30 @@ td.check(filter_corners.shape == (8, 3) and np.array_equal(filter_starts, np.arr
 cli_lines = [f for f in os.listdir(out_dir) if f.startswith("streamlines")]
 cli_corners, cli_starts = line_ends(read_vtp(os.path.join(out_dir, sorted(cli_lines)[0])))
 td.check(np.array_equal(cli_starts, np.array(corners)), "the CLI's streamlines start there too")
+# One path: the filter's traces are the CLI's streamline pieces (io::traces_poly_data) with the
+# bubble's id and the trace kind added, with the types VTK's reader gives the CLI's file.
+cli_trace = read_vtp(os.path.join(out_dir, sorted(cli_lines)[0]))
+ours, theirs = traces.GetPointData(), cli_trace.GetPointData()
+our_names = {ours.GetArrayName(k) for k in range(ours.GetNumberOfArrays())}
+their_names = {theirs.GetArrayName(k) for k in range(theirs.GetNumberOfArrays())}
+td.check(our_names == their_names | {"bubble_id", "trace"} and "corner" in their_names,
+         "the filter's trace arrays %s are the CLI file's %s, bubble_id and trace"
+         % (sorted(our_names), sorted(their_names)))
+td.check(traces.GetNumberOfPoints() == cli_trace.GetNumberOfPoints(),
+         "the filter's streamlines have the CLI's %d points" % cli_trace.GetNumberOfPoints())
+for n in sorted(their_names):
+    a, b = ours.GetArray(n), theirs.GetArray(n)
+    x, y = vtk_to_numpy(a), vtk_to_numpy(b)
+    same_type = a.GetDataType() == b.GetDataType()
+    if n in ("corner", "time"):
+        agree, how = np.array_equal(x, y), "equal"
+    else:
+        agree = np.max(np.abs(x - y)) <= 1e-6 * max(1.0, np.max(np.abs(y)))
+        how = "within 1e-6"
+    td.check(same_type and agree, "trace array %s: %s in both, %s" % (n, b.GetDataTypeAsString(), how))
+td.check(np.all(vtk_to_numpy(ours.GetArray("trace")) == 0) and
+         np.all(vtk_to_numpy(ours.GetArray("bubble_id")) == 0),
+         "the streamlines are trace 0 of bubble 0")
 err = np.max(np.linalg.norm(filter_corners - cli_corners, axis=1))
 moved = np.linalg.norm(filter_corners.mean(axis=0) - np.mean(corners, axis=0))
 td.check(err < 1e-6 and moved > 0.5,

@@ -496,6 +496,55 @@ TEST(TracesPolyData, RibbonBecomesTriangles) {
   EXPECT_EQ(p.find("PointData", "relative_volume").reals, ribbon.relative_volume);
 }
 
+TEST(TracesPolyData, ManyBubblesPiecesInOneWithTheirIdsAndKinds) {
+  const flow::BubbleHistory h = straight_history(4);
+  const PolyData lines = traces_poly_data(flow::streamlines(h));
+  const PolyData ribbon = traces_poly_data(flow::stream_ribbon(h, 0, 1));
+  TracesPolyDataBuilder b;
+  b.add(5, TraceKind::streamline, lines);
+  b.add(std::int64_t{1} << 40, TraceKind::ribbon, ribbon);
+  const PolyData& d = b.poly_data();
+  ASSERT_EQ(d.points.size(), lines.points.size() + ribbon.points.size());
+  ASSERT_EQ(d.lines.size(), 8u);
+  ASSERT_EQ(d.triangles.size(), ribbon.triangles.size());
+  EXPECT_EQ(d.lines[3], lines.lines[3]);
+  const int first = static_cast<int>(lines.points.size());
+  for (std::size_t t = 0; t < d.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(d.triangles[t][k], ribbon.triangles[t][k] + first);
+  const ParsedVtp p = parse_vtp(to_vtp(d));
+  const auto& id = p.find("PointData", "bubble_id");
+  const auto& kind = p.find("PointData", "trace");
+  const auto& corner = p.find("PointData", "corner");
+  EXPECT_EQ(id.attrs.at("type"), "Int64");
+  EXPECT_EQ(kind.attrs.at("type"), "Int32");
+  EXPECT_EQ(corner.attrs.at("type"), "Int32");
+  const auto& time = p.find("PointData", "time").reals;
+  const auto& rel = p.find("PointData", "relative_volume").reals;
+  for (std::size_t v = 0; v < d.points.size(); ++v) {
+    const bool line = static_cast<int>(v) < first;
+    EXPECT_EQ(id.integers[v], line ? 5 : std::int64_t{1} << 40);
+    EXPECT_EQ(kind.integers[v], line ? 0 : 1);
+    EXPECT_EQ(corner.integers[v], line ? lines.point_data[3].integers[v] : -1);
+    const PolyData& from = line ? lines : ribbon;
+    const std::size_t w = line ? v : v - first;
+    EXPECT_EQ(time[v], from.point_data[0].reals[w]);
+    EXPECT_EQ(rel[v], from.point_data[2].reals[w]);
+  }
+  EXPECT_TRUE(d.cell_data.empty());
+  EXPECT_THROW(p.find("CellData", "corner"), std::runtime_error);
+  EXPECT_EQ(d.active_scalars, "speed");
+
+  // A piece without its scalars, or with a cell outside it, leaves the builder unchanged.
+  PolyData bad = ribbon;
+  bad.point_data.pop_back();
+  EXPECT_THROW(b.add(6, TraceKind::tube, bad), InvalidInput);
+  bad = ribbon;
+  bad.triangles[0][1] = static_cast<int>(bad.points.size());
+  EXPECT_THROW(b.add(6, TraceKind::tube, bad), InvalidInput);
+  EXPECT_EQ(b.poly_data().points.size(), d.points.size());
+  EXPECT_EQ(b.poly_data().point_data[0].integers.size(), d.points.size());
+}
+
 TEST_F(VtkXmlTest, PvdListsEntriesExactlyAndEscapesNames) {
   PolyData d;
   d.points = {Vec3(0, 0, 0)};

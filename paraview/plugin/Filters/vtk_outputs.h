@@ -31,9 +31,11 @@ struct TraceSettings {
 };
 
 /// The traces of every bubble of this rank alive at some step <= `step`, from its birth to
-/// `step` (or its end): polylines and triangles, with point arrays bubble_id, trace (0
-/// streamline, 1 ribbon, 2 tube), time, speed, relative_volume. Throws InvalidInput for an edge
-/// or face out of range.
+/// `step` (or its end): polylines and triangles, the pieces `bubbles run` writes one file each
+/// (io::traces_poly_data) in one dataset by io::TracesPolyDataBuilder, with point arrays
+/// bubble_id (Int64), trace (Int32: 0 streamline, 1 ribbon, 2 tube), time, speed,
+/// relative_volume (Float64; speed the active scalars) and corner (Int32, -1 off streamlines).
+/// Throws InvalidInput for an edge or face out of range.
 vtkSmartPointer<vtkPolyData> bubble_traces(const RunRecord& record, int step,
                                            const TraceSettings& settings);
 
