@@ -168,6 +168,10 @@ void validate(const SurfaceOptions& o) {
     throw InvalidInput("radial_volume_weight_hard " + std::to_string(o.radial_volume_weight_hard) +
                        " must lie in [0, 100]");
   }
+  if (o.refinish_rounds < 0 || o.refinish_rounds > 100) {
+    throw InvalidInput("refinish_rounds " + std::to_string(o.refinish_rounds) +
+                       " must lie in 0..100");
+  }
   if (!(o.sliver_edge_ratio >= 0 && o.sliver_edge_ratio <= 0.5)) {
     throw InvalidInput("sliver_edge_ratio " + std::to_string(o.sliver_edge_ratio) +
                        " must lie in [0, 0.5]");
@@ -521,6 +525,20 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   const double push = radial_volume_weight_for(o, w.fixed);
   if (radial) {
     radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, o.radial_iterations, push, w, out);
+    // Refinishing (docs/fairing.md): the finishing again, in the cell's frame (its own rays for
+    // the sliver vertices, as the normalised frame had), then the radial smoothing from there.
+    if (o.refinish_rounds > 0 && !frame.rays.empty()) {
+      internal::add_dependent_rays(topo, plan.cone, w.fixed, cell_frame);
+    }
+    for (int round = 0; round < o.refinish_rounds; ++round) {
+      for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
+        const bool last = i == 2 * o.finishing_pairs - 1;
+        const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
+        fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), cell_frame, o, w, out);
+      }
+      radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, o.radial_iterations, push, w,
+                       out);
+    }
   }
   if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, push, o, w, out);
 }

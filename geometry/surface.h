@@ -93,6 +93,14 @@ struct SurfaceOptions {
   /// around the valley in with them, which costs volume (docs/fairing.md, "Reflex edges'
   /// volume"). 0..100.
   double radial_volume_weight_hard = 0.04;
+  /// Rounds of the finishing and the radial smoothing again after the radial smoothing (not in
+  /// the paper, docs/fairing.md "Refinishing"): the finishing's pairs, now in the cell's frame
+  /// and so with the real geometry's tangential moves, then the radial smoothing from there. The
+  /// passes keep the cones and the orientation guard, so the guarantees below hold unchanged;
+  /// the observer is not called for them. Needs radial_iterations > 0. 0..100; 0 (the default)
+  /// turns it off. Measured: smoother slabs, reflex and cube-like cells at about 1.3 times the
+  /// default's time.
+  int refinish_rounds = 0;
   /// Collapsed hex edges (not in the paper, docs/fairing.md "Collapsed hex edges"): a control
   /// triangle whose shortest side is below this fraction of its longest is a sliver (a nearly
   /// collapsed hex edge, a face collapsed to a segment). The vertices born on slivers move only

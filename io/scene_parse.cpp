@@ -261,7 +261,7 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
               {"depth", "fairing", "iterations_per_level", "final_iterations", "finishing_pairs",
                "finishing_lambda", "finishing_mu", "normalised_frame", "radial_iterations",
                "radial_threshold_deg", "radial_volume_weight", "radial_volume_weight_hard",
-               "sliver_edge_ratio", "lambda", "hibernate_face_centres", "hard_rule",
+               "refinish_rounds", "sliver_edge_ratio", "lambda", "hibernate_face_centres", "hard_rule",
                "containment_margin", "adaptive"});
   geometry::SurfaceOptions& so = s.surface;
   so.depth = o.int_range("depth", so.depth, 0, geometry::kMaxDepth);
@@ -295,6 +295,7 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
   so.radial_volume_weight = o.nonneg("radial_volume_weight", so.radial_volume_weight);
   so.radial_volume_weight_hard =
       o.nonneg("radial_volume_weight_hard", so.radial_volume_weight_hard);
+  so.refinish_rounds = o.int_range("refinish_rounds", so.refinish_rounds, 0, 100);
   if (const json* r = o.find("sliver_edge_ratio")) {
     so.sliver_edge_ratio = number(c, *r, o.key("sliver_edge_ratio"));
     require(c, o.key("sliver_edge_ratio"), so.sliver_edge_ratio >= 0 && so.sliver_edge_ratio <= 0.5,

@@ -259,6 +259,7 @@ json scene_json(const Scene& s, const fs::path& dir) {
                   {"radial_threshold_deg", so.radial_threshold_deg},
                   {"radial_volume_weight", so.radial_volume_weight},
                   {"radial_volume_weight_hard", so.radial_volume_weight_hard},
+                  {"refinish_rounds", so.refinish_rounds},
                   {"sliver_edge_ratio", so.sliver_edge_ratio},
                   {"lambda", so.lambda},
                   {"hibernate_face_centres", so.hibernate_face_centres},

@@ -66,6 +66,7 @@ py::dict surface_kwargs(const geometry::SurfaceOptions& o) {
       "radial_threshold_deg"_a = o.radial_threshold_deg,
       "radial_volume_weight"_a = o.radial_volume_weight,
       "radial_volume_weight_hard"_a = o.radial_volume_weight_hard,
+      "refinish_rounds"_a = o.refinish_rounds,
       "sliver_edge_ratio"_a = o.sliver_edge_ratio, "lambda_"_a = o.lambda,
       "hibernate_face_centres"_a = o.hibernate_face_centres,
       "hard_rule"_a = hard_rule_name(o.hard_rule), "containment_margin"_a = o.containment_margin,

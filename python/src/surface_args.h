@@ -33,7 +33,8 @@ geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
                                          double finishing_mu, bool normalised_frame,
                                          int radial_iterations, double radial_threshold_deg,
                                          double radial_volume_weight,
-                                         double radial_volume_weight_hard, double sliver_edge_ratio,
+                                         double radial_volume_weight_hard, int refinish_rounds,
+                                         double sliver_edge_ratio,
                                          double lambda,
                                          bool hibernate_face_centres,
                                          const std::string& hard_rule, double containment_margin,
@@ -61,6 +62,7 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
       ::bubbles::python::kSurfaceDefaults.radial_volume_weight,                                \
   pybind11::arg("radial_volume_weight_hard") =                                                 \
       ::bubbles::python::kSurfaceDefaults.radial_volume_weight_hard,                           \
+  pybind11::arg("refinish_rounds") = ::bubbles::python::kSurfaceDefaults.refinish_rounds,      \
   pybind11::arg("sliver_edge_ratio") = ::bubbles::python::kSurfaceDefaults.sliver_edge_ratio,  \
   pybind11::arg("lambda_") = ::bubbles::python::kSurfaceDefaults.lambda,                       \
   pybind11::arg("hibernate_face_centres") =                                                    \
@@ -82,14 +84,16 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
 #define BUBBLES_SURFACE_PARAMS                                                                  \
   int depth, const std::string &fairing, int iterations_per_level, int final_iterations,      \
       int finishing_pairs, double finishing_lambda, double finishing_mu, bool frame, int radial, \
-      double radial_threshold, double radial_weight, double radial_weight_hard, double sliver, \
+      double radial_threshold, double radial_weight, double radial_weight_hard, int refinish,  \
+      double sliver,                                                                           \
       double lambda,                                                                           \
       bool hibernate, const std::string &hard_rule, double margin, bool adaptive,              \
       int max_triangles, double adaptive_threshold, int adaptive_rounds, int adaptive_radial
 #define BUBBLES_SURFACE_OPTIONS(observer)                                                       \
   ::bubbles::python::surface_options(                                                           \
       depth, fairing, iterations_per_level, final_iterations, finishing_pairs, finishing_lambda, \
-      finishing_mu, frame, radial, radial_threshold, radial_weight, radial_weight_hard, sliver, \
+      finishing_mu, frame, radial, radial_threshold, radial_weight, radial_weight_hard, refinish, \
+      sliver,                                                                                  \
       lambda, hibernate,                                                                        \
       hard_rule, margin,                                                                        \
       ::bubbles::python::AdaptiveArgs{adaptive, max_triangles, adaptive_threshold,              \

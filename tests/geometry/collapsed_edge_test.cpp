@@ -188,6 +188,21 @@ TEST(CollapsedEdge, AdaptiveSurfacesAreNeverRougherThanUniformOnes) {
   EXPECT_GT(kept, n / 2);
 }
 
+// Refinishing (SurfaceOptions::refinish_rounds) runs the finishing again in the cell's frame,
+// with the sliver vertices held to the cell frame's own rays: the same 200 cells stay exact and
+// below the 80-degree bound of the uniform test above.
+TEST(CollapsedEdge, RefinishedBubblesStayExactAndBelowTheBound) {
+  SurfaceOptions o;
+  o.refinish_rounds = 1;
+  SurfaceWorkspace w;
+  Surface s;
+  for (const auto& [cell, what] : collapsed_cells()) {
+    make_surface(cell, o, w, s);
+    expect_exact(s, cell, what);
+    EXPECT_LT(largest_angle(s), 80) << what;
+  }
+}
+
 TEST(CollapsedEdge, CellsWithoutSliversGiveTheSameBubbles) {
   // The treatment only touches cells with a control triangle whose shortest side is below 5% of
   // its longest: every bubble of the study's kinds here is bit for bit the one without it.

@@ -47,6 +47,10 @@ def test_surface_defaults_are_the_cpp_defaults(reference):
     assert not same_bits(bubbles.surface(cell, finishing_mu=-0.6).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, normalised_frame=False).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, radial_iterations=0).vertices, explicit.vertices)
+    assert same_bits(bubbles.surface(cell, refinish_rounds=0).vertices, explicit.vertices)
+    refinished = bubbles.surface(cell, refinish_rounds=1)
+    assert not same_bits(refinished.vertices, explicit.vertices)
+    assert bubbles.verify(refinished.vertices, refinished.triangles, cell).valid
     assert not same_bits(bubbles.surface(cell, containment_margin=0.05).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, lambda_=0.2, fairing="umbrella").vertices,
                          bubbles.surface(cell, fairing="umbrella").vertices)
@@ -121,6 +125,8 @@ def test_surface_errors_carry_the_cpp_message(reference):
     assert str(e.value) == reference.error("surface", "convex", 1, 2, "smooth", 2, 0)
     with pytest.raises(bubbles.InvalidInput, match="hard_rule"):
         bubbles.surface(cell, hard_rule="all")
+    with pytest.raises(bubbles.InvalidInput, match="refinish_rounds"):
+        bubbles.surface(cell, refinish_rounds=101)
     with pytest.raises(bubbles.InvalidCell):
         bubbles.surface(bubbles.unit_cube()[[1, 0, 3, 2, 5, 4, 7, 6]])
 
