@@ -370,6 +370,36 @@ void validate_surface_options(const SurfaceOptions& o) {
   internal::validate_adaptive(o);
 }
 
+namespace {
+
+// Pass i of the finishing's λ/μ pairs in the frame f; the last one also applies the margin.
+void finishing_pass(const SurfaceTopology& topo, const DepthPlan& plan, int i, const Frame& f,
+                    const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
+  const bool last = i == 2 * o.finishing_pairs - 1;
+  const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
+  fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), f, o, w, out);
+}
+
+// The radial smoothing in the cell's frame, then the refinishing rounds (docs/fairing.md,
+// "Refinishing"): the finishing again there, with the cell frame's own rays for the sliver
+// vertices when the passes held them to rays (`rays`), and the radial smoothing from there.
+void smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
+                     double det_floor, bool rays, double push, const SurfaceOptions& o,
+                     SurfaceWorkspace& w, Surface& out) {
+  radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
+  if (o.refinish_rounds > 0 && rays) {
+    internal::add_dependent_rays(topo, plan.cone, w.fixed, cell_frame);
+  }
+  for (int round = 0; round < o.refinish_rounds; ++round) {
+    for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
+      finishing_pass(topo, plan, i, cell_frame, o, w, out);
+    }
+    radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
+  }
+}
+
+}  // namespace
+
 void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
   validate_surface_options(o);
   const SurfaceTopology& topo = surface_topology(o.depth);
@@ -491,9 +521,7 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   }
   if (finishing) {
     for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
-      const bool last = i == 2 * o.finishing_pairs - 1;
-      const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
-      fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), frame, o, w, out);
+      finishing_pass(topo, plan, i, frame, o, w, out);
       notify(o.depth, finest_passes + i);
     }
   }
@@ -524,21 +552,7 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   if (normalised) cell_frame.normalising = affine.a;
   const double push = radial_volume_weight_for(o, w.fixed);
   if (radial) {
-    radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, o.radial_iterations, push, w, out);
-    // Refinishing (docs/fairing.md): the finishing again, in the cell's frame (its own rays for
-    // the sliver vertices, as the normalised frame had), then the radial smoothing from there.
-    if (o.refinish_rounds > 0 && !frame.rays.empty()) {
-      internal::add_dependent_rays(topo, plan.cone, w.fixed, cell_frame);
-    }
-    for (int round = 0; round < o.refinish_rounds; ++round) {
-      for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
-        const bool last = i == 2 * o.finishing_pairs - 1;
-        const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
-        fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), cell_frame, o, w, out);
-      }
-      radial_smoothing(topo, plan, cell_frame, frame.det_floor, o, o.radial_iterations, push, w,
-                       out);
-    }
+    smooth_radially(topo, plan, cell_frame, frame.det_floor, !frame.rays.empty(), push, o, w, out);
   }
   if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, push, o, w, out);
 }
