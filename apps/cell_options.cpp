@@ -71,7 +71,11 @@ g::SurfaceOptions surface_options_from(Args& a) {
   o.radial_volume_weight = a.number("radial-volume-weight", o.radial_volume_weight, 0, 100);
   o.radial_volume_weight_hard =
       a.number("radial-volume-weight-hard", o.radial_volume_weight_hard, 0, 100);
+  o.radial_volume_floor = a.number("radial-volume-floor", o.radial_volume_floor, 0, 0.999999);
+  o.radial_volume_weight_floor =
+      a.number("radial-volume-weight-floor", o.radial_volume_weight_floor, 0, 100);
   o.refinish_rounds = a.integer("refinish-rounds", o.refinish_rounds, 0, 100);
+  o.refinish_threshold_deg = a.number("refinish-threshold", o.refinish_threshold_deg, 0, 179.999);
   o.sliver_edge_ratio = a.number("sliver-edge-ratio", o.sliver_edge_ratio, 0, 0.5);
   o.lambda = a.number("lambda", o.lambda, 1e-9, 1 - 1e-9);
   const std::string hard = a.str("hard-rule", "reflex-hex-edges");
@@ -123,9 +127,13 @@ const char* const kSurfaceOptionsHelp =
     "  --radial-volume-weight W  its outward push (default 0.02)\n"
     "  --radial-volume-weight-hard W  the push instead for a cell with hard vertices (a reflex\n"
     "                         hex edge; default 0.04)\n"
+    "  --radial-volume-floor F  a bubble under F of its cell's volume after it is smoothed\n"
+    "                         again with the push below (default 0.8; 0 = off)\n"
+    "  --radial-volume-weight-floor W  the push under the floor (default 0.025)\n"
     "  --refinish-rounds N    rounds of the finishing again, in the cell's frame, and the radial\n"
-    "                         smoothing after it (default 0 = off; smoother slabs and reflex\n"
-    "                         cells at about 1.3x the time, docs/fairing.md)\n"
+    "                         smoothing after it (default 1; 0 = off; docs/fairing.md)\n"
+    "  --refinish-threshold A  refinish only bubbles bending above A degrees after the radial\n"
+    "                         smoothing (default 20; 0 = every bubble)\n"
     "  --sliver-edge-ratio R  control triangles thinner than R (shortest over longest side) are\n"
     "                         slivers: their vertices move along rays only (default 0.05; 0 off)\n"
     "  --lambda L             umbrella damping, 0 < L < 1 (default 0.5)\n"

@@ -190,6 +190,23 @@ void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const 
                       double det_floor, const SurfaceOptions& options, int max_iterations,
                       double volume_weight, SurfaceWorkspace& work, Surface& out);
 
+/// Pass i (0 .. 2 finishing_pairs - 1) of the finishing's lambda|mu pairs in the frame f; the
+/// last one also applies the margin. As fair_pass otherwise.
+void finishing_pass(const SurfaceTopology& topo, const DepthPlan& plan, int i, const Frame& f,
+                    const SurfaceOptions& options, SurfaceWorkspace& work, Surface& out);
+
+/// The uniform surface's stages after the finishing, in the cell's frame (radial_finish.cpp;
+/// docs/fairing.md): the radial smoothing with the outward push `volume_weight`; then, when the
+/// surface's largest neighbour angle is above options.refinish_threshold_deg, the refinishing
+/// rounds (`rays`: the passes held sliver vertices to rays, which the cell frame gets too); then,
+/// when it encloses less than options.radial_volume_floor times `bounding_volume`, the radial
+/// smoothing again from there with options.radial_volume_weight_floor if that is larger.
+/// Returns the push the surface ended with, which the adaptive refinement goes on with. Same
+/// promises as radial_smoothing; does not allocate once `work` is warm.
+double smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
+                       double det_floor, bool rays, double volume_weight, double bounding_volume,
+                       const SurfaceOptions& options, SurfaceWorkspace& work, Surface& out);
+
 /// The radial smoothing's outward push for a cell whose vertex roles are `roles`
 /// (compute_roles): options.radial_volume_weight_hard when any vertex is hard, else
 /// options.radial_volume_weight. Pure; thread-safe.

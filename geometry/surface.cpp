@@ -20,6 +20,7 @@ using internal::build_frame;
 using internal::cone_index;
 using internal::DepthPlan;
 using internal::fair_pass;
+using internal::finishing_pass;
 using internal::Frame;
 using internal::kHard;
 using internal::kHibernate;
@@ -29,6 +30,7 @@ using internal::max_abs;
 using internal::PassPlan;
 using internal::radial_smoothing;
 using internal::radial_volume_weight_for;
+using internal::smooth_radially;
 
 namespace {
 
@@ -167,6 +169,18 @@ void validate(const SurfaceOptions& o) {
   if (!(o.radial_volume_weight_hard >= 0 && o.radial_volume_weight_hard <= 100)) {
     throw InvalidInput("radial_volume_weight_hard " + std::to_string(o.radial_volume_weight_hard) +
                        " must lie in [0, 100]");
+  }
+  if (!(o.radial_volume_floor >= 0 && o.radial_volume_floor < 1)) {
+    throw InvalidInput("radial_volume_floor " + std::to_string(o.radial_volume_floor) +
+                       " must lie in [0, 1)");
+  }
+  if (!(o.radial_volume_weight_floor >= 0 && o.radial_volume_weight_floor <= 100)) {
+    throw InvalidInput("radial_volume_weight_floor " +
+                       std::to_string(o.radial_volume_weight_floor) + " must lie in [0, 100]");
+  }
+  if (!(o.refinish_threshold_deg >= 0 && o.refinish_threshold_deg < 180)) {
+    throw InvalidInput("refinish_threshold_deg " + std::to_string(o.refinish_threshold_deg) +
+                       " must lie in [0, 180)");
   }
   if (o.refinish_rounds < 0 || o.refinish_rounds > 100) {
     throw InvalidInput("refinish_rounds " + std::to_string(o.refinish_rounds) +
@@ -370,41 +384,12 @@ void validate_surface_options(const SurfaceOptions& o) {
   internal::validate_adaptive(o);
 }
 
-namespace {
-
-// Pass i of the finishing's λ/μ pairs in the frame f; the last one also applies the margin.
-void finishing_pass(const SurfaceTopology& topo, const DepthPlan& plan, int i, const Frame& f,
-                    const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
-  const bool last = i == 2 * o.finishing_pairs - 1;
-  const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
-  fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), f, o, w, out);
-}
-
-// The radial smoothing in the cell's frame, then the refinishing rounds (docs/fairing.md,
-// "Refinishing"): the finishing again there, with the cell frame's own rays for the sliver
-// vertices when the passes held them to rays (`rays`), and the radial smoothing from there.
-void smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
-                     double det_floor, bool rays, double push, const SurfaceOptions& o,
-                     SurfaceWorkspace& w, Surface& out) {
-  radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
-  if (o.refinish_rounds > 0 && rays) {
-    internal::add_dependent_rays(topo, plan.cone, w.fixed, cell_frame);
-  }
-  for (int round = 0; round < o.refinish_rounds; ++round) {
-    for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
-      finishing_pass(topo, plan, i, cell_frame, o, w, out);
-    }
-    radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
-  }
-}
-
-}  // namespace
-
 void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
   validate_surface_options(o);
   const SurfaceTopology& topo = surface_topology(o.depth);
   std::array<Vec3, kControlVertices> cp;
   control_positions(cell.corners, cp.data());
+  double cell_volume = 0;  // the bounding volume
   {
     // Cheap orientation check (the exact twisted test is check_cell's).
     const std::vector<Tri>& tris = topo.levels[0].triangles;
@@ -425,6 +410,7 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
       throw InvalidCell("inverted cell: negative orientation (bounding volume " +
                         std::to_string(six_v / 6) + "); corners must follow VTK hexahedron order");
     }
+    cell_volume = six_v / 6;
   }
   const int nv = vertex_count(o.depth), nt = triangle_count(o.depth);
   out.depth = o.depth;
@@ -550,9 +536,10 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   Frame cell_frame;
   build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
   if (normalised) cell_frame.normalising = affine.a;
-  const double push = radial_volume_weight_for(o, w.fixed);
+  double push = radial_volume_weight_for(o, w.fixed);
   if (radial) {
-    smooth_radially(topo, plan, cell_frame, frame.det_floor, !frame.rays.empty(), push, o, w, out);
+    push = smooth_radially(topo, plan, cell_frame, frame.det_floor, !frame.rays.empty(), push,
+                           cell_volume, o, w, out);
   }
   if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, push, o, w, out);
 }

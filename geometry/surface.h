@@ -93,14 +93,24 @@ struct SurfaceOptions {
   /// around the valley in with them, which costs volume (docs/fairing.md, "Reflex edges'
   /// volume"). 0..100.
   double radial_volume_weight_hard = 0.04;
+  /// The volume floor (not in the paper, docs/fairing.md "The volume floor"): a uniform surface
+  /// that encloses less than this fraction of its cell's bounding volume after the radial
+  /// smoothing and the refinishing is smoothed radially again from there, and refined, with the
+  /// outward push radial_volume_weight_floor where that is larger than the cell's. The issue's
+  /// target ratio; 0 turns it off. In [0, 1).
+  double radial_volume_floor = 0.8;
+  double radial_volume_weight_floor = 0.025;  ///< the push under the floor; 0..100
   /// Rounds of the finishing and the radial smoothing again after the radial smoothing (not in
   /// the paper, docs/fairing.md "Refinishing"): the finishing's pairs, now in the cell's frame
   /// and so with the real geometry's tangential moves, then the radial smoothing from there. The
   /// passes keep the cones and the orientation guard, so the guarantees below hold unchanged;
-  /// the observer is not called for them. Needs radial_iterations > 0. 0..100; 0 (the default)
-  /// turns it off. Measured: smoother slabs, reflex and cube-like cells at about 1.3 times the
-  /// default's time.
-  int refinish_rounds = 0;
+  /// the observer is not called for them. Needs radial_iterations > 0. 0..100; 0 turns it off.
+  /// Measured: smoother slabs, reflex and twisted cells at about 1.3 times the time of a cell
+  /// that is not refinished.
+  int refinish_rounds = 1;
+  /// Refinish only a surface whose largest neighbour angle after the radial smoothing is above
+  /// this (most cube-like cells are not); 0 refinishes every surface. In [0, 180).
+  double refinish_threshold_deg = 20;
   /// Collapsed hex edges (not in the paper, docs/fairing.md "Collapsed hex edges"): a control
   /// triangle whose shortest side is below this fraction of its longest is a sliver (a nearly
   /// collapsed hex edge, a face collapsed to a segment). The vertices born on slivers move only

@@ -261,7 +261,8 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
               {"depth", "fairing", "iterations_per_level", "final_iterations", "finishing_pairs",
                "finishing_lambda", "finishing_mu", "normalised_frame", "radial_iterations",
                "radial_threshold_deg", "radial_volume_weight", "radial_volume_weight_hard",
-               "refinish_rounds", "sliver_edge_ratio", "lambda", "hibernate_face_centres", "hard_rule",
+               "radial_volume_floor", "radial_volume_weight_floor", "refinish_rounds",
+               "refinish_threshold_deg", "sliver_edge_ratio", "lambda", "hibernate_face_centres", "hard_rule",
                "containment_margin", "adaptive"});
   geometry::SurfaceOptions& so = s.surface;
   so.depth = o.int_range("depth", so.depth, 0, geometry::kMaxDepth);
@@ -295,7 +296,21 @@ void parse_surface_options(const Ctx& c, const json& j, const std::string& path,
   so.radial_volume_weight = o.nonneg("radial_volume_weight", so.radial_volume_weight);
   so.radial_volume_weight_hard =
       o.nonneg("radial_volume_weight_hard", so.radial_volume_weight_hard);
+  if (const json* f = o.find("radial_volume_floor")) {
+    so.radial_volume_floor = number(c, *f, o.key("radial_volume_floor"));
+    require(c, o.key("radial_volume_floor"),
+            so.radial_volume_floor >= 0 && so.radial_volume_floor < 1, "in [0, 1)",
+            so.radial_volume_floor);
+  }
+  so.radial_volume_weight_floor =
+      o.nonneg("radial_volume_weight_floor", so.radial_volume_weight_floor);
   so.refinish_rounds = o.int_range("refinish_rounds", so.refinish_rounds, 0, 100);
+  if (const json* t = o.find("refinish_threshold_deg")) {
+    so.refinish_threshold_deg = number(c, *t, o.key("refinish_threshold_deg"));
+    require(c, o.key("refinish_threshold_deg"),
+            so.refinish_threshold_deg >= 0 && so.refinish_threshold_deg < 180, "in [0, 180)",
+            so.refinish_threshold_deg);
+  }
   if (const json* r = o.find("sliver_edge_ratio")) {
     so.sliver_edge_ratio = number(c, *r, o.key("sliver_edge_ratio"));
     require(c, o.key("sliver_edge_ratio"), so.sliver_edge_ratio >= 0 && so.sliver_edge_ratio <= 0.5,

@@ -20,7 +20,8 @@ auto surface_key(const geometry::SurfaceOptions& s) {
       s.depth, s.fairing, s.iterations_per_level, s.final_iterations, s.finishing_pairs,
       s.finishing_lambda, s.finishing_mu, s.normalised_frame, s.radial_iterations,
       s.radial_threshold_deg, s.radial_volume_weight, s.radial_volume_weight_hard,
-      s.refinish_rounds, s.sliver_edge_ratio, s.lambda, s.hibernate_face_centres, s.hard_rule,
+      s.radial_volume_floor, s.radial_volume_weight_floor, s.refinish_rounds,
+      s.refinish_threshold_deg, s.sliver_edge_ratio, s.lambda, s.hibernate_face_centres, s.hard_rule,
       s.containment_margin,
       s.adaptive.enabled, s.adaptive.max_triangles, s.adaptive.angle_threshold_deg,
       s.adaptive.rounds, s.adaptive.radial_iterations);

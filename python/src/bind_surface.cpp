@@ -70,8 +70,10 @@ SurfaceOptions surface_options(int depth, const std::string& fairing, int iterat
                                int final_iterations, int finishing_pairs, double finishing_lambda,
                                double finishing_mu, bool normalised_frame, int radial_iterations,
                                double radial_threshold_deg, double radial_volume_weight,
-                               double radial_volume_weight_hard, int refinish_rounds,
-                               double sliver_edge_ratio, double lambda, bool hibernate_face_centres,
+                               double radial_volume_weight_hard, double radial_volume_floor,
+                               double radial_volume_weight_floor, int refinish_rounds,
+                               double refinish_threshold_deg, double sliver_edge_ratio,
+                               double lambda, bool hibernate_face_centres,
                                const std::string& hard_rule, double containment_margin,
                                const AdaptiveArgs& adaptive, py::object observer) {
   SurfaceOptions o;
@@ -87,7 +89,10 @@ SurfaceOptions surface_options(int depth, const std::string& fairing, int iterat
   o.radial_threshold_deg = radial_threshold_deg;
   o.radial_volume_weight = radial_volume_weight;
   o.radial_volume_weight_hard = radial_volume_weight_hard;
+  o.radial_volume_floor = radial_volume_floor;
+  o.radial_volume_weight_floor = radial_volume_weight_floor;
   o.refinish_rounds = refinish_rounds;
+  o.refinish_threshold_deg = refinish_threshold_deg;
   o.sliver_edge_ratio = sliver_edge_ratio;
   o.lambda = lambda;
   o.hibernate_face_centres = hibernate_face_centres;

@@ -33,8 +33,10 @@ geometry::SurfaceOptions surface_options(int depth, const std::string& fairing,
                                          double finishing_mu, bool normalised_frame,
                                          int radial_iterations, double radial_threshold_deg,
                                          double radial_volume_weight,
-                                         double radial_volume_weight_hard, int refinish_rounds,
-                                         double sliver_edge_ratio,
+                                         double radial_volume_weight_hard,
+                                         double radial_volume_floor,
+                                         double radial_volume_weight_floor, int refinish_rounds,
+                                         double refinish_threshold_deg, double sliver_edge_ratio,
                                          double lambda,
                                          bool hibernate_face_centres,
                                          const std::string& hard_rule, double containment_margin,
@@ -62,7 +64,13 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
       ::bubbles::python::kSurfaceDefaults.radial_volume_weight,                                \
   pybind11::arg("radial_volume_weight_hard") =                                                 \
       ::bubbles::python::kSurfaceDefaults.radial_volume_weight_hard,                           \
+  pybind11::arg("radial_volume_floor") =                                                       \
+      ::bubbles::python::kSurfaceDefaults.radial_volume_floor,                                 \
+  pybind11::arg("radial_volume_weight_floor") =                                                \
+      ::bubbles::python::kSurfaceDefaults.radial_volume_weight_floor,                          \
   pybind11::arg("refinish_rounds") = ::bubbles::python::kSurfaceDefaults.refinish_rounds,      \
+  pybind11::arg("refinish_threshold_deg") =                                                    \
+      ::bubbles::python::kSurfaceDefaults.refinish_threshold_deg,                              \
   pybind11::arg("sliver_edge_ratio") = ::bubbles::python::kSurfaceDefaults.sliver_edge_ratio,  \
   pybind11::arg("lambda_") = ::bubbles::python::kSurfaceDefaults.lambda,                       \
   pybind11::arg("hibernate_face_centres") =                                                    \
@@ -84,7 +92,8 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
 #define BUBBLES_SURFACE_PARAMS                                                                  \
   int depth, const std::string &fairing, int iterations_per_level, int final_iterations,      \
       int finishing_pairs, double finishing_lambda, double finishing_mu, bool frame, int radial, \
-      double radial_threshold, double radial_weight, double radial_weight_hard, int refinish,  \
+      double radial_threshold, double radial_weight, double radial_weight_hard,              \
+      double volume_floor, double volume_weight_floor, int refinish, double refinish_threshold, \
       double sliver,                                                                           \
       double lambda,                                                                           \
       bool hibernate, const std::string &hard_rule, double margin, bool adaptive,              \
@@ -92,8 +101,8 @@ inline const geometry::SurfaceOptions kSurfaceDefaults{};
 #define BUBBLES_SURFACE_OPTIONS(observer)                                                       \
   ::bubbles::python::surface_options(                                                           \
       depth, fairing, iterations_per_level, final_iterations, finishing_pairs, finishing_lambda, \
-      finishing_mu, frame, radial, radial_threshold, radial_weight, radial_weight_hard, refinish, \
-      sliver,                                                                                  \
+      finishing_mu, frame, radial, radial_threshold, radial_weight, radial_weight_hard,            \
+      volume_floor, volume_weight_floor, refinish, refinish_threshold, sliver,                                                                                  \
       lambda, hibernate,                                                                        \
       hard_rule, margin,                                                                        \
       ::bubbles::python::AdaptiveArgs{adaptive, max_triangles, adaptive_threshold,              \

@@ -143,7 +143,9 @@ def main():
         # Adaptive surfaces (the default; --adaptive says it): their own triangles, still one
         # closed component whose volume is ours, within the triangle budget, with the wedge
         # texture coordinates kept.
-        for cell in (["--preset", "thin"], ["--preset", "twisted", "--adaptive"]):
+        # (The random preset's seed 2 is refined; the thin preset no longer is: its refinished
+        # uniform surface stays under the refinement threshold.)
+        for cell in (["--preset", "random", "--seed", "2"], ["--preset", "twisted", "--adaptive"]):
             for name, extra in (("b.ply", []), ("a.ply", ["--ascii"]), ("o.off", [])):
                 out = os.path.join(work, f"adaptive-{cell[1]}-{name}")
                 metrics = out + ".json"

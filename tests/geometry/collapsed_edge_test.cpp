@@ -189,11 +189,12 @@ TEST(CollapsedEdge, AdaptiveSurfacesAreNeverRougherThanUniformOnes) {
 }
 
 // Refinishing (SurfaceOptions::refinish_rounds) runs the finishing again in the cell's frame,
-// with the sliver vertices held to the cell frame's own rays: the same 200 cells stay exact and
-// below the 80-degree bound of the uniform test above.
+// with the sliver vertices held to the cell frame's own rays: the same 200 cells, every one
+// refinished (threshold 0), stay exact and below the 80-degree bound of the uniform test above.
 TEST(CollapsedEdge, RefinishedBubblesStayExactAndBelowTheBound) {
   SurfaceOptions o;
   o.refinish_rounds = 1;
+  o.refinish_threshold_deg = 0;
   SurfaceWorkspace w;
   Surface s;
   for (const auto& [cell, what] : collapsed_cells()) {

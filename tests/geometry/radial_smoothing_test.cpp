@@ -30,9 +30,11 @@ double cell_size(const HexCell& c) {
 }  // namespace
 
 TEST(RadialSmoothing, MovesEveryVertexAlongItsRayFromTheKernelPointOnly) {
-  SurfaceOptions off = uniform_options();
+  // The refinishing's finishing passes move vertices sideways on purpose: off here.
+  SurfaceOptions on = uniform_options();
+  on.refinish_rounds = 0;
+  SurfaceOptions off = on;
   off.radial_iterations = 0;
-  const SurfaceOptions on = uniform_options();
   const auto roles_of = [&](const HexCell& cell) { return vertex_roles(cell, on); };
   int moved = 0, hard_seen = 0;
   for (CellKind kind : kCellKinds) {

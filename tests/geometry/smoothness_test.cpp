@@ -53,27 +53,28 @@ KindStats measure(CellKind kind, const SurfaceOptions& o, int cells) {
 // of 20 degrees on concave, sheared and twisted cells, 30 on thin cells, slabs, needles and
 // reflex edges) where that is tighter: medians of the largest angle and of the 95th percentile,
 // the 90th percentile of the largest angle, and the median volume ratio (less 0.01-0.015).
-// Measured 2026-12-18 with the adaptive surfaces' 400 radial iterations (largest angle median /
-// p90, p95 median, volume ratio): convex 18.0 / 18.7 / 16.0 / 0.844, concave 18.1 / 18.9 / 16.2
-// / 0.844, concave-two 18.1 / 19.6 / 16.4 / 0.843, sheared 19.6 / 20.1 / 16.4 / 0.824, twisted
-// 19.6 / 21.3 / 15.8 / 0.797, needle 18.4 / 19.9 / 12.9 / 0.824, thin 20.1 / 27.0 / 14.2 /
-// 0.833, slab 30.1 / 56.0 / 18.7 / 0.832, reflex 25.6 / 84.5 / 18.1 / 0.859. With 100 (the
-// default before): needle 17.6 / 19.0 / 0.810, thin 20.2 / 28.6 / 0.829, slab 33.7 / 64.2 /
-// 0.784, reflex 23.8 / 86.0 / 0.809, the other kinds the same to 0.1. At uniform depth (the
-// default until then) the same cells reached sheared 20.3, twisted 23.6, needle 28.0, thin
-// 31.6, slab 49.4 and reflex 33.0, with volume ratios twisted 0.776, slab 0.768 and reflex 0.751.
-// So every median meets its target but the slab's (30.1 against 30), and the volume ratio target
-// of 0.8 is missed on twisted cells (0.797).
+// Measured 2026-12-18 with the refinishing round on surfaces bending above 20 degrees and the
+// volume floor (largest angle median / p90, p95 median, volume ratio): convex 18.0 / 18.7 / 16.0
+// / 0.844, concave 18.1 / 18.9 / 16.2 / 0.844, concave-two 18.1 / 19.5 / 16.3 / 0.843, sheared
+// 19.6 / 20.0 / 16.6 / 0.823, twisted 19.5 / 21.3 / 16.0 / 0.803, needle 19.2 / 20.4 / 13.4 /
+// 0.833, thin 20.2 / 24.0 / 14.2 / 0.833, slab 27.8 / 56.5 / 17.1 / 0.832, reflex 25.1 / 59.7 /
+// 18.1 / 0.865. Without those two stages (the default before): twisted 19.6 / 21.3 / 15.8 /
+// 0.797, needle 18.4 / 19.9 / 12.9 / 0.824, thin 20.1 / 27.0 / 14.2 / 0.833, slab 30.1 / 56.0 /
+// 18.7 / 0.832, reflex 25.6 / 84.5 / 18.1 / 0.859, the other kinds the same to 0.1. At uniform
+// depth (the default until 2026-12) the same cells reached sheared 20.3, twisted 23.6, needle
+// 28.0, thin 31.6, slab 49.4 and reflex 33.0, with volume ratios twisted 0.776, slab 0.768 and
+// reflex 0.751. So every median meets its target, and so does every median volume ratio; the
+// twisted cells' ratio is held at the target itself, 0.8.
 struct Limits {
   CellKind kind;
   double median_max, p90_max, median_p95, min_median_ratio;
 };
 constexpr Limits kLimits[] = {
     {CellKind::convex, 19.0, 19.7, 17.0, 0.83},      {CellKind::concave, 19.0, 19.9, 17.0, 0.83},
-    {CellKind::concave_two, 19.0, 20.6, 17.2, 0.83}, {CellKind::sheared, 20.0, 21.0, 17.2, 0.81},
-    {CellKind::twisted, 20.0, 22.3, 16.7, 0.785},    {CellKind::needle, 19.3, 20.9, 13.5, 0.81},
-    {CellKind::thin, 21.1, 28.4, 15.0, 0.82},        {CellKind::slab, 31.6, 58.8, 19.7, 0.82},
-    {CellKind::reflex, 26.9, 88.7, 19.0, 0.845},
+    {CellKind::concave_two, 19.0, 20.6, 17.2, 0.83}, {CellKind::sheared, 20.0, 21.0, 17.4, 0.81},
+    {CellKind::twisted, 20.0, 22.3, 16.8, 0.80},     {CellKind::needle, 20.2, 21.4, 14.0, 0.82},
+    {CellKind::thin, 21.2, 25.2, 15.0, 0.82},        {CellKind::slab, 29.2, 59.3, 18.0, 0.82},
+    {CellKind::reflex, 26.3, 62.7, 19.0, 0.85},
 };
 
 }  // namespace

@@ -29,7 +29,9 @@ TEST_F(SceneSurfaceSmoothing, KeysAreReadAndWrittenBack) {
     "surface": {"finishing_pairs": 7, "finishing_lambda": 0.4, "finishing_mu": -0.45,
                 "normalised_frame": false, "radial_iterations": 12,
                 "radial_threshold_deg": 15.5, "radial_volume_weight": 0.2,
-                "radial_volume_weight_hard": 0.3, "refinish_rounds": 2}})");
+                "radial_volume_weight_hard": 0.3, "radial_volume_floor": 0.7,
+                "radial_volume_weight_floor": 0.05, "refinish_rounds": 2,
+                "refinish_threshold_deg": 12.5}})");
   EXPECT_EQ(s.surface.finishing_pairs, 7);
   EXPECT_EQ(s.surface.finishing_lambda, 0.4);
   EXPECT_EQ(s.surface.finishing_mu, -0.45);
@@ -38,7 +40,10 @@ TEST_F(SceneSurfaceSmoothing, KeysAreReadAndWrittenBack) {
   EXPECT_EQ(s.surface.radial_threshold_deg, 15.5);
   EXPECT_EQ(s.surface.radial_volume_weight, 0.2);
   EXPECT_EQ(s.surface.radial_volume_weight_hard, 0.3);
+  EXPECT_EQ(s.surface.radial_volume_floor, 0.7);
+  EXPECT_EQ(s.surface.radial_volume_weight_floor, 0.05);
   EXPECT_EQ(s.surface.refinish_rounds, 2);
+  EXPECT_EQ(s.surface.refinish_threshold_deg, 12.5);
 
   const std::filesystem::path again = dir_ / "again.json";
   save_scene(s, again);
@@ -51,7 +56,10 @@ TEST_F(SceneSurfaceSmoothing, KeysAreReadAndWrittenBack) {
   EXPECT_EQ(t.surface.radial_threshold_deg, 15.5);
   EXPECT_EQ(t.surface.radial_volume_weight, 0.2);
   EXPECT_EQ(t.surface.radial_volume_weight_hard, 0.3);
+  EXPECT_EQ(t.surface.radial_volume_floor, 0.7);
+  EXPECT_EQ(t.surface.radial_volume_weight_floor, 0.05);
   EXPECT_EQ(t.surface.refinish_rounds, 2);
+  EXPECT_EQ(t.surface.refinish_threshold_deg, 12.5);
 }
 
 TEST_F(SceneSurfaceSmoothing, DefaultsAreTheLibrarys) {
@@ -65,7 +73,10 @@ TEST_F(SceneSurfaceSmoothing, DefaultsAreTheLibrarys) {
   EXPECT_EQ(s.surface.radial_threshold_deg, d.radial_threshold_deg);
   EXPECT_EQ(s.surface.radial_volume_weight, d.radial_volume_weight);
   EXPECT_EQ(s.surface.radial_volume_weight_hard, d.radial_volume_weight_hard);
+  EXPECT_EQ(s.surface.radial_volume_floor, d.radial_volume_floor);
+  EXPECT_EQ(s.surface.radial_volume_weight_floor, d.radial_volume_weight_floor);
   EXPECT_EQ(s.surface.refinish_rounds, d.refinish_rounds);
+  EXPECT_EQ(s.surface.refinish_threshold_deg, d.refinish_threshold_deg);
 }
 
 TEST_F(SceneSurfaceSmoothing, OutOfRangeValuesNameTheirKey) {
@@ -79,7 +90,12 @@ TEST_F(SceneSurfaceSmoothing, OutOfRangeValuesNameTheirKey) {
                {R"("radial_threshold_deg": 90)", "surface.radial_threshold_deg"},
                {R"("radial_volume_weight": -1)", "surface.radial_volume_weight"},
                {R"("radial_volume_weight_hard": -1)", "surface.radial_volume_weight_hard"},
+               {R"("radial_volume_floor": 1)", "surface.radial_volume_floor"},
+               {R"("radial_volume_floor": -0.5)", "surface.radial_volume_floor"},
+               {R"("radial_volume_weight_floor": -1)", "surface.radial_volume_weight_floor"},
                {R"("refinish_rounds": 101)", "surface.refinish_rounds"},
+               {R"("refinish_threshold_deg": 180)", "surface.refinish_threshold_deg"},
+               {R"("refinish_threshold_deg": "high")", "surface.refinish_threshold_deg"},
                {R"("normalised_frame": 3)", "surface.normalised_frame"}};
   for (const auto& c : cases) {
     const std::string text = std::string(R"({"field": {"type": "analytic", "name": "uniform"},

@@ -47,10 +47,18 @@ def test_surface_defaults_are_the_cpp_defaults(reference):
     assert not same_bits(bubbles.surface(cell, finishing_mu=-0.6).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, normalised_frame=False).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, radial_iterations=0).vertices, explicit.vertices)
-    assert same_bits(bubbles.surface(cell, refinish_rounds=0).vertices, explicit.vertices)
-    refinished = bubbles.surface(cell, refinish_rounds=1)
-    assert not same_bits(refinished.vertices, explicit.vertices)
+    # Refinishing runs where the surface still bends above its threshold; 0 runs it anyway.
+    refinished = bubbles.surface(cell, refinish_threshold_deg=0)
+    assert not same_bits(refinished.vertices,
+                         bubbles.surface(cell, refinish_rounds=0).vertices)
     assert bubbles.verify(refinished.vertices, refinished.triangles, cell).valid
+    # Under a volume floor of 0.99 every surface is pushed out again.
+    pushed = bubbles.surface(cell, radial_volume_floor=0.99)
+    assert not same_bits(pushed.vertices, explicit.vertices)
+    assert bubbles.verify(pushed.vertices, pushed.triangles, cell).valid
+    assert not same_bits(bubbles.surface(cell, radial_volume_floor=0.99,
+                                         radial_volume_weight_floor=0.05).vertices,
+                         pushed.vertices)
     assert not same_bits(bubbles.surface(cell, containment_margin=0.05).vertices, explicit.vertices)
     assert not same_bits(bubbles.surface(cell, lambda_=0.2, fairing="umbrella").vertices,
                          bubbles.surface(cell, fairing="umbrella").vertices)
@@ -127,6 +135,12 @@ def test_surface_errors_carry_the_cpp_message(reference):
         bubbles.surface(cell, hard_rule="all")
     with pytest.raises(bubbles.InvalidInput, match="refinish_rounds"):
         bubbles.surface(cell, refinish_rounds=101)
+    with pytest.raises(bubbles.InvalidInput, match="refinish_threshold_deg"):
+        bubbles.surface(cell, refinish_threshold_deg=180)
+    with pytest.raises(bubbles.InvalidInput, match="radial_volume_floor"):
+        bubbles.surface(cell, radial_volume_floor=1.0)
+    with pytest.raises(bubbles.InvalidInput, match="radial_volume_weight_floor"):
+        bubbles.surface(cell, radial_volume_weight_floor=-1.0)
     with pytest.raises(bubbles.InvalidCell):
         bubbles.surface(bubbles.unit_cube()[[1, 0, 3, 2, 5, 4, 7, 6]])
 

@@ -1,0 +1,67 @@
+// The uniform surface's last stages after the finishing (docs/fairing.md, "Radial smoothing",
+// "Refinishing" and "The volume floor"): the radial smoothing in the cell's frame, the
+// refinishing rounds on a surface that still bends above their threshold, and a larger outward
+// push for one that lost too much of its cell's volume. Every stage is a pass of fairing_pass.h
+// or the radial smoothing, so the cones and the orientation guard hold throughout.
+#include <cmath>
+
+#include "geometry/fairing_pass.h"
+#include "geometry/metrics.h"
+
+namespace bubbles::geometry::internal {
+namespace {
+
+// The largest angle between the normals of two neighbouring triangles of the uniform surface,
+// as its cosine (1 for a flat surface). Allocates nothing.
+double smallest_neighbour_cosine(const SurfaceTopology& topo, const DepthPlan& plan,
+                                 const std::vector<Vec3>& p) {
+  const std::vector<Tri>& tris = topo.finest().triangles;
+  const auto area = [&](int t) {
+    const Tri& f = tris[t];
+    return Vec3((p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]));
+  };
+  double smallest = 1;
+  for (const std::array<int, 2>& et : plan.edge_triangles) {
+    const Vec3 a = area(et[0]), b = area(et[1]);
+    const double len = a.norm() * b.norm();
+    if (len > 0) smallest = std::min(smallest, a.dot(b) / len);
+  }
+  return smallest;
+}
+
+}  // namespace
+
+void finishing_pass(const SurfaceTopology& topo, const DepthPlan& plan, int i, const Frame& f,
+                    const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
+  const bool last = i == 2 * o.finishing_pairs - 1;
+  const double step = i % 2 == 0 ? o.finishing_lambda : o.finishing_mu;
+  fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), f, o, w, out);
+}
+
+double smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
+                       double det_floor, bool rays, double push, double bounding_volume,
+                       const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
+  radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
+  const bool refinish =
+      o.refinish_rounds > 0 &&
+      (o.refinish_threshold_deg == 0 || smallest_neighbour_cosine(topo, plan, out.positions) <
+                                            std::cos(o.refinish_threshold_deg * (M_PI / 180.0)));
+  if (refinish) {
+    if (rays) add_dependent_rays(topo, plan.cone, w.fixed, cell_frame);
+    for (int round = 0; round < o.refinish_rounds; ++round) {
+      for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
+        finishing_pass(topo, plan, i, cell_frame, o, w, out);
+      }
+      radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
+    }
+  }
+  if (o.radial_volume_floor > 0 && o.radial_volume_weight_floor > push &&
+      enclosed_volume(out.positions, topo.finest().triangles) <
+          o.radial_volume_floor * bounding_volume) {
+    push = o.radial_volume_weight_floor;
+    radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
+  }
+  return push;
+}
+
+}  // namespace bubbles::geometry::internal
