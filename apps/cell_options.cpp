@@ -172,8 +172,11 @@ std::string metrics_json(const g::SurfaceMetrics& m, const g::VerifyReport& r,
     << (s.status == g::SurfaceStatus::ok ? "ok" : "must_break")
     << "\",\n  \"moves\": " << s.stats.moves
     << ",\n  \"moves_shortened\": " << s.stats.moves_shortened
-    << ",\n  \"moves_reverted\": " << s.stats.moves_reverted << ",\n  \"verdict\": \""
-    << r.verdict() << "\",\n  \"valid\": " << (r.valid() ? "true" : "false") << "\n}\n";
+    << ",\n  \"moves_reverted\": " << s.stats.moves_reverted
+    << ",\n  \"refinish_rounds\": " << s.stats.refinish_rounds
+    << ",\n  \"volume_floor\": " << (s.stats.volume_floor ? "true" : "false")
+    << ",\n  \"verdict\": \"" << r.verdict()
+    << "\",\n  \"valid\": " << (r.valid() ? "true" : "false") << "\n}\n";
   return j.str();
 }
 

@@ -77,7 +77,9 @@ int run_surface(Args& a) {
             << " deg, 95% " << m.smooth.p95_dihedral_deg << " deg, max "
             << m.smooth.max_dihedral_deg << " deg; Willmore energy " << m.smooth.willmore
             << "\n  moves " << s.stats.moves << ", shortened " << s.stats.moves_shortened
-            << ", reverted " << s.stats.moves_reverted << "\n";
+            << ", reverted " << s.stats.moves_reverted << "; refinishing rounds "
+            << s.stats.refinish_rounds << (s.stats.volume_floor ? ", under the volume floor" : "")
+            << "\n";
   print_report(std::cout, r);
   if (!out.empty() && !unrepresentable.empty()) {
     std::cout << "not written: " << out << ": " << unrepresentable << "\n";

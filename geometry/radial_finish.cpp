@@ -48,6 +48,7 @@ double smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame
                                             std::cos(o.refinish_threshold_deg * (M_PI / 180.0)));
   if (refinish) {
     if (rays) add_dependent_rays(topo, plan.cone, w.fixed, cell_frame);
+    out.stats.refinish_rounds = o.refinish_rounds;
     for (int round = 0; round < o.refinish_rounds; ++round) {
       for (int i = 0; i < 2 * o.finishing_pairs; ++i) {
         finishing_pass(topo, plan, i, cell_frame, o, w, out);
@@ -59,6 +60,7 @@ double smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame
       enclosed_volume(out.positions, topo.finest().triangles) <
           o.radial_volume_floor * bounding_volume) {
     push = o.radial_volume_weight_floor;
+    out.stats.volume_floor = true;
     radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
   }
   return push;

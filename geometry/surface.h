@@ -148,6 +148,10 @@ struct SurfaceStats {
   int moves = 0;            ///< vertex moves attempted
   int moves_shortened = 0;  ///< moves shortened to stay in the vertex's cone
   int moves_reverted = 0;   ///< moves undone to keep every triangle facing away from the kernel
+  /// Refinishing rounds run: 0 when the surface stayed below refinish_threshold_deg.
+  int refinish_rounds = 0;
+  /// Smoothed radially again under radial_volume_floor, with radial_volume_weight_floor.
+  bool volume_floor = false;
 };
 
 /// A bubble surface: positions indexed like `surface_topology(depth).finest()`, followed for an

@@ -313,9 +313,13 @@ void bind_surface(py::module_& m) {
           [](const SurfaceResult& r) {
             const SurfaceStats& s = r.surface.stats;
             return py::dict("moves"_a = s.moves, "moves_shortened"_a = s.moves_shortened,
-                            "moves_reverted"_a = s.moves_reverted);
+                            "moves_reverted"_a = s.moves_reverted,
+                            "refinish_rounds"_a = s.refinish_rounds,
+                            "volume_floor"_a = static_cast<int>(s.volume_floor));
           },
-          "Vertex moves attempted, shortened to stay in their cone, reverted.")
+          "Vertex moves attempted, shortened to stay in their cone, reverted; refinishing "
+          "rounds run (0 below refinish_threshold_deg); 1 when the surface was smoothed again "
+          "under radial_volume_floor.")
       .def("__repr__", [](const SurfaceResult& r) {
         return "Surface(depth=" + std::to_string(r.surface.depth) +
                (is_adaptive(r.surface) ? std::string(", adaptive") : std::string()) +

@@ -73,6 +73,33 @@ TEST(Cli, SurfaceOfTheBundledConcaveCellVerifiesAndRoundTrips) {
   EXPECT_EQ(files, 2);
 }
 
+// The metrics say which of the stages after the radial smoothing ran (docs/fairing.md,
+// "Refinishing" and "The volume floor"), and their flags are range-checked by name.
+TEST(Cli, SurfaceMetricsNameTheRefinishingAndTheVolumeFloor) {
+  const fs::path d = temp_dir("refinish");
+  const auto metrics = [&](const std::string& flags) {
+    const fs::path json = d / "m.json";
+    const Result r = run("surface --preset twisted --uniform --metrics " + json.string() + " " +
+                         flags);
+    EXPECT_EQ(r.code, 0) << flags << ": " << r.out;
+    std::ifstream in(json);
+    std::stringstream js;
+    js << in.rdbuf();
+    return js.str();
+  };
+  EXPECT_TRUE(contains(metrics("--refinish-threshold 0"), "\"refinish_rounds\": 1"));
+  EXPECT_TRUE(contains(metrics("--refinish-rounds 0"), "\"refinish_rounds\": 0"));
+  EXPECT_TRUE(contains(metrics("--radial-volume-floor 0.99"), "\"volume_floor\": true"));
+  EXPECT_TRUE(contains(metrics("--radial-volume-floor 0"), "\"volume_floor\": false"));
+  for (const char* bad : {"--refinish-threshold 180", "--radial-volume-floor 1",
+                          "--radial-volume-weight-floor -1"}) {
+    const Result r = run(std::string("surface --preset twisted ") + bad);
+    EXPECT_NE(r.code, 0) << bad;
+    const std::string flag = std::string(bad).substr(2, std::string(bad).find(' ') - 2);
+    EXPECT_TRUE(contains(r.out, flag)) << bad << ": " << r.out;
+  }
+}
+
 TEST(Cli, SurfaceOptionsAndFormats) {
   const fs::path d = temp_dir("formats");
   for (const char* op : {"none", "umbrella", "curvature-weighted"}) {

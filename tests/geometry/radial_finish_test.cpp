@@ -95,12 +95,16 @@ TEST(Refinishing, RunsOnlyOnSurfacesBendingAboveItsThreshold) {
       const Surface plain = make_surface(cell, none);
       const Surface c = make_surface(cell, conditional), a = make_surface(cell, always);
       EXPECT_NE(a.positions, plain.positions) << what;
+      EXPECT_EQ(a.stats.refinish_rounds, 1) << what;
+      EXPECT_EQ(plain.stats.refinish_rounds, 0) << what;
       if (largest_angle(plain) <= conditional.refinish_threshold_deg) {
         ++below;
         EXPECT_EQ(c.positions, plain.positions) << what;
+        EXPECT_EQ(c.stats.refinish_rounds, 0) << what;
       } else {
         ++above;
         EXPECT_EQ(c.positions, a.positions) << what;
+        EXPECT_EQ(c.stats.refinish_rounds, 1) << what;
       }
     }
   }
@@ -125,12 +129,15 @@ TEST(VolumeFloor, PushesOutOnlyTheSurfacesUnderItAndVerifiesExactly) {
     const std::string what = "twisted seed " + std::to_string(9400 + i);
     const Surface a = make_surface(cell, off), b = make_surface(cell, on);
     ASSERT_EQ(b.status, SurfaceStatus::ok) << what;
+    EXPECT_FALSE(a.stats.volume_floor) << what;
     if (volume_ratio(a, cell) >= on.radial_volume_floor) {
       ++over;
       EXPECT_EQ(b.positions, a.positions) << what;
+      EXPECT_FALSE(b.stats.volume_floor) << what;
       continue;
     }
     ++under;
+    EXPECT_TRUE(b.stats.volume_floor) << what;
     EXPECT_GT(volume_ratio(b, cell), volume_ratio(a, cell) + 1e-3) << what;
     const VerifyReport r = verify_surface(b.positions, surface_triangles(b), cell);
     EXPECT_TRUE(r.valid()) << what << ": " << r.verdict();

@@ -49,11 +49,15 @@ def test_surface_defaults_are_the_cpp_defaults(reference):
     assert not same_bits(bubbles.surface(cell, radial_iterations=0).vertices, explicit.vertices)
     # Refinishing runs where the surface still bends above its threshold; 0 runs it anyway.
     refinished = bubbles.surface(cell, refinish_threshold_deg=0)
+    assert refinished.stats["refinish_rounds"] == 1
+    assert bubbles.surface(cell, refinish_rounds=0).stats["refinish_rounds"] == 0
     assert not same_bits(refinished.vertices,
                          bubbles.surface(cell, refinish_rounds=0).vertices)
     assert bubbles.verify(refinished.vertices, refinished.triangles, cell).valid
     # Under a volume floor of 0.99 every surface is pushed out again.
     pushed = bubbles.surface(cell, radial_volume_floor=0.99)
+    assert pushed.stats["volume_floor"] == 1
+    assert bubbles.surface(cell, radial_volume_floor=0).stats["volume_floor"] == 0
     assert not same_bits(pushed.vertices, explicit.vertices)
     assert bubbles.verify(pushed.vertices, pushed.triangles, cell).valid
     assert not same_bits(bubbles.surface(cell, radial_volume_floor=0.99,
