@@ -436,10 +436,20 @@ void reserve_surface(int budget, Surface& out) {
 }  // namespace
 
 void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double det_floor,
-                       double volume_weight, const SurfaceOptions& o, SurfaceWorkspace& w,
-                       Surface& out) {
+                       double volume_weight, double uniform_smallest_cosine,
+                       const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
   if (!w.adaptive) w.adaptive = std::make_shared<AdaptiveScratch>();
   AdaptiveScratch& s = *w.adaptive;
+  const int budget =
+      o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles : 2 * triangle_count(topo.depth);
+  reserve_for_budget(budget, s, w);  // before any early return: the hot path allocates once
+  // Known not to bend above the threshold: the first round would find no edge to split. The
+  // margin covers the rounding of the two ways of computing the cosines.
+  constexpr double kCosineMargin = 1e-12;
+  if (uniform_smallest_cosine >
+      std::cos(o.adaptive.angle_threshold_deg * (M_PI / 180.0)) + kCosineMargin) {
+    return;
+  }
   const TopologyLevel& F = topo.finest();
   s.pos.assign(out.positions.begin(), out.positions.end());
   s.cone.resize(F.n_vertices);
@@ -449,9 +459,6 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   s.tris = F.triangles;
   s.patch = F.control_triangle;
   s.uv = F.tex_coords;
-  const int budget =
-      o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles : 2 * triangle_count(topo.depth);
-  reserve_for_budget(budget, s, w);
   bool refined = false;
   double uniform_largest = 0, largest = 0;
   for (int round = 0; round < o.adaptive.rounds; ++round) {

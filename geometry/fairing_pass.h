@@ -201,11 +201,18 @@ void finishing_pass(const SurfaceTopology& topo, const DepthPlan& plan, int i, c
 /// rounds (`rays`: the passes held sliver vertices to rays, which the cell frame gets too); then,
 /// when it encloses less than options.radial_volume_floor times `bounding_volume`, the radial
 /// smoothing again from there with options.radial_volume_weight_floor if that is larger.
-/// Returns the push the surface ended with, which the adaptive refinement goes on with. Same
-/// promises as radial_smoothing; does not allocate once `work` is warm.
-double smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
-                       double det_floor, bool rays, double volume_weight, double bounding_volume,
-                       const SurfaceOptions& options, SurfaceWorkspace& work, Surface& out);
+/// Returns the push the surface ended with, which the adaptive refinement goes on with, and the
+/// surface's smallest neighbour cosine where the threshold test measured it on the finished
+/// surface (neither stage ran after it). Same promises as radial_smoothing; does not allocate
+/// once `work` is warm.
+struct RadialFinish {
+  double volume_weight;
+  double smallest_cosine;  ///< NaN when not measured on the finished surface
+};
+RadialFinish smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
+                             double det_floor, bool rays, double volume_weight,
+                             double bounding_volume, const SurfaceOptions& options,
+                             SurfaceWorkspace& work, Surface& out);
 
 /// The radial smoothing's outward push for a cell whose vertex roles are `roles`
 /// (compute_roles): options.radial_volume_weight_hard when any vertex is hard, else

@@ -4,6 +4,7 @@
 // push for one that lost too much of its cell's volume. Every stage is a pass of fairing_pass.h
 // or the radial smoothing, so the cones and the orientation guard hold throughout.
 #include <cmath>
+#include <limits>
 
 #include "geometry/fairing_pass.h"
 #include "geometry/metrics.h"
@@ -38,15 +39,19 @@ void finishing_pass(const SurfaceTopology& topo, const DepthPlan& plan, int i, c
   fair_pass(topo, plan, PassPlan::finishing_pass(o.depth, step, last), f, o, w, out);
 }
 
-double smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
-                       double det_floor, bool rays, double push, double bounding_volume,
-                       const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
+RadialFinish smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame& cell_frame,
+                             double det_floor, bool rays, double push, double bounding_volume,
+                             const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
   radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
-  const bool refinish =
-      o.refinish_rounds > 0 &&
-      (o.refinish_threshold_deg == 0 || smallest_neighbour_cosine(topo, plan, out.positions) <
-                                            std::cos(o.refinish_threshold_deg * (M_PI / 180.0)));
+  double smallest_cosine = std::numeric_limits<double>::quiet_NaN();
+  if (o.refinish_rounds > 0 && o.refinish_threshold_deg > 0) {
+    smallest_cosine = smallest_neighbour_cosine(topo, plan, out.positions);
+  }
+  const bool refinish = o.refinish_rounds > 0 &&
+                        (o.refinish_threshold_deg == 0 ||
+                         smallest_cosine < std::cos(o.refinish_threshold_deg * (M_PI / 180.0)));
   if (refinish) {
+    smallest_cosine = std::numeric_limits<double>::quiet_NaN();
     if (rays) add_dependent_rays(topo, plan.cone, w.fixed, cell_frame);
     out.stats.refinish_rounds = o.refinish_rounds;
     for (int round = 0; round < o.refinish_rounds; ++round) {
@@ -61,9 +66,10 @@ double smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan, Frame
           o.radial_volume_floor * bounding_volume) {
     push = o.radial_volume_weight_floor;
     out.stats.volume_floor = true;
+    smallest_cosine = std::numeric_limits<double>::quiet_NaN();
     radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
   }
-  return push;
+  return {push, smallest_cosine};
 }
 
 }  // namespace bubbles::geometry::internal

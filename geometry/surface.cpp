@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <string>
 
@@ -536,12 +537,16 @@ void make_surface(const HexCell& cell, const SurfaceOptions& o, SurfaceWorkspace
   Frame cell_frame;
   build_frame(cp, out.kernel_point, o.containment_margin, cell_frame);
   if (normalised) cell_frame.normalising = affine.a;
-  double push = radial_volume_weight_for(o, w.fixed);
+  internal::RadialFinish finish{radial_volume_weight_for(o, w.fixed),
+                                std::numeric_limits<double>::quiet_NaN()};
   if (radial) {
-    push = smooth_radially(topo, plan, cell_frame, frame.det_floor, !frame.rays.empty(), push,
-                           cell_volume, o, w, out);
+    finish = smooth_radially(topo, plan, cell_frame, frame.det_floor, !frame.rays.empty(),
+                             finish.volume_weight, cell_volume, o, w, out);
   }
-  if (adaptive) internal::refine_adaptively(topo, cell_frame, frame.det_floor, push, o, w, out);
+  if (adaptive) {
+    internal::refine_adaptively(topo, cell_frame, frame.det_floor, finish.volume_weight,
+                                finish.smallest_cosine, o, w, out);
+  }
 }
 
 Surface make_surface(const HexCell& cell, const SurfaceOptions& options) {
