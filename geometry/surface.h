@@ -97,7 +97,7 @@ struct SurfaceOptions {
   /// that encloses less than this fraction of its cell's bounding volume after the radial
   /// smoothing and the refinishing is smoothed radially again from there, and refined, with the
   /// outward push radial_volume_weight_floor where that is larger than the cell's. The issue's
-  /// target ratio; 0 turns it off. In [0, 1).
+  /// target ratio; needs radial_iterations > 0; 0 turns it off. In [0, 1).
   double radial_volume_floor = 0.8;
   double radial_volume_weight_floor = 0.025;  ///< the push under the floor; 0..100
   /// Rounds of the finishing and the radial smoothing again after the radial smoothing (not in
