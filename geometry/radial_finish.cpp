@@ -13,7 +13,8 @@ namespace bubbles::geometry::internal {
 namespace {
 
 // The largest angle between the normals of two neighbouring triangles of the uniform surface,
-// as its cosine (1 for a flat surface). Allocates nothing.
+// as its cosine (1 for a flat surface, -1 where a triangle is degenerate, as the adaptive
+// refinement counts it). Allocates nothing.
 double smallest_neighbour_cosine(const SurfaceTopology& topo, const DepthPlan& plan,
                                  const std::vector<Vec3>& p) {
   const std::vector<Tri>& tris = topo.finest().triangles;
@@ -25,7 +26,7 @@ double smallest_neighbour_cosine(const SurfaceTopology& topo, const DepthPlan& p
   for (const std::array<int, 2>& et : plan.edge_triangles) {
     const Vec3 a = area(et[0]), b = area(et[1]);
     const double len = a.norm() * b.norm();
-    if (len > 0) smallest = std::min(smallest, a.dot(b) / len);
+    smallest = std::min(smallest, len > 0 ? a.dot(b) / len : -1.0);
   }
   return smallest;
 }
