@@ -81,26 +81,6 @@ const SharedEdges& shared_edges() {
   return table;
 }
 
-// The area vector and its length of every triangle of tris at the positions p, into s.area and
-// s.area_length.
-void triangle_areas(const std::vector<Vec3>& p, const std::vector<Tri>& tris, AdaptiveScratch& s) {
-  s.area.resize(tris.size());
-  s.area_length.resize(tris.size());
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    const Tri& q = tris[t];
-    s.area[t] = (p[q[1]] - p[q[0]]).cross(p[q[2]] - p[q[0]]);
-    s.area_length[t] = s.area[t].norm();
-  }
-}
-
-// The cosine of the angle between the area vectors of triangles a and b (triangle_areas first);
-// -1 (180 degrees) when one is degenerate.
-double cosine(const AdaptiveScratch& s, int a, int b) {
-  const double l = s.area_length[a] * s.area_length[b];
-  if (!(l > 0)) return -1.0;
-  return std::clamp(s.area[a].dot(s.area[b]) / l, -1.0, 1.0);
-}
-
 double degrees(double cosine) {
   return std::acos(cosine) * (180.0 / M_PI);
 }
@@ -141,7 +121,7 @@ void build_edges(AdaptiveScratch& s, bool cosines) {
   s.edge_tris.resize(ne);
   s.side_edge.resize(3 * nt);
   s.cosine.resize(cosines ? ne : 0);
-  if (cosines) triangle_areas(s.pos, s.tris, s);
+  if (cosines) triangle_areas(s.pos, s.tris, s.area, s.area_length);
   for (int e = 0; e < ne; ++e) {
     const auto& h0 = s.half[2 * e];
     const auto& h1 = s.half[2 * e + 1];
@@ -150,7 +130,7 @@ void build_edges(AdaptiveScratch& s, bool cosines) {
     s.side_edge[3 * h0[2] + h0[3]] = e;
     s.side_edge[3 * h1[2] + h1[3]] = e;
     if (cosines) {
-      s.cosine[e] = cosine(s, h0[2], h1[2]);
+      s.cosine[e] = area_cosine(s.area, s.area_length, h0[2], h1[2]);
     }
   }
 }
@@ -194,12 +174,8 @@ int close_red(AdaptiveScratch& s) {
 // The largest neighbour angle of the refined surface `out`, whose edges and their triangles
 // radial_view put in s.topo and s.plan.
 double refined_largest_angle(AdaptiveScratch& s, const Surface& out) {
-  triangle_areas(out.positions, out.triangles, s);
-  double smallest = 1;
-  for (const auto& two : s.plan.edge_triangles) {
-    smallest = std::min(smallest, cosine(s, two[0], two[1]));
-  }
-  return degrees(smallest);
+  return degrees(smallest_neighbour_cosine(out.positions, out.triangles, s.plan.edge_triangles,
+                                           s.area, s.area_length));
 }
 
 // Marks red the two triangles of each of the first k candidate edges, then closes; returns the
@@ -443,11 +419,9 @@ void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double d
   const int budget =
       o.adaptive.max_triangles > 0 ? o.adaptive.max_triangles : 2 * triangle_count(topo.depth);
   reserve_for_budget(budget, s, w);  // before any early return: the hot path allocates once
-  // Known not to bend above the threshold: the first round would find no edge to split. The
-  // margin covers the rounding of the two ways of computing the cosines.
-  constexpr double kCosineMargin = 1e-12;
-  if (uniform_smallest_cosine >
-      std::cos(o.adaptive.angle_threshold_deg * (M_PI / 180.0)) + kCosineMargin) {
+  // Known not to bend above the threshold: the first round, which computes the same cosines
+  // (smallest_neighbour_cosine's), would find no edge below its threshold's to split.
+  if (uniform_smallest_cosine >= std::cos(o.adaptive.angle_threshold_deg * (M_PI / 180.0))) {
     return;
   }
   const TopologyLevel& F = topo.finest();

@@ -27,9 +27,9 @@ void validate_adaptive(const SurfaceOptions& options);
 /// it is never rougher than the uniform surface by that measure. Never throws; reuses
 /// work.adaptive's memory; thread-safe for distinct `work` and `out`.
 /// `volume_weight` is the radial smoothing's outward push for the cell (radial_volume_weight_for).
-/// `uniform_smallest_cosine` is the smallest cosine of out's neighbour angles where the caller
-/// measured it (smooth_radially), NaN otherwise: above the threshold's cosine nothing bends, and
-/// the surface stays uniform without its edges being built (the same result, sooner).
+/// `uniform_smallest_cosine` is smallest_neighbour_cosine of `out` where the caller measured it
+/// (smooth_radially), NaN otherwise: at or above the threshold's cosine nothing bends, and the
+/// surface stays uniform without its edges being built (the same result, sooner).
 void refine_adaptively(const SurfaceTopology& topo, const Frame& frame, double det_floor,
                        double volume_weight, double uniform_smallest_cosine,
                        const SurfaceOptions& options, SurfaceWorkspace& work, Surface& out);

@@ -4,6 +4,7 @@
 // three steps: propose (the fairing operator), project into the cones, orientation guard
 // (docs/fairing.md, "Containment and non-penetration: guaranteed by construction").
 // geometry/surface.cpp holds the schedule that runs the passes.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -189,6 +190,26 @@ void fair_pass(const SurfaceTopology& topo, const DepthPlan& plan, const PassPla
 void radial_smoothing(const SurfaceTopology& topo, const DepthPlan& plan, const Frame& frame,
                       double det_floor, const SurfaceOptions& options, int max_iterations,
                       double volume_weight, SurfaceWorkspace& work, Surface& out);
+
+/// The area vector (p1 - p0) x (p2 - p0) of every triangle of `tris` at the positions p, and its
+/// length, into `area` and `length` (resized; no allocation within their capacity).
+void triangle_areas(const std::vector<Vec3>& p, const std::vector<Tri>& tris,
+                    std::vector<Vec3>& area, std::vector<double>& length);
+/// The cosine of the angle between the area vectors of triangles a and b (triangle_areas
+/// first), clamped to [-1, 1]; -1 (180 degrees) when one is degenerate.
+inline double area_cosine(const std::vector<Vec3>& area, const std::vector<double>& length, int a,
+                          int b) {
+  const double l = length[a] * length[b];
+  if (!(l > 0)) return -1.0;
+  return std::clamp(area[a].dot(area[b]) / l, -1.0, 1.0);
+}
+/// The cosine of a surface's largest neighbour angle: the smallest area_cosine over the
+/// triangle pairs of `edge_triangles` (1 when there are none). The one measure the refinishing
+/// test and the adaptive refinement share, so that they agree to the bit. `area` and `length`
+/// are scratch, as for triangle_areas.
+double smallest_neighbour_cosine(const std::vector<Vec3>& p, const std::vector<Tri>& tris,
+                                 const std::vector<std::array<int, 2>>& edge_triangles,
+                                 std::vector<Vec3>& area, std::vector<double>& length);
 
 /// Pass i (0 .. 2 finishing_pairs - 1) of the finishing's lambda|mu pairs in the frame f; the
 /// last one also applies the margin. As fair_pass otherwise.

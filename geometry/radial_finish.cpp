@@ -10,28 +10,28 @@
 #include "geometry/metrics.h"
 
 namespace bubbles::geometry::internal {
-namespace {
 
-// The largest angle between the normals of two neighbouring triangles of the uniform surface,
-// as its cosine (1 for a flat surface, -1 where a triangle is degenerate, as the adaptive
-// refinement counts it). Allocates nothing.
-double smallest_neighbour_cosine(const SurfaceTopology& topo, const DepthPlan& plan,
-                                 const std::vector<Vec3>& p) {
-  const std::vector<Tri>& tris = topo.finest().triangles;
-  const auto area = [&](int t) {
-    const Tri& f = tris[t];
-    return Vec3((p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]));
-  };
+void triangle_areas(const std::vector<Vec3>& p, const std::vector<Tri>& tris,
+                    std::vector<Vec3>& area, std::vector<double>& length) {
+  area.resize(tris.size());
+  length.resize(tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const Tri& q = tris[t];
+    area[t] = (p[q[1]] - p[q[0]]).cross(p[q[2]] - p[q[0]]);
+    length[t] = area[t].norm();
+  }
+}
+
+double smallest_neighbour_cosine(const std::vector<Vec3>& p, const std::vector<Tri>& tris,
+                                 const std::vector<std::array<int, 2>>& edge_triangles,
+                                 std::vector<Vec3>& area, std::vector<double>& length) {
+  triangle_areas(p, tris, area, length);
   double smallest = 1;
-  for (const std::array<int, 2>& et : plan.edge_triangles) {
-    const Vec3 a = area(et[0]), b = area(et[1]);
-    const double len = a.norm() * b.norm();
-    smallest = std::min(smallest, len > 0 ? a.dot(b) / len : -1.0);
+  for (const std::array<int, 2>& two : edge_triangles) {
+    smallest = std::min(smallest, area_cosine(area, length, two[0], two[1]));
   }
   return smallest;
 }
-
-}  // namespace
 
 void finishing_pass(const SurfaceTopology& topo, const DepthPlan& plan, int i, const Frame& f,
                     const SurfaceOptions& o, SurfaceWorkspace& w, Surface& out) {
@@ -46,7 +46,8 @@ RadialFinish smooth_radially(const SurfaceTopology& topo, const DepthPlan& plan,
   radial_smoothing(topo, plan, cell_frame, det_floor, o, o.radial_iterations, push, w, out);
   double smallest_cosine = std::numeric_limits<double>::quiet_NaN();
   if (o.refinish_rounds > 0 && o.refinish_threshold_deg > 0) {
-    smallest_cosine = smallest_neighbour_cosine(topo, plan, out.positions);
+    smallest_cosine = smallest_neighbour_cosine(out.positions, topo.finest().triangles,
+                                                plan.edge_triangles, w.area, w.area_length);
   }
   const bool refinish = o.refinish_rounds > 0 &&
                         (o.refinish_threshold_deg == 0 ||

@@ -198,6 +198,9 @@ struct SurfaceWorkspace {
   std::vector<Vec3> direction, gradient, tri_grad;
   std::vector<double> radius, radius_max, radius_start, radius_trial, search, precond, slope, lbfgs,
       hierarchy;
+  // The refinishing test's triangle area vectors and their lengths.
+  std::vector<Vec3> area;
+  std::vector<double> area_length;
 };
 
 /// Throws InvalidInput naming the first value of `options` outside its documented range; the
